@@ -1,0 +1,1 @@
+//! Marble maze simulator.

@@ -1,0 +1,1 @@
+//! Marble run simulator.
