@@ -1,0 +1,201 @@
+//! What instrumented code calls: Figure 6's `record_if`, `record_for_begin`/`record_for_end` and
+//! `record_return`, plus the robustness helpers of the boolean rules.
+//!
+//! Generated code uses these through the macros at the crate root (`site!`, `lt!`, `ret!`, ...)
+//! and [`tracing`](crate::tracing); a reader of generated code sees, for Listing 3,
+//!
+//! ```ignore
+//! let __pylic_c = if ::pylic::tracing() {
+//!     ::pylic::site![x].record_if("col", ::pylic::lt!(x, 0))
+//! } else {
+//!     x < 0
+//! };
+//! if __pylic_c { ... }
+//! ```
+//!
+//! Nothing here allocates per record once the tape's buffers have grown, and everything is a
+//! no-op when no tape is active.
+
+pub mod capture;
+pub mod robustness;
+
+pub use capture::{Probe, Sink};
+pub use robustness::{BOOL_MAGNITUDE, Cmp, Cond, TIE_MARGIN};
+
+use crate::trace::tape::{Plain, with_tape};
+use std::cell::Cell;
+
+/// The captured variables of one record, taken before its condition (or returned expression)
+/// is evaluated, so that a condition that moves a variable cannot invalidate the capture.
+#[derive(Clone, Copy, Debug)]
+pub struct Site {
+    vars: (u32, u32),
+    scratch: u32,
+    active: bool,
+}
+
+impl Site {
+    /// Opens a site on the active tape (inert when no tape is active).
+    #[doc(hidden)]
+    #[inline]
+    pub fn open() -> Site {
+        match with_tape(|t| t.mark()) {
+            Some(m) => Site {
+                vars: (m.vars, m.vars),
+                scratch: m.scratch,
+                active: true,
+            },
+            None => Site {
+                vars: (0, 0),
+                scratch: 0,
+                active: false,
+            },
+        }
+    }
+
+    /// Ends the capture of this site's variables.
+    #[doc(hidden)]
+    #[inline]
+    pub fn close(mut self) -> Site {
+        if self.active {
+            self.vars.1 = with_tape(|t| t.vars_len()).unwrap_or(self.vars.0);
+        }
+        self
+    }
+
+    /// True when the site records to a tape.
+    #[inline]
+    pub fn is_active(&self) -> bool {
+        self.active
+    }
+
+    #[doc(hidden)]
+    #[inline]
+    pub fn vars(&self) -> (u32, u32) {
+        self.vars
+    }
+
+    /// IFTHEN: records an `IfNode` with the condition's robustness and returns the outcome the
+    /// branch must take (the original boolean).
+    #[inline]
+    pub fn record_if(self, id: &'static str, cond: Cond) -> bool {
+        if self.active {
+            with_tape(|t| t.record_if(id, self.vars, self.scratch, cond.held()));
+        }
+        cond.taken()
+    }
+}
+
+/// FORLOOP: records `ForIterStartNode` when created at the top of an iteration and
+/// `ForIterEndNode` when dropped, so the end is recorded however the body is left (`continue`,
+/// `break`, `return`, `?`). Nothing is recorded while unwinding from a panic.
+#[must_use = "the iteration ends when this guard is dropped"]
+pub struct Iteration {
+    id: &'static str,
+    start: u32,
+    active: bool,
+}
+
+impl Iteration {
+    /// Records the start of an iteration of loop `id`, whose loop variables are captured in
+    /// `site`.
+    #[inline]
+    pub fn begin(id: &'static str, site: Site) -> Iteration {
+        if !site.active {
+            return Iteration {
+                id,
+                start: 0,
+                active: false,
+            };
+        }
+        match with_tape(|t| t.begin_iteration(id, site.vars)) {
+            Some(start) => Iteration {
+                id,
+                start,
+                active: true,
+            },
+            None => Iteration {
+                id,
+                start: 0,
+                active: false,
+            },
+        }
+    }
+}
+
+impl Drop for Iteration {
+    #[inline]
+    fn drop(&mut self) {
+        if self.active && !std::thread::panicking() {
+            with_tape(|t| t.end_iteration(self.id, self.start));
+        }
+    }
+}
+
+/// The `?` exits of one function or closure: a `?` arms the frame with its ID before it may
+/// exit and disarms it when it did not; a frame dropped while armed records a `ReturnNode` for
+/// that `?` (with an opaque value, since the residual is not observed).
+pub struct Frame {
+    armed: Cell<Option<&'static str>>,
+    returned: Cell<bool>,
+    active: bool,
+}
+
+impl Frame {
+    /// Enters a function or closure that contains `?`.
+    #[inline]
+    pub fn enter() -> Frame {
+        Frame {
+            armed: Cell::new(None),
+            returned: Cell::new(false),
+            active: crate::tracing(),
+        }
+    }
+
+    /// Marks the frame as left by an explicit, already recorded, return.
+    #[doc(hidden)]
+    #[inline]
+    pub fn returned(&self) {
+        self.returned.set(true);
+    }
+}
+
+impl Drop for Frame {
+    #[inline]
+    fn drop(&mut self) {
+        if self.active && !self.returned.get() && !std::thread::panicking() {
+            if let Some(id) = self.armed.get() {
+                with_tape(|t| t.record_return(id, (0, 0), Plain::Opaque("?")));
+            }
+        }
+    }
+}
+
+/// Arms `frame` with the ID of the `?` about to be applied to `value`.
+#[doc(hidden)]
+#[inline(always)]
+pub fn arm<T>(frame: &Frame, id: &'static str, value: T) -> T {
+    frame.armed.set(Some(id));
+    value
+}
+
+/// Disarms `frame`: the `?` did not exit.
+#[doc(hidden)]
+#[inline(always)]
+pub fn disarm<T>(frame: &Frame, value: T) -> T {
+    frame.armed.set(None);
+    value
+}
+
+/// RETURN for values whose type cannot be named in the generated code (closures without a
+/// return type, `impl Trait`): records the return with the value's type name.
+#[doc(hidden)]
+#[inline]
+pub fn returned<T>(id: &'static str, site: Site, value: T) -> T {
+    if site.active {
+        with_tape(|t| {
+            t.record_return(id, site.vars, Plain::Opaque(std::any::type_name::<T>()))
+        });
+    }
+    value
+}

@@ -1,0 +1,120 @@
+//! Macros that instrumented code calls. They expand to method calls whose traits must be in
+//! scope, which is why they are macros: generated code stays short and readable.
+
+/// Opens a record site capturing the listed expressions as prog_state variables, named by their
+/// source text: `site![v, state.pos]`.
+#[macro_export]
+macro_rules! site {
+    ($($e:expr),* $(,)?) => {{
+        #[allow(unused_imports)]
+        use $crate::instrument::capture::{CaptureAny as _, CapturePlain as _, CaptureReal as _, CaptureRealRef as _};
+        let __pylic_site = $crate::instrument::Site::open();
+        if __pylic_site.is_active() {
+            $( (&&&&$crate::instrument::Probe(&$e)).capture_into($crate::instrument::Sink::Var(stringify!($e))); )*
+        }
+        __pylic_site.close()
+    }};
+}
+
+#[doc(hidden)]
+#[macro_export]
+macro_rules! __comparison {
+    ($method:ident, $op:tt, $a:expr, $b:expr) => {
+        match (&$a, &$b) {
+            (__pylic_l, __pylic_r) => {
+                #[allow(unused_imports)]
+                use $crate::instrument::robustness::{ViaAny as _, ViaInt as _, ViaReal as _, ViaRealRef as _};
+                let __pylic_taken = *__pylic_l $op *__pylic_r;
+                (&&&&$crate::instrument::Cmp(__pylic_l, __pylic_r)).$method(__pylic_taken)
+            }
+        }
+    };
+}
+
+/// RBSTLT: `a < b` as a [`Cond`](crate::instrument::Cond), robustness `b - a`.
+#[macro_export]
+macro_rules! lt {
+    ($a:expr, $b:expr) => {
+        $crate::__comparison!(lt, <, $a, $b)
+    };
+}
+
+/// `a <= b` as a [`Cond`](crate::instrument::Cond), robustness `b - a` (positive margin at ties).
+#[macro_export]
+macro_rules! le {
+    ($a:expr, $b:expr) => {
+        $crate::__comparison!(le, <=, $a, $b)
+    };
+}
+
+/// `a > b` as a [`Cond`](crate::instrument::Cond), robustness `a - b`.
+#[macro_export]
+macro_rules! gt {
+    ($a:expr, $b:expr) => {
+        $crate::__comparison!(gt, >, $a, $b)
+    };
+}
+
+/// `a >= b` as a [`Cond`](crate::instrument::Cond), robustness `a - b` (positive margin at ties).
+#[macro_export]
+macro_rules! ge {
+    ($a:expr, $b:expr) => {
+        $crate::__comparison!(ge, >=, $a, $b)
+    };
+}
+
+/// `a == b` as a [`Cond`](crate::instrument::Cond), robustness `-|a - b|` (positive margin when
+/// equal).
+#[macro_export]
+macro_rules! eq {
+    ($a:expr, $b:expr) => {
+        $crate::__comparison!(eq, ==, $a, $b)
+    };
+}
+
+/// `a != b` as a [`Cond`](crate::instrument::Cond), robustness `|a - b|` (negative margin when
+/// equal).
+#[macro_export]
+macro_rules! ne {
+    ($a:expr, $b:expr) => {
+        $crate::__comparison!(ne, !=, $a, $b)
+    };
+}
+
+/// RETURN: evaluates the returned expression, records a `ReturnNode` with its value and the
+/// listed variables (captured before the expression is evaluated), and yields the value.
+///
+/// `ret!(id, [vars], expr, Type)` captures the value by its type; without `Type` (closures,
+/// `impl Trait`) the value is recorded by its type name. A leading `frame;` marks the function's
+/// `?` frame as returned.
+#[macro_export]
+macro_rules! ret {
+    ($frame:ident; $($rest:tt)*) => {{
+        let __pylic_value = $crate::ret!($($rest)*);
+        $frame.returned();
+        __pylic_value
+    }};
+    ($id:expr, [$($var:expr),* $(,)?], $e:expr, $ty:ty) => {{
+        #[allow(unused_imports)]
+        use $crate::instrument::capture::{CaptureAny as _, CapturePlain as _, CaptureReal as _, CaptureRealRef as _};
+        let __pylic_site = $crate::site![$($var),*];
+        let __pylic_value: $ty = $e;
+        if __pylic_site.is_active() {
+            (&&&&$crate::instrument::Probe(&__pylic_value))
+                .capture_into($crate::instrument::Sink::Return($id, __pylic_site.vars()));
+        }
+        __pylic_value
+    }};
+    ($id:expr, [$($var:expr),* $(,)?], $e:expr) => {
+        $crate::instrument::returned($id, $crate::site![$($var),*], $e)
+    };
+}
+
+/// `?` with its exit recorded: `tried!(frame, id, expr)` is `expr?`, arming `frame` with `id`
+/// while the `?` may exit.
+#[macro_export]
+macro_rules! tried {
+    ($frame:ident, $id:expr, $e:expr) => {
+        $crate::instrument::disarm(&$frame, $crate::instrument::arm(&$frame, $id, $e)?)
+    };
+}

@@ -1,0 +1,1 @@
+//! The tree planner of Algorithm 1.

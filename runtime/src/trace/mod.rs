@@ -1,0 +1,9 @@
+//! Execution traces (Grammar 1) and the thread's active tape.
+
+mod node;
+pub(crate) mod tape;
+mod value;
+
+pub use node::{NodeKind, NodeRef, Record, Trace};
+pub use tape::{Tracer, trace, tracing};
+pub use value::Value;

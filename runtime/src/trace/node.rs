@@ -1,0 +1,231 @@
+//! Trace records: Grammar 1 of the paper.
+
+use super::Value;
+use crate::Scalar;
+use std::ops::Range;
+
+/// Marks "no enclosing loop iteration" in [`Node::scope`].
+pub(crate) const NO_SCOPE: u32 = u32::MAX;
+
+/// The four record kinds of Grammar 1, with their kind-specific payload.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Record<S> {
+    /// An `if` (or `while`) condition was evaluated; `robustness > 0` exactly when it held.
+    If {
+        /// The condition's robustness value (Figure 6's RBST of the condition).
+        robustness: S,
+    },
+    /// An iteration of a `for` loop began; the loop variables are the node's own variables.
+    ForIterStart,
+    /// An iteration of a `for` loop ended (also by `continue`, `break`, `return` or `?`).
+    ForIterEnd,
+    /// A function or closure returned (explicit `return`, tail expression, or `?` exit).
+    Return {
+        /// The returned value (opaque for types the runtime does not understand, and for `?`
+        /// exits, whose residual is not observed).
+        value: Value<S>,
+    },
+}
+
+/// The kind of a record, without payload.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum NodeKind {
+    /// See [`Record::If`].
+    If,
+    /// See [`Record::ForIterStart`].
+    ForIterStart,
+    /// See [`Record::ForIterEnd`].
+    ForIterEnd,
+    /// See [`Record::Return`].
+    Return,
+}
+
+/// One record on the tape.
+#[derive(Clone, Debug, PartialEq)]
+pub(crate) struct Node<S> {
+    pub(crate) id: &'static str,
+    pub(crate) record: Record<S>,
+    /// This node's own captured variables, a range of [`Trace::vars`].
+    pub(crate) vars: Range<u32>,
+    /// Index of the innermost loop-iteration start node open when this node was recorded.
+    pub(crate) scope: u32,
+}
+
+/// An execution trace: the sequence of records of one run, the paper's `tr(S, theta)`.
+///
+/// Records share one arena of captured variables, so recording allocates nothing per node once
+/// the arena has grown. A node's prog_state is its own captured variables followed by those of
+/// the loop iterations enclosing it at run time (innermost first), so an `if` inside
+/// `for i in ...` inside `for t in ...` sees `i` and `t`, also across function calls.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Trace<S> {
+    pub(crate) nodes: Vec<Node<S>>,
+    pub(crate) vars: Vec<(&'static str, Value<S>)>,
+}
+
+impl<S: Scalar> Trace<S> {
+    /// An empty trace.
+    pub fn new() -> Self {
+        Trace {
+            nodes: Vec::new(),
+            vars: Vec::new(),
+        }
+    }
+
+    /// Number of records.
+    pub fn len(&self) -> usize {
+        self.nodes.len()
+    }
+
+    /// True when nothing was recorded.
+    pub fn is_empty(&self) -> bool {
+        self.nodes.is_empty()
+    }
+
+    /// The `index`-th record.
+    ///
+    /// # Panics
+    /// When `index >= self.len()`.
+    pub fn node(&self, index: usize) -> NodeRef<'_, S> {
+        assert!(index < self.nodes.len(), "trace has {} nodes, asked for {index}", self.nodes.len());
+        NodeRef { trace: self, index }
+    }
+
+    /// The `index`-th record, or `None` past the end.
+    pub fn get(&self, index: usize) -> Option<NodeRef<'_, S>> {
+        (index < self.nodes.len()).then_some(NodeRef { trace: self, index })
+    }
+
+    /// All records in execution order.
+    pub fn nodes(&self) -> impl ExactSizeIterator<Item = NodeRef<'_, S>> + DoubleEndedIterator + '_ {
+        (0..self.nodes.len()).map(move |index| NodeRef { trace: self, index })
+    }
+
+    /// The records with the given ID, in execution order.
+    pub fn with_id<'t>(&'t self, id: &'t str) -> impl Iterator<Item = NodeRef<'t, S>> + 't {
+        self.nodes().filter(move |n| n.id() == id)
+    }
+
+    /// The `IfNode`s of the trace.
+    pub fn if_nodes(&self) -> impl Iterator<Item = NodeRef<'_, S>> + '_ {
+        self.nodes().filter(|n| n.kind() == NodeKind::If)
+    }
+
+    /// The distinct IDs that occur in the trace, in order of first occurrence.
+    pub fn ids(&self) -> Vec<&'static str> {
+        let mut seen: Vec<&'static str> = Vec::new();
+        for n in &self.nodes {
+            if !seen.contains(&n.id) {
+                seen.push(n.id);
+            }
+        }
+        seen
+    }
+
+    /// Clears the trace, keeping its allocations for reuse.
+    pub fn clear(&mut self) {
+        self.nodes.clear();
+        self.vars.clear();
+    }
+}
+
+/// A borrowed view of one record: its ID, kind, robustness and prog_state.
+#[derive(Debug)]
+pub struct NodeRef<'t, S> {
+    trace: &'t Trace<S>,
+    index: usize,
+}
+
+impl<S> Clone for NodeRef<'_, S> {
+    fn clone(&self) -> Self {
+        *self
+    }
+}
+
+impl<S> Copy for NodeRef<'_, S> {}
+
+impl<'t, S: Scalar> NodeRef<'t, S> {
+    fn node(&self) -> &'t Node<S> {
+        &self.trace.nodes[self.index]
+    }
+
+    /// Position of this record in its trace.
+    pub fn index(&self) -> usize {
+        self.index
+    }
+
+    /// The record's ID: the `// ID:` label, or a position-based ID.
+    pub fn id(&self) -> &'static str {
+        self.node().id
+    }
+
+    /// The record's kind.
+    pub fn kind(&self) -> NodeKind {
+        match self.node().record {
+            Record::If { .. } => NodeKind::If,
+            Record::ForIterStart => NodeKind::ForIterStart,
+            Record::ForIterEnd => NodeKind::ForIterEnd,
+            Record::Return { .. } => NodeKind::Return,
+        }
+    }
+
+    /// The record with its payload.
+    pub fn record(&self) -> &'t Record<S> {
+        &self.node().record
+    }
+
+    /// The robustness of an `IfNode`; `None` for other kinds.
+    pub fn robustness(&self) -> Option<&'t S> {
+        match &self.node().record {
+            Record::If { robustness } => Some(robustness),
+            _ => None,
+        }
+    }
+
+    /// The returned value of a `ReturnNode`; `None` for other kinds.
+    pub fn returned(&self) -> Option<&'t Value<S>> {
+        match &self.node().record {
+            Record::Return { value } => Some(value),
+            _ => None,
+        }
+    }
+
+    /// The node's own captured variables (for loop nodes: the loop variables).
+    pub fn own_vars(&self) -> &'t [(&'static str, Value<S>)] {
+        let r = &self.node().vars;
+        &self.trace.vars[r.start as usize..r.end as usize]
+    }
+
+    /// The loop-iteration start node enclosing this record at run time, if any.
+    pub fn enclosing_iteration(&self) -> Option<NodeRef<'t, S>> {
+        let s = self.node().scope;
+        (s != NO_SCOPE).then_some(NodeRef {
+            trace: self.trace,
+            index: s as usize,
+        })
+    }
+
+    /// The whole prog_state: own variables, then those of the enclosing loop iterations,
+    /// innermost first. A name may occur more than once (shadowing); [`NodeRef::var`] returns the
+    /// first.
+    pub fn prog_state(&self) -> impl Iterator<Item = &'t (&'static str, Value<S>)> + 't {
+        let mut current = Some(*self);
+        std::iter::from_fn(move || {
+            let n = current?;
+            current = n.enclosing_iteration();
+            Some(n.own_vars().iter())
+        })
+        .flatten()
+    }
+
+    /// The value of variable `name` in this record's prog_state (innermost binding wins).
+    pub fn var(&self, name: &str) -> Option<&'t Value<S>> {
+        let mut n = *self;
+        loop {
+            if let Some((_, v)) = n.own_vars().iter().find(|(k, _)| *k == name) {
+                return Some(v);
+            }
+            n = n.enclosing_iteration()?;
+        }
+    }
+}
