@@ -131,13 +131,13 @@ mod tests {
     #[test]
     fn face_corner_and_inside_distances() {
         let b = unit_box();
-        let (d, n) = disc_box_contact(&b, &Vector2::new(0.0, 1.5), 0.25);
+        let (d, n) = disc_box_contact(&b, &Vector2::new(0.0_f64, 1.5), 0.25);
         assert!((d - 0.75).abs() < 1e-12 && n == Vector2::new(0.0, 1.0));
-        let (d, n) = disc_box_contact(&b, &Vector2::new(-4.0, 0.2), 0.25);
+        let (d, n) = disc_box_contact(&b, &Vector2::new(-4.0_f64, 0.2), 0.25);
         assert!((d - 2.75).abs() < 1e-12 && n == Vector2::new(-1.0, 0.0));
-        let (d, n) = disc_box_contact(&b, &Vector2::new(4.0, 4.5), 0.0);
+        let (d, n) = disc_box_contact(&b, &Vector2::new(4.0_f64, 4.5), 0.0);
         assert!((d - 5.0).abs() < 1e-12 && (n - Vector2::new(0.6, 0.8)).norm() < 1e-12);
-        let (d, n) = disc_box_contact(&b, &Vector2::new(0.9, 0.1), 0.25);
+        let (d, n) = disc_box_contact(&b, &Vector2::new(0.9_f64, 0.1), 0.25);
         assert!((d + 0.35).abs() < 1e-12 && n == Vector2::new(1.0, 0.0));
     }
 

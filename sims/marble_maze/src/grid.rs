@@ -194,12 +194,20 @@ impl Grid {
 
     /// Number of open passages.
     pub fn open_count(&self) -> usize {
-        self.open_east.iter().chain(&self.open_north).filter(|&&o| o).count()
+        self.open_east
+            .iter()
+            .chain(&self.open_north)
+            .filter(|&&o| o)
+            .count()
     }
 
     /// `(is_east_west, slot index)` of the passage between two neighbours.
     fn passage_slot(&self, a: Cell, b: Cell) -> Option<(bool, usize)> {
-        let (lo, hi) = if (a[1], a[0]) <= (b[1], b[0]) { (a, b) } else { (b, a) };
+        let (lo, hi) = if (a[1], a[0]) <= (b[1], b[0]) {
+            (a, b)
+        } else {
+            (b, a)
+        };
         if lo[1] == hi[1] && lo[0] + 1 == hi[0] && hi[0] < self.cols && lo[1] < self.rows {
             Some((true, lo[1] * (self.cols - 1) + lo[0]))
         } else if lo[0] == hi[0] && lo[1] + 1 == hi[1] && hi[1] < self.rows && lo[0] < self.cols {
@@ -228,7 +236,9 @@ mod tests {
     fn path_follows_open_passages() {
         let mut rng = SplitMix64::new(3);
         let grid = Grid::carve(6, 6, [0, 0], &mut rng);
-        let path = grid.path([0, 0], [5, 5]).expect("perfect maze is connected");
+        let path = grid
+            .path([0, 0], [5, 5])
+            .expect("perfect maze is connected");
         assert_eq!(path.first(), Some(&[0, 0]));
         assert_eq!(path.last(), Some(&[5, 5]));
         for w in path.windows(2) {

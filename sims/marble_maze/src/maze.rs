@@ -51,7 +51,7 @@ impl Default for MazeConfig {
             drag: 0.05,
             restitution: 0.85,
             goal_radius: 0.5,
-            goal_moves: 11,
+            goal_moves: 12,
         }
     }
 }
@@ -95,16 +95,14 @@ pub struct Maze {
 
 /// Seeds of the 25 benchmark mazes (Section 4.1 of the paper uses 25 random mazes).
 ///
-/// They are the first 25 seeds `s = 1, 2, ...` whose maze (a) blocks the straight segment from
-/// start to goal with a wall and (b) has a corridor path from start to goal of at most
-/// [`MAX_BENCHMARK_PATH_CELLS`] cells, so that it can be driven within the horizon by bouncing.
-/// The tests re-derive both properties.
+/// They are the first 25 seeds `s = 1, 2, ...` whose maze, with the default constants,
+/// (a) puts a wall across the straight segment from start to goal, (b) is not solved by
+/// thrusting straight at the goal, and (c) has its goal at exactly
+/// [`MazeConfig::goal_moves`] moves from the start. As it happens, seeds 1 to 25 all qualify.
+/// The tests in `tests/maze.rs` re-check each property.
 pub const BENCHMARK_SEEDS: [u64; 25] = [
     1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15, 16, 17, 18, 19, 20, 21, 22, 23, 24, 25,
 ];
-
-/// Longest start-to-goal corridor path, in cells, that a benchmark maze may have.
-pub const MAX_BENCHMARK_PATH_CELLS: usize = 25;
 
 /// Seed of [`Maze::default_case`].
 pub const DEFAULT_SEED: u64 = BENCHMARK_SEEDS[0];
@@ -118,8 +116,9 @@ impl Maze {
     /// A maze for `seed` with the given constants.
     ///
     /// The grid is carved by randomised depth-first search from the bottom-left cell with a
-    /// [`SplitMix64`] seeded by `seed`; the start is the bottom-left cell and the goal the
-    /// top-right cell. The same seed and configuration always give the same maze.
+    /// [`SplitMix64`] seeded by `seed`; the start is the bottom-left cell and the goal is chosen
+    /// by [`pick_goal`] at [`MazeConfig::goal_moves`] moves along the corridors. The same seed
+    /// and configuration always give the same maze.
     pub fn generate_with(seed: u64, config: &MazeConfig) -> Self {
         let mut rng = SplitMix64::new(seed);
         let start_cell = [0, 0];
@@ -250,7 +249,13 @@ impl Maze {
 /// index). Every maze thus asks for the same path length, so one horizon suits all of them.
 pub fn pick_goal(grid: &Grid, start: Cell, moves: usize) -> Cell {
     let dist = grid.distances(start);
-    let target = dist.iter().flatten().copied().filter(|&d| d <= moves).max().unwrap_or(0);
+    let target = dist
+        .iter()
+        .flatten()
+        .copied()
+        .filter(|&d| d <= moves)
+        .max()
+        .unwrap_or(0);
     let euclid2 = |c: Cell| {
         let dx = c[0].abs_diff(start[0]);
         let dy = c[1].abs_diff(start[1]);
@@ -272,24 +277,28 @@ pub fn pick_goal(grid: &Grid, start: Cell, moves: usize) -> Cell {
 pub fn wall_boxes(grid: &Grid, cell: f64, thickness: f64) -> Vec<Obstacle> {
     let h = 0.5 * thickness;
     let mut boxes = Vec::new();
-    let mut push_runs = |present: &dyn Fn(usize) -> bool, n: usize, make: &dyn Fn(usize, usize) -> Obstacle| {
-        let mut k = 0;
-        while k < n {
-            if present(k) {
-                let first = k;
-                while k + 1 < n && present(k + 1) {
-                    k += 1;
+    let mut push_runs =
+        |present: &dyn Fn(usize) -> bool, n: usize, make: &dyn Fn(usize, usize) -> Obstacle| {
+            let mut k = 0;
+            while k < n {
+                if present(k) {
+                    let first = k;
+                    while k + 1 < n && present(k + 1) {
+                        k += 1;
+                    }
+                    boxes.push(make(first, k));
                 }
-                boxes.push(make(first, k));
+                k += 1;
             }
-            k += 1;
-        }
-    };
+        };
     for j in 0..=grid.rows {
         let present = |c: usize| j == 0 || j == grid.rows || !grid.is_open([c, j - 1], [c, j]);
         let y = j as f64 * cell;
         let make = |a: usize, b: usize| {
-            Obstacle::from_corners([a as f64 * cell - h, y - h], [(b + 1) as f64 * cell + h, y + h])
+            Obstacle::from_corners(
+                [a as f64 * cell - h, y - h],
+                [(b + 1) as f64 * cell + h, y + h],
+            )
         };
         push_runs(&present, grid.cols, &make);
     }
@@ -297,7 +306,10 @@ pub fn wall_boxes(grid: &Grid, cell: f64, thickness: f64) -> Vec<Obstacle> {
         let present = |r: usize| i == 0 || i == grid.cols || !grid.is_open([i - 1, r], [i, r]);
         let x = i as f64 * cell;
         let make = |a: usize, b: usize| {
-            Obstacle::from_corners([x - h, a as f64 * cell - h], [x + h, (b + 1) as f64 * cell + h])
+            Obstacle::from_corners(
+                [x - h, a as f64 * cell - h],
+                [x + h, (b + 1) as f64 * cell + h],
+            )
         };
         push_runs(&present, grid.rows, &make);
     }

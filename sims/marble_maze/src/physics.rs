@@ -55,7 +55,11 @@ pub fn clip<S: RealField + Copy>(x: S, y: S) -> Vector2<S> {
 
 /// One step ignoring walls (semi-implicit Euler):
 /// `vel += (max_thrust * action - drag * vel) * dt`, then `pos += vel * dt`.
-pub fn step_nocoll<S: RealField + Copy>(maze: &Maze, state: &State<S>, action: Vector2<S>) -> State<S> {
+pub fn step_nocoll<S: RealField + Copy>(
+    maze: &Maze,
+    state: &State<S>,
+    action: Vector2<S>,
+) -> State<S> {
     let dt = S::from_subset(&maze.dt);
     let thrust = S::from_subset(&maze.max_thrust);
     let drag = S::from_subset(&maze.drag);

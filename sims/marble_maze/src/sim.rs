@@ -14,6 +14,9 @@ use crate::physics::{State, clip, get_distance, goal_distance, step_coll, step_n
 ///
 /// # Panics
 /// If `theta.len() != maze.theta_len()`.
+// rustfmt would move each node label comment onto the line after its `if`; the transpiler reads
+// a label from the line of the node it names, so this function is formatted by hand.
+#[rustfmt::skip]
 pub fn simulate<S: RealField + Copy>(maze: &Maze, theta: &[S]) -> State<S> {
     check_theta_len(maze, theta.len());
     let mut state = State::initial(maze);
@@ -50,7 +53,9 @@ pub struct Trajectory<S> {
 impl<S: RealField + Copy> Trajectory<S> {
     /// The final state (equal to what [`simulate`] returns).
     pub fn final_state(&self) -> &State<S> {
-        self.states.last().expect("a trajectory holds the initial state")
+        self.states
+            .last()
+            .expect("a trajectory holds the initial state")
     }
 
     /// Marble centre positions as `f64` pairs, one per state.
