@@ -276,42 +276,66 @@ pub fn pick_goal(grid: &Grid, start: Cell, moves: usize) -> Cell {
 /// runs (left to right), so the order, and hence every obstacle index, is deterministic.
 pub fn wall_boxes(grid: &Grid, cell: f64, thickness: f64) -> Vec<Obstacle> {
     let h = 0.5 * thickness;
+    let at = |k: usize| k as f64 * cell;
     let mut boxes = Vec::new();
-    let mut push_runs =
-        |present: &dyn Fn(usize) -> bool, n: usize, make: &dyn Fn(usize, usize) -> Obstacle| {
-            let mut k = 0;
-            while k < n {
-                if present(k) {
-                    let first = k;
-                    while k + 1 < n && present(k + 1) {
-                        k += 1;
-                    }
-                    boxes.push(make(first, k));
-                }
-                k += 1;
-            }
-        };
     for j in 0..=grid.rows {
-        let present = |c: usize| j == 0 || j == grid.rows || !grid.is_open([c, j - 1], [c, j]);
-        let y = j as f64 * cell;
-        let make = |a: usize, b: usize| {
-            Obstacle::from_corners(
-                [a as f64 * cell - h, y - h],
-                [(b + 1) as f64 * cell + h, y + h],
-            )
-        };
-        push_runs(&present, grid.cols, &make);
+        let closed = |c: usize| j == 0 || j == grid.rows || !grid.is_open([c, j - 1], [c, j]);
+        for (a, b) in runs(grid.cols, closed) {
+            boxes.push(Obstacle::from_corners(
+                [at(a) - h, at(j) - h],
+                [at(b + 1) + h, at(j) + h],
+            ));
+        }
     }
     for i in 0..=grid.cols {
-        let present = |r: usize| i == 0 || i == grid.cols || !grid.is_open([i - 1, r], [i, r]);
-        let x = i as f64 * cell;
-        let make = |a: usize, b: usize| {
-            Obstacle::from_corners(
-                [x - h, a as f64 * cell - h],
-                [x + h, (b + 1) as f64 * cell + h],
-            )
-        };
-        push_runs(&present, grid.rows, &make);
+        let closed = |r: usize| i == 0 || i == grid.cols || !grid.is_open([i - 1, r], [i, r]);
+        for (a, b) in runs(grid.rows, closed) {
+            boxes.push(Obstacle::from_corners(
+                [at(i) - h, at(a) - h],
+                [at(i) + h, at(b + 1) + h],
+            ));
+        }
     }
     boxes
+}
+
+/// Maximal runs `(first, last)` of consecutive indices in `0..n` for which `present` holds.
+fn runs(n: usize, present: impl Fn(usize) -> bool) -> Vec<(usize, usize)> {
+    let mut out = Vec::new();
+    let mut first = None;
+    for k in 0..n {
+        match (present(k), first) {
+            (true, None) => first = Some(k),
+            (false, Some(a)) => {
+                out.push((a, k - 1));
+                first = None;
+            }
+            _ => {}
+        }
+    }
+    if let Some(a) = first {
+        out.push((a, n - 1));
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn runs_are_maximal() {
+        let bits = [true, true, false, true, false, false, true];
+        assert_eq!(runs(bits.len(), |k| bits[k]), vec![(0, 1), (3, 3), (6, 6)]);
+        assert_eq!(runs(3, |_| false), vec![]);
+        assert_eq!(runs(3, |_| true), vec![(0, 2)]);
+    }
+
+    #[test]
+    fn closed_grid_gives_one_box_per_grid_line() {
+        let grid = Grid::closed(3, 2);
+        let boxes = wall_boxes(&grid, 1.0, 0.2);
+        assert_eq!(boxes.len(), (2 + 1) + (3 + 1));
+        assert_eq!(boxes[0], Obstacle::from_corners([-0.1, -0.1], [3.1, 0.1]));
+    }
 }

@@ -18,7 +18,10 @@ fn every_benchmark_maze_is_solvable_by_bouncing() {
             .reached_at
             .unwrap_or_else(|| panic!("seed {seed}: no solution found"));
         assert!(t < maze.horizon);
-        assert!(found.contacts > 0, "seed {seed}: solved without touching a wall");
+        assert!(
+            found.contacts > 0,
+            "seed {seed}: solved without touching a wall"
+        );
         assert!(simulate(&maze, &found.theta).reached);
         assert!(found.theta.iter().all(|x| x.abs() <= 1.0));
     }
