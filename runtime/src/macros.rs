@@ -81,12 +81,12 @@ macro_rules! ne {
     };
 }
 
-/// RETURN: evaluates the returned expression, records a `ReturnNode` with its value and the
-/// listed variables (captured before the expression is evaluated), and yields the value.
+/// RETURN: records a `ReturnNode` for `value` (already evaluated, usually a variable of the
+/// function's declared return type) and yields it.
 ///
-/// `ret!(id, [vars], expr, Type)` captures the value by its type; without `Type` (closures,
-/// `impl Trait`) the value is recorded by its type name. A leading `frame;` marks the function's
-/// `?` frame as returned.
+/// `ret!(id, value)` records no variables besides the value; `ret!(id, value, site)` records the
+/// variables captured in `site` (taken before the returned expression was evaluated). A leading
+/// `frame;` also marks the function's `?` frame as returned.
 #[macro_export]
 macro_rules! ret {
     ($frame:ident; $($rest:tt)*) => {{
@@ -94,27 +94,18 @@ macro_rules! ret {
         $frame.returned();
         __pylic_value
     }};
-    ($id:expr, [$($var:expr),* $(,)?], $e:expr, $ty:ty) => {{
+    ($id:expr, $value:expr) => {
+        $crate::ret!($id, $value, $crate::site![])
+    };
+    ($id:expr, $value:expr, $site:expr) => {{
         #[allow(unused_imports)]
         use $crate::instrument::capture::{CaptureAny as _, CapturePlain as _, CaptureReal as _, CaptureRealRef as _};
-        let __pylic_site = $crate::site![$($var),*];
-        let __pylic_value: $ty = $e;
+        let __pylic_site: $crate::instrument::Site = $site;
+        let __pylic_value = $value;
         if __pylic_site.is_active() {
             (&&&&$crate::instrument::Probe(&__pylic_value))
                 .capture_into($crate::instrument::Sink::Return($id, __pylic_site.vars()));
         }
         __pylic_value
     }};
-    ($id:expr, [$($var:expr),* $(,)?], $e:expr) => {
-        $crate::instrument::returned($id, $crate::site![$($var),*], $e)
-    };
-}
-
-/// `?` with its exit recorded: `tried!(frame, id, expr)` is `expr?`, arming `frame` with `id`
-/// while the `?` may exit.
-#[macro_export]
-macro_rules! tried {
-    ($frame:ident, $id:expr, $e:expr) => {
-        $crate::instrument::disarm(&$frame, $crate::instrument::arm(&$frame, $id, $e)?)
-    };
 }

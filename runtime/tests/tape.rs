@@ -13,9 +13,11 @@ fn relu<S: RealField + Copy>(x: S) -> S {
         x < S::zero()
     };
     if c {
-        return ::pylic::ret!("relu_ret0", [], S::zero(), S);
+        let v: S = S::zero();
+        return ::pylic::ret!("relu_ret0", v);
     }
-    ::pylic::ret!("relu_ret1", [x], x, S)
+    let v: S = x;
+    ::pylic::ret!("relu_ret1", v, ::pylic::site![x])
 }
 
 fn sum_positive(v: &[f64]) -> f64 {

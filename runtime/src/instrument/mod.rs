@@ -158,6 +158,30 @@ impl Frame {
     pub fn returned(&self) {
         self.returned.set(true);
     }
+
+    /// Marks the frame as returned and passes `value` through.
+    #[doc(hidden)]
+    #[inline(always)]
+    pub fn returning<T>(&self, value: T) -> T {
+        self.returned.set(true);
+        value
+    }
+
+    /// Arms the frame with the ID of the `?` about to be applied to `value`.
+    #[doc(hidden)]
+    #[inline(always)]
+    pub fn arm<T>(&self, id: &'static str, value: T) -> T {
+        self.armed.set(Some(id));
+        value
+    }
+
+    /// Disarms the frame: the `?` applied to the result of [`Frame::arm`] did not exit.
+    #[doc(hidden)]
+    #[inline(always)]
+    pub fn passed<T>(&self, value: T) -> T {
+        self.armed.set(None);
+        value
+    }
 }
 
 impl Drop for Frame {
@@ -169,22 +193,6 @@ impl Drop for Frame {
             }
         }
     }
-}
-
-/// Arms `frame` with the ID of the `?` about to be applied to `value`.
-#[doc(hidden)]
-#[inline(always)]
-pub fn arm<T>(frame: &Frame, id: &'static str, value: T) -> T {
-    frame.armed.set(Some(id));
-    value
-}
-
-/// Disarms `frame`: the `?` did not exit.
-#[doc(hidden)]
-#[inline(always)]
-pub fn disarm<T>(frame: &Frame, value: T) -> T {
-    frame.armed.set(None);
-    value
 }
 
 /// RETURN for values whose type cannot be named in the generated code (closures without a

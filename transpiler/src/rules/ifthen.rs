@@ -1,0 +1,104 @@
+//! IFTHEN: `if` (with `else if` chains and `else`), `while` conditions, and `if let`.
+//!
+//! ```text
+//! if c { a } else { b }   =>   let __pylic_c = if ::pylic::tracing() {
+//!                                  ::pylic::site![vars].record_if("id", RBST(c))
+//!                              } else {
+//!                                  c
+//!                              };
+//!                              if __pylic_c { a } else { b }
+//! ```
+//!
+//! The branch is taken on the original boolean, which `RBST(c)` computes alongside the
+//! robustness, evaluating each operand once and keeping short-circuits (see `robustness`).
+//! With no tape active only the original condition runs. In statement position the two
+//! statements are spliced into the enclosing block; elsewhere they form a block expression.
+//! `while c` gets the same condition, evaluated (and recorded) on every test.
+//!
+//! Conditions with `let` (`if let`, let-chains) cannot be re-evaluated, since their bindings
+//! scope over the branch; they are kept as they are and the record is made inside the branches
+//! with robustness `+BOOL_MAGNITUDE` (matched) or `-BOOL_MAGNITUDE` (not matched). `while let`,
+//! `match` (and match guards) and `loop` are copied through untouched.
+
+use super::robustness;
+use super::{Rewriter, prog_state};
+use crate::error::Position;
+use crate::labels::Kind;
+use syn::{Expr, ExprIf, ExprWhile, Ident, LitStr, Stmt};
+
+/// Name of the variable holding a condition's outcome.
+pub(crate) const COND_VAR: &str = "__pylic_c";
+
+/// Name of the variable holding the record site of an `if let`.
+pub(crate) const SITE_VAR: &str = "__pylic_site";
+
+impl Rewriter<'_> {
+    fn traced_condition(&self, id: &LitStr, vars: &[Expr], cond: &Expr) -> Expr {
+        let traced = robustness::cond(cond);
+        syn::parse_quote! {
+            if ::pylic::tracing() {
+                ::pylic::site![#(#vars),*].record_if(#id, #traced)
+            } else {
+                #cond
+            }
+        }
+    }
+
+    pub(super) fn rule_if(&mut self, mut i: ExprIf) -> Expr {
+        let pos = Position::of(i.if_token.span);
+        if robustness::has_let(&i.cond) {
+            return self.rule_if_let(i, pos);
+        }
+        let vars = prog_state::reads(&i.cond);
+        let (id, vars) = self.id_for(pos, Kind::If, &vars);
+        let cond = self.traced_condition(&id, &vars, &i.cond);
+        let var = Ident::new(COND_VAR, proc_macro2::Span::call_site());
+        *i.cond = syn::parse_quote!(#var);
+        syn::parse_quote!({
+            let #var = #cond;
+            #i
+        })
+    }
+
+    pub(super) fn rule_while(&mut self, w: &mut ExprWhile) {
+        if robustness::has_let(&w.cond) {
+            return;
+        }
+        let pos = Position::of(w.while_token.span);
+        let vars = prog_state::reads(&w.cond);
+        let (id, vars) = self.id_for(pos, Kind::While, &vars);
+        *w.cond = self.traced_condition(&id, &vars, &w.cond);
+    }
+
+    fn rule_if_let(&mut self, mut i: ExprIf, pos: Position) -> Expr {
+        let vars = prog_state::reads(&i.cond);
+        let (id, vars) = self.id_for(pos, Kind::IfLet, &vars);
+        let site = Ident::new(SITE_VAR, proc_macro2::Span::call_site());
+        let matched: Stmt =
+            syn::parse_quote!(#site.record_if(#id, ::pylic::Cond::from_bool(true)););
+        let unmatched: Stmt =
+            syn::parse_quote!(#site.record_if(#id, ::pylic::Cond::from_bool(false)););
+        i.then_branch.stmts.insert(0, matched);
+        match &mut i.else_branch {
+            Some((_, e)) => match &mut **e {
+                Expr::Block(b) if b.label.is_none() && b.attrs.is_empty() => {
+                    b.block.stmts.insert(0, unmatched)
+                }
+                other => {
+                    let inner = std::mem::replace(other, syn::parse_quote!(()));
+                    *other = syn::parse_quote!({ #unmatched #inner });
+                }
+            },
+            None => {
+                i.else_branch = Some((
+                    Default::default(),
+                    Box::new(syn::parse_quote!({ #unmatched })),
+                ))
+            }
+        }
+        syn::parse_quote!({
+            let #site = ::pylic::site![#(#vars),*];
+            #i
+        })
+    }
+}

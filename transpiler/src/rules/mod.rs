@@ -1,0 +1,297 @@
+//! The rewriter: one pass over a file's syntax tree applying Figure 6's rules, one module per
+//! rule family (`funcdef`, `forloop`, `ifthen`, `ret`, `robustness`), plus `prog_state` for
+//! what records capture.
+//!
+//! The pass runs twice per file: first in *collect* mode, to learn where every instrumented
+//! construct starts (so that `// ID:` labels attach to the right one when several share a
+//! line), then in *rewrite* mode with the labels resolved. Code that must stay constant
+//! (`const`/`static` items, `const fn`, const blocks, array lengths, patterns, types,
+//! attributes, macro bodies) is never entered, and every construct the rules do not cover is
+//! copied through untouched.
+
+mod forloop;
+mod funcdef;
+mod ifthen;
+pub(crate) mod prog_state;
+mod ret;
+pub(crate) mod robustness;
+
+use crate::error::Position;
+use crate::labels::{Attached, Kind};
+use quote::ToTokens;
+use std::collections::BTreeMap;
+use syn::visit_mut::{self, VisitMut};
+use syn::{Block, Expr, LitStr, Stmt, Type};
+
+/// One instrumented construct, for the transpiler's report.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Site {
+    /// The record ID: the label, or a position-based ID.
+    pub id: String,
+    /// What kind of construct.
+    pub kind: Kind,
+    /// Where the construct starts in its source file.
+    pub position: Position,
+    /// True when the ID comes from a `// ID:` label.
+    pub labelled: bool,
+    /// The expressions captured into prog_state at this record (besides the runtime's loop
+    /// scopes and, for returns, the returned value).
+    pub captures: Vec<String>,
+}
+
+pub(crate) enum Mode<'a> {
+    Collect(Vec<(Position, Kind)>),
+    Rewrite(&'a BTreeMap<Position, Attached>),
+}
+
+/// How returns of the current function are recorded.
+#[derive(Clone)]
+pub(crate) enum Returns {
+    /// `-> T` with a nameable `T`: the value is captured by its type.
+    Typed(Box<Type>),
+    /// No declared type (closures) or `impl Trait`: the value is recorded by type name.
+    Untyped,
+    /// No return type: `return;` is recorded, the tail is not (it is usually a statement).
+    Unit,
+    /// `-> !` or otherwise not instrumented.
+    Skip,
+}
+
+pub(crate) struct FnCtx {
+    pub(crate) returns: Returns,
+    /// The body contains `?`, so it has a `__pylic_frame`.
+    pub(crate) frame: bool,
+}
+
+pub(crate) struct Rewriter<'a> {
+    /// Module path of the file (for position-based IDs).
+    module: String,
+    /// Names of the enclosing items (module, impl, function, closure).
+    names: Vec<String>,
+    pub(crate) mode: Mode<'a>,
+    pub(crate) fns: Vec<FnCtx>,
+    pub(crate) sites: Vec<Site>,
+}
+
+impl<'a> Rewriter<'a> {
+    pub(crate) fn new(module: &str, mode: Mode<'a>) -> Self {
+        Rewriter {
+            module: module.to_string(),
+            names: Vec::new(),
+            mode,
+            fns: Vec::new(),
+            sites: Vec::new(),
+        }
+    }
+
+    /// The ID of the construct at `pos`, and the extra captures its label names.
+    pub(crate) fn id_for(
+        &mut self,
+        pos: Position,
+        kind: Kind,
+        captures: &[Expr],
+    ) -> (LitStr, Vec<Expr>) {
+        let (id, extra, labelled) = match &mut self.mode {
+            Mode::Collect(v) => {
+                v.push((pos, kind));
+                (String::new(), Vec::new(), false)
+            }
+            Mode::Rewrite(labels) => match labels.get(&pos) {
+                Some(a) => (a.name.clone(), a.captures.clone(), true),
+                None => (self.position_id(pos, kind), Vec::new(), false),
+            },
+        };
+        let mut all = captures.to_vec();
+        prog_state::merge(&mut all, &extra);
+        if matches!(self.mode, Mode::Rewrite(_)) {
+            self.sites.push(Site {
+                id: id.clone(),
+                kind,
+                position: pos,
+                labelled,
+                captures: all
+                    .iter()
+                    .map(|e| e.to_token_stream().to_string().replace(' ', ""))
+                    .collect(),
+            });
+        }
+        (LitStr::new(&id, proc_macro2::Span::call_site()), all)
+    }
+
+    fn position_id(&self, pos: Position, kind: Kind) -> String {
+        let mut path: Vec<&str> = Vec::new();
+        if !self.module.is_empty() {
+            path.push(&self.module);
+        }
+        path.extend(self.names.iter().map(String::as_str));
+        if path.is_empty() {
+            path.push("crate");
+        }
+        format!(
+            "{}::{}@{}:{}",
+            path.join("::"),
+            kind.as_str(),
+            pos.line,
+            pos.column
+        )
+    }
+
+    pub(crate) fn current(&self) -> Option<&FnCtx> {
+        self.fns.last()
+    }
+
+    fn named<R>(&mut self, name: String, f: impl FnOnce(&mut Self) -> R) -> R {
+        self.names.push(name);
+        let r = f(self);
+        self.names.pop();
+        r
+    }
+}
+
+/// The generated `if` of IFTHEN is `{ let __pylic_c = ...; if __pylic_c { .. } }`; in statement
+/// position its two statements are spliced into the enclosing block.
+fn splice(stmt: &Stmt) -> Option<&Block> {
+    let Stmt::Expr(Expr::Block(b), _) = stmt else {
+        return None;
+    };
+    if !b.attrs.is_empty() || b.label.is_some() || b.block.stmts.len() != 2 {
+        return None;
+    }
+    let Stmt::Local(l) = &b.block.stmts[0] else {
+        return None;
+    };
+    match &l.pat {
+        syn::Pat::Ident(p) if p.ident == ifthen::COND_VAR || p.ident == ifthen::SITE_VAR => {
+            Some(&b.block)
+        }
+        _ => None,
+    }
+}
+
+fn type_name(ty: &Type) -> String {
+    match ty {
+        Type::Path(p) => p
+            .path
+            .segments
+            .last()
+            .map(|s| s.ident.to_string())
+            .unwrap_or_default(),
+        other => other.to_token_stream().to_string().replace(' ', ""),
+    }
+}
+
+impl VisitMut for Rewriter<'_> {
+    fn visit_item_fn_mut(&mut self, i: &mut syn::ItemFn) {
+        let name = i.sig.ident.to_string();
+        self.named(name, |s| s.function(&i.sig, &mut i.block));
+    }
+
+    fn visit_impl_item_fn_mut(&mut self, i: &mut syn::ImplItemFn) {
+        let name = i.sig.ident.to_string();
+        self.named(name, |s| s.function(&i.sig, &mut i.block));
+    }
+
+    fn visit_trait_item_fn_mut(&mut self, i: &mut syn::TraitItemFn) {
+        let name = i.sig.ident.to_string();
+        if let Some(block) = &mut i.default {
+            self.named(name, |s| s.function(&i.sig, block));
+        }
+    }
+
+    fn visit_item_impl_mut(&mut self, i: &mut syn::ItemImpl) {
+        let name = type_name(&i.self_ty);
+        self.named(name, |s| {
+            for item in &mut i.items {
+                s.visit_impl_item_mut(item);
+            }
+        });
+    }
+
+    fn visit_item_trait_mut(&mut self, i: &mut syn::ItemTrait) {
+        let name = i.ident.to_string();
+        self.named(name, |s| {
+            for item in &mut i.items {
+                s.visit_trait_item_mut(item);
+            }
+        });
+    }
+
+    fn visit_item_mod_mut(&mut self, i: &mut syn::ItemMod) {
+        let name = i.ident.to_string();
+        if let Some((_, items)) = &mut i.content {
+            self.named(name, |s| {
+                for item in items {
+                    s.visit_item_mut(item);
+                }
+            });
+        }
+    }
+
+    fn visit_block_mut(&mut self, b: &mut Block) {
+        visit_mut::visit_block_mut(self, b);
+        if b.stmts.iter().any(|s| splice(s).is_some()) {
+            let mut out = Vec::with_capacity(b.stmts.len() + 2);
+            for stmt in b.stmts.drain(..) {
+                if splice(&stmt).is_none() {
+                    out.push(stmt);
+                    continue;
+                }
+                let Stmt::Expr(Expr::Block(inner), semi) = stmt else {
+                    unreachable!()
+                };
+                let mut stmts = inner.block.stmts;
+                if let Some(Stmt::Expr(_, s)) = stmts.last_mut() {
+                    *s = semi;
+                }
+                out.extend(stmts);
+            }
+            b.stmts = out;
+        }
+    }
+
+    fn visit_expr_mut(&mut self, e: &mut Expr) {
+        match e {
+            Expr::If(i) => {
+                visit_mut::visit_expr_if_mut(self, i);
+                let taken = std::mem::replace(i, syn::parse_quote!(if true {}));
+                *e = self.rule_if(taken);
+            }
+            Expr::While(w) => {
+                visit_mut::visit_expr_while_mut(self, w);
+                self.rule_while(w);
+            }
+            Expr::ForLoop(f) => {
+                visit_mut::visit_expr_for_loop_mut(self, f);
+                self.rule_for(f);
+            }
+            Expr::Return(r) => {
+                visit_mut::visit_expr_return_mut(self, r);
+                self.rule_return(r);
+            }
+            Expr::Try(t) => {
+                visit_mut::visit_expr_try_mut(self, t);
+                if let Some(new) = self.rule_try(t) {
+                    *e = new;
+                }
+            }
+            Expr::Closure(c) => self.closure(c),
+            Expr::Async(a) => self.async_block(a),
+            Expr::Repeat(r) => self.visit_expr_mut(&mut r.expr),
+            Expr::Const(_) => {}
+            _ => visit_mut::visit_expr_mut(self, e),
+        }
+    }
+
+    // Constant contexts and non-code: never instrumented.
+    fn visit_item_const_mut(&mut self, _: &mut syn::ItemConst) {}
+    fn visit_item_static_mut(&mut self, _: &mut syn::ItemStatic) {}
+    fn visit_impl_item_const_mut(&mut self, _: &mut syn::ImplItemConst) {}
+    fn visit_trait_item_const_mut(&mut self, _: &mut syn::TraitItemConst) {}
+    fn visit_type_mut(&mut self, _: &mut Type) {}
+    fn visit_pat_mut(&mut self, _: &mut syn::Pat) {}
+    fn visit_attribute_mut(&mut self, _: &mut syn::Attribute) {}
+    fn visit_variant_mut(&mut self, _: &mut syn::Variant) {}
+    fn visit_generics_mut(&mut self, _: &mut syn::Generics) {}
+    fn visit_generic_argument_mut(&mut self, _: &mut syn::GenericArgument) {}
+    fn visit_signature_mut(&mut self, _: &mut syn::Signature) {}
+}

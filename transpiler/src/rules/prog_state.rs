@@ -1,0 +1,176 @@
+//! Which variables a record captures into its prog_state.
+//!
+//! By default (DESIGN.md): the variables a condition reads, and the loop variables of a `for`
+//! (the enclosing loops' variables reach every record through the runtime's loop scopes, also
+//! across function calls). A label can name more: `// ID: name [expr, ...]`.
+//!
+//! "Variables a condition reads" are the local names (lower-case or `_`-initial single-segment
+//! paths, `self` included) and field chains rooted at them (`state.pos`, `self.t`), in order of
+//! first appearance, without duplicates. Names bound inside the condition (closure parameters,
+//! blocks, `match` arms) are not in scope before it, so the walk does not enter closures,
+//! blocks, `match`, loops or macros; callees of function calls are not variables.
+
+use quote::ToTokens;
+use syn::{Expr, Member, Pat};
+
+/// The variables an expression reads, as expressions to capture.
+pub(crate) fn reads(e: &Expr) -> Vec<Expr> {
+    let mut out = Vec::new();
+    walk(e, &mut out);
+    out
+}
+
+/// Appends `extra` to `vars`, skipping duplicates (by their tokens).
+pub(crate) fn merge(vars: &mut Vec<Expr>, extra: &[Expr]) {
+    for e in extra {
+        push(vars, e.clone());
+    }
+}
+
+fn push(out: &mut Vec<Expr>, e: Expr) {
+    let key = e.to_token_stream().to_string();
+    if !out.iter().any(|o| o.to_token_stream().to_string() == key) {
+        out.push(e);
+    }
+}
+
+fn is_local_name(e: &Expr) -> bool {
+    let Expr::Path(p) = e else { return false };
+    if p.qself.is_some() || p.path.leading_colon.is_some() || p.path.segments.len() != 1 {
+        return false;
+    }
+    let seg = &p.path.segments[0];
+    if !seg.arguments.is_none() {
+        return false;
+    }
+    let name = seg.ident.to_string();
+    let first = name.trim_start_matches("r#").chars().next().unwrap_or('A');
+    first.is_lowercase() || first == '_' && name.len() > 1
+}
+
+/// A field chain `a.b.c` rooted at a local name.
+fn is_field_chain(e: &Expr) -> bool {
+    match e {
+        Expr::Field(f) => {
+            matches!(f.member, Member::Named(_) | Member::Unnamed(_))
+                && (is_local_name(&f.base) || is_field_chain(&f.base))
+        }
+        _ => false,
+    }
+}
+
+fn walk(e: &Expr, out: &mut Vec<Expr>) {
+    if is_local_name(e) || is_field_chain(e) {
+        push(out, e.clone());
+        return;
+    }
+    match e {
+        Expr::Array(a) => a.elems.iter().for_each(|x| walk(x, out)),
+        Expr::Binary(b) => {
+            walk(&b.left, out);
+            walk(&b.right, out);
+        }
+        Expr::Call(c) => {
+            if !matches!(*c.func, Expr::Path(_)) {
+                walk(&c.func, out);
+            }
+            c.args.iter().for_each(|x| walk(x, out));
+        }
+        Expr::Cast(c) => walk(&c.expr, out),
+        Expr::Field(f) => walk(&f.base, out),
+        Expr::Group(g) => walk(&g.expr, out),
+        Expr::Index(i) => {
+            walk(&i.expr, out);
+            walk(&i.index, out);
+        }
+        Expr::Let(l) => walk(&l.expr, out),
+        Expr::MethodCall(m) => {
+            walk(&m.receiver, out);
+            m.args.iter().for_each(|x| walk(x, out));
+        }
+        Expr::Paren(p) => walk(&p.expr, out),
+        Expr::Range(r) => {
+            if let Some(s) = &r.start {
+                walk(s, out);
+            }
+            if let Some(s) = &r.end {
+                walk(s, out);
+            }
+        }
+        Expr::Reference(r) => walk(&r.expr, out),
+        Expr::Struct(s) => s.fields.iter().for_each(|f| walk(&f.expr, out)),
+        Expr::Try(t) => walk(&t.expr, out),
+        Expr::Tuple(t) => t.elems.iter().for_each(|x| walk(x, out)),
+        Expr::Unary(u) => walk(&u.expr, out),
+        // Closures, blocks, match, loops, macros and the like may bind names of their own.
+        _ => {}
+    }
+}
+
+/// The names a `for` pattern binds, as expressions to capture (`for (i, x) in ...` gives `i`,
+/// `x`; `_` gives nothing).
+pub(crate) fn bindings(p: &Pat) -> Vec<Expr> {
+    let mut out = Vec::new();
+    bind(p, &mut out);
+    out
+}
+
+fn bind(p: &Pat, out: &mut Vec<Expr>) {
+    match p {
+        Pat::Ident(i) => {
+            let ident = &i.ident;
+            push(out, syn::parse_quote!(#ident));
+            if let Some((_, sub)) = &i.subpat {
+                bind(sub, out);
+            }
+        }
+        Pat::Or(o) => {
+            if let Some(first) = o.cases.first() {
+                bind(first, out);
+            }
+        }
+        Pat::Paren(x) => bind(&x.pat, out),
+        Pat::Reference(r) => bind(&r.pat, out),
+        Pat::Slice(s) => s.elems.iter().for_each(|x| bind(x, out)),
+        Pat::Struct(s) => s.fields.iter().for_each(|f| bind(&f.pat, out)),
+        Pat::Tuple(t) => t.elems.iter().for_each(|x| bind(x, out)),
+        Pat::TupleStruct(t) => t.elems.iter().for_each(|x| bind(x, out)),
+        Pat::Type(t) => bind(&t.pat, out),
+        _ => {}
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use syn::parse_quote;
+
+    fn names(v: Vec<Expr>) -> Vec<String> {
+        v.iter()
+            .map(|e| e.to_token_stream().to_string().replace(' ', ""))
+            .collect()
+    }
+
+    #[test]
+    fn condition_reads_locals_and_field_chains() {
+        let e: Expr = parse_quote!(
+            i < v.len() && v[i] > self.limit && f(x, CONST) && state.pos.x > T::zero()
+        );
+        assert_eq!(
+            names(reads(&e)),
+            ["i", "v", "self.limit", "x", "state.pos.x"]
+        );
+    }
+
+    #[test]
+    fn condition_skips_closures_and_macros() {
+        let e: Expr = parse_quote!(v.iter().any(|y| *y > z) && m!(w) && None == opt);
+        assert_eq!(names(reads(&e)), ["v", "opt"]);
+    }
+
+    #[test]
+    fn loop_bindings() {
+        let p: Pat = parse_quote!((i, Point { x, y: ref yy }, _));
+        assert_eq!(names(bindings(&p)), ["i", "x", "yy"]);
+    }
+}

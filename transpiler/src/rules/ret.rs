@@ -1,0 +1,106 @@
+//! RETURN: `return e`, the tail expression of a function with a declared return type, and
+//! exits through `?`.
+//!
+//! ```text
+//! return e;   =>  return { let __pylic_v: T = e; ::pylic::ret!("id", __pylic_v) };
+//! tail        =>  let __pylic_v: T = tail;
+//!                 ::pylic::ret!("id", __pylic_v)
+//! e?          =>  __pylic_frame.passed(__pylic_frame.arm("id", e)?)
+//! ```
+//!
+//! `T` is the function's declared return type, so the value keeps its inference and coercions;
+//! where it cannot be named (`impl Trait`, closures without a declared type) the value goes
+//! through `::pylic::instrument::returned`, which records it by type name. Variables a label
+//! names are captured in a site before the expression is evaluated. A `?` arms the frame while
+//! it may exit, and the frame records the `ReturnNode` when it does.
+
+use super::funcdef::FRAME_VAR;
+use super::{Returns, Rewriter};
+use crate::error::Position;
+use crate::labels::Kind;
+use syn::{Expr, ExprReturn, ExprTry, Ident, LitStr, Stmt};
+
+fn ident(name: &str) -> Ident {
+    Ident::new(name, proc_macro2::Span::call_site())
+}
+
+impl Rewriter<'_> {
+    /// Statements that evaluate `value`, record it as returned from the current function and
+    /// end with the value as their tail expression.
+    pub(super) fn record_return(&self, id: LitStr, vars: Vec<Expr>, value: Expr) -> Vec<Stmt> {
+        let Some(ctx) = self.current() else {
+            return vec![Stmt::Expr(value, None)];
+        };
+        let frame = ctx.frame.then(|| ident(FRAME_VAR));
+        let frame = frame.iter();
+        let site_var = ident("__pylic_site");
+        let v = ident("__pylic_v");
+        let mut stmts: Vec<Stmt> = Vec::new();
+        let site: Option<Expr> = (!vars.is_empty()).then(|| {
+            stmts.push(syn::parse_quote!(let #site_var = ::pylic::site![#(#vars),*];));
+            syn::parse_quote!(#site_var)
+        });
+        let site = site.iter();
+        let tail: Expr = match &ctx.returns {
+            Returns::Typed(ty) => {
+                stmts.push(syn::parse_quote!(let #v: #ty = #value;));
+                syn::parse_quote!(::pylic::ret!(#(#frame;)* #id, #v #(, #site)*))
+            }
+            Returns::Unit => {
+                stmts.push(syn::parse_quote!(let #v: () = #value;));
+                syn::parse_quote!(::pylic::ret!(#(#frame;)* #id, #v #(, #site)*))
+            }
+            Returns::Untyped => {
+                let site: Expr = match site.clone().next() {
+                    Some(s) => s.clone(),
+                    None => syn::parse_quote!(::pylic::site![]),
+                };
+                let call: Expr =
+                    syn::parse_quote!(::pylic::instrument::returned(#id, #site, #value));
+                match frame.clone().next() {
+                    Some(f) => syn::parse_quote!(#f.returning(#call)),
+                    None => call,
+                }
+            }
+            Returns::Skip => value,
+        };
+        stmts.push(Stmt::Expr(tail, None));
+        stmts
+    }
+
+    pub(super) fn rule_return(&mut self, r: &mut ExprReturn) {
+        match self.current() {
+            None
+            | Some(super::FnCtx {
+                returns: Returns::Skip,
+                ..
+            }) => return,
+            _ => {}
+        }
+        let pos = Position::of(r.return_token.span);
+        let (id, vars) = self.id_for(pos, Kind::Return, &[]);
+        let value = r
+            .expr
+            .take()
+            .map(|b| *b)
+            .unwrap_or_else(|| syn::parse_quote!(()));
+        let stmts = self.record_return(id, vars, value);
+        let expr: Expr = match <[Stmt; 1]>::try_from(stmts) {
+            Ok([Stmt::Expr(e, None)]) => e,
+            Ok([other]) => syn::parse_quote!({ #other }),
+            Err(stmts) => syn::parse_quote!({ #(#stmts)* }),
+        };
+        r.expr = Some(Box::new(expr));
+    }
+
+    pub(super) fn rule_try(&mut self, t: &mut ExprTry) -> Option<Expr> {
+        if !self.current()?.frame {
+            return None;
+        }
+        let pos = Position::of(t.question_token.span);
+        let (id, _) = self.id_for(pos, Kind::Try, &[]);
+        let frame = ident(FRAME_VAR);
+        let inner = &t.expr;
+        Some(syn::parse_quote!(#frame.passed(#frame.arm(#id, #inner)?)))
+    }
+}
