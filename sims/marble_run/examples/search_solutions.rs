@@ -61,8 +61,8 @@ fn report(n: usize, task: &Task, method: &str, s: &Search) {
         task.boxes.len()
     );
     if let Some(theta) = &s.solution {
-        let rounded: Vec<String> = theta.iter().map(|v| format!("{v:.3}")).collect();
-        println!("      theta [{}]", rounded.join(", "));
+        let exact: Vec<String> = theta.iter().map(|v| format!("{v:?}")).collect();
+        println!("      theta [{}]", exact.join(", "));
     }
 }
 

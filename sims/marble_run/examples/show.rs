@@ -49,10 +49,10 @@ fn main() {
         }
     }
     for p in &outcome.path {
-        if let Some((r, c)) = cell(p[0], p[1]) {
-            if grid[r][c] == ' ' {
-                grid[r][c] = '.';
-            }
+        if let Some((r, c)) = cell(p[0], p[1])
+            && grid[r][c] == ' '
+        {
+            grid[r][c] = '.';
         }
     }
     println!("task {n} {}: {}", task.name, task.description);
@@ -61,9 +61,5 @@ fn main() {
     }
     println!("hit_order {:?}", outcome.hit_order);
     println!("platforms {:?}", outcome.platforms);
-    println!(
-        "steps {} end {:?}",
-        outcome.path.len(),
-        outcome.path.last()
-    );
+    println!("steps {} end {:?}", outcome.path.len(), outcome.path.last());
 }

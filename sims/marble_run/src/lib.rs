@@ -24,5 +24,5 @@ mod world;
 
 pub use platform::platform_from_theta;
 pub use sim::{CONTACT_TOLERANCE, Outcome, simulate};
-pub use task::{BoxSpec, Bounds, TASK_COUNT, Task, task};
+pub use task::{Bounds, BoxSpec, TASK_COUNT, Task, task};
 pub use world::{TIMESTEP, World};

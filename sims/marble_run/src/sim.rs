@@ -53,12 +53,11 @@ impl Outcome {
 /// # Panics
 ///
 /// If `theta.len() != task.theta_len()`.
+// rustfmt would move the label comment onto the line after its `if`, but the transpiler reads
+// a label from the line of the node it names, so this function is formatted by hand.
+#[rustfmt::skip]
 pub fn simulate(task: &Task, theta: &[f64]) -> Outcome {
-    assert_eq!(
-        theta.len(),
-        task.theta_len(),
-        "marble_run::simulate: theta needs 4 numbers per platform"
-    );
+    check_theta_len(task, theta);
     let platform_count = task.boxes.len() + 1;
     let mut world = World::new(task);
     world.add_platform(&theta[0..4]);
@@ -73,14 +72,15 @@ pub fn simulate(task: &Task, theta: &[f64]) -> Outcome {
         for b in 0..task.boxes.len() {
             let d = world.marble_box_distance(b);
             closest[b] = closest[b].min(d);
-            if !hit[b] {
-                if d < CONTACT_TOLERANCE { // ID: box_hit
-                    hit[b] = true;
-                    hit_order.push((step, b));
-                    if placed < platform_count {
-                        world.add_platform(&theta[4 * placed..4 * placed + 4]);
-                        placed += 1;
-                    }
+            if hit[b] {
+                continue;
+            }
+            if d < CONTACT_TOLERANCE { // ID: box_hit
+                hit[b] = true;
+                hit_order.push((step, b));
+                if placed < platform_count {
+                    world.add_platform(&theta[4 * placed..4 * placed + 4]);
+                    placed += 1;
                 }
             }
         }
@@ -95,4 +95,13 @@ pub fn simulate(task: &Task, theta: &[f64]) -> Outcome {
         platforms: world.platforms().to_vec(),
         closest,
     }
+}
+
+/// Panics with a clear message unless `theta` has one platform per box plus one.
+fn check_theta_len(task: &Task, theta: &[f64]) {
+    assert_eq!(
+        theta.len(),
+        task.theta_len(),
+        "marble_run::simulate: theta needs 4 numbers per platform, one platform per box plus one"
+    );
 }

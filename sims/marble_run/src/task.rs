@@ -130,7 +130,7 @@ pub fn task(n: usize) -> Task {
         2 => Task::from_rows(
             "one-row",
             "two boxes in one row, stepping down to the right",
-            &[&[[2.2, 7.8], [5.2, 7.2]]],
+            &[&[[2.2, 7.8], [5.0, 7.2]]],
             300,
         ),
         3 => Task::from_rows(
@@ -148,16 +148,16 @@ pub fn task(n: usize) -> Task {
         5 => Task::from_rows(
             "two-by-two",
             "two rows of two boxes, the second row run right to left",
-            &[&[[2.2, 7.8], [5.2, 7.2]], &[[9.0, 5.0], [5.5, 4.4]]],
+            &[&[[2.2, 7.8], [5.0, 7.2]], &[[8.4, 5.6], [5.8, 4.6]]],
             480,
         ),
         6 => Task::from_rows(
             "three-rows",
             "three rows with two, one and two boxes",
             &[
-                &[[2.2, 7.8], [5.2, 7.2]],
-                &[[9.0, 5.0]],
-                &[[6.0, 2.6], [3.0, 2.0]],
+                &[[2.2, 7.8], [5.0, 7.2]],
+                &[[8.6, 5.4]],
+                &[[5.6, 3.0], [3.0, 2.2]],
             ],
             540,
         ),
@@ -165,9 +165,9 @@ pub fn task(n: usize) -> Task {
             "zigzag",
             "three rows of two boxes, each row run in the opposite direction of the last",
             &[
-                &[[2.2, 7.8], [5.2, 7.2]],
-                &[[9.0, 5.4], [6.0, 4.8]],
-                &[[3.0, 2.6], [6.5, 2.0]],
+                &[[2.2, 7.8], [5.0, 7.2]],
+                &[[8.4, 5.6], [5.8, 4.6]],
+                &[[3.0, 3.0], [5.8, 2.2]],
             ],
             600,
         ),
