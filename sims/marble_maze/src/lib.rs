@@ -64,10 +64,17 @@
 //!   `3.5 s` for. So the fast way through the maze is to let the walls make the turns.
 //! - *Drag is mild* (time constant `1 / k = 20 s` beyond the budget), so speed built up is kept,
 //!   and terminal speed `F / k = 16` is never approached inside the maze.
-//! - *Measured* with `cargo run --release -p marble-maze --example under_actuation`: on every
-//!   benchmark maze a run with wall contacts reaches the goal in 7.8 to 11.0 s (within the 12 s
-//!   budget; 6 to 16 contacts), while the same search restricted to contact-free runs needs
-//!   13.9 to 16.5 s. The solvability half is pinned by the test `tests/solvable.rs`.
+//! - *Measured* (when these constants were chosen) with
+//!   `cargo run --release -p marble-maze --example under_actuation`: on every benchmark maze a
+//!   run with wall contacts reaches the goal in 7.8 to 11.0 s (within the 12 s budget; 6 to 16
+//!   contacts on the way), while the same search restricted to contact-free runs needs 13.9 to
+//!   16.5 s (13.5 to 16.3 s with 20000 search steps instead of 4000). The solvability half is
+//!   pinned by the test `tests/solvable.rs`; the contact-free half is evidence from a local
+//!   search, not a proof.
+//! - *Direct optimisation fails.* `cargo run --release -p marble-maze --example
+//!   direct_optimisation` runs gradient descent on the final goal distance (Section 2's naive
+//!   approach); it typically ends pressed against a wall that separates the marble from the
+//!   goal.
 //! - *No tunnelling.* A step can only jump through a wall if it moves the marble more than
 //!   `r + w / 2 = 0.4`, i.e. at a speed above 6.7; the fastest solutions move at about 3.9, and
 //!   property tests with aggressive random thrusts check that the marble only changes cells
