@@ -1,6 +1,10 @@
 //! `// ID: name` labels, read from the source text (syn drops comments) and attached to the
 //! instrumented construct on the same line, or on the line below a comment-only line.
 //!
+//! A label alone on its line names the first construct on the next line or, when there is none,
+//! the one on the previous line: that is where rustfmt moves a comment written after the `{` of
+//! `if c { // ID: x`.
+//!
 //! Syntax: `// ID: <name> [<expr>, <expr>, ...] <free text>`. The name is letters, digits, `_`,
 //! `-` and `.`, starting with a letter or `_`. The optional bracketed list names extra
 //! expressions to capture into the record's prog_state (for example `[new_state.pos, dist]`);

@@ -71,7 +71,7 @@ impl Rewriter<'_> {
     }
 
     fn rule_if_let(&mut self, mut i: ExprIf, pos: Position) -> Expr {
-        let vars = prog_state::reads(&i.cond);
+        let vars = prog_state::reads_before_bindings(&i.cond);
         let (id, vars) = self.id_for(pos, Kind::IfLet, &vars);
         let site = Ident::new(SITE_VAR, proc_macro2::Span::call_site());
         let matched: Stmt =

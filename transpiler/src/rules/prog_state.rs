@@ -20,6 +20,34 @@ pub(crate) fn reads(e: &Expr) -> Vec<Expr> {
     out
 }
 
+/// The variables a condition with `let` (`if let`, a let-chain) reads before its first binding:
+/// later operands may use names the `let` binds, which do not exist before the `if`.
+pub(crate) fn reads_before_bindings(e: &Expr) -> Vec<Expr> {
+    let mut operands = Vec::new();
+    flatten_and(e, &mut operands);
+    let mut out = Vec::new();
+    for op in operands {
+        if let Expr::Let(l) = op {
+            walk(&l.expr, &mut out);
+            break;
+        }
+        walk(op, &mut out);
+    }
+    out
+}
+
+fn flatten_and<'e>(e: &'e Expr, out: &mut Vec<&'e Expr>) {
+    match e {
+        Expr::Binary(b) if matches!(b.op, syn::BinOp::And(_)) => {
+            flatten_and(&b.left, out);
+            flatten_and(&b.right, out);
+        }
+        Expr::Paren(p) => flatten_and(&p.expr, out),
+        Expr::Group(g) => flatten_and(&g.expr, out),
+        other => out.push(other),
+    }
+}
+
 /// Appends `extra` to `vars`, skipping duplicates (by their tokens).
 pub(crate) fn merge(vars: &mut Vec<Expr>, extra: &[Expr]) {
     for e in extra {
@@ -166,6 +194,12 @@ mod tests {
     fn condition_skips_closures_and_macros() {
         let e: Expr = parse_quote!(v.iter().any(|y| *y > z) && m!(w) && None == opt);
         assert_eq!(names(reads(&e)), ["v", "opt"]);
+    }
+
+    #[test]
+    fn let_chains_read_up_to_the_first_binding() {
+        let e: Expr = parse_quote!(a > 0 && let Some(y) = o && y > b);
+        assert_eq!(names(reads_before_bindings(&e)), ["a", "o"]);
     }
 
     #[test]
