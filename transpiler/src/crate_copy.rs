@@ -290,12 +290,11 @@ fn existing_files(root: &Path) -> BTreeSet<PathBuf> {
         .into_iter()
         .flatten()
     {
-        if entry.file_type().is_file() {
-            if let Ok(rel) = entry.path().strip_prefix(root) {
-                if !rel.to_string_lossy().ends_with(".pylic-tmp") {
-                    out.insert(rel.to_path_buf());
-                }
-            }
+        if entry.file_type().is_file()
+            && let Ok(rel) = entry.path().strip_prefix(root)
+            && !rel.to_string_lossy().ends_with(".pylic-tmp")
+        {
+            out.insert(rel.to_path_buf());
         }
     }
     out

@@ -85,7 +85,9 @@ macro_rules! int_impls {
         }
     )*};
 }
-int_impls!(i8, i16, i32, i64, i128, isize, u8, u16, u32, u64, u128, usize);
+int_impls!(
+    i8, i16, i32, i64, i128, isize, u8, u16, u32, u64, u128, usize
+);
 impl CapturePlain for &&Probe<'_, bool> {
     #[inline]
     fn capture_into(&self, sink: Sink) {

@@ -187,10 +187,12 @@ impl Frame {
 impl Drop for Frame {
     #[inline]
     fn drop(&mut self) {
-        if self.active && !self.returned.get() && !std::thread::panicking() {
-            if let Some(id) = self.armed.get() {
-                with_tape(|t| t.record_return(id, (0, 0), Plain::Opaque("?")));
-            }
+        if self.active
+            && !self.returned.get()
+            && !std::thread::panicking()
+            && let Some(id) = self.armed.get()
+        {
+            with_tape(|t| t.record_return(id, (0, 0), Plain::Opaque("?")));
         }
     }
 }
@@ -201,9 +203,7 @@ impl Drop for Frame {
 #[inline]
 pub fn returned<T>(id: &'static str, site: Site, value: T) -> T {
     if site.active {
-        with_tape(|t| {
-            t.record_return(id, site.vars, Plain::Opaque(std::any::type_name::<T>()))
-        });
+        with_tape(|t| t.record_return(id, site.vars, Plain::Opaque(std::any::type_name::<T>())));
     }
     value
 }

@@ -48,7 +48,11 @@ impl Cond {
     /// A condition that is not a numeric comparison: robustness `±BOOL_MAGNITUDE`.
     #[inline]
     pub fn from_bool(taken: bool) -> Cond {
-        let value = if taken { BOOL_MAGNITUDE } else { -BOOL_MAGNITUDE };
+        let value = if taken {
+            BOOL_MAGNITUDE
+        } else {
+            -BOOL_MAGNITUDE
+        };
         Cond {
             taken,
             value,
@@ -271,7 +275,9 @@ macro_rules! int_impls {
         }
     )*};
 }
-int_impls!(i8, i16, i32, i64, i128, isize, u8, u16, u32, u64, u128, usize);
+int_impls!(
+    i8, i16, i32, i64, i128, isize, u8, u16, u32, u64, u128, usize
+);
 
 /// Lowest priority: any other operand types; robustness of fixed magnitude.
 #[doc(hidden)]

@@ -87,7 +87,11 @@ impl<S: Scalar> Trace<S> {
     /// # Panics
     /// When `index >= self.len()`.
     pub fn node(&self, index: usize) -> NodeRef<'_, S> {
-        assert!(index < self.nodes.len(), "trace has {} nodes, asked for {index}", self.nodes.len());
+        assert!(
+            index < self.nodes.len(),
+            "trace has {} nodes, asked for {index}",
+            self.nodes.len()
+        );
         NodeRef { trace: self, index }
     }
 
@@ -97,7 +101,9 @@ impl<S: Scalar> Trace<S> {
     }
 
     /// All records in execution order.
-    pub fn nodes(&self) -> impl ExactSizeIterator<Item = NodeRef<'_, S>> + DoubleEndedIterator + '_ {
+    pub fn nodes(
+        &self,
+    ) -> impl ExactSizeIterator<Item = NodeRef<'_, S>> + DoubleEndedIterator + '_ {
         (0..self.nodes.len()).map(move |index| NodeRef { trace: self, index })
     }
 

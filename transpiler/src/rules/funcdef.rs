@@ -119,12 +119,13 @@ impl Rewriter<'_> {
         };
         self.fns.push(FnCtx { returns, frame });
         self.visit_block_mut(block);
-        if let Some(pos) = tail {
-            if let Some(Stmt::Expr(value, None)) = block.stmts.pop() {
-                let (id, vars) = self.id_for(pos, Kind::Tail, &[]);
-                let stmts = self.record_return(id, vars, value);
-                block.stmts.extend(stmts);
-            }
+        if let Some(pos) = tail
+            && let Some(Stmt::Expr(_, None)) = block.stmts.last()
+            && let Some(Stmt::Expr(value, None)) = block.stmts.pop()
+        {
+            let (id, vars) = self.id_for(pos, Kind::Tail, &[]);
+            let stmts = self.record_return(id, vars, value);
+            block.stmts.extend(stmts);
         }
         if frame {
             block.stmts.insert(0, frame_stmt());
