@@ -22,7 +22,11 @@ pub struct FileOutput {
 /// `module` is its module path in the crate (`""` for the crate root), used in position-based
 /// IDs.
 pub fn transpile_source(source: &str, file: &Path, module: &str) -> Result<FileOutput, Error> {
-    let mut ast = syn::parse_file(source).map_err(|e| Error::from_syn(file, &e))?;
+    let mut ast =
+        syn::parse_file(source).map_err(|e| match crate::delimiters::find_problem(source) {
+            Some((position, message)) => Error::source(file, position, message),
+            None => Error::from_syn(file, &e),
+        })?;
     let tokens: TokenStream = tokens_of(source);
     let found = labels::scan(file, source, &tokens).map_err(Error::Many)?;
     let label_names = found.iter().map(|l| (l.name.clone(), l.position)).collect();

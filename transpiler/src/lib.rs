@@ -24,6 +24,7 @@
 //! names nothing, and a label used twice in one crate, are errors.
 
 mod crate_copy;
+mod delimiters;
 mod error;
 mod file;
 mod labels;
