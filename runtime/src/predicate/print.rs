@@ -2,7 +2,8 @@
 //! as few parentheses as the precedence allows.
 //!
 //! Precedence, loosest first: `||`, `&&`, `!`, comparisons, `+ -`, `* /`, unary `-`, atoms.
-//! Binary operators associate to the left.
+//! Binary operators associate to the left. Conjunctions of comparisons that share their middle
+//! operand print as chains (`0 <= t <= 60`), which is how the parser reads chains back.
 
 use super::ast::{
     Aggregate, ArithOp, Filter, NodeComparison, NodeValue, Predicate, Real, TraceExpr, kind_name,
@@ -89,9 +90,47 @@ fn wrap(
     }
 }
 
-fn pred_prec<S>(p: &Predicate<S>) -> u8 {
+/// If `p` is a comparison chain as the parser reads `a < b <= c` (`a < b && b <= c`, the
+/// links sharing their middle operands), the chain's last operand.
+fn pred_chain_end<S: PartialEq>(p: &Predicate<S>) -> Option<&Real<S>> {
+    match p {
+        Predicate::Compare(_, _, y) => Some(y),
+        Predicate::And(l, r) => match &**r {
+            Predicate::Compare(_, x, y) if pred_chain_end(l) == Some(x) => Some(y),
+            _ => None,
+        },
+        _ => None,
+    }
+}
+
+fn is_pred_chain<S: PartialEq>(p: &Predicate<S>) -> bool {
+    matches!(p, Predicate::And(..)) && pred_chain_end(p).is_some()
+}
+
+/// Writes a comparison chain `a op b op c ...`.
+fn write_pred_chain<S: PartialEq>(f: &mut Formatter<'_>, p: &Predicate<S>) -> fmt::Result {
+    match p {
+        Predicate::And(l, r) => {
+            write_pred_chain(f, l)?;
+            if let Predicate::Compare(op, _, y) = &**r {
+                write!(f, " {} ", op.symbol())?;
+                write_real(f, y, SUM)?;
+            }
+            Ok(())
+        }
+        Predicate::Compare(op, x, y) => {
+            write_real(f, x, SUM)?;
+            write!(f, " {} ", op.symbol())?;
+            write_real(f, y, SUM)
+        }
+        _ => Ok(()),
+    }
+}
+
+fn pred_prec<S: PartialEq>(p: &Predicate<S>) -> u8 {
     match p {
         Predicate::Or(..) => OR,
+        Predicate::And(..) if is_pred_chain(p) => CMP,
         Predicate::And(..) => AND,
         Predicate::Not(_) => NOT,
         Predicate::Compare(..) => CMP,
@@ -99,8 +138,9 @@ fn pred_prec<S>(p: &Predicate<S>) -> u8 {
     }
 }
 
-fn write_pred<S>(f: &mut Formatter<'_>, p: &Predicate<S>, min: u8) -> fmt::Result {
+fn write_pred<S: PartialEq>(f: &mut Formatter<'_>, p: &Predicate<S>, min: u8) -> fmt::Result {
     wrap(f, pred_prec(p), min, |f| match p {
+        Predicate::And(..) if is_pred_chain(p) => write_pred_chain(f, p),
         Predicate::Or(a, b) => {
             write_pred(f, a, OR)?;
             f.write_str(" || ")?;
@@ -150,13 +190,13 @@ fn arith_min(op: ArithOp) -> (u8, u8) {
 fn write_real<S>(f: &mut Formatter<'_>, r: &Real<S>, min: u8) -> fmt::Result {
     wrap(f, real_prec(r), min, |f| match r {
         Real::Const(c) => write_number(f, *c),
-        // `-(3)`, not `-3`, which reads back as the constant -3.
+        // `-(3)`, not `-3`, which reads back as the constant -3; `--x` for nested negations.
         Real::Neg(a) => {
             f.write_char('-')?;
             let min = if matches!(**a, Real::Const(_)) {
                 ATOM + 1
             } else {
-                ATOM
+                UNARY
             };
             write_real(f, a, min)
         }
@@ -178,9 +218,45 @@ fn write_real<S>(f: &mut Formatter<'_>, r: &Real<S>, min: u8) -> fmt::Result {
     })
 }
 
+/// If `g` is a comparison chain (`0 <= t <= 60`), its last operand; see [`pred_chain_end`].
+fn filter_chain_end<S>(g: &Filter<S>) -> Option<&NodeValue> {
+    match g {
+        Filter::Compare(_, _, b) => Some(b),
+        Filter::And(l, r) => match &**r {
+            Filter::Compare(_, a, b) if filter_chain_end(l) == Some(a) => Some(b),
+            _ => None,
+        },
+        _ => None,
+    }
+}
+
+fn is_filter_chain<S>(g: &Filter<S>) -> bool {
+    matches!(g, Filter::And(..)) && filter_chain_end(g).is_some()
+}
+
+fn write_filter_chain<S>(f: &mut Formatter<'_>, g: &Filter<S>) -> fmt::Result {
+    match g {
+        Filter::And(l, r) => {
+            write_filter_chain(f, l)?;
+            if let Filter::Compare(op, _, b) = &**r {
+                write!(f, " {} ", op.symbol())?;
+                write_node_value(f, b, SUM)?;
+            }
+            Ok(())
+        }
+        Filter::Compare(op, a, b) => {
+            write_node_value(f, a, SUM)?;
+            write!(f, " {} ", op.symbol())?;
+            write_node_value(f, b, SUM)
+        }
+        _ => Ok(()),
+    }
+}
+
 fn filter_prec<S>(g: &Filter<S>) -> u8 {
     match g {
         Filter::Or(..) => OR,
+        Filter::And(..) if is_filter_chain(g) => CMP,
         Filter::And(..) => AND,
         Filter::Not(inner) if matches!(**inner, Filter::Id(_) | Filter::Kind(_)) => CMP,
         Filter::Not(_) => NOT,
@@ -191,6 +267,7 @@ fn filter_prec<S>(g: &Filter<S>) -> u8 {
 
 fn write_filter<S>(f: &mut Formatter<'_>, g: &Filter<S>, min: u8) -> fmt::Result {
     wrap(f, filter_prec(g), min, |f| match g {
+        Filter::And(..) if is_filter_chain(g) => write_filter_chain(f, g),
         Filter::Or(a, b) => {
             write_filter(f, a, OR)?;
             f.write_str(" || ")?;
@@ -266,7 +343,7 @@ fn write_node_value(f: &mut Formatter<'_>, v: &NodeValue, min: u8) -> fmt::Resul
             let min = if matches!(**a, NodeValue::Const(_)) {
                 ATOM + 1
             } else {
-                ATOM
+                UNARY
             };
             write_node_value(f, a, min)
         }
@@ -279,7 +356,7 @@ fn write_node_value(f: &mut Formatter<'_>, v: &NodeValue, min: u8) -> fmt::Resul
     })
 }
 
-impl<S> Display for Predicate<S> {
+impl<S: PartialEq> Display for Predicate<S> {
     fn fmt(&self, f: &mut Formatter<'_>) -> fmt::Result {
         write_pred(f, self, OR)
     }
