@@ -1,0 +1,115 @@
+//! Gradients of a [`Differentiable`] robustness by chunked forward-mode automatic
+//! differentiation with num-dual.
+//!
+//! One pass runs the function on `DualSVec64<N>` numbers seeded with `N` unit directions, giving
+//! `N` partial derivatives at once; a gradient over `d` free coordinates takes `ceil(d / N)`
+//! passes (simulator calls), which run in parallel on rayon's pool. The results are the same
+//! whatever the number of threads (every pass is independent and they are collected in order).
+//! Coordinates that are not free are constants (num-dual stores no derivative for them).
+//!
+//! Choosing `N`: each dual operation costs about `N + 1` flops, so the total work is nearly flat
+//! in `N` and larger chunks amortise the per-pass overhead, up to where the numbers no longer fit
+//! the caches. The ignored test `gradient_cost` in `runtime/tests/solve.rs` prints a table
+//! (`cargo test --release -p pylic --test solve -- --ignored --nocapture gradient_cost`);
+//! [`DEFAULT_CHUNK`] is the chunk it favours.
+
+use super::Differentiable;
+use super::objective::{Failure, guarded};
+use num_dual::DualSVec64;
+use rayon::prelude::*;
+
+/// The chunk size [`GradientAscent`](super::GradientAscent) uses unless told otherwise.
+pub const DEFAULT_CHUNK: usize = 8;
+
+/// A robustness value and its gradient with respect to the free coordinates.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Gradient {
+    /// The robustness (finite).
+    pub rho: f64,
+    /// Partial derivatives, one per free coordinate, in the order given. Non-finite partials are
+    /// replaced by zero.
+    pub grad: Vec<f64>,
+    /// How many partials were not finite (and were zeroed).
+    pub nonfinite: usize,
+    /// Simulator calls spent: `max(1, ceil(free / N))`.
+    pub calls: u64,
+}
+
+impl Gradient {
+    /// The robustness and the gradient.
+    pub fn into_parts(self) -> (f64, Vec<f64>) {
+        (self.rho, self.grad)
+    }
+}
+
+/// Simulator calls that one gradient over `free` coordinates takes with chunk `n`.
+pub fn passes(free: usize, n: usize) -> u64 {
+    free.div_ceil(n.max(1)).max(1) as u64
+}
+
+/// The robustness of `f` at `theta` and its partial derivatives with respect to the coordinates
+/// `free` (indices into `theta`), by `ceil(free.len() / N)` forward-mode passes with
+/// `DualSVec64<N>`.
+///
+/// A pass that panics, or a robustness that is not finite, makes the whole evaluation fail with
+/// that [`Failure`]. Free indices beyond `theta` are ignored; `N == 0` is treated as 1. With no
+/// free coordinate the function is evaluated once on `f64`.
+pub fn gradient<const N: usize, D: Differentiable + ?Sized>(
+    f: &D,
+    theta: &[f64],
+    free: &[usize],
+) -> Result<Gradient, Failure> {
+    let free: Vec<usize> = free.iter().copied().filter(|&i| i < theta.len()).collect();
+    if free.is_empty() {
+        let rho = guarded(|| f.eval::<f64>(theta)).and_then(Failure::check)?;
+        return Ok(Gradient {
+            rho,
+            grad: Vec::new(),
+            nonfinite: 0,
+            calls: 1,
+        });
+    }
+    if N == 0 {
+        return gradient::<1, D>(f, theta, &free);
+    }
+    let chunks: Vec<&[usize]> = free.chunks(N).collect();
+    let base: Vec<DualSVec64<N>> = theta.iter().map(|&x| DualSVec64::from_re(x)).collect();
+    let passes: Vec<Result<(f64, Vec<f64>), Failure>> = chunks
+        .par_iter()
+        .map(|chunk| {
+            let mut x = base.clone();
+            for (k, &i) in chunk.iter().enumerate() {
+                x[i] = DualSVec64::from_re(theta[i]).derivative(k);
+            }
+            let y = guarded(|| f.eval(&x))?;
+            let rho = Failure::check(y.re)?;
+            let partials = match y.eps.0 {
+                Some(v) => v.iter().take(chunk.len()).copied().collect(),
+                None => vec![0.0; chunk.len()],
+            };
+            Ok((rho, partials))
+        })
+        .collect();
+    let mut grad = Vec::with_capacity(free.len());
+    let mut rho = f64::NAN;
+    for (k, p) in passes.into_iter().enumerate() {
+        let (r, g) = p?;
+        if k == 0 {
+            rho = r;
+        }
+        grad.extend(g);
+    }
+    let mut nonfinite = 0;
+    for g in &mut grad {
+        if !g.is_finite() {
+            *g = 0.0;
+            nonfinite += 1;
+        }
+    }
+    Ok(Gradient {
+        rho,
+        grad,
+        nonfinite,
+        calls: chunks.len() as u64,
+    })
+}
