@@ -520,3 +520,53 @@ fn invalid_choices_and_inputs_do_not_panic() {
     );
     assert_eq!(r.tree.len(), 3);
 }
+
+/// The ball task with a goal that never holds, so the planner keeps searching.
+struct Unreachable;
+
+impl Domain for Unreachable {
+    type Event = BallEvent;
+    fn robustness(&self, event: &BallEvent, theta: &[f64]) -> f64 {
+        match event {
+            BallEvent::Goal => BallTask.robustness(event, theta) - 100.0,
+            _ => BallTask.robustness(event, theta),
+        }
+    }
+    fn goal(&self) -> BallEvent {
+        BallEvent::Goal
+    }
+    fn grow(&self, tree: &Tree<BallEvent>, node: NodeId, theta: &[f64]) -> Vec<BallEvent> {
+        BallTask.grow(tree, node, theta)
+    }
+    fn progress(&self, tree: &Tree<BallEvent>, node: NodeId, theta: &[f64]) -> f64 {
+        BallTask.progress(tree, node, theta)
+    }
+}
+
+#[test]
+fn score_choose_solves_nodes_again_and_grows_from_each_solution() {
+    let solver = Cmaes::new(CmaesOptions {
+        budget: Budget::calls(300),
+        ..Default::default()
+    })
+    .with_bounds(bounds());
+    let result = Planner::new(&Unreachable, &solver)
+        .choose(Score::by_path())
+        .max_attempts(12)
+        .run(&START)
+        .unwrap();
+    assert_eq!(result.stop, PlanStop::AttemptLimit);
+    let switch = result.tree.get(NodeId(1)).unwrap();
+    assert_eq!(switch.event, Some(BallEvent::Switch { by: SWITCH_BY }));
+    assert!(switch.selected >= 2, "{:?}", switch.selected);
+    let solved: Vec<_> = switch.attempts.iter().filter(|a| a.solved()).collect();
+    assert!(solved.len() >= 2);
+    // every success grew its own goal child, starting from that success's theta
+    for a in &solved {
+        assert_eq!(a.children.len(), 1);
+        let child = result.tree.get(a.children[0]).unwrap();
+        assert_eq!(child.start, a.report.best_theta);
+    }
+    assert_ne!(solved[0].report.best_theta, solved[1].report.best_theta);
+    assert_eq!(result.best.progress, 0.5);
+}

@@ -107,3 +107,96 @@ impl<E, F: Fn(&Tree<E>, &Node<E>) -> f64> Choose<E> for Score<F> {
         best.map(|(_, _, id)| id)
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::plan::tree::Attempt;
+    use crate::solve::{SolveReport, StopReason};
+
+    fn attempt(solved: bool) -> Attempt {
+        Attempt {
+            seed: 0,
+            report: SolveReport {
+                stop: StopReason::Success,
+                best_rho: Some(if solved { 1.0 } else { -1.0 }),
+                best_theta: vec![0.0],
+                calls: 1,
+                evaluations: 1,
+                iterations: 0,
+                runs: 1,
+                failures: Default::default(),
+                elapsed_s: 0.0,
+            },
+            goal_rho: None,
+            progress: None,
+            children: Vec::new(),
+        }
+    }
+
+    /// root -> a -> (a1, a2), root -> b
+    fn tree() -> Tree<&'static str> {
+        let mut t = Tree::new(vec![0.0]);
+        let a = t.add_child(NodeId::ROOT, "a", vec![0.0]).unwrap();
+        t.add_child(NodeId::ROOT, "b", vec![0.0]).unwrap();
+        t.add_child(a, "a1", vec![0.0]).unwrap();
+        t.add_child(a, "a2", vec![0.0]).unwrap();
+        t
+    }
+
+    fn mark(t: &mut Tree<&'static str>, id: usize, solved: bool, selected: u32) {
+        let n = t.get_mut(NodeId(id)).unwrap();
+        n.attempts.push(attempt(solved));
+        n.selected = selected;
+    }
+
+    #[test]
+    fn depth_first_takes_the_first_unexplored_node_in_pre_order() {
+        let mut t = tree();
+        let d = Dataset::default();
+        assert_eq!(
+            t.depth_first(),
+            vec![NodeId(0), NodeId(1), NodeId(3), NodeId(4), NodeId(2)]
+        );
+        assert_eq!(DepthFirst.choose(&t, &d), Some(NodeId(1)));
+        mark(&mut t, 1, true, 1);
+        assert_eq!(DepthFirst.choose(&t, &d), Some(NodeId(3)));
+        mark(&mut t, 3, false, 1);
+        assert_eq!(DepthFirst.choose(&t, &d), Some(NodeId(4)));
+        mark(&mut t, 4, false, 1);
+        assert_eq!(DepthFirst.choose(&t, &d), Some(NodeId(2)));
+        mark(&mut t, 2, false, 1);
+        assert_eq!(DepthFirst.choose(&t, &d), None);
+    }
+
+    #[test]
+    fn score_is_events_over_selections_with_unselected_first() {
+        let mut t = tree();
+        let d = Dataset::default();
+        let mut s = Score::by_path();
+        // all unselected: +inf; ties go to more events (a1, a2 have one event behind them)
+        assert_eq!(s.choose(&t, &d), Some(NodeId(3)));
+        mark(&mut t, 1, true, 1); // a: 1 event / 1
+        mark(&mut t, 2, false, 1); // b: 0 / 1
+        mark(&mut t, 3, false, 1); // a1: 1 / 1
+        mark(&mut t, 4, true, 3); // a2: 2 / 3
+        // a and a1 tie at 1 with one event each: the older one
+        assert_eq!(s.choose(&t, &d), Some(NodeId(1)));
+        t.get_mut(NodeId(1)).unwrap().selected = 4; // a: 1/4
+        assert_eq!(s.choose(&t, &d), Some(NodeId(3)));
+        t.get_mut(NodeId(3)).unwrap().selected = 2; // a1: 1/2
+        assert_eq!(s.choose(&t, &d), Some(NodeId(4))); // a2: 2/3
+        let mut capped = Score::by_path().max_selections(2);
+        // a (4), a2 (3) and a1 (2) are at the cap; b (1) is left
+        assert_eq!(capped.choose(&t, &d), Some(NodeId(2)));
+        t.get_mut(NodeId(2)).unwrap().selected = 2;
+        assert_eq!(capped.choose(&t, &d), None);
+        // a domain's own count of events
+        let mut by_name = Score::new(
+            |_: &Tree<&'static str>, n: &Node<&'static str>| {
+                if n.event == Some("b") { 100.0 } else { 0.0 }
+            },
+        );
+        assert_eq!(by_name.choose(&t, &d), Some(NodeId(2)));
+    }
+}
