@@ -5,5 +5,5 @@ pub(crate) mod tape;
 mod value;
 
 pub use node::{NodeKind, NodeRef, Record, Trace};
-pub use tape::{Tracer, trace, tracing};
+pub use tape::{LimitExceeded, Tracer, trace, tracing};
 pub use value::Value;

@@ -3,6 +3,15 @@
 //! The design card's recommendation: an ambient tape per thread, made active by [`trace`], so that
 //! instrumented functions keep their signatures. Instrumented code asks [`tracing`] first (one
 //! thread-local read) and records nothing when no tape is active.
+//!
+//! # Step limit
+//! A simulator may loop forever for some theta. [`Tracer::with_limit`] (or
+//! [`Tracer::set_limit`]) bounds the number of records of one run: the record that would exceed
+//! the limit is not stored, and the run is stopped by unwinding with a [`LimitExceeded`] payload
+//! (through [`std::panic::resume_unwind`], so the panic hook prints nothing). A solver recognises
+//! it after `catch_unwind` with [`LimitExceeded::from_panic`], or lets [`Tracer::run_limited`] do
+//! the catching. Only instrumented constructs record, so a loop with no `if`, `while`, `for` or
+//! `return` inside it (nor in what it calls) cannot be stopped this way.
 
 use super::node::{NO_SCOPE, Node, Record};
 use super::{Trace, Value};
@@ -18,7 +27,37 @@ pub(crate) struct Tape<S> {
     scratch: Vec<S>,
     /// Innermost open loop-iteration start node.
     scope: u32,
+    /// Most records one run may make (see [`Tracer::with_limit`]).
+    limit: Option<usize>,
 }
+
+/// The payload a run is stopped with when its trace would exceed the tracer's step limit
+/// ([`Tracer::with_limit`]). The trace keeps the first `limit` records.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct LimitExceeded {
+    /// The limit that was exceeded (the number of records the trace holds).
+    pub limit: usize,
+}
+
+impl LimitExceeded {
+    /// The step-limit payload of a caught panic, if that is what stopped the run:
+    /// `catch_unwind(..).map_err(|p| LimitExceeded::from_panic(&*p).is_some())`.
+    pub fn from_panic(payload: &(dyn Any + Send)) -> Option<&LimitExceeded> {
+        payload.downcast_ref::<LimitExceeded>()
+    }
+}
+
+impl std::fmt::Display for LimitExceeded {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(
+            f,
+            "the run exceeded the step limit of {} trace records",
+            self.limit
+        )
+    }
+}
+
+impl std::error::Error for LimitExceeded {}
 
 /// Where a site's captured variables and scratch values begin on the tape.
 #[derive(Clone, Copy, Debug)]
@@ -74,6 +113,7 @@ impl<S: Scalar> Tape<S> {
             trace,
             scratch: Vec::new(),
             scope: NO_SCOPE,
+            limit: None,
         }
     }
 
@@ -86,6 +126,13 @@ impl<S: Scalar> Tape<S> {
 
     fn push_node(&mut self, id: &'static str, record: Record<S>, vars: (u32, u32)) -> u32 {
         let index = self.trace.nodes.len() as u32;
+        if let Some(limit) = self.limit
+            && self.trace.nodes.len() >= limit
+            && !std::thread::panicking()
+        {
+            // `with_tape` puts the tape back while this unwinds.
+            std::panic::resume_unwind(Box::new(LimitExceeded { limit }));
+        }
         self.trace.nodes.push(Node {
             id,
             record,
@@ -182,13 +229,23 @@ pub fn tracing() -> bool {
 pub(crate) fn with_tape<R>(f: impl FnOnce(&mut dyn ErasedTape) -> R) -> Option<R> {
     ACTIVE.with(|a| {
         let mut ptr = a.take()?;
+        // Puts the tape back when `f` returns, and also when it unwinds (the step limit), so a
+        // simulator that catches the unwind keeps recording (and keeps hitting the limit).
+        struct Reattach<'c>(
+            &'c Cell<Option<NonNull<dyn ErasedTape>>>,
+            NonNull<dyn ErasedTape>,
+        );
+        impl Drop for Reattach<'_> {
+            fn drop(&mut self) {
+                self.0.set(Some(self.1));
+            }
+        }
+        let _reattach = Reattach(a, ptr);
         // SAFETY: the pointer was installed by `Activation::new` from a `&mut Tape` that outlives
         // the activation, which is still in place (it restores the previous pointer on drop).
         // The tape is detached from the thread-local while `f` runs, so no other `&mut` to it
         // exists meanwhile.
-        let r = f(unsafe { ptr.as_mut() });
-        a.set(Some(ptr));
-        Some(r)
+        Some(f(unsafe { ptr.as_mut() }))
     })
 }
 
@@ -244,7 +301,42 @@ impl<S: Scalar> Tracer<S> {
         }
     }
 
+    /// This tracer with a step limit: a run that would record more than `max_records` records
+    /// is stopped by unwinding with a [`LimitExceeded`] payload (see the module docs).
+    pub fn with_limit(mut self, max_records: usize) -> Self {
+        self.tape.limit = Some(max_records);
+        self
+    }
+
+    /// Sets (`Some`) or removes (`None`) the step limit for the following runs.
+    pub fn set_limit(&mut self, max_records: Option<usize>) {
+        self.tape.limit = max_records;
+    }
+
+    /// The step limit, if any.
+    pub fn limit(&self) -> Option<usize> {
+        self.tape.limit
+    }
+
+    /// Like [`Tracer::run`], but a run stopped by the step limit gives `Err(LimitExceeded)`
+    /// instead of unwinding; every other panic propagates as it was. The trace keeps the records
+    /// made before the limit.
+    pub fn run_limited<R>(&mut self, f: impl FnOnce() -> R) -> Result<R, LimitExceeded> {
+        let run = std::panic::AssertUnwindSafe(|| self.run(f));
+        match std::panic::catch_unwind(run) {
+            Ok(r) => Ok(r),
+            Err(payload) => match LimitExceeded::from_panic(&*payload) {
+                Some(e) => Err(*e),
+                None => std::panic::resume_unwind(payload),
+            },
+        }
+    }
+
     /// Clears the previous trace and runs `f` with this tracer's tape active.
+    ///
+    /// # Panics
+    /// Propagates the panics of `f`; with a step limit, unwinds with [`LimitExceeded`] when the
+    /// run would exceed it.
     pub fn run<R>(&mut self, f: impl FnOnce() -> R) -> R {
         self.tape.trace.clear();
         self.tape.scratch.clear();
