@@ -1,3 +1,6 @@
 //! The Pylic case studies: for each simulator in `sims/`, the domain knowledge the paper's
 //! planner needs (its meaningful events as trace predicates, GROW and CHOOSE), used by the
 //! planner binaries in `src/bin/`.
+
+pub mod output;
+pub mod progress;
