@@ -17,6 +17,8 @@
 //! assert_eq!(outcome.hit.len(), task.boxes.len());
 //! ```
 
+#![warn(missing_docs)]
+
 mod platform;
 mod sim;
 mod task;
