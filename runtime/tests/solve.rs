@@ -514,14 +514,15 @@ fn gradient_cost() {
     }
     let theta = wavy_theta(DIM);
     let all: Vec<usize> = (0..DIM).collect();
+    // the fastest of several runs: the machine is shared, and noise only ever adds time
     let time = |f: &dyn Fn()| {
-        f();
-        let reps = 3;
-        let t = Instant::now();
-        for _ in 0..reps {
-            f();
-        }
-        t.elapsed().as_secs_f64() / reps as f64
+        (0..7)
+            .map(|_| {
+                let t = Instant::now();
+                f();
+                t.elapsed().as_secs_f64()
+            })
+            .fold(f64::INFINITY, f64::min)
     };
     let plain = time(&|| {
         std::hint::black_box(Long.eval::<f64>(&theta));
@@ -540,7 +541,7 @@ fn gradient_cost() {
             println!("{:>6} {:>7} {:>12.2} {:>12.2} {:>14.0}", $n, DIM.div_ceil($n), t1 * 1e3, t2 * 1e3, t1 / plain);
         )*};
     }
-    row!(1, 2, 4, 8, 16, 32, 64);
+    row!(1, 2, 4, 8, 12, 16, 24, 32, 48, 64, 100, 128);
 
     // num-dual's dynamically sized dual vector (not `Copy`, so simulators bounded by
     // `RealField + Copy` cannot use it): one pass with all 400 directions.
@@ -585,4 +586,67 @@ fn gradient_cost() {
         "-",
         dvec / plain
     );
+}
+
+/// CMA-ES wall time on 1 and 2 threads for a simulator of about 0.4 ms per call (fastest of 3
+/// runs). Not a timed assertion:
+/// `cargo test --release -p pylic --test solve -- --ignored --nocapture cmaes_scaling`.
+#[test]
+#[ignore]
+fn cmaes_scaling() {
+    use std::collections::BTreeSet;
+    use std::sync::Mutex;
+    use std::time::Instant;
+    let threads_seen = Mutex::new(BTreeSet::new());
+    let sim = |t: &[f64]| -> f64 {
+        if let Ok(mut s) = threads_seen.lock() {
+            s.insert(format!("{:?}", std::thread::current().id()));
+        }
+        let (_, tr) = trace::<f64, _>(|| {
+            let mut x = 0.0f64;
+            for (i, a) in t.iter().cycle().take(4_000).enumerate() {
+                x = (x + 0.01 * a).sin() * 0.999 + 1e-3 * (i as f64).cos();
+                let _ = ::pylic::site![x].record_if("hit", ::pylic::gt!(x, 10.0));
+            }
+            x
+        });
+        tr.with_id("hit")
+            .filter_map(|n| n.robustness().copied())
+            .fold(f64::MIN, f64::max)
+    };
+    let t = Instant::now();
+    sim(&[0.1; 40]);
+    println!("one call: {:.3} ms", t.elapsed().as_secs_f64() * 1e3);
+    for population in [16, 64] {
+        for threads in [1, 2] {
+            let pool = rayon::ThreadPoolBuilder::new()
+                .num_threads(threads)
+                .build()
+                .unwrap();
+            let solver = Cmaes::new(CmaesOptions {
+                population: Some(population),
+                ..Default::default()
+            })
+            .with_bounds(Bounds::uniform(40, -1.0, 1.0).unwrap());
+            let mut best = f64::INFINITY;
+            let mut calls = 0;
+            threads_seen.lock().unwrap().clear();
+            for _ in 0..3 {
+                let t = Instant::now();
+                let r = pool.install(|| {
+                    solver
+                        .solve_in(&sim, &[0.0; 40], &Free::All, &Budget::calls(2_000))
+                        .unwrap()
+                });
+                best = best.min(t.elapsed().as_secs_f64());
+                calls = r.calls;
+            }
+            let seen = threads_seen.lock().unwrap().len();
+            println!(
+                "population {population:>3}, {threads} thread(s): {:>7.1} ms for {calls} calls \
+                 (evaluated on {seen} threads)",
+                best * 1e3
+            );
+        }
+    }
 }

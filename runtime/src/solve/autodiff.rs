@@ -7,11 +7,30 @@
 //! whatever the number of threads (every pass is independent and they are collected in order).
 //! Coordinates that are not free are constants (num-dual stores no derivative for them).
 //!
-//! Choosing `N`: each dual operation costs about `N + 1` flops, so the total work is nearly flat
-//! in `N` and larger chunks amortise the per-pass overhead, up to where the numbers no longer fit
-//! the caches. The ignored test `gradient_cost` in `runtime/tests/solve.rs` prints a table
-//! (`cargo test --release -p pylic --test solve -- --ignored --nocapture gradient_cost`);
-//! [`DEFAULT_CHUNK`] is the chunk it favours.
+//! Choosing `N`: each dual operation costs about `N + 1` flops, so the arithmetic is nearly flat
+//! in `N`, and larger chunks amortise the per-pass overhead (running and taping the simulator).
+//! The ignored test `gradient_cost` in `runtime/tests/solve.rs` prints a table
+//! (`cargo test --release -p pylic --test solve -- --ignored --nocapture gradient_cost`). For a
+//! taped 400-input function of about 25k operations (0.036 ms on `f64`), fastest of 7 runs on the
+//! shared 2-core machine, 1 thread:
+//!
+//! | chunk N | passes | ms   | × f64 |
+//! |---------|--------|------|-------|
+//! | 1       | 400    | 72   | 2000  |
+//! | 4       | 100    | 4.2–5.4 | 120–150 |
+//! | 8       | 50     | 3.6–4.2 | 100–117 |
+//! | 16      | 25     | 6.4–6.9 | 180–200 |
+//! | 32      | 13     | 5.1–5.9 | 140–165 |
+//! | 64      | 7      | 2.4  | 68    |
+//! | 128     | 4      | 4.7  | 132   |
+//! | `DualDVec64` (one pass) | 1 | 3.5–3.9 | 100 |
+//!
+//! Chunks 16 to 48 were consistently slower than 8 and 64 (code generation for those sizes).
+//! [`DEFAULT_CHUNK`] is 8: close to the best for large free sets and never wasteful for small
+//! ones (a chunk of 64 spends 65 lanes even on 10 free coordinates). With more than about 200
+//! free coordinates `GradientAscent::<64>::with_chunk` was about 1.5 times faster; measure with
+//! your simulator. `DualDVec64` is as fast as chunk 8 here, but it is not `Copy`, so simulators
+//! written for `RealField + Copy` cannot use it, and one pass cannot use a second thread.
 
 use super::Differentiable;
 use super::objective::{Failure, guarded};
