@@ -22,8 +22,10 @@ pub trait NodeSolver<D: Domain + ?Sized>: Sync {
     ) -> Result<SolveReport, SolveError>;
 
     /// The solver's own budget per call (default unlimited). The planner uses it to tell an
-    /// attempt stopped by its own budget (a failed node) from one stopped by what was left of the
-    /// planner's budget (the planner then stops too).
+    /// attempt stopped by its own budget (a failed node; the search goes on) from one stopped by
+    /// what was left of the planner's budget (the planner then stops too): a budget stop counts
+    /// as the planner's when the planner's remaining limit was at least as tight as this one. A
+    /// solver with a budget of its own must return it here, or its budget stops end the run.
     fn own_budget(&self) -> Budget {
         Budget::UNLIMITED
     }
