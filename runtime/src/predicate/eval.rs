@@ -7,7 +7,8 @@
 //! the [`Evaluator`]'s pool, which keeps its buffers between calls: once they have grown,
 //! evaluation allocates nothing.
 
-use super::ast::{Aggregate, ArithOp, Comparison, Filter, NodeValue, Predicate, Real, TraceExpr};
+use super::ast::{Aggregate, ArithOp, Comparison, Predicate, Real, TraceExpr};
+use super::node_test::{Conjuncts, lookup};
 use super::view::TraceView;
 use crate::{NodeRef, Scalar, Trace, Value};
 
@@ -207,7 +208,7 @@ impl Evaluator {
             Aggregate::First(x) => {
                 let mut found = None;
                 self.visit(e, trace, &mut |n| {
-                    found = n.var(x);
+                    found = lookup(trace, n.index(), x);
                     found.is_none()
                 });
                 found.map_or_else(|| S::constant(f64::NAN), number)
@@ -215,7 +216,7 @@ impl Evaluator {
             Aggregate::Last(x) => {
                 let mut found = None;
                 self.visit(e, trace, &mut |n| {
-                    if let Some(v) = n.var(x) {
+                    if let Some(v) = lookup(trace, n.index(), x) {
                         found = Some(v);
                     }
                     true
@@ -227,7 +228,7 @@ impl Evaluator {
                 let mut best: Option<&Value<S>> = None;
                 let mut best_value = 0.0;
                 self.visit(e, trace, &mut |n| {
-                    if let Some(v) = n.var(x) {
+                    if let Some(v) = lookup(trace, n.index(), x) {
                         let f = v.as_f64().unwrap_or(f64::NAN);
                         if f.is_nan() {
                             best = Some(v);
@@ -272,10 +273,22 @@ impl Evaluator {
             TraceExpr::Filter(inner, filter) => {
                 let selection = self.select(inner, trace);
                 let view = TraceView::new(trace, selection.as_deref());
-                for i in 0..view.len() {
-                    let n = trace.node(view.index_in_trace(i));
-                    if accepts(filter, view, i, n) && !f(n) {
-                        break;
+                let mut test = Conjuncts::of(filter);
+                match selection.as_deref() {
+                    None => {
+                        for (i, n) in trace.nodes().enumerate() {
+                            if test.accepts(view, i, n) && !f(n) {
+                                break;
+                            }
+                        }
+                    }
+                    Some(indices) => {
+                        for (i, &index) in indices.iter().enumerate() {
+                            let n = trace.node(index as usize);
+                            if test.accepts(view, i, n) && !f(n) {
+                                break;
+                            }
+                        }
                     }
                 }
                 self.recycle(selection);
@@ -304,43 +317,6 @@ impl Evaluator {
         if let Some(buffer) = selection {
             self.pool.push(buffer);
         }
-    }
-}
-
-/// Whether filter `f` accepts node `i` (which is `n`) of `view`.
-#[inline]
-fn accepts<S: Scalar>(f: &Filter<S>, view: TraceView<'_, S>, i: usize, n: NodeRef<'_, S>) -> bool {
-    match f {
-        Filter::Const(b) => *b,
-        Filter::Id(id) => same_id(n.id(), id),
-        Filter::Kind(k) => n.kind() == *k,
-        Filter::Has(x) => n.var(x).is_some(),
-        Filter::Compare(op, a, b) => match (node_value(a, n), node_value(b, n)) {
-            (Some(a), Some(b)) => op.holds(a, b),
-            _ => false,
-        },
-        Filter::Not(g) => !accepts(g, view, i, n),
-        Filter::And(g, h) => accepts(g, view, i, n) && accepts(h, view, i, n),
-        Filter::Or(g, h) => accepts(g, view, i, n) || accepts(h, view, i, n),
-        Filter::User(u) => u.call(view, i),
-    }
-}
-
-/// ID equality, with a pointer-equality fast path (the tape stores `&'static str` IDs, and
-/// [`Predicate::bind`] makes a predicate's IDs point at the same strings).
-#[inline(always)]
-fn same_id(node_id: &str, id: &str) -> bool {
-    (node_id.as_ptr() == id.as_ptr() && node_id.len() == id.len()) || node_id == id
-}
-
-/// The value of `v` at node `n`, `None` when a variable it reads is unbound or not a number.
-#[inline]
-fn node_value<S: Scalar>(v: &NodeValue, n: NodeRef<'_, S>) -> Option<f64> {
-    match v {
-        NodeValue::Const(c) => Some(*c),
-        NodeValue::Var(x) => n.var(x)?.as_f64(),
-        NodeValue::Neg(a) => Some(-node_value(a, n)?),
-        NodeValue::Arith(op, a, b) => Some(op.apply_f64(node_value(a, n)?, node_value(b, n)?)),
     }
 }
 

@@ -2,7 +2,7 @@
 //! Checking a predicate against a [`Schema`] turns a misspelt ID or variable into an error that
 //! lists what is available, instead of a robustness that silently never changes.
 
-use super::ast::{Filter, NodeValue, Predicate, Real, TraceExpr};
+use super::ast::{Aggregate, Filter, Name, NodeValue, Predicate, Real, TraceExpr};
 use crate::{Scalar, Trace};
 use std::borrow::Cow;
 use std::collections::{BTreeMap, BTreeSet};
@@ -189,6 +189,25 @@ impl Schema {
         }
     }
 
+    /// The `&'static str` of a known variable name, when the schema got it from a trace.
+    fn static_var(&self, x: &str) -> Option<&'static str> {
+        self.ids.values().find_map(|vars| match vars.get(x)? {
+            Cow::Borrowed(s) => Some(*s),
+            Cow::Owned(_) => None,
+        })
+    }
+
+    fn intern_name(&self, x: &mut Name, id: bool) {
+        let s = if id {
+            self.static_id(x)
+        } else {
+            self.static_var(x)
+        };
+        if let Some(s) = s {
+            *x = Name::from_static(s);
+        }
+    }
+
     fn available<'a>(&'a self, ids: &Ids<'_>) -> BTreeSet<&'a str> {
         let mut out = BTreeSet::new();
         for (id, vars) in &self.ids {
@@ -329,9 +348,9 @@ impl<S> Predicate<S> {
         schema.check(self)
     }
 
-    /// [`Predicate::check`], then returns the predicate with its IDs pointing at the trace's
-    /// own ID strings where the schema came from a trace, which makes ID comparisons a pointer
-    /// comparison in the common case.
+    /// [`Predicate::check`], then returns the predicate with its IDs and variable names pointing
+    /// at the trace's own strings where the schema came from a trace, which makes name
+    /// comparisons a pointer comparison in the common case. The result is equal (`==`) to `self`.
     pub fn bind(mut self, schema: &Schema) -> Result<Self, BindError> {
         schema.check(&self)?;
         intern_pred(&mut self, schema);
@@ -362,7 +381,17 @@ fn intern_real<S>(r: &mut Real<S>, schema: &Schema) {
             intern_real(a, schema);
             intern_real(b, schema);
         }
-        Real::Aggregate(_, e) | Real::User(_, e) => intern_trace(e, schema),
+        Real::Aggregate(agg, e) => {
+            match agg {
+                Aggregate::Count => {}
+                Aggregate::First(x)
+                | Aggregate::Last(x)
+                | Aggregate::Min(x)
+                | Aggregate::Max(x) => schema.intern_name(x, false),
+            }
+            intern_trace(e, schema);
+        }
+        Real::User(_, e) => intern_trace(e, schema),
     }
 }
 
@@ -375,16 +404,29 @@ fn intern_trace<S>(e: &mut TraceExpr<S>, schema: &Schema) {
 
 fn intern_filter<S>(f: &mut Filter<S>, schema: &Schema) {
     match f {
-        Filter::Id(id) => {
-            if let Some(s) = schema.static_id(id) {
-                *id = super::ast::Name::from_static(s);
-            }
+        Filter::Id(id) => schema.intern_name(id, true),
+        Filter::Has(x) => schema.intern_name(x, false),
+        Filter::Compare(_, a, b) => {
+            intern_value(a, schema);
+            intern_value(b, schema);
         }
         Filter::Not(a) => intern_filter(a, schema),
         Filter::And(a, b) | Filter::Or(a, b) => {
             intern_filter(a, schema);
             intern_filter(b, schema);
         }
-        _ => {}
+        Filter::Const(_) | Filter::Kind(_) | Filter::User(_) => {}
+    }
+}
+
+fn intern_value(v: &mut NodeValue, schema: &Schema) {
+    match v {
+        NodeValue::Const(_) => {}
+        NodeValue::Var(x) => schema.intern_name(x, false),
+        NodeValue::Neg(a) => intern_value(a, schema),
+        NodeValue::Arith(_, a, b) => {
+            intern_value(a, schema);
+            intern_value(b, schema);
+        }
     }
 }

@@ -78,15 +78,6 @@ impl<'t, S: Scalar> TraceView<'t, S> {
         }
     }
 
-    /// Position in the whole trace of the view's `i`-th record.
-    #[inline]
-    pub(crate) fn index_in_trace(&self, i: usize) -> usize {
-        match self.selection {
-            None => i,
-            Some(s) => s[i] as usize,
-        }
-    }
-
     /// The `i`-th record of the view, or `None` past the end.
     pub fn get(&self, i: usize) -> Option<NodeRef<'t, S>> {
         (i < self.len()).then(|| self.node(i))
