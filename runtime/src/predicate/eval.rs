@@ -214,12 +214,11 @@ impl Evaluator {
                 found.map_or_else(|| S::constant(f64::NAN), number)
             }
             Aggregate::Last(x) => {
+                // from the end: usually the last node binds it (a return, the last step)
                 let mut found = None;
-                self.visit(e, trace, &mut |n| {
-                    if let Some(v) = lookup(trace, n.index(), x) {
-                        found = Some(v);
-                    }
-                    true
+                self.visit_in(e, trace, true, &mut |n| {
+                    found = lookup(trace, n.index(), x);
+                    found.is_none()
                 });
                 found.map_or_else(|| S::constant(f64::NAN), number)
             }
@@ -262,33 +261,56 @@ impl Evaluator {
         trace: &'t Trace<S>,
         f: &mut dyn FnMut(NodeRef<'t, S>) -> bool,
     ) {
+        self.visit_in(e, trace, false, f)
+    }
+
+    /// Calls `f` on each node of `e`, in order or (`backward`) from the last node to the first,
+    /// until it returns `false`.
+    fn visit_in<'t, S: Scalar>(
+        &mut self,
+        e: &TraceExpr<S>,
+        trace: &'t Trace<S>,
+        backward: bool,
+        f: &mut dyn FnMut(NodeRef<'t, S>) -> bool,
+    ) {
         match e {
             TraceExpr::Input => {
-                for n in trace.nodes() {
-                    if !f(n) {
-                        break;
-                    }
+                let mut nodes = trace.nodes();
+                if backward {
+                    nodes.rev().try_for_each(|n| f(n).then_some(()));
+                } else {
+                    nodes.try_for_each(|n| f(n).then_some(()));
                 }
             }
             TraceExpr::Filter(inner, filter) => {
                 let selection = self.select(inner, trace);
                 let view = TraceView::new(trace, selection.as_deref());
                 let mut test = Conjuncts::of(filter);
-                match selection.as_deref() {
-                    None => {
-                        for (i, n) in trace.nodes().enumerate() {
+                // one loop per order and selection, each with the test inlined
+                macro_rules! run {
+                    ($positions:expr) => {
+                        for (i, index) in $positions {
+                            let n = trace.node(index);
                             if test.accepts(view, i, n) && !f(n) {
                                 break;
                             }
                         }
+                    };
+                }
+                match (selection.as_deref(), backward) {
+                    (None, false) => run!((0..trace.len()).map(|i| (i, i))),
+                    (None, true) => run!((0..trace.len()).rev().map(|i| (i, i))),
+                    (Some(indices), false) => {
+                        run!(indices.iter().enumerate().map(|(i, &k)| (i, k as usize)))
                     }
-                    Some(indices) => {
-                        for (i, &index) in indices.iter().enumerate() {
-                            let n = trace.node(index as usize);
-                            if test.accepts(view, i, n) && !f(n) {
-                                break;
-                            }
-                        }
+                    (Some(indices), true) => {
+                        run!(
+                            indices
+                                .iter()
+                                .enumerate()
+                                .rev()
+                                .map(|(i, &k)| (i, k as usize))
+                        )
                     }
                 }
                 self.recycle(selection);

@@ -2,8 +2,14 @@
 //!
 //! A filter's top-level `&&` chain (Listing 2's `id == ... && t >= 0 && t <= 60 && i == 3`) is
 //! flattened once per filter application into a list of conjuncts tested in a loop, instead of
-//! recursing through the left-nested `And` nodes for every node of the trace. Within one node,
-//! the last variable looked up is remembered, so `t >= 0 && t <= 60` walks the prog_state once.
+//! recursing through the left-nested `And` nodes for every node of the trace; the common shapes
+//! (`id == "x"`, `x op c`, `kind == k`, constants) are tested without the general recursive
+//! test. An `id == "x"` conjunct learns the address of the tape's `&'static str` for `x` at its
+//! first match, after which it is an address comparison. Within one node, the last variable
+//! looked up is remembered, so `t >= 0 && t <= 60` walks the prog_state once.
+//!
+//! Variables are looked up directly in the tape's records (the crate-internal fields of
+//! [`Trace`]); everything else goes through the public trace API.
 
 use super::ast::{Filter, NodeComparison, NodeValue};
 use super::view::TraceView;
