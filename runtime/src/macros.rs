@@ -2,18 +2,18 @@
 //! scope, which is why they are macros: generated code stays short and readable.
 
 /// Opens a record site capturing the listed expressions as prog_state variables, named by their
-/// source text: `site![v, state.pos]`.
+/// source text: `site![v, state.pos]`. With no tape active it evaluates nothing.
 #[macro_export]
 macro_rules! site {
-    ($($e:expr),* $(,)?) => {{
-        #[allow(unused_imports)]
-        use $crate::instrument::capture::{CaptureAny as _, CapturePlain as _, CaptureReal as _, CaptureRealRef as _};
-        let __pylic_site = $crate::instrument::Site::open();
-        if __pylic_site.is_active() {
-            $( (&&&&$crate::instrument::Probe(&$e)).capture_into($crate::instrument::Sink::Var(stringify!($e))); )*
+    ($($e:expr),* $(,)?) => {
+        if $crate::tracing() {
+            #[allow(unused_imports)]
+            use $crate::instrument::capture::{CaptureAny as _, CapturePlain as _, CaptureReal as _, CaptureRealRef as _};
+            $crate::instrument::Site::capture(&[$( (stringify!($e), (&&&&$crate::instrument::Probe(&$e)).captured()) ),*])
+        } else {
+            $crate::instrument::Site::INACTIVE
         }
-        __pylic_site.close()
-    }};
+    };
 }
 
 #[doc(hidden)]
@@ -94,17 +94,22 @@ macro_rules! ret {
         $frame.returned();
         __pylic_value
     }};
-    ($id:expr, $value:expr) => {
-        $crate::ret!($id, $value, $crate::site![])
-    };
+    ($id:expr, $value:expr) => {{
+        let __pylic_value = $value;
+        if $crate::tracing() {
+            #[allow(unused_imports)]
+            use $crate::instrument::capture::{CaptureAny as _, CapturePlain as _, CaptureReal as _, CaptureRealRef as _};
+            $crate::instrument::Site::record_return_now($id, (&&&&$crate::instrument::Probe(&__pylic_value)).captured());
+        }
+        __pylic_value
+    }};
     ($id:expr, $value:expr, $site:expr) => {{
-        #[allow(unused_imports)]
-        use $crate::instrument::capture::{CaptureAny as _, CapturePlain as _, CaptureReal as _, CaptureRealRef as _};
         let __pylic_site: $crate::instrument::Site = $site;
         let __pylic_value = $value;
         if __pylic_site.is_active() {
-            (&&&&$crate::instrument::Probe(&__pylic_value))
-                .capture_into($crate::instrument::Sink::Return($id, __pylic_site.vars()));
+            #[allow(unused_imports)]
+            use $crate::instrument::capture::{CaptureAny as _, CapturePlain as _, CaptureReal as _, CaptureRealRef as _};
+            __pylic_site.record_return($id, (&&&&$crate::instrument::Probe(&__pylic_value)).captured());
         }
         __pylic_value
     }};

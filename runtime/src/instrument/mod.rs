@@ -19,10 +19,10 @@
 pub mod capture;
 pub mod robustness;
 
-pub use capture::{Probe, Sink};
+pub use capture::{Capture, Probe};
 pub use robustness::{BOOL_MAGNITUDE, Cmp, Cond, TIE_MARGIN};
 
-use crate::trace::tape::{Plain, with_tape};
+use crate::trace::tape::{Captured, Plain, with_tape};
 use std::cell::Cell;
 
 /// The captured variables of one record, taken before its condition (or returned expression)
@@ -35,44 +35,33 @@ pub struct Site {
 }
 
 impl Site {
-    /// Opens a site on the active tape (inert when no tape is active).
+    /// The site of instrumented code running with no tape active: records nothing.
+    #[doc(hidden)]
+    pub const INACTIVE: Site = Site {
+        vars: (0, 0),
+        scratch: 0,
+        active: false,
+    };
+
+    /// Opens a site on the active tape with these captured variables (inert when no tape is
+    /// active).
     #[doc(hidden)]
     #[inline]
-    pub fn open() -> Site {
-        match with_tape(|t| t.mark()) {
-            Some(m) => Site {
-                vars: (m.vars, m.vars),
-                scratch: m.scratch,
+    pub fn capture(vars: &[(&'static str, Capture<'_>)]) -> Site {
+        match with_tape(|t| t.open_site(vars)) {
+            Some((vars, scratch)) => Site {
+                vars,
+                scratch,
                 active: true,
             },
-            None => Site {
-                vars: (0, 0),
-                scratch: 0,
-                active: false,
-            },
+            None => Site::INACTIVE,
         }
-    }
-
-    /// Ends the capture of this site's variables.
-    #[doc(hidden)]
-    #[inline]
-    pub fn close(mut self) -> Site {
-        if self.active {
-            self.vars.1 = with_tape(|t| t.vars_len()).unwrap_or(self.vars.0);
-        }
-        self
     }
 
     /// True when the site records to a tape.
     #[inline]
     pub fn is_active(&self) -> bool {
         self.active
-    }
-
-    #[doc(hidden)]
-    #[inline]
-    pub fn vars(&self) -> (u32, u32) {
-        self.vars
     }
 
     /// IFTHEN: records an `IfNode` with the condition's robustness and returns the outcome the
@@ -83,6 +72,22 @@ impl Site {
             with_tape(|t| t.record_if(id, self.vars, self.scratch, cond.held()));
         }
         cond.taken()
+    }
+
+    /// RETURN: records a `ReturnNode` with this site's variables and the returned value.
+    #[doc(hidden)]
+    #[inline]
+    pub fn record_return(self, id: &'static str, value: Capture<'_>) {
+        if self.active {
+            with_tape(|t| t.record_return(id, self.vars, value.0));
+        }
+    }
+
+    /// RETURN without captured variables (the common case: one tape access).
+    #[doc(hidden)]
+    #[inline]
+    pub fn record_return_now(id: &'static str, value: Capture<'_>) {
+        with_tape(|t| t.record_return(id, (0, 0), value.0));
     }
 }
 
@@ -192,7 +197,7 @@ impl Drop for Frame {
             && !std::thread::panicking()
             && let Some(id) = self.armed.get()
         {
-            with_tape(|t| t.record_return(id, (0, 0), Plain::Opaque("?")));
+            with_tape(|t| t.record_return(id, (0, 0), Captured::Plain(Plain::Opaque("?"))));
         }
     }
 }
@@ -203,7 +208,8 @@ impl Drop for Frame {
 #[inline]
 pub fn returned<T>(id: &'static str, site: Site, value: T) -> T {
     if site.active {
-        with_tape(|t| t.record_return(id, site.vars, Plain::Opaque(std::any::type_name::<T>())));
+        let name = std::any::type_name::<T>();
+        with_tape(|t| t.record_return(id, site.vars, Captured::Plain(Plain::Opaque(name))));
     }
     value
 }

@@ -128,6 +128,12 @@ impl<S: Scalar> Trace<S> {
         seen
     }
 
+    /// Bytes the trace's records and captured variables occupy (not counting spare capacity).
+    pub fn memory_bytes(&self) -> usize {
+        self.nodes.len() * std::mem::size_of::<Node<S>>()
+            + self.vars.len() * std::mem::size_of::<(&'static str, Value<S>)>()
+    }
+
     /// Clears the trace, keeping its allocations for reuse.
     pub fn clear(&mut self) {
         self.nodes.clear();

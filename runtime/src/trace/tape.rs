@@ -16,6 +16,7 @@
 use super::node::{NO_SCOPE, Node, Record};
 use super::{Trace, Value};
 use crate::Scalar;
+use crate::instrument::Capture;
 use std::any::Any;
 use std::cell::Cell;
 use std::ptr::NonNull;
@@ -59,28 +60,11 @@ impl std::fmt::Display for LimitExceeded {
 
 impl std::error::Error for LimitExceeded {}
 
-/// Where a site's captured variables and scratch values begin on the tape.
-#[derive(Clone, Copy, Debug)]
-pub(crate) struct Mark {
-    pub(crate) vars: u32,
-    pub(crate) scratch: u32,
-}
-
-/// A captured value that is not a real number (those go through [`ErasedTape::push_var_real`]).
+/// A captured value that is not a real number.
 pub(crate) enum Plain {
     Int(i64),
     Bool(bool),
     Opaque(&'static str),
-}
-
-impl Plain {
-    fn into_value<S>(self) -> Value<S> {
-        match self {
-            Plain::Int(i) => Value::Int(i),
-            Plain::Bool(b) => Value::Bool(b),
-            Plain::Opaque(t) => Value::Opaque(t),
-        }
-    }
 }
 
 /// A robustness value held by instrumented code: either a constant or a slot of the tape's
@@ -91,18 +75,23 @@ pub(crate) enum Held {
     Slot { slot: u32, negated: bool },
 }
 
+/// A captured value with its type erased: a real, as a reference to the instrumented code's own
+/// real type (kept as is when that is the tape's scalar) and as `f64` (lifted otherwise); or a
+/// plain value.
+pub(crate) enum Captured<'a> {
+    Real(&'a dyn Any, f64),
+    Plain(Plain),
+}
+
 /// The tape behind a type-erased pointer: instrumented code does not know the scalar type.
 pub(crate) trait ErasedTape {
-    fn mark(&self) -> Mark;
+    /// Pushes the variables of a new site; returns their range and the scratch mark.
+    fn open_site(&mut self, vars: &[(&'static str, Capture<'_>)]) -> ((u32, u32), u32);
     /// Pushes a real atom robustness value (`x` is of the instrumented code's real type `T`;
     /// kept as is when `T` is the tape's scalar, else lifted from `re`). Returns its slot.
     fn push_atom(&mut self, x: &dyn Any, re: f64) -> u32;
-    fn push_var_real(&mut self, name: &'static str, x: &dyn Any, re: f64);
-    fn push_var(&mut self, name: &'static str, v: Plain);
-    fn vars_len(&self) -> u32;
     fn record_if(&mut self, id: &'static str, vars: (u32, u32), scratch: u32, rob: Held);
-    fn record_return_real(&mut self, id: &'static str, vars: (u32, u32), x: &dyn Any, re: f64);
-    fn record_return(&mut self, id: &'static str, vars: (u32, u32), v: Plain);
+    fn record_return(&mut self, id: &'static str, vars: (u32, u32), value: Captured<'_>);
     fn begin_iteration(&mut self, id: &'static str, vars: (u32, u32)) -> u32;
     fn end_iteration(&mut self, id: &'static str, start: u32);
 }
@@ -143,29 +132,41 @@ impl<S: Scalar> Tape<S> {
     }
 }
 
-impl<S: Scalar> ErasedTape for Tape<S> {
-    fn mark(&self) -> Mark {
-        Mark {
-            vars: self.trace.vars.len() as u32,
-            scratch: self.scratch.len() as u32,
+impl<S: Scalar> Tape<S> {
+    fn value(c: &Captured<'_>) -> Value<S> {
+        match c {
+            Captured::Real(x, re) => Value::Real(Self::lift(*x, *re)),
+            Captured::Plain(Plain::Int(i)) => Value::Int(*i),
+            Captured::Plain(Plain::Bool(b)) => Value::Bool(*b),
+            Captured::Plain(Plain::Opaque(t)) => Value::Opaque(t),
         }
+    }
+
+    /// A variable range made by a site of this tape, or an empty one (a site opened on another
+    /// tape, e.g. across a nested `trace`, must not index out of this one's arena).
+    fn checked(&self, vars: (u32, u32)) -> (u32, u32) {
+        let len = self.trace.vars.len() as u32;
+        if vars.0 <= vars.1 && vars.1 <= len {
+            vars
+        } else {
+            (len, len)
+        }
+    }
+}
+
+impl<S: Scalar> ErasedTape for Tape<S> {
+    fn open_site(&mut self, vars: &[(&'static str, Capture<'_>)]) -> ((u32, u32), u32) {
+        let start = self.trace.vars.len() as u32;
+        self.trace
+            .vars
+            .extend(vars.iter().map(|(name, c)| (*name, Self::value(&c.0))));
+        let end = self.trace.vars.len() as u32;
+        ((start, end), self.scratch.len() as u32)
     }
 
     fn push_atom(&mut self, x: &dyn Any, re: f64) -> u32 {
         self.scratch.push(Self::lift(x, re));
         (self.scratch.len() - 1) as u32
-    }
-
-    fn push_var_real(&mut self, name: &'static str, x: &dyn Any, re: f64) {
-        self.trace.vars.push((name, Value::Real(Self::lift(x, re))));
-    }
-
-    fn push_var(&mut self, name: &'static str, v: Plain) {
-        self.trace.vars.push((name, v.into_value()));
-    }
-
-    fn vars_len(&self) -> u32 {
-        self.trace.vars.len() as u32
     }
 
     fn record_if(&mut self, id: &'static str, vars: (u32, u32), scratch: u32, rob: Held) {
@@ -178,20 +179,18 @@ impl<S: Scalar> ErasedTape for Tape<S> {
             },
         };
         self.scratch.truncate(scratch as usize);
+        let vars = self.checked(vars);
         self.push_node(id, Record::If { robustness }, vars);
     }
 
-    fn record_return_real(&mut self, id: &'static str, vars: (u32, u32), x: &dyn Any, re: f64) {
-        let value = Value::Real(Self::lift(x, re));
-        self.push_node(id, Record::Return { value }, vars);
-    }
-
-    fn record_return(&mut self, id: &'static str, vars: (u32, u32), v: Plain) {
-        let value = v.into_value();
+    fn record_return(&mut self, id: &'static str, vars: (u32, u32), value: Captured<'_>) {
+        let value = Self::value(&value);
+        let vars = self.checked(vars);
         self.push_node(id, Record::Return { value }, vars);
     }
 
     fn begin_iteration(&mut self, id: &'static str, vars: (u32, u32)) -> u32 {
+        let vars = self.checked(vars);
         let index = self.push_node(id, Record::ForIterStart, vars);
         self.scope = index;
         index
@@ -223,28 +222,20 @@ pub fn tracing() -> bool {
     ACTIVE.with(|a| a.get().is_some())
 }
 
-/// Runs `f` on the active tape, if any. The tape is detached while `f` runs, so a reentrant call
-/// sees no tape instead of aliasing it.
+/// Runs `f` on the active tape, if any.
+///
+/// The tape stays installed while `f` runs (detaching and reattaching it would cost two
+/// thread-local writes per record). That is sound because every `f` is runtime code that never
+/// calls back into instrumented code: the only foreign code it runs is the scalar type's own
+/// `Clone`, conversions and arithmetic, which must not be instrumented themselves. A step-limit
+/// unwind from inside `f` leaves the tape installed, as it should.
 #[inline]
 pub(crate) fn with_tape<R>(f: impl FnOnce(&mut dyn ErasedTape) -> R) -> Option<R> {
     ACTIVE.with(|a| {
-        let mut ptr = a.take()?;
-        // Puts the tape back when `f` returns, and also when it unwinds (the step limit), so a
-        // simulator that catches the unwind keeps recording (and keeps hitting the limit).
-        struct Reattach<'c>(
-            &'c Cell<Option<NonNull<dyn ErasedTape>>>,
-            NonNull<dyn ErasedTape>,
-        );
-        impl Drop for Reattach<'_> {
-            fn drop(&mut self) {
-                self.0.set(Some(self.1));
-            }
-        }
-        let _reattach = Reattach(a, ptr);
+        let mut ptr = a.get()?;
         // SAFETY: the pointer was installed by `Activation::new` from a `&mut Tape` that outlives
-        // the activation, which is still in place (it restores the previous pointer on drop).
-        // The tape is detached from the thread-local while `f` runs, so no other `&mut` to it
-        // exists meanwhile.
+        // the activation, which is still in place (it restores the previous pointer on drop), and
+        // nothing else dereferences it while `f` runs (see above).
         Some(f(unsafe { ptr.as_mut() }))
     })
 }

@@ -1,0 +1,134 @@
+//! Tracing overhead per case study, measured as ratios in one run: the plain simulator, the
+//! instrumented simulator with no tape active, and with a tape active, on the same theta.
+//! Runs are interleaved (plain, untraced, traced, plain, ...) and the median of each is
+//! reported, so machine noise hits all three alike. Also prints tape records and bytes per
+//! simulated step.
+//!
+//! `cargo bench --bench overhead` (add `-- --quick` for fewer repetitions).
+
+use std::hint::black_box;
+use std::time::{Duration, Instant};
+
+fn median(mut v: Vec<Duration>) -> Duration {
+    v.sort();
+    v[v.len() / 2]
+}
+
+/// Times `reps` rounds of the three variants, each round running every variant `inner` times.
+fn compare(reps: usize, inner: usize, mut f: [&mut dyn FnMut(); 3]) -> [Duration; 3] {
+    let mut times: [Vec<Duration>; 3] = Default::default();
+    for _ in 0..reps {
+        for (k, g) in f.iter_mut().enumerate() {
+            let t = Instant::now();
+            for _ in 0..inner {
+                g();
+            }
+            times[k].push(t.elapsed() / inner as u32);
+        }
+    }
+    times.map(median)
+}
+
+fn row(name: &str, t: [Duration; 3], steps: usize, records: usize, bytes: usize) {
+    let ns = |d: Duration| d.as_secs_f64() * 1e9;
+    println!(
+        "| {name} | {:.1} | {:.1} ({:.3}x) | {:.1} ({:.3}x) | {:.1} | {:.0} |",
+        ns(t[0]) / 1e3,
+        ns(t[1]) / 1e3,
+        ns(t[1]) / ns(t[0]),
+        ns(t[2]) / 1e3,
+        ns(t[2]) / ns(t[0]),
+        records as f64 / steps as f64,
+        bytes as f64 / steps as f64,
+    );
+}
+
+fn theta(n: usize, seed: u64) -> Vec<f64> {
+    let mut s = seed;
+    (0..n)
+        .map(|_| {
+            s = s
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            ((s >> 11) as f64 / (1u64 << 53) as f64) * 2.0 - 1.0
+        })
+        .collect()
+}
+
+fn main() {
+    let quick = std::env::args().any(|a| a == "--quick");
+    let reps = if quick { 5 } else { 31 };
+    println!(
+        "| case | plain (µs) | instrumented, no tape (µs, ratio) | instrumented, tape (µs, ratio) | records/step | tape bytes/step |"
+    );
+    println!("|---|---|---|---|---|---|");
+
+    // the instrumented crate has its own copies of the types
+    let maze = marble_maze::Maze::default_case();
+    let traced_maze = marble_maze_traced::Maze::default_case();
+    let th = theta(maze.theta_len(), 7);
+    let mut tracer = pylic::Tracer::<f64>::new();
+    tracer.run(|| marble_maze_traced::simulate::<f64>(&traced_maze, &th));
+    let records = tracer.trace().len();
+    let bytes = tracer.trace().memory_bytes();
+    let t = compare(
+        reps,
+        if quick { 20 } else { 200 },
+        [
+            &mut || {
+                black_box(marble_maze::simulate::<f64>(
+                    black_box(&maze),
+                    black_box(&th),
+                ));
+            },
+            &mut || {
+                black_box(marble_maze_traced::simulate::<f64>(
+                    black_box(&traced_maze),
+                    black_box(&th),
+                ));
+            },
+            &mut || {
+                black_box(tracer.run(|| {
+                    marble_maze_traced::simulate::<f64>(black_box(&traced_maze), black_box(&th))
+                }));
+            },
+        ],
+    );
+    row(
+        "marble maze (default maze, 200 steps)",
+        t,
+        maze.horizon,
+        records,
+        bytes,
+    );
+
+    let task = marble_run::task(4);
+    let traced_task = marble_run_traced::task(4);
+    let th = theta(task.theta_len(), 11);
+    let mut tracer = pylic::Tracer::<f64>::new();
+    tracer.run(|| marble_run_traced::simulate(&traced_task, &th));
+    let records = tracer.trace().len();
+    let bytes = tracer.trace().memory_bytes();
+    let t =
+        compare(
+            if quick { 3 } else { 11 },
+            if quick { 2 } else { 5 },
+            [
+                &mut || {
+                    black_box(marble_run::simulate(black_box(&task), black_box(&th)));
+                },
+                &mut || {
+                    black_box(marble_run_traced::simulate(
+                        black_box(&traced_task),
+                        black_box(&th),
+                    ));
+                },
+                &mut || {
+                    black_box(tracer.run(|| {
+                        marble_run_traced::simulate(black_box(&traced_task), black_box(&th))
+                    }));
+                },
+            ],
+        );
+    row("marble run (task 4)", t, task.max_steps, records, bytes);
+}
