@@ -29,7 +29,52 @@
 //!
 //! Inside `filter(...)` bare names are prog_state variables of the node being tested
 //! (`var("name")` for names that are not identifiers), and comparisons may be chained as in the
-//! paper (`0 <= t <= 60` reads as `0 <= t && t <= 60`).
+//! paper (`0 <= t <= 60` reads as `0 <= t && t <= 60`, and prints back as a chain). The grammar,
+//! precedence and error reporting are in [`parse`](parse()).
+//!
+//! # User functions, and binding to a simulator
+//!
+//! User functions mu(trace) -> real and user filters F(trace, i) -> bool are Rust closures,
+//! registered by name in [`Functions`] so that text can call them. A [`Schema`] lists the
+//! simulator's node IDs and the variables available at each (built from a probe trace);
+//! [`Predicate::check`] and [`Predicate::bind`] turn unknown IDs and variables into errors that
+//! say what is available, instead of a robustness that silently never changes.
+//!
+//! ```
+//! use pylic::predicate::*;
+//! # use pylic::instrument::Iteration;
+//! # fn simulate(goal: f64) -> f64 {
+//! #     let mut x = 0.0f64;
+//! #     for t in 0..3i64 {
+//! #         let _it = Iteration::begin("step", ::pylic::site![t]);
+//! #         x += 1.0;
+//! #         let v = (goal - x).abs() - 0.5;
+//! #         let _ = ::pylic::site![v].record_if("collision_check", ::pylic::lt!(v, 0.0));
+//! #     }
+//! #     ::pylic::ret!("done", x, ::pylic::site![x])
+//! # }
+//! let (_, probe) = pylic::trace::<f64, _>(|| simulate(2.0));
+//! let schema = Schema::from_trace(&probe);
+//!
+//! let mut fns = Functions::<f64>::new();
+//! fns.real("dist_to_goal", |t: TraceView<'_, f64>| {
+//!     let x = t.last_var("x").and_then(|x| x.as_f64()).unwrap_or(f64::NAN);
+//!     (3.0 - x).abs()
+//! })
+//! .unwrap();
+//!
+//! let p = Predicate::parse_bound(
+//!     r#"if_or(filter(input, id == "collision_check" && t <= 1)) && dist_to_goal(input) < 0.5"#,
+//!     &fns,
+//!     &schema,
+//! )
+//! .unwrap();
+//! let e = p.evaluate(&probe);
+//! assert!(e.satisfied && !e.nan);
+//!
+//! let typo = Predicate::parse_bound(r#"if_or(filter(input, tt <= 1))"#, &fns, &schema);
+//! assert!(typo.unwrap_err().to_string().contains("unknown variable `tt`"));
+//! ```
 //!
 //! # The language (Table 1)
 //!
@@ -79,9 +124,11 @@
 //! # Evaluation cost
 //!
 //! Linear in the trace length. `if_or(filter(input, F))` and the built-in aggregates over a
-//! filter are one pass with no allocation; nested filters and user functions of filtered traces
-//! materialise the filtered trace as indices in a buffer of an [`Evaluator`], which keeps its
-//! buffers between calls (keep one per thread).
+//! filter are one pass with no allocation (`last(e, x)` scans from the end and usually stops at
+//! once); nested filters and user functions of filtered traces materialise the filtered trace as
+//! indices in a buffer of an [`Evaluator`], which keeps its buffers between calls (keep one per
+//! thread). The benchmark `cargo bench -p pylic --bench predicate` measures the cost per node
+//! on a trace shaped like the marble maze's.
 
 mod ast;
 mod builder;
