@@ -25,13 +25,14 @@ fn sum_positive(v: &[f64]) -> f64 {
     for (i, x) in v.iter().enumerate() {
         let _it = ::pylic::instrument::Iteration::begin("loop", ::pylic::site![i, x]);
         let c = if ::pylic::tracing() {
-            ::pylic::site![i, v].record_if(
-                "guard",
-                {
-                    let a = ::pylic::lt!(i, v.len());
-                    if a.taken() { a.and(::pylic::gt!(v[i], 0.0)) } else { a }
-                },
-            )
+            ::pylic::site![i, v].record_if("guard", {
+                let a = ::pylic::lt!(i, v.len());
+                if a.taken() {
+                    a.and(::pylic::gt!(v[i], 0.0))
+                } else {
+                    a
+                }
+            })
         } else {
             i < v.len() && v[i] > 0.0
         };
@@ -78,7 +79,17 @@ fn loops_record_begin_and_end_with_scope() {
     use NodeKind::*;
     assert_eq!(
         kinds,
-        vec![ForIterStart, If, ForIterEnd, ForIterStart, If, ForIterEnd, ForIterStart, If, ForIterEnd]
+        vec![
+            ForIterStart,
+            If,
+            ForIterEnd,
+            ForIterStart,
+            If,
+            ForIterEnd,
+            ForIterStart,
+            If,
+            ForIterEnd
+        ]
     );
     let guard = tr.node(4);
     assert_eq!(guard.var("i"), Some(&Value::Int(1)));
