@@ -3,8 +3,17 @@
 
 /// Opens a record site capturing the listed expressions as prog_state variables, named by their
 /// source text: `site![v, state.pos]`. With no tape active it evaluates nothing.
+/// `site![on; v]` first tests the boolean `on` (the function's `__pylic_tracing`), which saves
+/// the thread-local read when it is false.
 #[macro_export]
 macro_rules! site {
+    ($on:ident; $($e:expr),* $(,)?) => {
+        if $on {
+            $crate::site![$($e),*]
+        } else {
+            $crate::instrument::Site::INACTIVE
+        }
+    };
     ($($e:expr),* $(,)?) => {
         if $crate::tracing() {
             #[allow(unused_imports)]
@@ -113,4 +122,30 @@ macro_rules! ret {
         }
         __pylic_value
     }};
+}
+
+/// RETURN: records a `ReturnNode` for `value` (a place, read by reference) when `on` is true.
+///
+/// `returned!(on, id, value)`; `returned!(on, id, value, frame f)` also marks the function's `?`
+/// frame `f` as returned; `returned!(site s, id, value)` records the variables captured in the
+/// site `s` (taken before the returned expression was evaluated).
+#[macro_export]
+macro_rules! returned {
+    (site $site:expr, $id:expr, $value:expr $(, frame $frame:ident)?) => {{
+        let __pylic_site: $crate::instrument::Site = $site;
+        if __pylic_site.is_active() {
+            #[allow(unused_imports)]
+            use $crate::instrument::capture::{CaptureAny as _, CapturePlain as _, CaptureReal as _, CaptureRealRef as _};
+            __pylic_site.record_return($id, (&&&&$crate::instrument::Probe(&$value)).captured());
+            $( $frame.returned(); )?
+        }
+    }};
+    ($on:expr, $id:expr, $value:expr $(, frame $frame:ident)?) => {
+        if $on {
+            #[allow(unused_imports)]
+            use $crate::instrument::capture::{CaptureAny as _, CapturePlain as _, CaptureReal as _, CaptureRealRef as _};
+            $crate::instrument::Site::record_return_now($id, (&&&&$crate::instrument::Probe(&$value)).captured());
+            $( $frame.returned(); )?
+        }
+    };
 }

@@ -140,3 +140,35 @@ fn a_panic_inside_a_trace_restores_the_thread_state() {
     assert!(r.is_err());
     assert!(!tracing());
 }
+
+/// The form generated code takes since functions read `tracing()` once at entry.
+fn clamp_flagged(x: f64, hi: f64) -> f64 {
+    let __pylic_tracing = ::pylic::tracing();
+    let c = if __pylic_tracing {
+        ::pylic::site![x, hi].record_if("clamp", ::pylic::gt!(x, hi))
+    } else {
+        x > hi
+    };
+    if c {
+        let __pylic_v: f64 = hi;
+        ::pylic::returned!(__pylic_tracing, "clamp_ret", __pylic_v);
+        return __pylic_v;
+    }
+    let __pylic_site = ::pylic::site![__pylic_tracing; hi];
+    let __pylic_v: f64 = x;
+    ::pylic::returned!(site __pylic_site, "clamp_tail", __pylic_v);
+    __pylic_v
+}
+
+#[test]
+fn flagged_forms_record_only_with_a_tape() {
+    assert_eq!(clamp_flagged(3.0, 1.0), 1.0);
+    let (r, tr) = trace::<f64, _>(|| clamp_flagged(0.5, 1.0));
+    assert_eq!(r, 0.5);
+    assert_eq!(tr.len(), 2);
+    assert_eq!(tr.node(1).id(), "clamp_tail");
+    assert_eq!(tr.node(1).returned(), Some(&Value::Real(0.5)));
+    assert_eq!(tr.node(1).var("hi"), Some(&Value::Real(1.0)));
+    let (_, tr) = trace::<f64, _>(|| clamp_flagged(2.0, 1.0));
+    assert_eq!(tr.node(1).id(), "clamp_ret");
+}

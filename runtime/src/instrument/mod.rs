@@ -150,10 +150,17 @@ impl Frame {
     /// Enters a function or closure that contains `?`.
     #[inline]
     pub fn enter() -> Frame {
+        Frame::new(crate::tracing())
+    }
+
+    /// Enters a function or closure that contains `?`; `active` is whether a tape is active
+    /// (the function's `__pylic_tracing`).
+    #[inline]
+    pub fn new(active: bool) -> Frame {
         Frame {
             armed: Cell::new(None),
             returned: Cell::new(false),
-            active: crate::tracing(),
+            active,
         }
     }
 
