@@ -39,6 +39,8 @@ pub struct Report {
     pub lines: usize,
     /// Every instrumented construct, with the file it is in (relative to the crate).
     pub sites: Vec<(PathBuf, Site)>,
+    /// What was copied through uninstrumented, over all files.
+    pub passed_through: crate::PassThrough,
     /// Files of the output whose content differs from what is on disk (written by `run`).
     pub changed: Vec<PathBuf>,
     /// Files on disk the output no longer has (removed by `run`).
@@ -125,6 +127,9 @@ impl Transpiler {
         let mut report = Report::default();
         let mut errors = Vec::new();
         let mut labels: BTreeMap<String, Vec<(PathBuf, crate::Position)>> = BTreeMap::new();
+        let roots_2015 = std::fs::read_to_string(input.join("Cargo.toml"))
+            .map(|text| manifest::edition_2015_roots(&text, &input))
+            .unwrap_or_default();
         let walk = walkdir::WalkDir::new(&input)
             .sort_by_file_name()
             .into_iter()
@@ -177,11 +182,18 @@ impl Transpiler {
                 };
                 report.rust_files += 1;
                 report.lines += source.lines().count();
-                match crate::transpile_source(&source, &shown, &module_path(&rel)) {
+                let extern_runtime = roots_2015.contains(&rel);
+                match crate::file::transpile_file(
+                    &source,
+                    &shown,
+                    &module_path(&rel),
+                    extern_runtime,
+                ) {
                     Ok(out) => {
                         for (name, pos) in out.labels {
                             labels.entry(name).or_default().push((shown.clone(), pos));
                         }
+                        report.passed_through += out.passed_through;
                         report
                             .sites
                             .extend(out.sites.into_iter().map(|s| (rel.clone(), s)));

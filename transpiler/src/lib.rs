@@ -29,10 +29,12 @@ mod error;
 mod file;
 mod labels;
 mod manifest;
+mod pass_through;
 mod rules;
 
 pub use crate_copy::{Report, Runtime, Transpiler};
 pub use error::{Error, Position};
 pub use file::{FileOutput, transpile_source};
 pub use labels::Kind;
+pub use pass_through::PassThrough;
 pub use rules::Site;

@@ -99,6 +99,48 @@ fn rebase_paths(deps: &mut Item, edit: &Edit<'_>) {
     }
 }
 
+/// The crate-root files (relative to the crate) of a manifest's edition-2015 package, which
+/// need `extern crate pylic;`; empty for later editions. A package without `edition` is 2015;
+/// an edition inherited from a workspace is taken as a later one.
+pub(crate) fn edition_2015_roots(text: &str, input: &Path) -> Vec<PathBuf> {
+    let Ok(doc) = text.parse::<DocumentMut>() else {
+        return Vec::new();
+    };
+    let edition = doc.get("package").and_then(|p| p.get("edition"));
+    let is_2015 = match edition {
+        None => true,
+        Some(e) => e.as_str() == Some("2015"),
+    };
+    if !is_2015 {
+        return Vec::new();
+    }
+    let mut roots: Vec<PathBuf> = ["src/lib.rs", "src/main.rs"].map(PathBuf::from).to_vec();
+    if let Ok(entries) = std::fs::read_dir(input.join("src/bin")) {
+        for e in entries.flatten() {
+            let p = e.path();
+            if p.extension().is_some_and(|x| x == "rs") {
+                roots.push(Path::new("src/bin").join(e.file_name()));
+            } else if p.join("main.rs").is_file() {
+                roots.push(Path::new("src/bin").join(e.file_name()).join("main.rs"));
+            }
+        }
+    }
+    let declared = doc
+        .get("lib")
+        .and_then(|l| l.get("path"))
+        .into_iter()
+        .chain(
+            doc.get("bin")
+                .and_then(|b| b.as_array_of_tables())
+                .into_iter()
+                .flat_map(|a| a.iter().filter_map(|t| t.get("path"))),
+        );
+    for path in declared.filter_map(|p| p.as_str()) {
+        roots.push(Path::new(path.trim_start_matches("./")).to_path_buf());
+    }
+    roots
+}
+
 const DEP_TABLES: [&str; 3] = ["dependencies", "dev-dependencies", "build-dependencies"];
 
 /// Rewrites the manifest text of the input crate for the instrumented copy.

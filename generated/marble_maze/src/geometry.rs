@@ -54,6 +54,7 @@ impl Obstacle {
         ::pylic::ret!("geometry::Obstacle::contains::tail@54:9", __pylic_v)
     }
     /// Whether the closed segment from `a` to `b` touches the closed box (slab method).
+    #[allow(unconditional_panic, arithmetic_overflow)]
     pub fn intersects_segment(&self, a: [f64; 2], b: [f64; 2]) -> bool {
         let (lo, hi) = (self.min(), self.max());
         let (mut t0, mut t1) = (0.0_f64, 1.0_f64);
@@ -133,6 +134,7 @@ impl Obstacle {
 /// Outside the box in both axes this is the Euclidean distance to the nearest corner (strictly
 /// positive there, so its square root is differentiable); otherwise it is the largest per-axis
 /// distance to a face.
+#[allow(unconditional_panic, arithmetic_overflow)]
 pub fn disc_box_distance<S: RealField + Copy>(
     obs: &Obstacle,
     pos: &Vector2<S>,
@@ -168,6 +170,7 @@ pub fn disc_box_distance<S: RealField + Copy>(
 }
 /// Signed distance (as [`disc_box_distance`]) together with the unit normal pointing from the
 /// box towards the disc centre, along which the disc must move to leave the box.
+#[allow(unconditional_panic, arithmetic_overflow)]
 pub fn disc_box_contact<S: RealField + Copy>(
     obs: &Obstacle,
     pos: &Vector2<S>,

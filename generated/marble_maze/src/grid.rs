@@ -32,6 +32,7 @@ impl Grid {
     }
     /// Carves a perfect maze by randomised depth-first search (the "recursive backtracker")
     /// starting at `root`; the same `rng` state always gives the same maze.
+    #[allow(unconditional_panic, arithmetic_overflow)]
     pub fn carve(cols: usize, rows: usize, root: Cell, rng: &mut SplitMix64) -> Self {
         let mut grid = Self::closed(cols, rows);
         let mut visited = vec![false; cols * rows];
@@ -80,6 +81,7 @@ impl Grid {
         ::pylic::ret!("grid::Grid::index::tail@74:9", __pylic_v)
     }
     /// The (up to four) grid neighbours of a cell, open or not, in the order west, east, south, north.
+    #[allow(unconditional_panic, arithmetic_overflow)]
     pub fn neighbours(&self, cell: Cell) -> Vec<Cell> {
         let [c, r] = cell;
         let mut out = Vec::with_capacity(4);
@@ -159,6 +161,7 @@ impl Grid {
     }
     /// Shortest sequence of cells from `from` to `to` through open passages (both ends
     /// included), or `None` when `to` is unreachable.
+    #[allow(unconditional_panic, arithmetic_overflow)]
     pub fn path(&self, from: Cell, to: Cell) -> Option<Vec<Cell>> {
         let mut parent: Vec<Option<Cell>> = vec![None; self.len()];
         let mut seen = vec![false; self.len()];
@@ -210,6 +213,7 @@ impl Grid {
     }
     /// Corridor distance (number of moves through open passages) from `from` to every cell, in
     /// row-major order; `None` for unreachable cells.
+    #[allow(unconditional_panic, arithmetic_overflow)]
     pub fn distances(&self, from: Cell) -> Vec<Option<usize>> {
         let mut dist = vec![None; self.len()];
         let mut queue = VecDeque::from([from]);
@@ -245,6 +249,7 @@ impl Grid {
         ::pylic::ret!("grid::Grid::cell::tail@174:9", __pylic_v)
     }
     /// Number of cells reachable from `from` (including itself).
+    #[allow(unconditional_panic, arithmetic_overflow)]
     pub fn reachable_count(&self, from: Cell) -> usize {
         let mut seen = vec![false; self.len()];
         let mut stack = vec![from];
@@ -286,6 +291,7 @@ impl Grid {
         ::pylic::ret!("grid::Grid::open_count::tail@197:9", __pylic_v)
     }
     /// `(is_east_west, slot index)` of the passage between two neighbours.
+    #[allow(unconditional_panic, arithmetic_overflow)]
     fn passage_slot(&self, a: Cell, b: Cell) -> Option<(bool, usize)> {
         let (lo, hi) = {
             let __pylic_c = if ::pylic::tracing() {

@@ -249,6 +249,7 @@ impl Maze {
 /// The goal cell: among the cells whose corridor distance from `start` is the largest not
 /// exceeding `moves`, the one farthest from `start` in a straight line (ties: lowest row-major
 /// index). Every maze thus asks for the same path length, so one horizon suits all of them.
+#[allow(unconditional_panic, arithmetic_overflow)]
 pub fn pick_goal(grid: &Grid, start: Cell, moves: usize) -> Cell {
     let dist = grid.distances(start);
     let target = dist
@@ -356,6 +357,7 @@ pub fn wall_boxes(grid: &Grid, cell: f64, thickness: f64) -> Vec<Obstacle> {
     ::pylic::ret!("maze::wall_boxes::tail@299:5", __pylic_v)
 }
 /// Maximal runs `(first, last)` of consecutive indices in `0..n` for which `present` holds.
+#[allow(unconditional_panic, arithmetic_overflow)]
 fn runs(n: usize, present: impl Fn(usize) -> bool) -> Vec<(usize, usize)> {
     let mut out = Vec::new();
     let mut first = None;
@@ -375,11 +377,11 @@ fn runs(n: usize, present: impl Fn(usize) -> bool) -> Vec<(usize, usize)> {
     }
     let __pylic_site = ::pylic::site![first];
     if let Some(a) = first {
-        __pylic_site
+        let _ = __pylic_site
             .record_if("maze::runs::if_let@316:5", ::pylic::Cond::from_bool(true));
         out.push((a, n - 1));
     } else {
-        __pylic_site
+        let _ = __pylic_site
             .record_if("maze::runs::if_let@316:5", ::pylic::Cond::from_bool(false));
     }
     let __pylic_v: Vec<(usize, usize)> = out;

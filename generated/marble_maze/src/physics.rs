@@ -76,6 +76,7 @@ pub fn get_distance<S: RealField + Copy>(state: &State<S>, obs: &Obstacle) -> S 
 /// Resolves a contact with obstacle `i`: pushes the marble out of the box along the contact
 /// normal until it just touches, and, if it moves into the wall, reflects the normal component
 /// of its velocity scaled by the restitution.
+#[allow(unconditional_panic, arithmetic_overflow)]
 pub fn step_coll<S: RealField + Copy>(
     maze: &Maze,
     state: &State<S>,
@@ -108,6 +109,7 @@ pub fn step_coll<S: RealField + Copy>(
 }
 /// Euclidean distance from the marble's centre to the goal point (zero, with zero derivative,
 /// exactly at the goal, where the square root is not differentiable).
+#[allow(unconditional_panic, arithmetic_overflow)]
 pub fn goal_distance<S: RealField + Copy>(maze: &Maze, state: &State<S>) -> S {
     let dx = state.pos.x - S::from_subset(&maze.goal[0]);
     let dy = state.pos.y - S::from_subset(&maze.goal[1]);

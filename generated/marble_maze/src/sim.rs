@@ -13,6 +13,7 @@ use crate::physics::{State, clip, get_distance, goal_distance, step_coll, step_n
 /// # Panics
 /// If `theta.len() != maze.theta_len()`.
 #[rustfmt::skip]
+#[allow(unconditional_panic, arithmetic_overflow)]
 pub fn simulate<S: RealField + Copy>(maze: &Maze, theta: &[S]) -> State<S> {
     check_theta_len(maze, theta.len());
     let mut state = State::initial(maze);
@@ -94,6 +95,7 @@ impl<S: RealField + Copy> Trajectory<S> {
 ///
 /// # Panics
 /// If `theta.len() != maze.theta_len()`.
+#[allow(unconditional_panic, arithmetic_overflow)]
 pub fn trajectory<S: RealField + Copy>(maze: &Maze, theta: &[S]) -> Trajectory<S> {
     check_theta_len(maze, theta.len());
     let mut state = State::initial(maze);

@@ -5,8 +5,9 @@
 //! * **staged search**: platform `k` is searched with platforms `0..k` fixed to a prefix that
 //!   already hits `k` boxes, by a (1+1) evolution strategy that starts from random platforms
 //!   near where the marble is when platform `k` appears and minimises the distance between
-//!   the marble and the nearest box not hit yet, until one more box is hit; depth first with
-//!   backtracking and restarts. It shows that every task is solvable; it is a crude,
+//!   the marble and the nearest box not hit yet in the first row not complete, until one more
+//!   box is hit with the rows hit in order, top first; depth first with backtracking and
+//!   restarts. It shows that every task is solvable; it is a crude,
 //!   hand-written cousin of the tree planner (which uses the `box_hit` records and CMA-ES).
 //!
 //! `cargo run -p marble-run --release --example search_solutions -- [budget] [seed] [methods]`
@@ -59,6 +60,8 @@ struct Search {
     calls: usize,
     elapsed: Duration,
     best_hits: usize,
+    /// A theta with `best_hits` hits.
+    best: Vec<f64>,
     solution: Option<Vec<f64>>,
 }
 
@@ -73,10 +76,30 @@ fn report(n: usize, task: &Task, method: &str, s: &Search) {
         s.best_hits,
         task.boxes.len()
     );
-    if let Some(theta) = &s.solution {
-        let exact: Vec<String> = theta.iter().map(|v| format!("{v:?}")).collect();
-        println!("      theta [{}]", exact.join(", "));
-    }
+    let exact: Vec<String> = s.best.iter().map(|v| format!("{v:?}")).collect();
+    let what = if s.solution.is_some() {
+        "solution"
+    } else {
+        "best"
+    };
+    println!(
+        "      {what} theta [{}]\n      one simulate call on it: {:.3} ms",
+        exact.join(", "),
+        time_one_call(task, &s.best)
+    );
+}
+
+/// Median wall time of one `simulate(task, theta)` call, in milliseconds.
+fn time_one_call(task: &Task, theta: &[f64]) -> f64 {
+    let mut times: Vec<f64> = (0..21)
+        .map(|_| {
+            let start = Instant::now();
+            std::hint::black_box(simulate(task, std::hint::black_box(theta)));
+            start.elapsed().as_secs_f64() * 1e3
+        })
+        .collect();
+    times.sort_by(f64::total_cmp);
+    times[times.len() / 2]
 }
 
 /// A random platform: first endpoint uniform in the scene, any direction, length in
@@ -103,18 +126,23 @@ fn platform_near(task: &Task, at: [f64; 2], rng: &mut ChaCha8Rng) -> [f64; 4] {
 fn random_search(task: &Task, budget: usize, rng: &mut ChaCha8Rng) -> Search {
     let start = Instant::now();
     let mut best_hits = 0;
+    let mut best = Vec::new();
     let mut theta = vec![0.0; task.theta_len()];
     for call in 1..=budget {
         for k in 0..=task.boxes.len() {
             theta[4 * k..4 * k + 4].copy_from_slice(&random_platform(task, rng));
         }
         let outcome = simulate(task, &theta);
-        best_hits = best_hits.max(outcome.hits());
+        if outcome.hits() > best_hits || best.is_empty() {
+            best_hits = outcome.hits();
+            best = theta.clone();
+        }
         if outcome.solved() {
             return Search {
                 calls: call,
                 elapsed: start.elapsed(),
                 best_hits,
+                best,
                 solution: Some(theta),
             };
         }
@@ -123,6 +151,7 @@ fn random_search(task: &Task, budget: usize, rng: &mut ChaCha8Rng) -> Search {
         calls: budget,
         elapsed: start.elapsed(),
         best_hits,
+        best,
         solution: None,
     }
 }
@@ -134,6 +163,7 @@ fn staged_search(task: &Task, budget: usize, rng: &mut ChaCha8Rng) -> Search {
         budget,
         calls: 0,
         best_hits: 0,
+        best: Vec::new(),
     };
     let mut theta = vec![0.0; task.theta_len()];
     let mut solution = None;
@@ -144,6 +174,7 @@ fn staged_search(task: &Task, budget: usize, rng: &mut ChaCha8Rng) -> Search {
         calls: search.calls,
         elapsed: start.elapsed(),
         best_hits: search.best_hits,
+        best: search.best,
         solution,
     }
 }
@@ -155,6 +186,7 @@ struct Staged<'a> {
     budget: usize,
     calls: usize,
     best_hits: usize,
+    best: Vec<f64>,
 }
 
 /// What one evaluation of a stage's candidate platform gave.
@@ -234,29 +266,52 @@ impl Staged<'_> {
         theta[4 * k..4 * k + 4].copy_from_slice(platform);
         self.calls += 1;
         let outcome: Outcome = simulate(self.task, theta);
-        self.best_hits = self.best_hits.max(outcome.hits());
+        if outcome.hits() > self.best_hits || self.best.is_empty() {
+            self.best_hits = outcome.hits();
+            self.best = theta.to_vec();
+        }
         if outcome.solved() {
             return Eval::Solved;
         }
-        if outcome.hits() > k {
+        if outcome.hits() > k && in_row_order(self.task, &outcome) {
             let (step, _) = outcome.hit_order[k];
             return Eval::Hit {
                 step,
                 at: outcome.path[step],
             };
         }
+        // Like the planner's GROW: aim at the boxes not hit yet in the first such row.
+        let row = self
+            .task
+            .rows
+            .iter()
+            .find(|row| row.iter().any(|&b| !outcome.hit[b]))
+            .expect("an unsolved task has a box not hit");
         let mut closest = f64::INFINITY;
         for p in outcome.path.iter().skip(from_step) {
-            for (b, spec) in self.task.boxes.iter().enumerate() {
-                if !outcome.hit[b] {
-                    let dx = ((p[0] - spec.center[0]).abs() - spec.half_extents[0]).max(0.0);
-                    let dy = ((p[1] - spec.center[1]).abs() - spec.half_extents[1]).max(0.0);
-                    closest = closest.min(dx.hypot(dy));
-                }
+            for &b in row.iter().filter(|&&b| !outcome.hit[b]) {
+                let spec = &self.task.boxes[b];
+                let dx = ((p[0] - spec.center[0]).abs() - spec.half_extents[0]).max(0.0);
+                let dy = ((p[1] - spec.center[1]).abs() - spec.half_extents[1]).max(0.0);
+                closest = closest.min(dx.hypot(dy));
             }
         }
         Eval::Miss(closest)
     }
+}
+
+/// Whether every box hit so far was hit after all boxes of the rows above it.
+fn in_row_order(task: &Task, outcome: &Outcome) -> bool {
+    let row_of = |b: usize| task.rows.iter().position(|row| row.contains(&b));
+    outcome
+        .hit_order
+        .windows(2)
+        .all(|w| row_of(w[0].1) <= row_of(w[1].1))
+        && task.rows.iter().enumerate().all(|(r, row)| {
+            // A box of a lower row is hit only once this row is complete.
+            row.iter().all(|&b| outcome.hit[b])
+                || outcome.hit_order.iter().all(|&(_, b)| row_of(b) <= Some(r))
+        })
 }
 
 /// A standard normal sample (Box-Muller).

@@ -1,7 +1,8 @@
 //! Runs one episode and draws it as ASCII art.
 //!
 //! `cargo run -p marble-run --release --example show -- <task> [theta...]`
-//! (missing theta entries are NaN, which puts a platform at the scene centre).
+//! (theta as numbers, commas and brackets allowed, so a printed theta can be pasted; missing
+//! entries are NaN, which puts a platform at the scene centre).
 
 use marble_run::{simulate, task};
 
@@ -14,6 +15,12 @@ fn main() {
     let task = task(n);
     let mut theta: Vec<f64> = args[1.min(args.len())..]
         .iter()
+        .flat_map(|a| {
+            a.split([',', '[', ']', ' '])
+                .map(str::to_string)
+                .collect::<Vec<_>>()
+        })
+        .filter(|a| !a.is_empty())
         .map(|a| a.parse().expect("theta entry"))
         .collect();
     theta.resize(task.theta_len(), f64::NAN);

@@ -1,4 +1,6 @@
-//! Times one `simulate` call per task (median of repeated runs with random platforms).
+//! Times one `simulate` call per task: median and maximum over random platforms (most send the
+//! marble out of the scene early), and one full-length episode. Maxima on a busy machine are
+//! mostly scheduling noise; `search_solutions` also times a call on each solution found.
 //!
 //! `cargo run -p marble-run --release --example timing`
 
@@ -32,7 +34,7 @@ fn main() {
             times.push(start.elapsed().as_secs_f64() * 1e3);
             steps += outcome.path.len();
         }
-        // Worst case: a platform that holds the marble for the whole episode.
+        // A full-length episode: a flat platform holds the marble (which then falls asleep).
         let mut hold = vec![0.0; task.theta_len()];
         hold[..4].copy_from_slice(&[0.0, 8.0, 3.0, 8.0]);
         let start = Instant::now();

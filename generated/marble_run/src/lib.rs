@@ -17,6 +17,7 @@
 //! let outcome = marble_run::simulate(&task, &theta);
 //! assert_eq!(outcome.hit.len(), task.boxes.len());
 //! ```
+#![warn(missing_docs)]
 mod platform;
 mod sim;
 mod task;

@@ -16,6 +16,7 @@ use crate::task::Task;
 /// # Panics
 ///
 /// If `raw` has fewer than four numbers; only the first four are read.
+#[allow(unconditional_panic, arithmetic_overflow)]
 pub fn platform_from_theta(task: &Task, raw: &[f64]) -> [f64; 4] {
     let bounds = task.bounds;
     let center = bounds.center();
@@ -48,6 +49,7 @@ pub fn platform_from_theta(task: &Task, raw: &[f64]) -> [f64; 4] {
     ::pylic::ret!("platform::platform_from_theta::tail@36:5", __pylic_v)
 }
 /// `value` clamped into `[lo, hi]`, or `default` when `value` is NaN.
+#[allow(unconditional_panic, arithmetic_overflow)]
 fn clamp_or_default(value: f64, lo: f64, hi: f64, default: f64) -> f64 {
     let __pylic_c = if ::pylic::tracing() {
         ::pylic::site![value]

@@ -51,6 +51,7 @@ impl Outcome {
 ///
 /// If `theta.len() != task.theta_len()`.
 #[rustfmt::skip]
+#[allow(unconditional_panic, arithmetic_overflow)]
 pub fn simulate(task: &Task, theta: &[f64]) -> Outcome {
     check_theta_len(task, theta);
     let platform_count = task.boxes.len() + 1;

@@ -160,7 +160,7 @@ pub fn task(n: usize) -> Task {
         5 => {
             Task::from_rows(
                 "two-by-two",
-                "two rows of two boxes, the second row run right to left",
+                "two rows of two boxes; the lower row lies further right and steps down to the left",
                 &[&[[2.2, 7.8], [5.0, 7.2]], &[[8.4, 5.6], [5.8, 4.6]]],
                 480,
             )
@@ -168,7 +168,7 @@ pub fn task(n: usize) -> Task {
         6 => {
             Task::from_rows(
                 "three-rows",
-                "three rows with two, one and two boxes",
+                "three rows (two, one, two boxes) in a zigzag: right along the top, a box at the far right, back left along the bottom",
                 &[&[[2.2, 7.8], [5.0, 7.2]], &[[8.6, 5.4]], &[[5.6, 3.0], [3.0, 2.2]]],
                 540,
             )
@@ -176,7 +176,7 @@ pub fn task(n: usize) -> Task {
         7 => {
             Task::from_rows(
                 "zigzag",
-                "three rows of two boxes, each row run in the opposite direction of the last",
+                "three rows of two boxes in a zigzag: right along the top, back left in the middle, right again at the bottom",
                 &[
                     &[[2.2, 7.8], [5.0, 7.2]],
                     &[[8.4, 5.6], [5.8, 4.6]],

@@ -22,8 +22,8 @@ const PLATFORM_RESTITUTION: f32 = 0.1;
 /// Friction and restitution of boxes.
 const BOX_FRICTION: f32 = 0.4;
 const BOX_RESTITUTION: f32 = 0.4;
-/// Beyond this distance the signed-distance query does not need to be exact, but it still is:
-/// it only has to exceed any distance inside the scene.
+/// Largest distance the signed-distance query reports (parry's `prediction`); far beyond any
+/// distance inside a scene, so the query is exact wherever the marble can be.
 const DISTANCE_QUERY_RANGE: f32 = 1.0e6;
 /// One episode's physics: a rapier world with the marble, fixed boxes and fixed platforms.
 ///
@@ -140,5 +140,55 @@ impl<'a> World<'a> {
     pub fn platforms(&self) -> &[[f64; 4]] {
         let __pylic_v: &[[f64; 4]] = &self.platforms;
         ::pylic::ret!("world::World::platforms::tail@144:9", __pylic_v)
+    }
+}
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::task::task;
+    /// Signed distance from a point to an axis-aligned box, minus a radius.
+    fn analytic_distance(
+        p: [f64; 2],
+        center: [f64; 2],
+        half: [f64; 2],
+        radius: f64,
+    ) -> f64 {
+        let qx = (p[0] - center[0]).abs() - half[0];
+        let qy = (p[1] - center[1]).abs() - half[1];
+        let outside = qx.max(0.0).hypot(qy.max(0.0));
+        let inside = qx.max(qy).min(0.0);
+        let __pylic_v: f64 = outside + inside - radius;
+        ::pylic::ret!("world::tests::analytic_distance::tail@159:9", __pylic_v)
+    }
+    #[test]
+    fn distance_follows_the_marble_after_each_step() {
+        let t = task(7);
+        let mut world = World::new(&t);
+        world.add_platform(&[0.0, 9.0, 2.0, 8.0]);
+        let mut touched = false;
+        for _ in 0..120 {
+            let __pylic_iter = ::pylic::instrument::Iteration::begin(
+                "world::tests::distance_follows_the_marble_after_each_step::for@168:9",
+                ::pylic::site![],
+            );
+            world.step();
+            let p = world.marble_position();
+            for (b, spec) in t.boxes.iter().enumerate() {
+                let __pylic_iter = ::pylic::instrument::Iteration::begin(
+                    "world::tests::distance_follows_the_marble_after_each_step::for@171:13",
+                    ::pylic::site![b, spec],
+                );
+                let expected = analytic_distance(
+                    p,
+                    spec.center,
+                    spec.half_extents,
+                    t.marble_radius,
+                );
+                let d = world.marble_box_distance(b);
+                assert!((d - expected).abs() < 1e-4, "box {b}: {d} vs {expected}");
+                touched |= d < 0.01;
+            }
+        }
+        assert!(touched, "the ramp leads onto box 0");
     }
 }

@@ -119,7 +119,7 @@ impl<S: Scalar> Tape<S> {
             && self.trace.nodes.len() >= limit
             && !std::thread::panicking()
         {
-            // `with_tape` puts the tape back while this unwinds.
+            // Unwinds out of the run; `Activation` restores the previous tape on the way.
             std::panic::resume_unwind(Box::new(LimitExceeded { limit }));
         }
         self.trace.nodes.push(Node {

@@ -22,7 +22,7 @@ use syn::ExprForLoop;
 impl Rewriter<'_> {
     pub(super) fn rule_for(&mut self, f: &mut ExprForLoop) {
         let pos = Position::of(f.for_token.span);
-        let vars = prog_state::bindings(&f.pat);
+        let vars = self.typed_only(prog_state::bindings(&f.pat));
         let (id, vars) = self.id_for(pos, Kind::For, &vars);
         f.body.stmts.insert(
             0,

@@ -9,7 +9,7 @@
 //! Closures and async blocks are function-like for `return` and `?`; their tail values are not
 //! recorded (they are expressions, often iterator adaptors, and would flood the trace).
 
-use super::{FnCtx, Returns, Rewriter};
+use super::{FnCtx, Returns, Rewriter, prog_state};
 use crate::error::Position;
 use crate::labels::Kind;
 use syn::spanned::Spanned;
@@ -86,6 +86,7 @@ fn expr_has_try(e: &Expr) -> bool {
 fn recordable_tail(e: &Expr) -> bool {
     match e {
         Expr::Return(_) | Expr::Break(_) | Expr::Continue(_) => false,
+        Expr::Loop(l) => loop_breaks(l),
         Expr::Macro(m) => !m.mac.path.segments.last().is_some_and(|s| {
             matches!(
                 s.ident.to_string().as_str(),
@@ -96,48 +97,168 @@ fn recordable_tail(e: &Expr) -> bool {
     }
 }
 
+/// The expressions that may be a body's value: its last statement when it is an expression
+/// without `;`, and, when that one has a `#[cfg]`, the `cfg`'d expression statements without `;`
+/// right before it (`#[cfg(a)] { x } #[cfg(b)] { y }`: whichever configuration is built, one of
+/// them is the tail). Given as (index from the end, position), before the body is rewritten:
+/// the rules keep `cfg`'d statements one statement each, so the indices from the end hold.
+fn tail_candidates(stmts: &[Stmt]) -> Vec<(usize, Position)> {
+    let mut out = Vec::new();
+    for (from_end, stmt) in stmts.iter().rev().enumerate() {
+        let Stmt::Expr(e, None) = stmt else { break };
+        if from_end > 0 && !super::attrs::has_cfg(e) {
+            break;
+        }
+        if recordable_tail(e) {
+            out.push((from_end, Position::of(e.span())));
+        }
+        if !super::attrs::has_cfg(e) {
+            break;
+        }
+    }
+    out
+}
+
+/// True when a `loop` can complete: its body has a `break` that leaves it (an unlabelled one
+/// outside nested loops, closures and items, or one naming its label). A `loop` without one
+/// never gives a value, so recording "its value" would be unreachable code.
+fn loop_breaks(l: &syn::ExprLoop) -> bool {
+    struct Breaks<'l> {
+        label: Option<&'l syn::Lifetime>,
+        depth: usize,
+        found: bool,
+    }
+    impl<'ast> Visit<'ast> for Breaks<'_> {
+        fn visit_expr_break(&mut self, b: &'ast syn::ExprBreak) {
+            match &b.label {
+                None if self.depth == 0 => self.found = true,
+                Some(l) if Some(l) == self.label => self.found = true,
+                _ => {}
+            }
+            visit::visit_expr_break(self, b);
+        }
+        fn visit_expr_loop(&mut self, e: &'ast syn::ExprLoop) {
+            self.depth += 1;
+            visit::visit_expr_loop(self, e);
+            self.depth -= 1;
+        }
+        fn visit_expr_while(&mut self, e: &'ast syn::ExprWhile) {
+            self.depth += 1;
+            visit::visit_expr_while(self, e);
+            self.depth -= 1;
+        }
+        fn visit_expr_for_loop(&mut self, e: &'ast syn::ExprForLoop) {
+            self.depth += 1;
+            visit::visit_expr_for_loop(self, e);
+            self.depth -= 1;
+        }
+        fn visit_expr_closure(&mut self, _: &'ast syn::ExprClosure) {}
+        fn visit_expr_async(&mut self, _: &'ast syn::ExprAsync) {}
+        fn visit_item(&mut self, _: &'ast syn::Item) {}
+        fn visit_macro(&mut self, m: &'ast syn::Macro) {
+            // A macro may expand to `break`: assume it can.
+            self.found |= m.tokens.to_string().contains("break");
+        }
+    }
+    let mut b = Breaks {
+        label: l.label.as_ref().map(|l| &l.name),
+        depth: 0,
+        found: false,
+    };
+    b.visit_block(&l.body);
+    b.found
+}
+
+/// `#[allow(unconditional_panic, arithmetic_overflow)]`, for functions with instrumented
+/// conditions. A condition that is a compile-time constant (`if DIM == 3 { v[2] }` with
+/// `v: [f64; DIM]` and `DIM = 2`) becomes a run-time value once it is recorded, so the branch it
+/// rules out looks reachable to rustc's const-propagation lints, which are deny by default and
+/// would reject code that never runs. The branch is still taken on the original boolean, so the
+/// attribute hides nothing that could happen: the original compiled, so these lints found
+/// nothing in it.
+pub(crate) fn allow_constant_branch_lints() -> syn::Attribute {
+    syn::parse_quote!(#[allow(unconditional_panic, arithmetic_overflow)])
+}
+
 fn frame_stmt() -> Stmt {
     let frame = syn::Ident::new(FRAME_VAR, proc_macro2::Span::call_site());
     syn::parse_quote!(let #frame = ::pylic::instrument::Frame::enter();)
 }
 
 impl Rewriter<'_> {
-    /// FUNCDEF for a function or method body.
-    pub(super) fn function(&mut self, sig: &Signature, block: &mut Block) {
+    /// FUNCDEF for a function or method body. Returns true when a condition in the body (not
+    /// in a nested item) was instrumented: the function then gets
+    /// [`allow_constant_branch_lints`].
+    pub(super) fn function(&mut self, sig: &Signature, block: &mut Block) -> bool {
         if sig.constness.is_some() {
-            return;
+            self.pass(|p| p.const_fns += 1);
+            return false;
         }
+        let conditions = self.conditions;
         let returns = Returns::of(&sig.output);
+        match returns {
+            Returns::Unit => self.pass(|p| p.unit_fn_ends += 1),
+            Returns::Skip => self.pass(|p| p.diverging += 1),
+            _ => {}
+        }
         let frame = block_has_try(block);
-        let tail = match (&returns, block.stmts.last()) {
-            (Returns::Typed(_) | Returns::Untyped, Some(Stmt::Expr(e, None)))
-                if recordable_tail(e) =>
-            {
-                Some(Position::of(e.span()))
-            }
-            _ => None,
+        let tails = match returns {
+            Returns::Typed(_) | Returns::Untyped => tail_candidates(&block.stmts),
+            _ => Vec::new(),
         };
+        if matches!(returns, Returns::Typed(_) | Returns::Untyped)
+            && let Some(Stmt::Expr(e, None)) = block.stmts.last()
+            && !recordable_tail(e)
+        {
+            self.pass(|p| p.diverging += 1);
+        }
         self.fns.push(FnCtx { returns, frame });
         self.visit_block_mut(block);
-        if let Some(pos) = tail
-            && let Some(Stmt::Expr(_, None)) = block.stmts.last()
-            && let Some(Stmt::Expr(value, None)) = block.stmts.pop()
-        {
+        for (from_end, pos) in tails {
+            let Some(index) = block.stmts.len().checked_sub(from_end + 1) else {
+                continue;
+            };
+            let Stmt::Expr(value, None) = &mut block.stmts[index] else {
+                continue;
+            };
+            let mut value = std::mem::replace(value, Expr::PLACEHOLDER);
+            let attrs = super::attrs::take(&mut value);
             let (id, vars) = self.id_for(pos, Kind::Tail, &[]);
             let stmts = self.record_return(id, vars, value);
-            block.stmts.extend(stmts);
+            if attrs.is_empty() && from_end == 0 {
+                block.stmts.splice(index.., stmts);
+            } else {
+                // `#[cfg(..)] { tail }`: the attributes go on a block holding the recording,
+                // which stays where the tail was (a tail that cfg removes leaves an earlier
+                // cfg'd candidate as the tail, recorded the same way).
+                let wrapped = Expr::Block(syn::ExprBlock {
+                    attrs,
+                    label: None,
+                    block: Block {
+                        brace_token: Default::default(),
+                        stmts,
+                    },
+                });
+                block.stmts[index] = Stmt::Expr(wrapped, None);
+            }
         }
         if frame {
             block.stmts.insert(0, frame_stmt());
         }
         self.fns.pop();
+        // Conditions of nested items count for those items only.
+        let mine = self.conditions > conditions;
+        self.conditions = conditions;
+        mine
     }
 
     /// FUNCDEF for a closure.
     pub(super) fn closure(&mut self, c: &mut syn::ExprClosure) {
         if c.constness.is_some() {
+            self.pass(|p| p.const_fns += 1);
             return;
         }
+        self.pass(|p| p.closure_tails += 1);
         let returns = match &c.output {
             ReturnType::Type(_, ty) if !mentions_impl(ty) => Returns::Typed(ty.clone()),
             _ => Returns::Untyped,
@@ -145,7 +266,10 @@ impl Rewriter<'_> {
         let frame = expr_has_try(&c.body);
         self.fns.push(FnCtx { returns, frame });
         self.names.push("{closure}".to_string());
+        let scope = self.untyped.len();
+        self.untyped.extend(prog_state::untyped_params(c));
         self.visit_expr_mut(&mut c.body);
+        self.untyped.truncate(scope);
         self.names.pop();
         self.fns.pop();
         if frame {
@@ -163,6 +287,7 @@ impl Rewriter<'_> {
     /// FUNCDEF for an async block (function-like for `return` and `?`).
     pub(super) fn async_block(&mut self, a: &mut syn::ExprAsync) {
         let frame = block_has_try(&a.block);
+        self.pass(|p| p.closure_tails += 1);
         self.fns.push(FnCtx {
             returns: Returns::Untyped,
             frame,

@@ -33,7 +33,8 @@ pub(crate) const COND_VAR: &str = "__pylic_c";
 pub(crate) const SITE_VAR: &str = "__pylic_site";
 
 impl Rewriter<'_> {
-    fn traced_condition(&self, id: &LitStr, vars: &[Expr], cond: &Expr) -> Expr {
+    fn traced_condition(&mut self, id: &LitStr, vars: &[Expr], cond: &Expr) -> Expr {
+        self.conditions += 1;
         let traced = robustness::cond(cond);
         syn::parse_quote! {
             if ::pylic::tracing() {
@@ -46,10 +47,21 @@ impl Rewriter<'_> {
 
     pub(super) fn rule_if(&mut self, mut i: ExprIf) -> Expr {
         let pos = Position::of(i.if_token.span);
+        let attrs = std::mem::take(&mut i.attrs);
+        let mut out = self.rule_if_inner(i, pos);
+        // A `#[cfg]` on the `if` must remove the recording of its condition too (a block
+        // with attributes is not spliced into the enclosing one).
+        if let Expr::Block(b) = &mut out {
+            b.attrs = attrs;
+        }
+        out
+    }
+
+    fn rule_if_inner(&mut self, mut i: ExprIf, pos: Position) -> Expr {
         if robustness::has_let(&i.cond) {
             return self.rule_if_let(i, pos);
         }
-        let vars = prog_state::reads(&i.cond);
+        let vars = self.typed_only(prog_state::reads(&i.cond));
         let (id, vars) = self.id_for(pos, Kind::If, &vars);
         let cond = self.traced_condition(&id, &vars, &i.cond);
         let var = Ident::new(COND_VAR, proc_macro2::Span::call_site());
@@ -62,22 +74,26 @@ impl Rewriter<'_> {
 
     pub(super) fn rule_while(&mut self, w: &mut ExprWhile) {
         if robustness::has_let(&w.cond) {
+            self.pass(|p| p.while_lets += 1);
             return;
         }
         let pos = Position::of(w.while_token.span);
-        let vars = prog_state::reads(&w.cond);
+        let vars = self.typed_only(prog_state::reads(&w.cond));
         let (id, vars) = self.id_for(pos, Kind::While, &vars);
         *w.cond = self.traced_condition(&id, &vars, &w.cond);
     }
 
     fn rule_if_let(&mut self, mut i: ExprIf, pos: Position) -> Expr {
-        let vars = prog_state::reads_before_bindings(&i.cond);
+        let vars = self.typed_only(prog_state::reads_before_bindings(&i.cond));
         let (id, vars) = self.id_for(pos, Kind::IfLet, &vars);
+        self.conditions += 1;
         let site = Ident::new(SITE_VAR, proc_macro2::Span::call_site());
+        // `let _ =`: the outcome is not needed here, and `#![deny(unused_results)]` crates
+        // (parry2d is one) reject a discarded `bool`.
         let matched: Stmt =
-            syn::parse_quote!(#site.record_if(#id, ::pylic::Cond::from_bool(true)););
+            syn::parse_quote!(let _ = #site.record_if(#id, ::pylic::Cond::from_bool(true)););
         let unmatched: Stmt =
-            syn::parse_quote!(#site.record_if(#id, ::pylic::Cond::from_bool(false)););
+            syn::parse_quote!(let _ = #site.record_if(#id, ::pylic::Cond::from_bool(false)););
         i.then_branch.stmts.insert(0, matched);
         match &mut i.else_branch {
             Some((_, e)) => match &mut **e {

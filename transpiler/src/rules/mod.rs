@@ -9,6 +9,7 @@
 //! attributes, macro bodies) is never entered, and every construct the rules do not cover is
 //! copied through untouched.
 
+mod attrs;
 mod forloop;
 mod funcdef;
 mod ifthen;
@@ -18,6 +19,7 @@ pub(crate) mod robustness;
 
 use crate::error::Position;
 use crate::labels::{Attached, Kind};
+use crate::pass_through::PassThrough;
 use quote::ToTokens;
 use std::collections::BTreeMap;
 use syn::visit_mut::{self, VisitMut};
@@ -71,6 +73,13 @@ pub(crate) struct Rewriter<'a> {
     pub(crate) mode: Mode<'a>,
     pub(crate) fns: Vec<FnCtx>,
     pub(crate) sites: Vec<Site>,
+    /// What was copied through uninstrumented (counted in rewrite mode only).
+    pub(crate) passed: PassThrough,
+    /// Names in scope whose type may not be known yet (see `prog_state`): not captured by
+    /// default.
+    pub(crate) untyped: Vec<String>,
+    /// Number of conditions instrumented so far (`if`, `while`), in either mode.
+    pub(crate) conditions: usize,
 }
 
 impl<'a> Rewriter<'a> {
@@ -81,6 +90,22 @@ impl<'a> Rewriter<'a> {
             mode,
             fns: Vec::new(),
             sites: Vec::new(),
+            passed: PassThrough::default(),
+            untyped: Vec::new(),
+            conditions: 0,
+        }
+    }
+
+    /// Drops the default captures whose root name may have no known type yet.
+    pub(crate) fn typed_only(&self, mut vars: Vec<Expr>) -> Vec<Expr> {
+        vars.retain(|v| prog_state::root(v).is_none_or(|r| !self.untyped.contains(&r)));
+        vars
+    }
+
+    /// Counts a construct copied through uninstrumented (once: in rewrite mode).
+    pub(crate) fn pass(&mut self, count: impl FnOnce(&mut PassThrough)) {
+        if matches!(self.mode, Mode::Rewrite(_)) {
+            count(&mut self.passed);
         }
     }
 
@@ -183,18 +208,24 @@ fn type_name(ty: &Type) -> String {
 impl VisitMut for Rewriter<'_> {
     fn visit_item_fn_mut(&mut self, i: &mut syn::ItemFn) {
         let name = i.sig.ident.to_string();
-        self.named(name, |s| s.function(&i.sig, &mut i.block));
+        if self.named(name, |s| s.function(&i.sig, &mut i.block)) {
+            i.attrs.push(funcdef::allow_constant_branch_lints());
+        }
     }
 
     fn visit_impl_item_fn_mut(&mut self, i: &mut syn::ImplItemFn) {
         let name = i.sig.ident.to_string();
-        self.named(name, |s| s.function(&i.sig, &mut i.block));
+        if self.named(name, |s| s.function(&i.sig, &mut i.block)) {
+            i.attrs.push(funcdef::allow_constant_branch_lints());
+        }
     }
 
     fn visit_trait_item_fn_mut(&mut self, i: &mut syn::TraitItemFn) {
         let name = i.sig.ident.to_string();
-        if let Some(block) = &mut i.default {
-            self.named(name, |s| s.function(&i.sig, block));
+        if let Some(block) = &mut i.default
+            && self.named(name, |s| s.function(&i.sig, block))
+        {
+            i.attrs.push(funcdef::allow_constant_branch_lints());
         }
     }
 
@@ -261,8 +292,20 @@ impl VisitMut for Rewriter<'_> {
                 self.rule_while(w);
             }
             Expr::ForLoop(f) => {
+                // Loop variables of a `for` over a name of unknown type have unknown types too.
+                let scope = self.untyped.len();
+                let over_untyped = prog_state::reads(&f.expr)
+                    .iter()
+                    .filter_map(prog_state::root)
+                    .any(|r| self.untyped.contains(&r));
+                if over_untyped {
+                    let bound = prog_state::bindings(&f.pat);
+                    self.untyped
+                        .extend(bound.iter().filter_map(prog_state::root));
+                }
                 visit_mut::visit_expr_for_loop_mut(self, f);
                 self.rule_for(f);
+                self.untyped.truncate(scope);
             }
             Expr::Return(r) => {
                 visit_mut::visit_expr_return_mut(self, r);
@@ -277,16 +320,38 @@ impl VisitMut for Rewriter<'_> {
             Expr::Closure(c) => self.closure(c),
             Expr::Async(a) => self.async_block(a),
             Expr::Repeat(r) => self.visit_expr_mut(&mut r.expr),
-            Expr::Const(_) => {}
+            Expr::Const(_) => self.pass(|p| p.const_contexts += 1),
+            Expr::Match(_) => {
+                self.pass(|p| p.matches += 1);
+                visit_mut::visit_expr_mut(self, e);
+            }
+            Expr::Loop(_) => {
+                self.pass(|p| p.loops += 1);
+                visit_mut::visit_expr_mut(self, e);
+            }
             _ => visit_mut::visit_expr_mut(self, e),
         }
     }
 
+    fn visit_macro_mut(&mut self, _: &mut syn::Macro) {
+        self.pass(|p| p.macros += 1);
+    }
+
     // Constant contexts and non-code: never instrumented.
-    fn visit_item_const_mut(&mut self, _: &mut syn::ItemConst) {}
-    fn visit_item_static_mut(&mut self, _: &mut syn::ItemStatic) {}
-    fn visit_impl_item_const_mut(&mut self, _: &mut syn::ImplItemConst) {}
-    fn visit_trait_item_const_mut(&mut self, _: &mut syn::TraitItemConst) {}
+    fn visit_item_const_mut(&mut self, _: &mut syn::ItemConst) {
+        self.pass(|p| p.const_contexts += 1);
+    }
+    fn visit_item_static_mut(&mut self, _: &mut syn::ItemStatic) {
+        self.pass(|p| p.const_contexts += 1);
+    }
+    fn visit_impl_item_const_mut(&mut self, _: &mut syn::ImplItemConst) {
+        self.pass(|p| p.const_contexts += 1);
+    }
+    fn visit_trait_item_const_mut(&mut self, i: &mut syn::TraitItemConst) {
+        if i.default.is_some() {
+            self.pass(|p| p.const_contexts += 1);
+        }
+    }
     fn visit_type_mut(&mut self, _: &mut Type) {}
     fn visit_pat_mut(&mut self, _: &mut syn::Pat) {}
     fn visit_attribute_mut(&mut self, _: &mut syn::Attribute) {}

@@ -9,6 +9,12 @@
 //! first appearance, without duplicates. Names bound inside the condition (closure parameters,
 //! blocks, `match` arms) are not in scope before it, so the walk does not enter closures,
 //! blocks, `match`, loops or macros; callees of function calls are not variables.
+//!
+//! Names whose type may still be unknown where the record is made are not captured by default:
+//! the parameters of closures that have no type annotation (`let f = |a, b| ..` gets their types
+//! from later calls), and the loop variables of a `for` over such a name. Capturing dispatches on
+//! the value's type, so a capture there would make the compiler pick a type for it. A label can
+//! still name them.
 
 use quote::ToTokens;
 use syn::{Expr, Member, Pat};
@@ -46,6 +52,28 @@ fn flatten_and<'e>(e: &'e Expr, out: &mut Vec<&'e Expr>) {
         Expr::Group(g) => flatten_and(&g.expr, out),
         other => out.push(other),
     }
+}
+
+/// The local name an expression to capture is rooted at (`a` for `a.b.c`).
+pub(crate) fn root(e: &Expr) -> Option<String> {
+    match e {
+        Expr::Path(p) => p.path.get_ident().map(|i| i.to_string()),
+        Expr::Field(f) => root(&f.base),
+        _ => None,
+    }
+}
+
+/// The names bound by the parameters of a closure that carry no type annotation.
+pub(crate) fn untyped_params(c: &syn::ExprClosure) -> Vec<String> {
+    let mut out = Vec::new();
+    for p in &c.inputs {
+        if !matches!(p, Pat::Type(_)) {
+            for e in bindings(p) {
+                out.extend(root(&e));
+            }
+        }
+    }
+    out
 }
 
 /// Appends `extra` to `vars`, skipping duplicates (by their tokens).

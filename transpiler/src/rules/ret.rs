@@ -5,7 +5,7 @@
 //! return e;   =>  return { let __pylic_v: T = e; ::pylic::ret!("id", __pylic_v) };
 //! tail        =>  let __pylic_v: T = tail;
 //!                 ::pylic::ret!("id", __pylic_v)
-//! e?          =>  __pylic_frame.passed(__pylic_frame.arm("id", e)?)
+//! e?          =>  match e { __pylic_t => __pylic_frame.passed(__pylic_frame.arm("id", __pylic_t)?) }
 //! ```
 //!
 //! `T` is the function's declared return type, so the value keeps its inference and coercions;
@@ -55,11 +55,12 @@ impl Rewriter<'_> {
                     Some(s) => s.clone(),
                     None => syn::parse_quote!(::pylic::site![]),
                 };
-                let call: Expr =
-                    syn::parse_quote!(::pylic::instrument::returned(#id, #site, #value));
                 match frame.clone().next() {
-                    Some(f) => syn::parse_quote!(#f.returning(#call)),
-                    None => call,
+                    // As for `?`: the value (which may `.await`) first, then the frame.
+                    Some(f) => syn::parse_quote!(match #value {
+                        __pylic_r => #f.returning(::pylic::instrument::returned(#id, #site, __pylic_r))
+                    }),
+                    None => syn::parse_quote!(::pylic::instrument::returned(#id, #site, #value)),
                 }
             }
             Returns::Skip => value,
@@ -101,6 +102,16 @@ impl Rewriter<'_> {
         let (id, _) = self.id_for(pos, Kind::Try, &[]);
         let frame = ident(FRAME_VAR);
         let inner = &t.expr;
-        Some(syn::parse_quote!(#frame.passed(#frame.arm(#id, #inner)?)))
+        // The operand is evaluated before the frame is borrowed: an `.await` in it must not
+        // hold a `&Frame` (not `Sync`), which would make an async fn's future lose `Send`. A
+        // `match` keeps the operand's temporaries alive as long as `e?` does.
+        let value = ident("__pylic_t");
+        let mut out: Expr = syn::parse_quote!(
+            match #inner { #value => #frame.passed(#frame.arm(#id, #value)?) }
+        );
+        if let Expr::Match(m) = &mut out {
+            m.attrs = std::mem::take(&mut t.attrs);
+        }
+        Some(out)
     }
 }

@@ -1,0 +1,406 @@
+//! A whole real crate, instrumented: parry2d (the geometry under rapier2d, about 80k lines)
+//! transpiled with [`Transpiler`] into a standalone copy that depends on the runtime by path,
+//! then built and tested with its own unit and integration tests, plus one test written here
+//! that traces a distance and a contact query and checks that records come from inside parry2d.
+//!
+//! ```sh
+//! cargo run --release -p pylic-transpiler --example parry2d
+//! cargo run --release -p pylic-transpiler --example parry2d -- --baseline   # also the original
+//! ```
+//!
+//! The copy goes to `$PYLIC_PARRY2D_DIR/crate` (default `/tmp/pylic-parry2d/crate`) and builds
+//! in `$PYLIC_PARRY2D_DIR/target`. Its sources come from the cargo registry (found through
+//! `cargo metadata`); it builds `--offline` with this workspace's `Cargo.lock` as its starting
+//! lock file, so nothing is downloaded. Test-harness edits are made to the copy's manifest, and
+//! to the original's in the baseline: the examples and the dev-dependencies only they use
+//! (kiss3d, ptree: a 3-D viewer and a tree printer) are removed, and so are the optional
+//! dependencies that the default features do not enable (encase, rkyv, serde, ...), with the
+//! features that name them: cargo resolves optional dependencies even when they are off, and
+//! several are not in the registry cache.
+//!
+//! Prints what was instrumented and what was copied through uninstrumented, the build and test
+//! times, and the test counts; exits with status 1 when the copy does not build, a test fails,
+//! or the trace test finds no records from inside parry2d.
+
+#[path = "support/registry.rs"]
+mod registry;
+
+use pylic_transpiler::Transpiler;
+use std::path::{Path, PathBuf};
+use std::process::{Command, ExitCode};
+use std::time::Instant;
+
+/// Dev-dependencies used only by parry2d's examples.
+const EXAMPLE_ONLY_DEV_DEPS: &[&str] = &["kiss3d", "ptree"];
+
+/// The test added to the instrumented copy: a trace of parry2d's own query functions.
+const TRACE_TEST: &str = r#"//! Added by pylic-transpiler's parry2d example: traces of parry2d queries, instrumented.
+
+use parry2d::math::{Pose, Vector};
+use parry2d::query;
+use parry2d::shape::{Ball, Cuboid};
+
+fn show(name: &str, tr: &pylic::Trace<f64>) {
+    println!("{name}: {} records", tr.len());
+    for n in tr.nodes().take(12) {
+        let rob = n.robustness().map(|r| format!(" robustness {r:+.4}")).unwrap_or_default();
+        let vars: Vec<String> = n.own_vars().iter().map(|(k, v)| format!("{k}={v}")).collect();
+        println!("  {:?} {}{rob} [{}]", n.kind(), n.id(), vars.join(", "));
+    }
+}
+
+#[test]
+fn distance_between_cuboids_records_inside_parry2d() {
+    let a = Cuboid::new(Vector::new(1.0, 1.0));
+    let b = Cuboid::new(Vector::new(0.5, 2.0));
+    let pa = Pose::identity();
+    let pb = Pose::new(Vector::new(3.0, 0.5), 0.4);
+    let (d, tr) = pylic::trace::<f64, _>(|| query::distance(&pa, &a, &pb, &b).unwrap().distance);
+    let (plain, untraced) = (query::distance(&pa, &a, &pb, &b).unwrap().distance, pylic::tracing());
+    assert!(!untraced);
+    assert_eq!(d, plain, "tracing must not change the result");
+    show("distance(cuboid, cuboid)", &tr);
+    assert!(d > 0.0);
+    assert!(tr.if_nodes().count() > 0, "no IfNode recorded");
+    assert!(tr.ids().iter().any(|id| id.starts_with("query::")), "{:?}", tr.ids());
+}
+
+#[test]
+fn contact_between_ball_and_cuboid_records_inside_parry2d() {
+    let ball = Ball::new(1.0);
+    let cuboid = Cuboid::new(Vector::new(1.0, 1.0));
+    let pb = Pose::translation(0.0, 1.5);
+    let pc = Pose::identity();
+    let (c, tr) = pylic::trace::<f64, _>(|| query::contact(&pb, &ball, &pc, &cuboid, 0.1).unwrap());
+    let c = c.expect("the shapes overlap");
+    show("contact(ball, cuboid)", &tr);
+    assert!(c.dist < 0.0, "penetration gives a negative distance");
+    assert!(!tr.is_empty());
+    let returns: Vec<_> = tr.nodes().filter(|n| n.kind() == pylic::NodeKind::Return).collect();
+    assert!(!returns.is_empty(), "no ReturnNode recorded");
+}
+"#;
+
+struct Options {
+    root: PathBuf,
+    baseline: bool,
+}
+
+fn main() -> ExitCode {
+    let root = std::env::var_os("PYLIC_PARRY2D_DIR")
+        .map(PathBuf::from)
+        .unwrap_or_else(|| PathBuf::from("/tmp/pylic-parry2d"));
+    let opts = Options {
+        root,
+        baseline: std::env::args().any(|a| a == "--baseline"),
+    };
+    match run(&opts) {
+        Ok(true) => ExitCode::SUCCESS,
+        Ok(false) => ExitCode::FAILURE,
+        Err(e) => {
+            eprintln!("parry2d: {e}");
+            ExitCode::FAILURE
+        }
+    }
+}
+
+fn run(opts: &Options) -> Result<bool, String> {
+    let (name, source) = registry::crate_dirs(&["parry2d"], false)?
+        .into_iter()
+        .next()
+        .ok_or("parry2d not found")?;
+    let workspace = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .parent()
+        .ok_or("no workspace")?
+        .to_path_buf();
+    let copy = opts.root.join("crate");
+    let target = opts.root.join("target");
+    println!("{name}: {}", source.display());
+
+    let start = Instant::now();
+    let report = Transpiler::new(&source, &copy)
+        .runtime_path(workspace.join("runtime"))
+        .standalone(true)
+        .run()
+        .map_err(|e| format!("transpiling failed:\n{e}"))?;
+    let secs = start.elapsed().as_secs_f64();
+    println!(
+        "transpiled {} files, {} lines in {secs:.1} s into {}",
+        report.rust_files,
+        report.lines,
+        copy.display()
+    );
+    print_sites(&report);
+    prepare(&copy, &workspace, true)?;
+
+    let mut ok = true;
+    if opts.baseline {
+        let original = opts.root.join("original");
+        copy_dir(&source, &original)?;
+        prepare(&original, &workspace, false)?;
+        println!("\n== the original parry2d, same harness");
+        ok &= cargo_test(&original, &opts.root.join("target-original"))?.0;
+    }
+    println!("\n== the instrumented copy");
+    let (passed, log) = cargo_test(&copy, &target)?;
+    ok &= passed;
+    let traced = log.contains("test distance_between_cuboids_records_inside_parry2d ... ok")
+        && log.contains("test contact_between_ball_and_cuboid_records_inside_parry2d ... ok");
+    if !traced {
+        println!("the trace test did not pass");
+    }
+    Ok(ok && traced)
+}
+
+fn print_sites(report: &pylic_transpiler::Report) {
+    let mut kinds = std::collections::BTreeMap::new();
+    for (_, s) in &report.sites {
+        *kinds.entry(s.kind.as_str()).or_insert(0usize) += 1;
+    }
+    println!("\ninstrumented ({} sites):", report.sites.len());
+    println!("| construct | count |\n|---|---:|");
+    for (k, n) in kinds {
+        println!("| {k} | {n} |");
+    }
+    println!("\ncopied through uninstrumented:");
+    println!("| construct | count |\n|---|---:|");
+    for (k, n) in report.passed_through.counts() {
+        println!("| {k} | {n} |");
+    }
+}
+
+/// The test-harness edits: drop the examples and their dev-dependencies, seed the lock file,
+/// and (for the instrumented copy) add the trace test.
+fn prepare(dir: &Path, workspace: &Path, instrumented: bool) -> Result<(), String> {
+    let manifest = dir.join("Cargo.toml");
+    let text = std::fs::read_to_string(&manifest).map_err(|e| e.to_string())?;
+    let mut doc: toml_edit::DocumentMut = text.parse().map_err(|e| format!("{e}"))?;
+    doc.remove("example");
+    if let Some(dev) = doc
+        .get_mut("dev-dependencies")
+        .and_then(|d| d.as_table_like_mut())
+    {
+        for dep in EXAMPLE_ONLY_DEV_DEPS {
+            dev.remove(dep);
+        }
+    }
+    drop_optional_deps_off_by_default(&mut doc);
+    if instrumented {
+        let mut t = toml_edit::Table::new();
+        t["name"] = toml_edit::value("pylic_trace");
+        t["path"] = toml_edit::value("tests/pylic_trace.rs");
+        let tests = doc
+            .entry("test")
+            .or_insert(toml_edit::Item::ArrayOfTables(Default::default()));
+        if let Some(arr) = tests.as_array_of_tables_mut()
+            && !arr
+                .iter()
+                .any(|t| t.get("name").and_then(|n| n.as_str()) == Some("pylic_trace"))
+        {
+            arr.push(t);
+        }
+        std::fs::write(dir.join("tests/pylic_trace.rs"), TRACE_TEST).map_err(|e| e.to_string())?;
+    } else if doc.get("workspace").is_none() {
+        doc["workspace"] = toml_edit::Item::Table(toml_edit::Table::new());
+    }
+    std::fs::write(&manifest, doc.to_string()).map_err(|e| e.to_string())?;
+    let lock = dir.join("Cargo.lock");
+    if !lock.exists() {
+        std::fs::copy(workspace.join("Cargo.lock"), &lock).map_err(|e| e.to_string())?;
+    }
+    Ok(())
+}
+
+/// Removes the optional dependencies that the default features do not enable, and every
+/// feature that names a removed dependency or a removed feature.
+fn drop_optional_deps_off_by_default(doc: &mut toml_edit::DocumentMut) {
+    use std::collections::BTreeSet;
+    let features: Vec<(String, Vec<String>)> = doc
+        .get("features")
+        .and_then(|f| f.as_table_like())
+        .map(|t| {
+            t.iter()
+                .map(|(k, v)| {
+                    let vals = v
+                        .as_array()
+                        .map(|a| {
+                            a.iter()
+                                .filter_map(|x| x.as_str().map(String::from))
+                                .collect()
+                        })
+                        .unwrap_or_default();
+                    (k.to_string(), vals)
+                })
+                .collect()
+        })
+        .unwrap_or_default();
+    let optional: BTreeSet<String> = doc
+        .get("dependencies")
+        .and_then(|d| d.as_table_like())
+        .map(|t| {
+            t.iter()
+                .filter(|(_, v)| v.get("optional").and_then(|o| o.as_bool()) == Some(true))
+                .map(|(k, _)| k.to_string())
+                .collect()
+        })
+        .unwrap_or_default();
+    // The optional dependencies enabled by the default features, transitively.
+    let mut enabled = BTreeSet::new();
+    let mut todo = vec!["default".to_string()];
+    let mut seen = BTreeSet::new();
+    while let Some(f) = todo.pop() {
+        if !seen.insert(f.clone()) {
+            continue;
+        }
+        if optional.contains(&f) {
+            enabled.insert(f.clone());
+        }
+        for v in features
+            .iter()
+            .filter(|(k, _)| *k == f)
+            .flat_map(|(_, v)| v)
+        {
+            if let Some(dep) = v.strip_prefix("dep:") {
+                enabled.insert(dep.to_string());
+            } else if let Some((dep, _)) = v.split_once('/') {
+                if !dep.ends_with('?') {
+                    enabled.insert(dep.to_string());
+                }
+            } else {
+                todo.push(v.clone());
+            }
+        }
+    }
+    let removed: BTreeSet<&String> = optional.difference(&enabled).collect();
+    if let Some(deps) = doc
+        .get_mut("dependencies")
+        .and_then(|d| d.as_table_like_mut())
+    {
+        for dep in &removed {
+            deps.remove(dep);
+        }
+    }
+    let mut dropped: BTreeSet<String> = BTreeSet::new();
+    loop {
+        let before = dropped.len();
+        for (k, vals) in &features {
+            let names_removed = vals.iter().any(|v| {
+                let name = v.trim_start_matches("dep:");
+                let name = name.split('/').next().unwrap_or(name).trim_end_matches('?');
+                removed.iter().any(|r| r.as_str() == name) || dropped.contains(name)
+            });
+            if names_removed || removed.iter().any(|r| r == &k) {
+                dropped.insert(k.clone());
+            }
+        }
+        if dropped.len() == before {
+            break;
+        }
+    }
+    if let Some(table) = doc.get_mut("features").and_then(|d| d.as_table_like_mut()) {
+        for f in &dropped {
+            table.remove(f);
+        }
+    }
+}
+
+/// `cargo test --tests --offline` in `dir`; whether it passed, and its output.
+fn cargo_test(dir: &Path, target: &Path) -> Result<(bool, String), String> {
+    let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".to_string());
+    let jobs = std::env::var("PYLIC_PARRY2D_JOBS").unwrap_or_else(|_| "2".to_string());
+    let build_start = Instant::now();
+    let build = Command::new(&cargo)
+        .args(["test", "--tests", "--offline", "--no-run", "-j", &jobs])
+        .current_dir(dir)
+        .env("CARGO_TARGET_DIR", target)
+        .env_remove("RUSTFLAGS")
+        .output()
+        .map_err(|e| format!("cannot run cargo: {e}"))?;
+    let build_secs = build_start.elapsed().as_secs_f64();
+    let stderr = String::from_utf8_lossy(&build.stderr).into_owned();
+    let warnings = stderr.matches("\nwarning: ").count() + stderr.starts_with("warning: ") as usize;
+    println!("build (cargo test --no-run): {build_secs:.0} s, {warnings} warnings");
+    let log = target.with_extension("build.log");
+    let _ = std::fs::write(&log, &stderr);
+    if !build.status.success() {
+        let errors: Vec<&str> = stderr
+            .lines()
+            .filter(|l| l.starts_with("error") || l.trim_start().starts_with("--> "))
+            .collect();
+        println!(
+            "BUILD FAILED; the errors and where (whole log: {}):",
+            log.display()
+        );
+        for l in errors.iter().take(60) {
+            println!("  {l}");
+        }
+        return Ok((false, stderr));
+    }
+    let test_start = Instant::now();
+    let test = Command::new(&cargo)
+        .args(["test", "--tests", "--offline", "-j", &jobs])
+        .arg("--")
+        .args(["--nocapture", "--test-threads=1"])
+        .current_dir(dir)
+        .env("CARGO_TARGET_DIR", target)
+        .env_remove("RUSTFLAGS")
+        .output()
+        .map_err(|e| format!("cannot run cargo: {e}"))?;
+    let test_secs = test_start.elapsed().as_secs_f64();
+    let stdout = String::from_utf8_lossy(&test.stdout).into_owned();
+    let (mut passed, mut failed, mut ignored) = (0, 0, 0);
+    for line in stdout.lines().filter(|l| l.starts_with("test result:")) {
+        let num = |word: &str| -> usize {
+            line.split(';')
+                .find(|p| p.contains(word))
+                .and_then(|p| p.split_whitespace().rev().nth(1)?.parse().ok())
+                .unwrap_or(0)
+        };
+        passed += num("passed");
+        failed += num("failed");
+        ignored += num("ignored");
+    }
+    println!(
+        "tests: {test_secs:.0} s, {passed} passed, {failed} failed, {ignored} ignored{}",
+        if test.status.success() {
+            ""
+        } else {
+            " (cargo test failed)"
+        }
+    );
+    for l in stdout
+        .lines()
+        .filter(|l| l.contains("FAILED") || l.contains("panicked"))
+    {
+        println!("  {l}");
+    }
+    let trace_part: String = stdout
+        .lines()
+        .skip_while(|l| !l.starts_with("distance(cuboid"))
+        .take_while(|l| !l.starts_with("test "))
+        .chain(
+            stdout
+                .lines()
+                .skip_while(|l| !l.starts_with("contact(ball"))
+                .take_while(|l| !l.starts_with("test ")),
+        )
+        .map(|l| format!("  {l}\n"))
+        .collect();
+    if !trace_part.is_empty() {
+        println!("trace excerpts:\n{trace_part}");
+    }
+    Ok((test.status.success(), stdout))
+}
+
+fn copy_dir(from: &Path, to: &Path) -> Result<(), String> {
+    for entry in walkdir::WalkDir::new(from).into_iter().flatten() {
+        let rel = entry.path().strip_prefix(from).map_err(|e| e.to_string())?;
+        let dest = to.join(rel);
+        if entry.file_type().is_dir() {
+            std::fs::create_dir_all(&dest).map_err(|e| e.to_string())?;
+        } else if entry.file_type().is_file() && !dest.exists() {
+            std::fs::copy(entry.path(), &dest).map_err(|e| e.to_string())?;
+        }
+    }
+    Ok(())
+}

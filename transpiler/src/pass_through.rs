@@ -1,0 +1,72 @@
+//! Counting what the transpiler copies through uninstrumented (invariant 3: such constructs are
+//! kept exactly as they are, never dropped), so that a run on a real crate says how much of it
+//! the records cover.
+
+use std::ops::AddAssign;
+
+/// Constructs copied through uninstrumented, per file ([`FileOutput`](crate::FileOutput)) and
+/// per crate ([`Report`](crate::Report)). Constructs nested inside a counted one (an `if` inside
+/// a macro invocation or a `const fn`) are not counted again.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
+pub struct PassThrough {
+    /// `const fn` bodies: the runtime cannot be called in const evaluation.
+    pub const_fns: usize,
+    /// Initialisers of `const` and `static` items, and `const { .. }` blocks.
+    pub const_contexts: usize,
+    /// Macro invocations in code, and `macro_rules!` definitions: their bodies are token streams
+    /// that are not parsed, so an `if` inside `assert!(..)` or `vec![..]` is not recorded.
+    pub macros: usize,
+    /// `match` expressions: arms and guards record nothing (their bodies are instrumented).
+    pub matches: usize,
+    /// `while let` loops: the condition records nothing (the body is instrumented).
+    pub while_lets: usize,
+    /// `loop` expressions: no condition to record (the body is instrumented).
+    pub loops: usize,
+    /// Tail expressions of closures and async blocks, not recorded as returns.
+    pub closure_tails: usize,
+    /// Ends of functions without a return type: falling off the end records nothing
+    /// (`return;` does).
+    pub unit_fn_ends: usize,
+    /// Functions returning `!` (their `return`s and tails are not recorded), and tails that
+    /// never give a value (`loop` without `break`, `return`, `break`, `panic!`, ...).
+    pub diverging: usize,
+}
+
+impl PassThrough {
+    /// Every counter with its name, in declaration order.
+    pub fn counts(&self) -> Vec<(&'static str, usize)> {
+        vec![
+            ("const fn bodies", self.const_fns),
+            (
+                "const/static initialisers and const blocks",
+                self.const_contexts,
+            ),
+            ("macro invocations and macro_rules! bodies", self.macros),
+            ("match expressions", self.matches),
+            ("while let conditions", self.while_lets),
+            ("loop expressions", self.loops),
+            ("closure and async block tails", self.closure_tails),
+            ("ends of unit functions", self.unit_fn_ends),
+            ("diverging functions and tails", self.diverging),
+        ]
+    }
+
+    /// The sum of all counters.
+    pub fn total(&self) -> usize {
+        self.counts().iter().map(|(_, n)| n).sum()
+    }
+}
+
+impl AddAssign for PassThrough {
+    fn add_assign(&mut self, o: PassThrough) {
+        self.const_fns += o.const_fns;
+        self.const_contexts += o.const_contexts;
+        self.macros += o.macros;
+        self.matches += o.matches;
+        self.while_lets += o.while_lets;
+        self.loops += o.loops;
+        self.closure_tails += o.closure_tails;
+        self.unit_fn_ends += o.unit_fn_ends;
+        self.diverging += o.diverging;
+    }
+}

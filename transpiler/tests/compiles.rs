@@ -1,0 +1,172 @@
+//! Invariant 3 on real builds: the regression cases of `tests/regressions/` (each found on a
+//! real crate or by fuzzing, each file says where) are put into small crates that are checked
+//! by cargo as they are and instrumented, under `#![deny(warnings)]`, in every configuration
+//! they have; and their instrumented text is kept as snapshots in `snapshots/`.
+//!
+//! Cargo runs `--offline` in a target directory of its own under this package's target
+//! temporary directory, starting from the workspace's `Cargo.lock`, so nothing is downloaded;
+//! the first run builds the runtime's dependencies in the dev profile (a few minutes on two
+//! cores), later runs only the scratch crates. The instrumented crate is built (not only
+//! checked) in its default configuration, because rustc's const-propagation lints run only
+//! when code is generated.
+
+use pylic_transpiler::{Transpiler, transpile_source};
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+/// The regression cases: (module name, source).
+const CASES: &[(&str, &str)] = &[
+    (
+        "cfg_attributes",
+        include_str!("regressions/cfg_attributes.rs"),
+    ),
+    (
+        "untyped_closure_params",
+        include_str!("regressions/untyped_closure_params.rs"),
+    ),
+    (
+        "diverging_tails",
+        include_str!("regressions/diverging_tails.rs"),
+    ),
+    (
+        "deny_unused_results",
+        include_str!("regressions/deny_unused_results.rs"),
+    ),
+    (
+        "constant_conditions",
+        include_str!("regressions/constant_conditions.rs"),
+    ),
+    ("async_try", include_str!("regressions/async_try.rs")),
+];
+
+/// A crate in edition 2015, where `::pylic::..` paths name the crate root, not the extern
+/// prelude.
+const EDITION_2015: &str = r#"
+pub fn parse_all(v: &[&str]) -> Result<f64, std::num::ParseFloatError> {
+    let mut total = 0.0;
+    for s in v {
+        let x: f64 = s.parse()?;
+        if x < 0.0 {
+            return Ok(0.0);
+        }
+        total += x;
+    }
+    Ok(total)
+}
+"#;
+
+fn workspace() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .parent()
+        .unwrap()
+        .to_path_buf()
+}
+
+fn scratch() -> PathBuf {
+    Path::new(env!("CARGO_TARGET_TMPDIR")).join("compiles")
+}
+
+/// Writes a crate with one module per case and returns its directory.
+fn write_crate(name: &str, edition: &str, modules: &[(&str, &str)]) -> PathBuf {
+    let dir = scratch().join(name);
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(dir.join("src")).unwrap();
+    let manifest = format!(
+        "[package]\nname = \"{name}\"\nversion = \"0.1.0\"\nedition = \"{edition}\"\npublish = false\n\n\
+         [features]\ndefault = [\"two\"]\ntwo = []\nthree = []\n\n[workspace]\n"
+    );
+    std::fs::write(dir.join("Cargo.toml"), manifest).unwrap();
+    let mut lib = String::from("#![deny(warnings)]\n");
+    for (module, source) in modules {
+        lib.push_str(&format!("pub mod {module};\n"));
+        std::fs::write(dir.join(format!("src/{module}.rs")), source).unwrap();
+    }
+    std::fs::write(dir.join("src/lib.rs"), lib).unwrap();
+    dir
+}
+
+/// `cargo check` of the crate at `dir` with the given feature arguments; panics with the
+/// compiler's output when it fails.
+fn check(dir: &Path, features: &[&str]) {
+    cargo(dir, "check", features)
+}
+
+/// `cargo build`: rustc's const-propagation lints (`unconditional_panic`, `arithmetic_overflow`)
+/// run only when code is generated, not under `cargo check`.
+fn build(dir: &Path, features: &[&str]) {
+    cargo(dir, "build", features)
+}
+
+fn cargo(dir: &Path, command: &str, features: &[&str]) {
+    let lock = dir.join("Cargo.lock");
+    if !lock.exists() {
+        std::fs::copy(workspace().join("Cargo.lock"), &lock).unwrap();
+    }
+    let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".to_string());
+    let out = Command::new(cargo)
+        .args([command, "--offline", "--quiet", "--lib"])
+        .args(features)
+        .current_dir(dir)
+        .env("CARGO_TARGET_DIR", scratch().join("target"))
+        .env_remove("RUSTFLAGS")
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "cargo {command} {features:?} failed in {}:\n{}",
+        dir.display(),
+        String::from_utf8_lossy(&out.stderr)
+    );
+}
+
+fn instrument(original: &Path) -> PathBuf {
+    let name = original.file_name().unwrap().to_string_lossy();
+    let out = scratch().join(format!("{name}-traced"));
+    let _ = std::fs::remove_dir_all(&out);
+    Transpiler::new(original, &out)
+        .runtime_path(workspace().join("runtime"))
+        .standalone(true)
+        .run()
+        .unwrap_or_else(|e| panic!("{name}: {e}"));
+    out
+}
+
+const CONFIGS: &[&[&str]] = &[&[], &["--no-default-features", "--features", "three"]];
+
+#[test]
+fn regression_cases_build_instrumented_in_every_configuration() {
+    let original = write_crate("regressions", "2024", CASES);
+    for config in CONFIGS {
+        check(&original, config);
+    }
+    let traced = instrument(&original);
+    build(&traced, CONFIGS[0]);
+    for config in &CONFIGS[1..] {
+        check(&traced, config);
+    }
+}
+
+#[test]
+fn an_edition_2015_crate_builds_instrumented() {
+    let original = write_crate("edition2015", "2015", &[("parse", EDITION_2015)]);
+    check(&original, &[]);
+    check(&instrument(&original), &[]);
+}
+
+#[test]
+fn regression_snapshots() {
+    for (name, source) in CASES {
+        let file = format!("regressions/{name}.rs");
+        let out = transpile_source(source, Path::new(&file), name)
+            .unwrap_or_else(|e| panic!("{name}: {e}"));
+        syn::parse_file(&out.text).unwrap();
+        insta::with_settings!({
+            snapshot_path => "../../snapshots",
+            prepend_module_to_snapshot => false,
+            omit_expression => true,
+            description => format!("transpiler/tests/{file}"),
+        }, {
+            insta::assert_snapshot!(format!("regression_{name}"), out.text);
+        });
+    }
+}
