@@ -1,0 +1,343 @@
+//! `marble-run-bench`: the planner on the seven marble-run tasks, one fixed budget each, and
+//! optionally the paper's baseline (plain CMA-ES on the whole theta, restarted until the budget
+//! runs out) with the same budget.
+//!
+//! ```text
+//! cargo run --release --bin marble-run-bench -- --budget 60 --seed 1 --baseline --out results/marble_run_bench.jsonl
+//! ```
+//!
+//! Writes one JSON line per task and method as soon as it is done (a killed run keeps what it
+//! finished; `--resume` skips what is already in the file), then prints a table: per task and
+//! method whether it was solved, the time to solve, simulator calls and the boxes hit; then per
+//! method the solved count and the median and maximum time and calls to solve. The machine's
+//! load average is recorded with every line: other work on the machine slows the runs down.
+
+use clap::Parser;
+use pylic::plan::{Observer, PlanStop, Update};
+use pylic::solve::Budget;
+use pylic_cases::marble_run::baseline::{BaselineSettings, plain_cmaes};
+use pylic_cases::marble_run::{DEFAULT_SLACK, MarbleRun, PlanSettings, RunEvent, plan};
+use pylic_cases::output::append_json_line;
+use pylic_cases::progress::PlanProgress;
+use serde::{Deserialize, Serialize};
+use std::path::PathBuf;
+use std::process::ExitCode;
+use std::time::Duration;
+
+/// Run the marble-run planner (and optionally plain CMA-ES) on the tasks and print a table.
+#[derive(Parser, Debug)]
+#[command(name = "marble-run-bench", version, about, long_about = None)]
+struct Cli {
+    /// Wall-time budget per task and method, in seconds.
+    #[arg(long, default_value_t = 60.0)]
+    budget: f64,
+    /// Tasks to run (comma-separated, 1 to 7; default: all).
+    #[arg(long, value_delimiter = ',')]
+    tasks: Vec<usize>,
+    /// Planner seed (and the baseline's).
+    #[arg(long, default_value_t = 0)]
+    seed: u64,
+    /// Worker threads (default: one per core).
+    #[arg(long)]
+    threads: Option<usize>,
+    /// JSON lines file, one line per task and method.
+    #[arg(long, default_value = "results/marble_run_bench.jsonl")]
+    out: PathBuf,
+    /// Skip the tasks and methods already in `--out` (and put them in the table).
+    #[arg(long)]
+    resume: bool,
+    /// Also run the baseline: plain CMA-ES on the whole theta with random restarts.
+    #[arg(long)]
+    baseline: bool,
+    /// GROW's deadline slack (see `marble-run --help`).
+    #[arg(long, default_value_t = DEFAULT_SLACK)]
+    slack: f64,
+    /// No deadlines: GROW's events are the paper's plain "hit box j".
+    #[arg(long)]
+    no_deadline: bool,
+    /// No progress bar.
+    #[arg(long, short)]
+    quiet: bool,
+}
+
+/// One task's outcome for one method: a line of the JSON lines file.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+struct Line {
+    /// `pylic` (the tree planner) or `cmaes` (plain CMA-ES on the whole theta).
+    method: String,
+    /// Task number.
+    task: usize,
+    /// Task name.
+    name: String,
+    /// Boxes in the task.
+    boxes: usize,
+    /// Whether every box was hit within the budget.
+    solved: bool,
+    /// Why the run stopped.
+    stop: String,
+    /// Seconds the run took (until solved, or the whole budget).
+    elapsed_s: f64,
+    /// Simulator calls (until solved, or in the whole run).
+    calls: u64,
+    /// Boxes hit by the best theta found.
+    best_hits: usize,
+    /// Search-tree nodes (pylic) or CMA-ES runs (cmaes).
+    nodes: usize,
+    /// GROW's deadline slack (pylic; `None`: no deadlines).
+    slack: Option<f64>,
+    /// Per-task budget, seconds.
+    budget_s: f64,
+    /// Seed.
+    seed: u64,
+    /// Worker threads.
+    threads: usize,
+    /// The 1-minute load average when the run started.
+    load: Option<f64>,
+}
+
+fn load_average() -> Option<f64> {
+    std::fs::read_to_string("/proc/loadavg")
+        .ok()?
+        .split_whitespace()
+        .next()?
+        .parse()
+        .ok()
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    match run(&cli) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("marble-run-bench: {e}");
+            ExitCode::from(1)
+        }
+    }
+}
+
+fn run(cli: &Cli) -> Result<(), String> {
+    if !(cli.budget.is_finite() && cli.budget > 0.0) {
+        return Err(format!("--budget must be positive, got {}", cli.budget));
+    }
+    if !(cli.slack.is_finite() && cli.slack > 0.0) {
+        return Err(format!("--slack must be positive, got {}", cli.slack));
+    }
+    let tasks: Vec<usize> = if cli.tasks.is_empty() {
+        (1..=marble_run::TASK_COUNT).collect()
+    } else {
+        cli.tasks.clone()
+    };
+    if let Some(bad) = tasks
+        .iter()
+        .find(|n| !(1..=marble_run::TASK_COUNT).contains(n))
+    {
+        return Err(format!(
+            "no task {bad}; tasks are 1 to {}",
+            marble_run::TASK_COUNT
+        ));
+    }
+    let slack = (!cli.no_deadline).then_some(cli.slack);
+    let methods: &[&str] = if cli.baseline {
+        &["pylic", "cmaes"]
+    } else {
+        &["pylic"]
+    };
+    let mut lines = read_previous(cli, &tasks, methods)?;
+    let mut builder = rayon::ThreadPoolBuilder::new();
+    if let Some(n) = cli.threads {
+        builder = builder.num_threads(n.max(1));
+    }
+    let pool = builder.build().map_err(|e| e.to_string())?;
+    let budget = Budget::time(Duration::from_secs_f64(cli.budget));
+    for &n in &tasks {
+        for &method in methods {
+            if lines.iter().any(|l| l.task == n && l.method == method) {
+                continue;
+            }
+            let load = load_average();
+            let line = match method {
+                "pylic" => pool.install(|| planner_line(cli, n, slack, budget, load))?,
+                _ => pool.install(|| baseline_line(cli, n, budget, load)),
+            };
+            append_json_line(&cli.out, &line)
+                .map_err(|e| format!("writing {}: {e}", cli.out.display()))?;
+            eprintln!(
+                "task {n} {method}: {} in {:.2} s, {} calls, {}/{} boxes (load {:.1})",
+                if line.solved { "solved" } else { "NOT solved" },
+                line.elapsed_s,
+                line.calls,
+                line.best_hits,
+                line.boxes,
+                load.unwrap_or(f64::NAN)
+            );
+            lines.push(line);
+        }
+    }
+    lines.sort_by_key(|l| l.task);
+    print_table(&lines, methods, cli.budget);
+    Ok(())
+}
+
+/// With `--resume`, the lines of `--out` for these tasks and methods.
+fn read_previous(cli: &Cli, tasks: &[usize], methods: &[&str]) -> Result<Vec<Line>, String> {
+    let mut lines: Vec<Line> = Vec::new();
+    if !(cli.resume && cli.out.exists()) {
+        return Ok(lines);
+    }
+    let text = std::fs::read_to_string(&cli.out)
+        .map_err(|e| format!("reading {}: {e}", cli.out.display()))?;
+    for l in text.lines().filter(|l| !l.trim().is_empty()) {
+        let line: Line = serde_json::from_str(l)
+            .map_err(|e| format!("{}: bad line {l:?}: {e}", cli.out.display()))?;
+        let wanted = tasks.contains(&line.task) && methods.contains(&line.method.as_str());
+        let seen = lines
+            .iter()
+            .any(|x| x.task == line.task && x.method == line.method);
+        if wanted && !seen {
+            lines.push(line);
+        }
+    }
+    Ok(lines)
+}
+
+/// The tree planner on task `n`.
+fn planner_line(
+    cli: &Cli,
+    n: usize,
+    slack: Option<f64>,
+    budget: Budget,
+    load: Option<f64>,
+) -> Result<Line, String> {
+    let domain = MarbleRun::new(n).with_slack(slack);
+    let settings = PlanSettings {
+        seed: cli.seed,
+        budget,
+        ..PlanSettings::default()
+    };
+    let mut bar = PlanProgress::new(cli.budget, cli.quiet);
+    let result = plan(&domain, &settings, |u: &Update<'_, RunEvent>| {
+        bar.observe(u)
+    })
+    .map_err(|e| e.to_string())?;
+    bar.finish();
+    let boxes = domain.task().boxes.len();
+    Ok(Line {
+        method: "pylic".into(),
+        task: n,
+        name: domain.task().name.clone(),
+        boxes,
+        solved: result.solved(),
+        stop: match &result.stop {
+            PlanStop::Budget(e) => format!("budget ({e:?})"),
+            other => format!("{other:?}"),
+        },
+        elapsed_s: result.elapsed_s,
+        calls: result.calls,
+        best_hits: domain.hit_count(result.theta()),
+        nodes: result.tree.len(),
+        slack,
+        budget_s: cli.budget,
+        seed: cli.seed,
+        threads: result.threads,
+        load,
+    })
+}
+
+/// Plain CMA-ES on the whole theta of task `n`.
+fn baseline_line(cli: &Cli, n: usize, budget: Budget, load: Option<f64>) -> Line {
+    let task = marble_run::task(n);
+    let settings = BaselineSettings {
+        seed: cli.seed,
+        ..BaselineSettings::default()
+    };
+    let r = plain_cmaes(&task, budget, &settings);
+    Line {
+        method: "cmaes".into(),
+        task: n,
+        name: task.name.clone(),
+        boxes: task.boxes.len(),
+        solved: r.solved,
+        stop: if r.solved { "Solved" } else { "budget" }.into(),
+        elapsed_s: r.elapsed_s,
+        calls: r.calls,
+        best_hits: r.best_hits,
+        nodes: r.runs as usize,
+        slack: None,
+        budget_s: cli.budget,
+        seed: cli.seed,
+        threads: rayon::current_num_threads(),
+        load,
+    }
+}
+
+/// The median of sorted `v` (the mean of the middle two for an even count; NaN when empty).
+fn median(v: &[f64]) -> f64 {
+    match v.len() {
+        0 => f64::NAN,
+        n if n % 2 == 1 => v[n / 2],
+        n => 0.5 * (v[n / 2 - 1] + v[n / 2]),
+    }
+}
+
+fn print_table(lines: &[Line], methods: &[&str], budget: f64) {
+    let mut header = String::from("| task | name | boxes |");
+    let mut rule = String::from("|-----:|:-----|------:|");
+    for m in methods {
+        header.push_str(&format!(
+            " {m}: solved | time to solve (s) | simulator calls | boxes hit |"
+        ));
+        rule.push_str(":------:|------------------:|----------------:|----------:|");
+    }
+    println!("{header}\n{rule}");
+    let mut tasks: Vec<usize> = lines.iter().map(|l| l.task).collect();
+    tasks.dedup();
+    for n in tasks {
+        let Some(first) = lines.iter().find(|l| l.task == n) else {
+            continue;
+        };
+        let mut row = format!("| {n} | {} | {} |", first.name, first.boxes);
+        for m in methods {
+            match lines.iter().find(|l| l.task == n && l.method == *m) {
+                Some(l) => row.push_str(&format!(
+                    " {} | {} | {} | {}/{} |",
+                    if l.solved { "yes" } else { "no" },
+                    if l.solved {
+                        format!("{:.2}", l.elapsed_s)
+                    } else {
+                        format!("> {budget:.0}")
+                    },
+                    l.calls,
+                    l.best_hits,
+                    l.boxes
+                )),
+                None => row.push_str(" - | - | - | - |"),
+            }
+        }
+        println!("{row}");
+    }
+    println!();
+    for m in methods {
+        let of: Vec<&Line> = lines.iter().filter(|l| l.method == *m).collect();
+        let mut times: Vec<f64> = of
+            .iter()
+            .filter(|l| l.solved)
+            .map(|l| l.elapsed_s)
+            .collect();
+        times.sort_by(f64::total_cmp);
+        let mut calls: Vec<f64> = of
+            .iter()
+            .filter(|l| l.solved)
+            .map(|l| l.calls as f64)
+            .collect();
+        calls.sort_by(f64::total_cmp);
+        println!(
+            "{m}: solved {}/{} within {budget:.0} s each; to solve: time median {:.2} s, max {:.2} s; simulator calls median {:.0}, max {:.0}",
+            times.len(),
+            of.len(),
+            median(&times),
+            times.last().copied().unwrap_or(f64::NAN),
+            median(&calls),
+            calls.last().copied().unwrap_or(f64::NAN),
+        );
+    }
+}
