@@ -10,6 +10,8 @@ use proptest::prelude::*;
 use pylic::{NodeKind, trace};
 use std::panic::{AssertUnwindSafe, catch_unwind};
 
+// The samples are written to exercise the transpiler, not to please clippy.
+#[allow(clippy::all)]
 mod original {
     pub mod guards {
         include!("samples/guards.rs");
@@ -25,6 +27,7 @@ mod original {
     }
 }
 
+#[allow(clippy::all)]
 mod instrumented {
     pub mod guards {
         include!(concat!(env!("OUT_DIR"), "/samples/guards.rs"));
