@@ -399,9 +399,26 @@ fn budget_exhaustion_returns_the_best_partial_result() {
     );
 }
 
-/// The ball task with a simulator that panics when the ball goes far right early and returns
-/// NaN when it is pushed hard at step 30: the planner still finds the switch-then-goal plan. With
-/// `grow_panics`, GROW panics too.
+/// A hand-instrumented simulator stage that never ends (its `while` condition is recorded on
+/// every test): only the tracer's step limit stops it.
+fn spin(x: f64) -> f64 {
+    let mut k = 0.0;
+    while {
+        if ::pylic::tracing() {
+            ::pylic::site![x].record_if("spin", ::pylic::gt!(x, -1.0))
+        } else {
+            x > -1.0
+        }
+    } {
+        k += 1.0;
+    }
+    k
+}
+
+/// The ball task with a simulator that panics when the ball goes far right early, returns NaN
+/// when it is pushed hard at step 30, and loops forever when pushed hard at step 35 (stopped by
+/// the step limit): the planner still finds the switch-then-goal plan. With `grow_panics`, GROW
+/// panics too.
 struct Fragile {
     grow_panics: bool,
 }
@@ -434,6 +451,10 @@ impl Domain for Fragile {
         }
         if theta[30] > 0.9 {
             return f64::NAN;
+        }
+        if theta[35] > 0.9 {
+            let mut tracer = pylic::Tracer::<f64>::new().with_limit(1_000);
+            return tracer.run(|| spin(theta[35]));
         }
         BallTask.robustness(event, theta)
     }
@@ -469,6 +490,7 @@ fn failing_evaluations_are_counted_and_the_planner_still_returns() {
         .unwrap();
     assert!(result.failures.panics > 0, "{:?}", result.failures);
     assert!(result.failures.nan > 0, "{:?}", result.failures);
+    assert!(result.failures.step_limit > 0, "{:?}", result.failures);
     assert!(result.solved(), "{:?}", result.stop);
     let json = result.to_json().unwrap();
     assert_eq!(PlanResult::<BallEvent>::from_json(&json).unwrap(), result);

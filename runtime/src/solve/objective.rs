@@ -67,6 +67,9 @@ impl<D: Differentiable + ?Sized> Objective for AsObjective<'_, D> {
 pub enum Failure {
     /// The simulator or the predicate panicked.
     Panic,
+    /// The run was stopped by the tracer's step limit (a simulator looping past
+    /// `Tracer::with_limit` records; see [`crate::trace::LimitExceeded`]).
+    StepLimit,
     /// The robustness was NaN.
     Nan,
     /// The robustness was `+inf`.
@@ -95,6 +98,9 @@ impl Failure {
 pub struct FailureCounts {
     /// Evaluations that panicked.
     pub panics: u64,
+    /// Evaluations stopped by the tracer's step limit.
+    #[serde(default)]
+    pub step_limit: u64,
     /// Evaluations that returned NaN.
     pub nan: u64,
     /// Evaluations that returned `+inf`.
@@ -109,13 +115,14 @@ pub struct FailureCounts {
 impl FailureCounts {
     /// Failed evaluations of all reasons (not counting non-finite gradient components).
     pub fn total(&self) -> u64 {
-        self.panics + self.nan + self.pos_inf + self.neg_inf
+        self.panics + self.step_limit + self.nan + self.pos_inf + self.neg_inf
     }
 
     /// Counts one failure.
     pub fn add(&mut self, f: Failure) {
         match f {
             Failure::Panic => self.panics += 1,
+            Failure::StepLimit => self.step_limit += 1,
             Failure::Nan => self.nan += 1,
             Failure::PosInf => self.pos_inf += 1,
             Failure::NegInf => self.neg_inf += 1,
@@ -125,6 +132,7 @@ impl FailureCounts {
     /// Adds another set of counts to this one.
     pub fn merge(&mut self, o: &FailureCounts) {
         self.panics += o.panics;
+        self.step_limit += o.step_limit;
         self.nan += o.nan;
         self.pos_inf += o.pos_inf;
         self.neg_inf += o.neg_inf;
@@ -136,6 +144,7 @@ impl FailureCounts {
 #[derive(Debug, Default)]
 pub(crate) struct SharedCounts {
     panics: AtomicU64,
+    step_limit: AtomicU64,
     nan: AtomicU64,
     pos_inf: AtomicU64,
     neg_inf: AtomicU64,
@@ -145,6 +154,7 @@ impl SharedCounts {
     pub(crate) fn add(&self, f: Failure) {
         let c = match f {
             Failure::Panic => &self.panics,
+            Failure::StepLimit => &self.step_limit,
             Failure::Nan => &self.nan,
             Failure::PosInf => &self.pos_inf,
             Failure::NegInf => &self.neg_inf,
@@ -155,6 +165,7 @@ impl SharedCounts {
     pub(crate) fn snapshot(&self) -> FailureCounts {
         FailureCounts {
             panics: self.panics.load(Ordering::Relaxed),
+            step_limit: self.step_limit.load(Ordering::Relaxed),
             nan: self.nan.load(Ordering::Relaxed),
             pos_inf: self.pos_inf.load(Ordering::Relaxed),
             neg_inf: self.neg_inf.load(Ordering::Relaxed),
@@ -163,11 +174,19 @@ impl SharedCounts {
     }
 }
 
-/// Runs `f`, turning a panic into [`Failure::Panic`].
+/// Runs `f`, turning a panic into [`Failure::Panic`], or [`Failure::StepLimit`] when the payload
+/// is the tracer's [`LimitExceeded`](crate::trace::LimitExceeded).
 ///
-/// The process's panic hook still runs (by default it prints the panic message to stderr).
+/// The process's panic hook still runs for ordinary panics (by default it prints the message to
+/// stderr); the step limit unwinds without it.
 pub(crate) fn guarded<R>(f: impl FnOnce() -> R) -> Result<R, Failure> {
-    catch_unwind(AssertUnwindSafe(f)).map_err(|_| Failure::Panic)
+    catch_unwind(AssertUnwindSafe(f)).map_err(|payload| {
+        if crate::trace::LimitExceeded::from_panic(&*payload).is_some() {
+            Failure::StepLimit
+        } else {
+            Failure::Panic
+        }
+    })
 }
 
 /// Evaluates `objective` at `theta`: a finite robustness, or the reason it failed.
@@ -193,6 +212,15 @@ mod tests {
         );
         let panicking = |_: &[f64]| -> f64 { panic!("simulator exploded") };
         assert_eq!(evaluate(&panicking, &[0.0]), Err(Failure::Panic));
+        let endless = |_: &[f64]| -> f64 {
+            let mut tracer = crate::Tracer::<f64>::new().with_limit(10);
+            tracer.run(|| {
+                loop {
+                    crate::site![].record_if("spin", crate::Cond::from_bool(true));
+                }
+            })
+        };
+        assert_eq!(evaluate(&endless, &[0.0]), Err(Failure::StepLimit));
         let mut c = FailureCounts::default();
         c.add(Failure::Nan);
         c.add(Failure::Panic);
