@@ -183,9 +183,13 @@ impl Transpiler {
                 report.rust_files += 1;
                 report.lines += source.lines().count();
                 let extern_runtime = roots_2015.contains(&rel);
+                // The header names the source relative to the copy, so that the copy is the
+                // same wherever the workspace is checked out.
+                let origin = manifest::relative(&output, &input.join(&rel));
                 match crate::file::transpile_file(
                     &source,
                     &shown,
+                    &origin,
                     &module_path(&rel),
                     extern_runtime,
                 ) {

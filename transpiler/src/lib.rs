@@ -30,6 +30,7 @@ mod file;
 mod labels;
 mod manifest;
 mod pass_through;
+mod printing;
 mod rules;
 
 pub use crate_copy::{Report, Runtime, Transpiler};

@@ -30,6 +30,9 @@ pub struct PassThrough {
     /// Functions returning `!` (their `return`s and tails are not recorded), and tails that
     /// never give a value (`loop` without `break`, `return`, `break`, `panic!`, ...).
     pub diverging: usize,
+    /// Conditions whose instrumented form would not parse (syntax syn accepts and rustc
+    /// rejects, found by fuzzing): copied as they are.
+    pub unparsable_conditions: usize,
 }
 
 impl PassThrough {
@@ -48,6 +51,10 @@ impl PassThrough {
             ("closure and async block tails", self.closure_tails),
             ("ends of unit functions", self.unit_fn_ends),
             ("diverging functions and tails", self.diverging),
+            (
+                "conditions that would not parse instrumented",
+                self.unparsable_conditions,
+            ),
         ]
     }
 
@@ -68,5 +75,6 @@ impl AddAssign for PassThrough {
         self.closure_tails += o.closure_tails;
         self.unit_fn_ends += o.unit_fn_ends;
         self.diverging += o.diverging;
+        self.unparsable_conditions += o.unparsable_conditions;
     }
 }

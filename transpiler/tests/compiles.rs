@@ -37,6 +37,10 @@ const CASES: &[(&str, &str)] = &[
         include_str!("regressions/constant_conditions.rs"),
     ),
     ("async_try", include_str!("regressions/async_try.rs")),
+    (
+        "closure_block_chains",
+        include_str!("regressions/closure_block_chains.rs"),
+    ),
 ];
 
 /// A crate in edition 2015, where `::pylic::..` paths name the crate root, not the extern

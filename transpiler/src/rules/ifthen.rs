@@ -33,14 +33,25 @@ pub(crate) const COND_VAR: &str = "__pylic_c";
 pub(crate) const SITE_VAR: &str = "__pylic_site";
 
 impl Rewriter<'_> {
-    fn traced_condition(&mut self, id: &LitStr, vars: &[Expr], cond: &Expr) -> Expr {
-        self.conditions += 1;
+    /// The instrumented condition; `None` when its text would not parse back (syntax that syn
+    /// accepts and rustc rejects), in which case the condition is copied through as it is.
+    fn traced_condition(&mut self, id: &LitStr, vars: &[Expr], cond: &Expr) -> Option<Expr> {
         let traced = robustness::cond(cond);
-        syn::parse_quote! {
+        let tokens = quote::quote! {
             if ::pylic::tracing() {
                 ::pylic::site![#(#vars),*].record_if(#id, #traced)
             } else {
                 #cond
+            }
+        };
+        match syn::parse2(tokens) {
+            Ok(e) => {
+                self.conditions += 1;
+                Some(e)
+            }
+            Err(_) => {
+                self.pass(|p| p.unparsable_conditions += 1);
+                None
             }
         }
     }
@@ -51,8 +62,10 @@ impl Rewriter<'_> {
         let mut out = self.rule_if_inner(i, pos);
         // A `#[cfg]` on the `if` must remove the recording of its condition too (a block
         // with attributes is not spliced into the enclosing one).
-        if let Expr::Block(b) = &mut out {
-            b.attrs = attrs;
+        match &mut out {
+            Expr::Block(b) => b.attrs = attrs,
+            Expr::If(i) => i.attrs = attrs,
+            _ => {}
         }
         out
     }
@@ -63,7 +76,9 @@ impl Rewriter<'_> {
         }
         let vars = self.typed_only(prog_state::reads(&i.cond));
         let (id, vars) = self.id_for(pos, Kind::If, &vars);
-        let cond = self.traced_condition(&id, &vars, &i.cond);
+        let Some(cond) = self.traced_condition(&id, &vars, &i.cond) else {
+            return Expr::If(i);
+        };
         let var = Ident::new(COND_VAR, proc_macro2::Span::call_site());
         *i.cond = syn::parse_quote!(#var);
         syn::parse_quote!({
@@ -80,7 +95,9 @@ impl Rewriter<'_> {
         let pos = Position::of(w.while_token.span);
         let vars = self.typed_only(prog_state::reads(&w.cond));
         let (id, vars) = self.id_for(pos, Kind::While, &vars);
-        *w.cond = self.traced_condition(&id, &vars, &w.cond);
+        if let Some(cond) = self.traced_condition(&id, &vars, &w.cond) {
+            *w.cond = cond;
+        }
     }
 
     fn rule_if_let(&mut self, mut i: ExprIf, pos: Position) -> Expr {

@@ -24,6 +24,18 @@ fn ident(name: &str) -> Ident {
     Ident::new(name, proc_macro2::Span::call_site())
 }
 
+/// `match scrutinee { arm }`, built as a tree rather than parsed from tokens: a scrutinee such
+/// as a struct literal (`S { a: 1 }?`) needs parentheses there, which the printer adds.
+fn match_on(attrs: Vec<syn::Attribute>, scrutinee: Expr, arm: syn::Arm) -> Expr {
+    Expr::Match(syn::ExprMatch {
+        attrs,
+        match_token: Default::default(),
+        expr: Box::new(scrutinee),
+        brace_token: Default::default(),
+        arms: vec![arm],
+    })
+}
+
 impl Rewriter<'_> {
     /// Statements that evaluate `value`, record it as returned from the current function and
     /// end with the value as their tail expression.
@@ -57,9 +69,13 @@ impl Rewriter<'_> {
                 };
                 match frame.clone().next() {
                     // As for `?`: the value (which may `.await`) first, then the frame.
-                    Some(f) => syn::parse_quote!(match #value {
-                        __pylic_r => #f.returning(::pylic::instrument::returned(#id, #site, __pylic_r))
-                    }),
+                    Some(f) => match_on(
+                        Vec::new(),
+                        value,
+                        syn::parse_quote!(
+                            __pylic_r => #f.returning(::pylic::instrument::returned(#id, #site, __pylic_r))
+                        ),
+                    ),
                     None => syn::parse_quote!(::pylic::instrument::returned(#id, #site, #value)),
                 }
             }
@@ -101,17 +117,12 @@ impl Rewriter<'_> {
         let pos = Position::of(t.question_token.span);
         let (id, _) = self.id_for(pos, Kind::Try, &[]);
         let frame = ident(FRAME_VAR);
-        let inner = &t.expr;
         // The operand is evaluated before the frame is borrowed: an `.await` in it must not
         // hold a `&Frame` (not `Sync`), which would make an async fn's future lose `Send`. A
         // `match` keeps the operand's temporaries alive as long as `e?` does.
         let value = ident("__pylic_t");
-        let mut out: Expr = syn::parse_quote!(
-            match #inner { #value => #frame.passed(#frame.arm(#id, #value)?) }
-        );
-        if let Expr::Match(m) = &mut out {
-            m.attrs = std::mem::take(&mut t.attrs);
-        }
-        Some(out)
+        let arm: syn::Arm = syn::parse_quote!(#value => #frame.passed(#frame.arm(#id, #value)?));
+        let inner = std::mem::replace(&mut *t.expr, Expr::PLACEHOLDER);
+        Some(match_on(std::mem::take(&mut t.attrs), inner, arm))
     }
 }

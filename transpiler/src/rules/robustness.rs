@@ -9,6 +9,7 @@
 
 use proc_macro2::TokenStream;
 use quote::quote;
+use syn::visit::{self, Visit};
 use syn::{BinOp, Expr, UnOp};
 
 /// The `Cond`-typed expression for a boolean condition.
@@ -51,15 +52,35 @@ pub(crate) fn cond(e: &Expr) -> TokenStream {
 }
 
 /// True when a condition contains `let` (an `if let` or a let-chain), whose bindings scope over
-/// the rest of the chain and the branch, so it cannot be re-evaluated as a `Cond`.
+/// the rest of the chain and the branch, so it cannot be re-evaluated as a `Cond`. Found at any
+/// depth outside complete sub-expressions (blocks, closures, nested `if`s, loops, `match`):
+/// syn also accepts a `let` where rustc does not (`let Some(w) = 0..n && ..` parses as a range
+/// with a `let` inside), and such a condition cannot be moved into an expression either.
 pub(crate) fn has_let(e: &Expr) -> bool {
-    match e {
-        Expr::Let(_) => true,
-        Expr::Paren(p) => has_let(&p.expr),
-        Expr::Group(g) => has_let(&g.expr),
-        Expr::Binary(b) if matches!(b.op, BinOp::And(_) | BinOp::Or(_)) => {
-            has_let(&b.left) || has_let(&b.right)
+    struct Finder(bool);
+    impl<'ast> Visit<'ast> for Finder {
+        fn visit_expr(&mut self, e: &'ast Expr) {
+            match e {
+                Expr::Let(_) => self.0 = true,
+                Expr::Block(_)
+                | Expr::Closure(_)
+                | Expr::Async(_)
+                | Expr::Const(_)
+                | Expr::Unsafe(_)
+                | Expr::If(_)
+                | Expr::While(_)
+                | Expr::Loop(_)
+                | Expr::ForLoop(_)
+                | Expr::Match(_)
+                | Expr::TryBlock(_)
+                | Expr::Macro(_) => {}
+                _ if !self.0 => visit::visit_expr(self, e),
+                _ => {}
+            }
         }
-        _ => false,
+        fn visit_item(&mut self, _: &'ast syn::Item) {}
     }
+    let mut f = Finder(false);
+    f.visit_expr(e);
+    f.0
 }

@@ -1,26 +1,31 @@
-//! A whole real crate, instrumented: parry2d (the geometry under rapier2d, about 80k lines)
-//! transpiled with [`Transpiler`] into a standalone copy that depends on the runtime by path,
-//! then built and tested with its own unit and integration tests, plus one test written here
-//! that traces a distance and a contact query and checks that records come from inside parry2d.
+//! Whole real crates, instrumented: a crate from this workspace's dependency graph (parry2d,
+//! the geometry under rapier2d, about 80k lines, by default) transpiled with [`Transpiler`]
+//! into a standalone copy that depends on the runtime by path, then built and tested with its
+//! own unit and integration tests. For parry2d one test is added, which traces a distance and a
+//! contact query and checks that records come from inside parry2d.
 //!
 //! ```sh
-//! cargo run --release -p pylic-transpiler --example parry2d
-//! cargo run --release -p pylic-transpiler --example parry2d -- --baseline   # also the original
+//! cargo run --release -p pylic-transpiler --example whole_crate                 # parry2d, tests
+//! cargo run --release -p pylic-transpiler --example whole_crate -- --baseline   # also the original
+//! cargo run --release -p pylic-transpiler --example whole_crate -- glam --build-only
 //! ```
 //!
-//! The copy goes to `$PYLIC_PARRY2D_DIR/crate` (default `/tmp/pylic-parry2d/crate`) and builds
-//! in `$PYLIC_PARRY2D_DIR/target`. Its sources come from the cargo registry (found through
+//! The copy goes to `$PYLIC_WHOLE_CRATE_DIR/<crate>/crate` (default `/tmp/pylic-whole-crate`)
+//! and builds in `.../<crate>/target` (or `$PYLIC_WHOLE_CRATE_TARGET`, to share one between
+//! crates). Its sources come from the cargo registry (found through
 //! `cargo metadata`); it builds `--offline` with this workspace's `Cargo.lock` as its starting
 //! lock file, so nothing is downloaded. Test-harness edits are made to the copy's manifest, and
 //! to the original's in the baseline: the examples and the dev-dependencies only they use
-//! (kiss3d, ptree: a 3-D viewer and a tree printer) are removed, and so are the optional
-//! dependencies that the default features do not enable (encase, rkyv, serde, ...), with the
-//! features that name them: cargo resolves optional dependencies even when they are off, and
-//! several are not in the registry cache.
+//! (parry2d's kiss3d and ptree: a 3-D viewer and a tree printer) are removed, and so are the
+//! optional dependencies that the default features do not enable (encase, rkyv, serde, ...),
+//! and the features the default ones do not reach are emptied: cargo resolves optional
+//! dependencies even when they are off, and several are not in the registry cache. With `--build-only` the library is built
+//! (`cargo build --lib`, which also runs the lints that `cargo check` skips) and not tested,
+//! for crates whose dev-dependencies are not in the cache.
 //!
 //! Prints what was instrumented and what was copied through uninstrumented, the build and test
 //! times, and the test counts; exits with status 1 when the copy does not build, a test fails,
-//! or the trace test finds no records from inside parry2d.
+//! or (parry2d) the trace test finds no records from inside the crate.
 
 #[path = "support/registry.rs"]
 mod registry;
@@ -30,7 +35,7 @@ use std::path::{Path, PathBuf};
 use std::process::{Command, ExitCode};
 use std::time::Instant;
 
-/// Dev-dependencies used only by parry2d's examples.
+/// Dev-dependencies used only by examples (parry2d's).
 const EXAMPLE_ONLY_DEV_DEPS: &[&str] = &["kiss3d", "ptree"];
 
 /// The test added to the instrumented copy: a trace of parry2d's own query functions.
@@ -82,39 +87,54 @@ fn contact_between_ball_and_cuboid_records_inside_parry2d() {
 "#;
 
 struct Options {
+    krate: String,
     root: PathBuf,
     baseline: bool,
+    build_only: bool,
 }
 
 fn main() -> ExitCode {
-    let root = std::env::var_os("PYLIC_PARRY2D_DIR")
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    let krate = args
+        .iter()
+        .find(|a| !a.starts_with("--"))
+        .cloned()
+        .unwrap_or_else(|| "parry2d".to_string());
+    let root = std::env::var_os("PYLIC_WHOLE_CRATE_DIR")
         .map(PathBuf::from)
-        .unwrap_or_else(|| PathBuf::from("/tmp/pylic-parry2d"));
+        .unwrap_or_else(|| PathBuf::from("/tmp/pylic-whole-crate"))
+        .join(&krate);
     let opts = Options {
+        krate,
         root,
-        baseline: std::env::args().any(|a| a == "--baseline"),
+        baseline: args.iter().any(|a| a == "--baseline"),
+        build_only: args.iter().any(|a| a == "--build-only"),
     };
     match run(&opts) {
         Ok(true) => ExitCode::SUCCESS,
         Ok(false) => ExitCode::FAILURE,
         Err(e) => {
-            eprintln!("parry2d: {e}");
+            eprintln!("{}: {e}", opts.krate);
             ExitCode::FAILURE
         }
     }
 }
 
 fn run(opts: &Options) -> Result<bool, String> {
-    let (name, source) = registry::crate_dirs(&["parry2d"], false)?
+    let (name, source) = registry::crate_dirs(&[opts.krate.as_str()], false)?
         .into_iter()
         .next()
-        .ok_or("parry2d not found")?;
+        .ok_or("crate not found")?;
+    let traced_test = opts.krate == "parry2d" && !opts.build_only;
     let workspace = Path::new(env!("CARGO_MANIFEST_DIR"))
         .parent()
         .ok_or("no workspace")?
         .to_path_buf();
     let copy = opts.root.join("crate");
-    let target = opts.root.join("target");
+    // One target directory may serve several crates (their shared dependencies build once).
+    let target = std::env::var_os("PYLIC_WHOLE_CRATE_TARGET")
+        .map(PathBuf::from)
+        .unwrap_or_else(|| opts.root.join("target"));
     println!("{name}: {}", source.display());
 
     let start = Instant::now();
@@ -131,21 +151,27 @@ fn run(opts: &Options) -> Result<bool, String> {
         copy.display()
     );
     print_sites(&report);
-    prepare(&copy, &workspace, true)?;
+    prepare(&copy, &workspace, traced_test, opts.build_only)?;
 
     let mut ok = true;
     if opts.baseline {
         let original = opts.root.join("original");
         copy_dir(&source, &original)?;
-        prepare(&original, &workspace, false)?;
-        println!("\n== the original parry2d, same harness");
-        ok &= cargo_test(&original, &opts.root.join("target-original"))?.0;
+        prepare(&original, &workspace, false, opts.build_only)?;
+        println!("\n== the original {name}, same harness");
+        ok &= cargo_test(
+            &original,
+            &opts.root.join("target-original"),
+            opts.build_only,
+        )?
+        .0;
     }
     println!("\n== the instrumented copy");
-    let (passed, log) = cargo_test(&copy, &target)?;
+    let (passed, log) = cargo_test(&copy, &target, opts.build_only)?;
     ok &= passed;
-    let traced = log.contains("test distance_between_cuboids_records_inside_parry2d ... ok")
-        && log.contains("test contact_between_ball_and_cuboid_records_inside_parry2d ... ok");
+    let traced = !traced_test
+        || log.contains("test distance_between_cuboids_records_inside_parry2d ... ok")
+            && log.contains("test contact_between_ball_and_cuboid_records_inside_parry2d ... ok");
     if !traced {
         println!("the trace test did not pass");
     }
@@ -171,7 +197,12 @@ fn print_sites(report: &pylic_transpiler::Report) {
 
 /// The test-harness edits: drop the examples and their dev-dependencies, seed the lock file,
 /// and (for the instrumented copy) add the trace test.
-fn prepare(dir: &Path, workspace: &Path, instrumented: bool) -> Result<(), String> {
+fn prepare(
+    dir: &Path,
+    workspace: &Path,
+    add_trace_test: bool,
+    build_only: bool,
+) -> Result<(), String> {
     let manifest = dir.join("Cargo.toml");
     let text = std::fs::read_to_string(&manifest).map_err(|e| e.to_string())?;
     let mut doc: toml_edit::DocumentMut = text.parse().map_err(|e| format!("{e}"))?;
@@ -185,7 +216,18 @@ fn prepare(dir: &Path, workspace: &Path, instrumented: bool) -> Result<(), Strin
         }
     }
     drop_optional_deps_off_by_default(&mut doc);
-    if instrumented {
+    if build_only {
+        // Building the library only: dev-dependencies need not resolve.
+        doc.remove("dev-dependencies");
+        if let Some(targets) = doc.get_mut("target").and_then(|t| t.as_table_like_mut()) {
+            for (_, t) in targets.iter_mut() {
+                if let Some(t) = t.as_table_like_mut() {
+                    t.remove("dev-dependencies");
+                }
+            }
+        }
+    }
+    if add_trace_test {
         let mut t = toml_edit::Table::new();
         t["name"] = toml_edit::value("pylic_trace");
         t["path"] = toml_edit::value("tests/pylic_trace.rs");
@@ -200,7 +242,8 @@ fn prepare(dir: &Path, workspace: &Path, instrumented: bool) -> Result<(), Strin
             arr.push(t);
         }
         std::fs::write(dir.join("tests/pylic_trace.rs"), TRACE_TEST).map_err(|e| e.to_string())?;
-    } else if doc.get("workspace").is_none() {
+    }
+    if doc.get("workspace").is_none() {
         doc["workspace"] = toml_edit::Item::Table(toml_edit::Table::new());
     }
     std::fs::write(&manifest, doc.to_string()).map_err(|e| e.to_string())?;
@@ -271,6 +314,13 @@ fn drop_optional_deps_off_by_default(doc: &mut toml_edit::DocumentMut) {
             }
         }
     }
+    // Features the default set does not reach go too: a workspace member's lock file covers
+    // every feature, and a feature may switch on an optional dependency of a dependency.
+    let unreachable: Vec<String> = features
+        .iter()
+        .map(|(k, _)| k.clone())
+        .filter(|k| !seen.contains(k))
+        .collect();
     let removed: BTreeSet<&String> = optional.difference(&enabled).collect();
     if let Some(deps) = doc
         .get_mut("dependencies")
@@ -280,7 +330,7 @@ fn drop_optional_deps_off_by_default(doc: &mut toml_edit::DocumentMut) {
             deps.remove(dep);
         }
     }
-    let mut dropped: BTreeSet<String> = BTreeSet::new();
+    let mut dropped: BTreeSet<String> = unreachable.into_iter().collect();
     loop {
         let before = dropped.len();
         for (k, vals) in &features {
@@ -297,20 +347,32 @@ fn drop_optional_deps_off_by_default(doc: &mut toml_edit::DocumentMut) {
             break;
         }
     }
+    // Dropped features stay, empty, so that `#[cfg(feature = "..")]` on them is not an
+    // "unexpected cfg" warning; so do the implicit features of removed optional dependencies.
+    if doc.get("features").is_none() && !removed.is_empty() {
+        doc["features"] = toml_edit::Item::Table(toml_edit::Table::new());
+    }
     if let Some(table) = doc.get_mut("features").and_then(|d| d.as_table_like_mut()) {
-        for f in &dropped {
-            table.remove(f);
+        let names = dropped.iter().chain(removed.iter().copied());
+        for f in names {
+            table.insert(f, toml_edit::value(toml_edit::Array::new()));
         }
     }
 }
 
 /// `cargo test --tests --offline` in `dir`; whether it passed, and its output.
-fn cargo_test(dir: &Path, target: &Path) -> Result<(bool, String), String> {
+fn cargo_test(dir: &Path, target: &Path, build_only: bool) -> Result<(bool, String), String> {
     let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".to_string());
-    let jobs = std::env::var("PYLIC_PARRY2D_JOBS").unwrap_or_else(|_| "2".to_string());
+    let jobs = std::env::var("PYLIC_WHOLE_CRATE_JOBS").unwrap_or_else(|_| "2".to_string());
     let build_start = Instant::now();
+    let build_args: &[&str] = if build_only {
+        &["build", "--lib", "--offline"]
+    } else {
+        &["test", "--tests", "--offline", "--no-run"]
+    };
     let build = Command::new(&cargo)
-        .args(["test", "--tests", "--offline", "--no-run", "-j", &jobs])
+        .args(build_args)
+        .args(["-j", &jobs])
         .current_dir(dir)
         .env("CARGO_TARGET_DIR", target)
         .env_remove("RUSTFLAGS")
@@ -319,7 +381,10 @@ fn cargo_test(dir: &Path, target: &Path) -> Result<(bool, String), String> {
     let build_secs = build_start.elapsed().as_secs_f64();
     let stderr = String::from_utf8_lossy(&build.stderr).into_owned();
     let warnings = stderr.matches("\nwarning: ").count() + stderr.starts_with("warning: ") as usize;
-    println!("build (cargo test --no-run): {build_secs:.0} s, {warnings} warnings");
+    println!(
+        "build (cargo {}): {build_secs:.0} s, {warnings} warnings",
+        build_args.join(" ")
+    );
     let log = target.with_extension("build.log");
     let _ = std::fs::write(&log, &stderr);
     if !build.status.success() {
@@ -335,6 +400,9 @@ fn cargo_test(dir: &Path, target: &Path) -> Result<(bool, String), String> {
             println!("  {l}");
         }
         return Ok((false, stderr));
+    }
+    if build_only {
+        return Ok((true, stderr));
     }
     let test_start = Instant::now();
     let test = Command::new(&cargo)
