@@ -46,8 +46,10 @@ use parry2d::query;
 use parry2d::shape::{Ball, Cuboid};
 
 fn show(name: &str, tr: &pylic::Trace<f64>) {
-    println!("{name}: {} records", tr.len());
-    for n in tr.nodes().take(12) {
+    println!("{name}: {} records, {} distinct IDs; the numeric comparisons:", tr.len(), tr.ids().len());
+    // Comparisons of numbers (not the fixed +-1 of `if let` and boolean conditions).
+    let numeric = tr.if_nodes().filter(|n| n.robustness().is_some_and(|r| r.abs() != 1.0));
+    for n in numeric.take(10) {
         let rob = n.robustness().map(|r| format!(" robustness {r:+.4}")).unwrap_or_default();
         let vars: Vec<String> = n.own_vars().iter().map(|(k, v)| format!("{k}={v}")).collect();
         println!("  {:?} {}{rob} [{}]", n.kind(), n.id(), vars.join(", "));
@@ -68,6 +70,7 @@ fn distance_between_cuboids_records_inside_parry2d() {
     assert!(d > 0.0);
     assert!(tr.if_nodes().count() > 0, "no IfNode recorded");
     assert!(tr.ids().iter().any(|id| id.starts_with("query::")), "{:?}", tr.ids());
+    println!("PYLIC_TRACE_OK distance");
 }
 
 #[test]
@@ -83,6 +86,7 @@ fn contact_between_ball_and_cuboid_records_inside_parry2d() {
     assert!(!tr.is_empty());
     let returns: Vec<_> = tr.nodes().filter(|n| n.kind() == pylic::NodeKind::Return).collect();
     assert!(!returns.is_empty(), "no ReturnNode recorded");
+    println!("PYLIC_TRACE_OK contact");
 }
 "#;
 
@@ -170,8 +174,7 @@ fn run(opts: &Options) -> Result<bool, String> {
     let (passed, log) = cargo_test(&copy, &target, opts.build_only)?;
     ok &= passed;
     let traced = !traced_test
-        || log.contains("test distance_between_cuboids_records_inside_parry2d ... ok")
-            && log.contains("test contact_between_ball_and_cuboid_records_inside_parry2d ... ok");
+        || log.contains("PYLIC_TRACE_OK distance") && log.contains("PYLIC_TRACE_OK contact");
     if !traced {
         println!("the trace test did not pass");
     }
@@ -247,10 +250,10 @@ fn prepare(
         doc["workspace"] = toml_edit::Item::Table(toml_edit::Table::new());
     }
     std::fs::write(&manifest, doc.to_string()).map_err(|e| e.to_string())?;
-    let lock = dir.join("Cargo.lock");
-    if !lock.exists() {
-        std::fs::copy(workspace.join("Cargo.lock"), &lock).map_err(|e| e.to_string())?;
-    }
+    // The workspace's lock file (the crate's own, if it ships one, names versions that may not
+    // be in the registry cache).
+    std::fs::copy(workspace.join("Cargo.lock"), dir.join("Cargo.lock"))
+        .map_err(|e| e.to_string())?;
     Ok(())
 }
 
@@ -442,18 +445,19 @@ fn cargo_test(dir: &Path, target: &Path, build_only: bool) -> Result<(bool, Stri
     {
         println!("  {l}");
     }
-    let trace_part: String = stdout
-        .lines()
-        .skip_while(|l| !l.starts_with("distance(cuboid"))
-        .take_while(|l| !l.starts_with("test "))
-        .chain(
-            stdout
-                .lines()
-                .skip_while(|l| !l.starts_with("contact(ball"))
-                .take_while(|l| !l.starts_with("test ")),
-        )
-        .map(|l| format!("  {l}\n"))
-        .collect();
+    // With --nocapture and one test thread a test's output follows its `test name ... ` line.
+    let mut trace_part = String::new();
+    let mut inside = false;
+    for l in stdout.lines() {
+        if let Some(at) = l.find("distance(cuboid").or_else(|| l.find("contact(ball")) {
+            inside = true;
+            trace_part.push_str(&format!("  {}\n", &l[at..]));
+        } else if inside && l.starts_with("  ") {
+            trace_part.push_str(&format!("  {l}\n"));
+        } else {
+            inside = false;
+        }
+    }
     if !trace_part.is_empty() {
         println!("trace excerpts:\n{trace_part}");
     }

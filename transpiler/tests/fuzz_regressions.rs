@@ -82,6 +82,12 @@ fn closure_body_chain_starting_with_a_block() {
         "closure_chain",
         "pub fn r#match() {\n    let Some(z) = const || {\n        if let Some(w) = v[i] && w > 0.0 {} else if let Some(q) = o { x }\n        let x = x;\n        let x = x;\n    }.map(|z| z + 1.0).unwrap_or(0.0) else { return };\n}\n",
     );
+    // crash-29ca7887: the same in a `let`-`else` initializer, where prettyplease's braces
+    // around the closure body end the initializer with `}`.
+    check(
+        "closure_chain_let_else",
+        "pub(crate) fn simulate(mut s: S) {\n    #[cfg(feature = \"x\")]\n    let Some(z) = move || {\n        x.await;\n        let x = x;\n        let x = x;\n    }.await else { return };\n}\n",
+    );
     check(
         "closure_chain_valid",
         include_str!("regressions/closure_block_chains.rs"),
