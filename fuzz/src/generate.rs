@@ -38,7 +38,9 @@ struct Gen<'a> {
 
 const MAX_DEPTH: usize = 5;
 
-const NAMES: &[&str] = &["x", "y", "v", "i", "s", "state", "self", "t", "n", "_u", "r#type"];
+const NAMES: &[&str] = &[
+    "x", "y", "v", "i", "s", "state", "self", "t", "n", "_u", "r#type",
+];
 const FIELDS: &[&str] = &["pos", "len", "0", "x", "limit"];
 const TYPES: &[&str] = &[
     "f64",
@@ -149,11 +151,28 @@ impl Gen<'_> {
     fn function(&mut self, method: bool) {
         let qualifiers = self.pick(&["", "pub ", "const ", "async ", "unsafe ", "pub(crate) "]);
         let name = self.pick(&["f", "g", "step", "simulate", "r#match"]);
-        let generics = self.pick(&["", "<T>", "<'a, T: Tr>", "<const N: usize>", "<F: Fn(f64) -> f64>"]);
+        let generics = self.pick(&[
+            "",
+            "<T>",
+            "<'a, T: Tr>",
+            "<const N: usize>",
+            "<F: Fn(f64) -> f64>",
+        ]);
         let params = if method {
-            self.pick(&["&self", "&mut self, x: f64", "self: Box<Self>", "mut self, v: &[f64]"])
+            self.pick(&[
+                "&self",
+                "&mut self, x: f64",
+                "self: Box<Self>",
+                "mut self, v: &[f64]",
+            ])
         } else {
-            self.pick(&["", "x: f64, y: f64", "v: &[f64], i: usize", "(a, b): (f64, f64)", "mut s: S"])
+            self.pick(&[
+                "",
+                "x: f64, y: f64",
+                "v: &[f64], i: usize",
+                "(a, b): (f64, f64)",
+                "mut s: S",
+            ])
         };
         write!(self.out, "{qualifiers}fn {name}{generics}({params})").ok();
         if self.flag() {
@@ -381,7 +400,9 @@ impl Gen<'_> {
                 write!(self.out, "{n}.{f}").ok();
             }
             2 => {
-                let lit = self.pick(&["0.0", "1", "-2.5", "1e-6", "'c'", "\"s\"", "u8::MAX", "f64::NAN"]);
+                let lit = self.pick(&[
+                    "0.0", "1", "-2.5", "1e-6", "'c'", "\"s\"", "u8::MAX", "f64::NAN",
+                ]);
                 self.w(lit);
             }
             3 => self.w("v[i]"),

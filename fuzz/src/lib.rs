@@ -99,7 +99,12 @@ impl<'ast> Visit<'ast> for Census {
     }
 
     fn visit_macro(&mut self, m: &'ast syn::Macro) {
-        let path: Vec<String> = m.path.segments.iter().map(|s| s.ident.to_string()).collect();
+        let path: Vec<String> = m
+            .path
+            .segments
+            .iter()
+            .map(|s| s.ident.to_string())
+            .collect();
         self.add(format!("macro {}!", path.join("::")));
     }
 }
@@ -118,7 +123,10 @@ pub fn check_predicate(text: &str) {
         Err(e) => panic!("{text:?} printed as {printed:?}, which does not parse: {e}"),
     };
     let reprinted = q.to_string();
-    assert_eq!(printed, reprinted, "printing is not a fixed point for {text:?}");
+    assert_eq!(
+        printed, reprinted,
+        "printing is not a fixed point for {text:?}"
+    );
     // NaN constants compare unequal to themselves; the printed forms are compared above.
     if !printed.contains("nan") {
         assert!(

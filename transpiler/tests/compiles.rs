@@ -59,6 +59,29 @@ pub fn parse_all(v: &[&str]) -> Result<f64, std::num::ParseFloatError> {
 }
 "#;
 
+/// A `#![no_std]` crate with strict crate-level lints: the generated code must need neither
+/// `std` paths nor `unsafe`, and add no undocumented public items.
+const STRICT_NO_STD: &str = r#"
+/// The first index whose value exceeds `limit`.
+pub fn first_above(v: &[f64], limit: f64) -> Option<usize> {
+    for (i, x) in v.iter().enumerate() {
+        if *x > limit {
+            return Some(i);
+        }
+    }
+    None
+}
+
+/// Sums the values that parse, stopping at the first that does not.
+pub fn parse_sum(v: &[&str]) -> Result<i64, core::num::ParseIntError> {
+    let mut total = 0;
+    for s in v {
+        total += s.parse::<i64>()?;
+    }
+    Ok(total)
+}
+"#;
+
 fn workspace() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR"))
         .parent()
@@ -72,6 +95,16 @@ fn scratch() -> PathBuf {
 
 /// Writes a crate with one module per case and returns its directory.
 fn write_crate(name: &str, edition: &str, modules: &[(&str, &str)]) -> PathBuf {
+    write_crate_with(name, edition, "#![deny(warnings)]\n", modules)
+}
+
+/// [`write_crate`] with the crate root's inner attributes given.
+fn write_crate_with(
+    name: &str,
+    edition: &str,
+    root_attrs: &str,
+    modules: &[(&str, &str)],
+) -> PathBuf {
     let dir = scratch().join(name);
     let _ = std::fs::remove_dir_all(&dir);
     std::fs::create_dir_all(dir.join("src")).unwrap();
@@ -80,9 +113,9 @@ fn write_crate(name: &str, edition: &str, modules: &[(&str, &str)]) -> PathBuf {
          [features]\ndefault = [\"two\"]\ntwo = []\nthree = []\n\n[workspace]\n"
     );
     std::fs::write(dir.join("Cargo.toml"), manifest).unwrap();
-    let mut lib = String::from("#![deny(warnings)]\n");
+    let mut lib = String::from(root_attrs);
     for (module, source) in modules {
-        lib.push_str(&format!("pub mod {module};\n"));
+        lib.push_str(&format!("/// The `{module}` case.\npub mod {module};\n"));
         std::fs::write(dir.join(format!("src/{module}.rs")), source).unwrap();
     }
     std::fs::write(dir.join("src/lib.rs"), lib).unwrap();
@@ -155,6 +188,14 @@ fn an_edition_2015_crate_builds_instrumented() {
     let original = write_crate("edition2015", "2015", &[("parse", EDITION_2015)]);
     check(&original, &[]);
     check(&instrument(&original), &[]);
+}
+
+#[test]
+fn a_no_std_crate_with_strict_lints_builds_instrumented() {
+    let attrs = "//! Strict.\n#![no_std]\n#![forbid(unsafe_code)]\n#![deny(warnings, missing_docs, unused_results, unused_qualifications, rust_2018_idioms)]\n";
+    let original = write_crate_with("strict", "2021", attrs, &[("queries", STRICT_NO_STD)]);
+    check(&original, &[]);
+    build(&instrument(&original), &[]);
 }
 
 #[test]
