@@ -257,8 +257,9 @@ fn prepare(
     Ok(())
 }
 
-/// Removes the optional dependencies that the default features do not enable, and every
-/// feature that names a removed dependency or a removed feature.
+/// Removes the optional dependencies that the default features do not enable, empties the
+/// features the default ones do not reach, and drops from the others the values that name
+/// what was removed.
 fn drop_optional_deps_off_by_default(doc: &mut toml_edit::DocumentMut) {
     use std::collections::BTreeSet;
     let features: Vec<(String, Vec<String>)> = doc
@@ -333,29 +334,31 @@ fn drop_optional_deps_off_by_default(doc: &mut toml_edit::DocumentMut) {
             deps.remove(dep);
         }
     }
-    let mut dropped: BTreeSet<String> = unreachable.into_iter().collect();
-    loop {
-        let before = dropped.len();
-        for (k, vals) in &features {
-            let names_removed = vals.iter().any(|v| {
-                let name = v.trim_start_matches("dep:");
-                let name = name.split('/').next().unwrap_or(name).trim_end_matches('?');
-                removed.iter().any(|r| r.as_str() == name) || dropped.contains(name)
-            });
-            if names_removed || removed.iter().any(|r| r == &k) {
-                dropped.insert(k.clone());
-            }
-        }
-        if dropped.len() == before {
-            break;
-        }
-    }
-    // Dropped features stay, empty, so that `#[cfg(feature = "..")]` on them is not an
+    let dropped: BTreeSet<String> = unreachable.into_iter().collect();
+    let names_removed = |v: &str| {
+        let name = v.trim_start_matches("dep:");
+        let name = name.split('/').next().unwrap_or(name).trim_end_matches('?');
+        removed.iter().any(|r| r.as_str() == name) || dropped.contains(name)
+    };
+    // Unreachable features stay, empty, so that `#[cfg(feature = "..")]` on them is not an
     // "unexpected cfg" warning; so do the implicit features of removed optional dependencies.
+    // Reachable ones lose only their values that name what was removed (weak `dep?/feature`
+    // forwards to optional dependencies that are off).
     if doc.get("features").is_none() && !removed.is_empty() {
         doc["features"] = toml_edit::Item::Table(toml_edit::Table::new());
     }
     if let Some(table) = doc.get_mut("features").and_then(|d| d.as_table_like_mut()) {
+        for (k, vals) in &features {
+            if dropped.contains(k) {
+                continue;
+            }
+            let kept: toml_edit::Array = vals
+                .iter()
+                .filter(|v| !names_removed(v))
+                .map(String::as_str)
+                .collect();
+            table.insert(k, toml_edit::value(kept));
+        }
         let names = dropped.iter().chain(removed.iter().copied());
         for f in names {
             table.insert(f, toml_edit::value(toml_edit::Array::new()));

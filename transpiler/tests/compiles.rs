@@ -198,6 +198,17 @@ fn a_no_std_crate_with_strict_lints_builds_instrumented() {
     build(&instrument(&original), &[]);
 }
 
+/// An open bug, kept so that it is not forgotten: see the file's doc comment. Run with
+/// `cargo test -p pylic-transpiler --release --test compiles -- --ignored`.
+#[test]
+#[ignore = "open bug: captures of variables whose type is inferred from the condition"]
+fn open_late_inferred_type_builds_instrumented() {
+    let case = include_str!("regressions_open/late_inferred_type.rs");
+    let original = write_crate("late_inferred", "2024", &[("late", case)]);
+    check(&original, &[]);
+    build(&instrument(&original), &[]);
+}
+
 #[test]
 fn regression_snapshots() {
     for (name, source) in CASES {
