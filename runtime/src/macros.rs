@@ -7,7 +7,7 @@
 /// the thread-local read when it is false.
 #[macro_export]
 macro_rules! site {
-    ($on:ident; $($e:expr),* $(,)?) => {
+    ($on:expr; $($e:expr),* $(,)?) => {
         if $on {
             $crate::site![$($e),*]
         } else {
@@ -16,6 +16,7 @@ macro_rules! site {
     };
     ($($e:expr),* $(,)?) => {
         if $crate::tracing() {
+            $crate::instrument::cold_path();
             #[allow(unused_imports)]
             use $crate::instrument::capture::{CaptureAny as _, CapturePlain as _, CaptureReal as _, CaptureRealRef as _};
             $crate::instrument::Site::capture(&[$( (stringify!($e), (&&&&$crate::instrument::Probe(&$e)).captured()) ),*])
@@ -142,6 +143,7 @@ macro_rules! returned {
     }};
     ($on:expr, $id:expr, $value:expr $(, frame $frame:ident)?) => {
         if $on {
+            $crate::instrument::cold_path();
             #[allow(unused_imports)]
             use $crate::instrument::capture::{CaptureAny as _, CapturePlain as _, CaptureReal as _, CaptureRealRef as _};
             $crate::instrument::Site::record_return_now($id, (&&&&$crate::instrument::Probe(&$value)).captured());

@@ -17,86 +17,113 @@ pub struct Obstacle {
 impl Obstacle {
     /// The box spanning `min` to `max` (componentwise `min <= max`).
     pub fn from_corners(min: [f64; 2], max: [f64; 2]) -> Self {
+        let __pylic_tracing = ::pylic::tracing();
         let __pylic_v: Self = Self {
             center: [0.5 * (min[0] + max[0]), 0.5 * (min[1] + max[1])],
             half_extents: [0.5 * (max[0] - min[0]), 0.5 * (max[1] - min[1])],
         };
-        ::pylic::ret!("geometry::Obstacle::from_corners::tail@22:9", __pylic_v)
+        ::pylic::returned!(
+            __pylic_tracing, "geometry::Obstacle::from_corners::tail@22:9", __pylic_v
+        );
+        __pylic_v
     }
     /// Lower-left corner.
     pub fn min(&self) -> [f64; 2] {
+        let __pylic_tracing = ::pylic::tracing();
         let __pylic_v: [f64; 2] = [
             self.center[0] - self.half_extents[0],
             self.center[1] - self.half_extents[1],
         ];
-        ::pylic::ret!("geometry::Obstacle::min::tail@30:9", __pylic_v)
+        ::pylic::returned!(
+            __pylic_tracing, "geometry::Obstacle::min::tail@30:9", __pylic_v
+        );
+        __pylic_v
     }
     /// Upper-right corner.
     pub fn max(&self) -> [f64; 2] {
+        let __pylic_tracing = ::pylic::tracing();
         let __pylic_v: [f64; 2] = [
             self.center[0] + self.half_extents[0],
             self.center[1] + self.half_extents[1],
         ];
-        ::pylic::ret!("geometry::Obstacle::max::tail@38:9", __pylic_v)
+        ::pylic::returned!(
+            __pylic_tracing, "geometry::Obstacle::max::tail@38:9", __pylic_v
+        );
+        __pylic_v
     }
     /// The same box grown by `margin` on every side.
     pub fn inflated(&self, margin: f64) -> Self {
+        let __pylic_tracing = ::pylic::tracing();
         let __pylic_v: Self = Self {
             center: self.center,
             half_extents: [self.half_extents[0] + margin, self.half_extents[1] + margin],
         };
-        ::pylic::ret!("geometry::Obstacle::inflated::tail@46:9", __pylic_v)
+        ::pylic::returned!(
+            __pylic_tracing, "geometry::Obstacle::inflated::tail@46:9", __pylic_v
+        );
+        __pylic_v
     }
     /// Whether the closed box contains the point.
     pub fn contains(&self, p: [f64; 2]) -> bool {
+        let __pylic_tracing = ::pylic::tracing();
         let __pylic_v: bool = (p[0] - self.center[0]).abs() <= self.half_extents[0]
             && (p[1] - self.center[1]).abs() <= self.half_extents[1];
-        ::pylic::ret!("geometry::Obstacle::contains::tail@54:9", __pylic_v)
+        ::pylic::returned!(
+            __pylic_tracing, "geometry::Obstacle::contains::tail@54:9", __pylic_v
+        );
+        __pylic_v
     }
     /// Whether the closed segment from `a` to `b` touches the closed box (slab method).
     #[allow(unconditional_panic, arithmetic_overflow)]
     pub fn intersects_segment(&self, a: [f64; 2], b: [f64; 2]) -> bool {
+        let __pylic_tracing = ::pylic::tracing();
         let (lo, hi) = (self.min(), self.max());
         let (mut t0, mut t1) = (0.0_f64, 1.0_f64);
         for k in 0..2 {
             let __pylic_iter = ::pylic::instrument::Iteration::begin(
                 "geometry::Obstacle::intersects_segment::for@62:9",
-                ::pylic::site![k],
+                ::pylic::site![__pylic_tracing; k],
             );
             let d = b[k] - a[k];
-            let __pylic_c = if ::pylic::tracing() {
-                ::pylic::site![d]
-                    .record_if(
-                        "geometry::Obstacle::intersects_segment::if@64:13",
-                        ::pylic::eq!(d, 0.0),
-                    )
+            let __pylic_c = if __pylic_tracing {
+                ::pylic::instrument::traced(|| {
+                    ::pylic::site![d]
+                        .record_if(
+                            "geometry::Obstacle::intersects_segment::if@64:13",
+                            ::pylic::eq!(d, 0.0),
+                        )
+                })
             } else {
                 d == 0.0
             };
             if __pylic_c {
-                let __pylic_c = if ::pylic::tracing() {
-                    ::pylic::site![a, k, lo, hi]
-                        .record_if(
-                            "geometry::Obstacle::intersects_segment::if@65:17",
-                            {
-                                let __pylic_a = ::pylic::lt!(a[k], lo[k]);
-                                if __pylic_a.taken() {
-                                    __pylic_a
-                                } else {
-                                    __pylic_a.or(::pylic::gt!(a[k], hi[k]))
-                                }
-                            },
-                        )
+                let __pylic_c = if __pylic_tracing {
+                    ::pylic::instrument::traced(|| {
+                        ::pylic::site![a, k, lo, hi]
+                            .record_if(
+                                "geometry::Obstacle::intersects_segment::if@65:17",
+                                {
+                                    let __pylic_a = ::pylic::lt!(a[k], lo[k]);
+                                    if __pylic_a.taken() {
+                                        __pylic_a
+                                    } else {
+                                        __pylic_a.or(::pylic::gt!(a[k], hi[k]))
+                                    }
+                                },
+                            )
+                    })
                 } else {
                     a[k] < lo[k] || a[k] > hi[k]
                 };
                 if __pylic_c {
                     return {
                         let __pylic_v: bool = false;
-                        ::pylic::ret!(
+                        ::pylic::returned!(
+                            __pylic_tracing,
                             "geometry::Obstacle::intersects_segment::return@66:21",
                             __pylic_v
-                        )
+                        );
+                        __pylic_v
                     };
                 }
             } else {
@@ -104,28 +131,36 @@ impl Obstacle {
                 let tb = (hi[k] - a[k]) / d;
                 t0 = t0.max(ta.min(tb));
                 t1 = t1.min(ta.max(tb));
-                let __pylic_c = if ::pylic::tracing() {
-                    ::pylic::site![t0, t1]
-                        .record_if(
-                            "geometry::Obstacle::intersects_segment::if@73:17",
-                            ::pylic::gt!(t0, t1),
-                        )
+                let __pylic_c = if __pylic_tracing {
+                    ::pylic::instrument::traced(|| {
+                        ::pylic::site![t0, t1]
+                            .record_if(
+                                "geometry::Obstacle::intersects_segment::if@73:17",
+                                ::pylic::gt!(t0, t1),
+                            )
+                    })
                 } else {
                     t0 > t1
                 };
                 if __pylic_c {
                     return {
                         let __pylic_v: bool = false;
-                        ::pylic::ret!(
+                        ::pylic::returned!(
+                            __pylic_tracing,
                             "geometry::Obstacle::intersects_segment::return@74:21",
                             __pylic_v
-                        )
+                        );
+                        __pylic_v
                     };
                 }
             }
         }
         let __pylic_v: bool = true;
-        ::pylic::ret!("geometry::Obstacle::intersects_segment::tail@78:9", __pylic_v)
+        ::pylic::returned!(
+            __pylic_tracing, "geometry::Obstacle::intersects_segment::tail@78:9",
+            __pylic_v
+        );
+        __pylic_v
     }
 }
 /// Signed distance from the surface of a disc (centre `pos`, radius `radius`) to the box:
@@ -140,24 +175,27 @@ pub fn disc_box_distance<S: RealField + Copy>(
     pos: &Vector2<S>,
     radius: f64,
 ) -> S {
+    let __pylic_tracing = ::pylic::tracing();
     let qx = (pos.x - S::from_subset(&obs.center[0])).abs()
         - S::from_subset(&obs.half_extents[0]);
     let qy = (pos.y - S::from_subset(&obs.center[1])).abs()
         - S::from_subset(&obs.half_extents[1]);
     let r = S::from_subset(&radius);
-    let __pylic_c = if ::pylic::tracing() {
-        ::pylic::site![qx, qy]
-            .record_if(
-                "geometry::disc_box_distance::if@92:5",
-                {
-                    let __pylic_a = ::pylic::gt!(qx, S::zero());
-                    if __pylic_a.taken() {
-                        __pylic_a.and(::pylic::gt!(qy, S::zero()))
-                    } else {
-                        __pylic_a
-                    }
-                },
-            )
+    let __pylic_c = if __pylic_tracing {
+        ::pylic::instrument::traced(|| {
+            ::pylic::site![qx, qy]
+                .record_if(
+                    "geometry::disc_box_distance::if@92:5",
+                    {
+                        let __pylic_a = ::pylic::gt!(qx, S::zero());
+                        if __pylic_a.taken() {
+                            __pylic_a.and(::pylic::gt!(qy, S::zero()))
+                        } else {
+                            __pylic_a
+                        }
+                    },
+                )
+        })
     } else {
         qx > S::zero() && qy > S::zero()
     };
@@ -166,7 +204,10 @@ pub fn disc_box_distance<S: RealField + Copy>(
     } else {
         qx.max(qy) - r
     };
-    ::pylic::ret!("geometry::disc_box_distance::tail@92:5", __pylic_v)
+    ::pylic::returned!(
+        __pylic_tracing, "geometry::disc_box_distance::tail@92:5", __pylic_v
+    );
+    __pylic_v
 }
 /// Signed distance (as [`disc_box_distance`]) together with the unit normal pointing from the
 /// box towards the disc centre, along which the disc must move to leave the box.
@@ -176,27 +217,32 @@ pub fn disc_box_contact<S: RealField + Copy>(
     pos: &Vector2<S>,
     radius: f64,
 ) -> (S, Vector2<S>) {
+    let __pylic_tracing = ::pylic::tracing();
     let dx = pos.x - S::from_subset(&obs.center[0]);
     let dy = pos.y - S::from_subset(&obs.center[1]);
     let sx = {
-        let __pylic_c = if ::pylic::tracing() {
-            ::pylic::site![dx]
-                .record_if(
-                    "geometry::disc_box_contact::if@108:14",
-                    ::pylic::lt!(dx, S::zero()),
-                )
+        let __pylic_c = if __pylic_tracing {
+            ::pylic::instrument::traced(|| {
+                ::pylic::site![dx]
+                    .record_if(
+                        "geometry::disc_box_contact::if@108:14",
+                        ::pylic::lt!(dx, S::zero()),
+                    )
+            })
         } else {
             dx < S::zero()
         };
         if __pylic_c { -S::one() } else { S::one() }
     };
     let sy = {
-        let __pylic_c = if ::pylic::tracing() {
-            ::pylic::site![dy]
-                .record_if(
-                    "geometry::disc_box_contact::if@109:14",
-                    ::pylic::lt!(dy, S::zero()),
-                )
+        let __pylic_c = if __pylic_tracing {
+            ::pylic::instrument::traced(|| {
+                ::pylic::site![dy]
+                    .record_if(
+                        "geometry::disc_box_contact::if@109:14",
+                        ::pylic::lt!(dy, S::zero()),
+                    )
+            })
         } else {
             dy < S::zero()
         };
@@ -205,19 +251,21 @@ pub fn disc_box_contact<S: RealField + Copy>(
     let qx = dx * sx - S::from_subset(&obs.half_extents[0]);
     let qy = dy * sy - S::from_subset(&obs.half_extents[1]);
     let r = S::from_subset(&radius);
-    let __pylic_c = if ::pylic::tracing() {
-        ::pylic::site![qx, qy]
-            .record_if(
-                "geometry::disc_box_contact::if@113:5",
-                {
-                    let __pylic_a = ::pylic::gt!(qx, S::zero());
-                    if __pylic_a.taken() {
-                        __pylic_a.and(::pylic::gt!(qy, S::zero()))
-                    } else {
-                        __pylic_a
-                    }
-                },
-            )
+    let __pylic_c = if __pylic_tracing {
+        ::pylic::instrument::traced(|| {
+            ::pylic::site![qx, qy]
+                .record_if(
+                    "geometry::disc_box_contact::if@113:5",
+                    {
+                        let __pylic_a = ::pylic::gt!(qx, S::zero());
+                        if __pylic_a.taken() {
+                            __pylic_a.and(::pylic::gt!(qy, S::zero()))
+                        } else {
+                            __pylic_a
+                        }
+                    },
+                )
+        })
     } else {
         qx > S::zero() && qy > S::zero()
     };
@@ -225,9 +273,14 @@ pub fn disc_box_contact<S: RealField + Copy>(
         let d = (qx * qx + qy * qy).sqrt();
         (d - r, Vector2::new(sx * qx / d, sy * qy / d))
     } else {
-        let __pylic_c = if ::pylic::tracing() {
-            ::pylic::site![qx, qy]
-                .record_if("geometry::disc_box_contact::if@116:12", ::pylic::gt!(qx, qy))
+        let __pylic_c = if __pylic_tracing {
+            ::pylic::instrument::traced(|| {
+                ::pylic::site![qx, qy]
+                    .record_if(
+                        "geometry::disc_box_contact::if@116:12",
+                        ::pylic::gt!(qx, qy),
+                    )
+            })
         } else {
             qx > qy
         };
@@ -237,14 +290,21 @@ pub fn disc_box_contact<S: RealField + Copy>(
             (qy - r, Vector2::new(S::zero(), sy))
         }
     };
-    ::pylic::ret!("geometry::disc_box_contact::tail@113:5", __pylic_v)
+    ::pylic::returned!(
+        __pylic_tracing, "geometry::disc_box_contact::tail@113:5", __pylic_v
+    );
+    __pylic_v
 }
 #[cfg(test)]
 mod tests {
     use super::*;
     fn unit_box() -> Obstacle {
+        let __pylic_tracing = ::pylic::tracing();
         let __pylic_v: Obstacle = Obstacle::from_corners([-1.0, -0.5], [1.0, 0.5]);
-        ::pylic::ret!("geometry::tests::unit_box::tail@128:9", __pylic_v)
+        ::pylic::returned!(
+            __pylic_tracing, "geometry::tests::unit_box::tail@128:9", __pylic_v
+        );
+        __pylic_v
     }
     #[test]
     fn face_corner_and_inside_distances() {
@@ -260,16 +320,17 @@ mod tests {
     }
     #[test]
     fn distance_only_agrees_with_contact() {
+        let __pylic_tracing = ::pylic::tracing();
         let b = Obstacle::from_corners([0.3, -0.2], [0.5, 2.0]);
         for i in -30..30 {
             let __pylic_iter = ::pylic::instrument::Iteration::begin(
                 "geometry::tests::distance_only_agrees_with_contact::for@147:9",
-                ::pylic::site![i],
+                ::pylic::site![__pylic_tracing; i],
             );
             for j in -30..30 {
                 let __pylic_iter = ::pylic::instrument::Iteration::begin(
                     "geometry::tests::distance_only_agrees_with_contact::for@148:13",
-                    ::pylic::site![j],
+                    ::pylic::site![__pylic_tracing; j],
                 );
                 let p = Vector2::new(0.1 * f64::from(i), 0.1 * f64::from(j));
                 let d = disc_box_distance(&b, &p, 0.2);

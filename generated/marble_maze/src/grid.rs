@@ -21,6 +21,7 @@ pub struct Grid {
 impl Grid {
     /// A grid with every passage closed (every cell walled in).
     pub fn closed(cols: usize, rows: usize) -> Self {
+        let __pylic_tracing = ::pylic::tracing();
         assert!(cols > 0 && rows > 0, "a grid needs at least one cell");
         let __pylic_v: Self = Self {
             cols,
@@ -28,12 +29,14 @@ impl Grid {
             open_east: vec![false; rows * (cols - 1)],
             open_north: vec![false; (rows - 1) * cols],
         };
-        ::pylic::ret!("grid::Grid::closed::tail@29:9", __pylic_v)
+        ::pylic::returned!(__pylic_tracing, "grid::Grid::closed::tail@29:9", __pylic_v);
+        __pylic_v
     }
     /// Carves a perfect maze by randomised depth-first search (the "recursive backtracker")
     /// starting at `root`; the same `rng` state always gives the same maze.
     #[allow(unconditional_panic, arithmetic_overflow)]
     pub fn carve(cols: usize, rows: usize, root: Cell, rng: &mut SplitMix64) -> Self {
+        let __pylic_tracing = ::pylic::tracing();
         let mut grid = Self::closed(cols, rows);
         let mut visited = vec![false; cols * rows];
         let mut stack = vec![root];
@@ -44,12 +47,14 @@ impl Grid {
                 .into_iter()
                 .filter(|&n| !visited[grid.index(n)])
                 .collect();
-            let __pylic_c = if ::pylic::tracing() {
-                ::pylic::site![unvisited]
-                    .record_if(
-                        "grid::Grid::carve::if@50:13",
-                        ::pylic::Cond::from_bool(unvisited.is_empty()),
-                    )
+            let __pylic_c = if __pylic_tracing {
+                ::pylic::instrument::traced(|| {
+                    ::pylic::site![unvisited]
+                        .record_if(
+                            "grid::Grid::carve::if@50:13",
+                            ::pylic::Cond::from_bool(unvisited.is_empty()),
+                        )
+                })
             } else {
                 unvisited.is_empty()
             };
@@ -63,64 +68,82 @@ impl Grid {
             }
         }
         let __pylic_v: Self = grid;
-        ::pylic::ret!("grid::Grid::carve::tail@59:9", __pylic_v)
+        ::pylic::returned!(__pylic_tracing, "grid::Grid::carve::tail@59:9", __pylic_v);
+        __pylic_v
     }
     /// Number of cells.
     pub fn len(&self) -> usize {
+        let __pylic_tracing = ::pylic::tracing();
         let __pylic_v: usize = self.cols * self.rows;
-        ::pylic::ret!("grid::Grid::len::tail@64:9", __pylic_v)
+        ::pylic::returned!(__pylic_tracing, "grid::Grid::len::tail@64:9", __pylic_v);
+        __pylic_v
     }
     /// True when the grid has no cells (never, for a grid built by this module).
     pub fn is_empty(&self) -> bool {
+        let __pylic_tracing = ::pylic::tracing();
         let __pylic_v: bool = self.len() == 0;
-        ::pylic::ret!("grid::Grid::is_empty::tail@69:9", __pylic_v)
+        ::pylic::returned!(
+            __pylic_tracing, "grid::Grid::is_empty::tail@69:9", __pylic_v
+        );
+        __pylic_v
     }
     /// Row-major index of a cell.
     pub fn index(&self, cell: Cell) -> usize {
+        let __pylic_tracing = ::pylic::tracing();
         let __pylic_v: usize = cell[1] * self.cols + cell[0];
-        ::pylic::ret!("grid::Grid::index::tail@74:9", __pylic_v)
+        ::pylic::returned!(__pylic_tracing, "grid::Grid::index::tail@74:9", __pylic_v);
+        __pylic_v
     }
     /// The (up to four) grid neighbours of a cell, open or not, in the order west, east, south, north.
     #[allow(unconditional_panic, arithmetic_overflow)]
     pub fn neighbours(&self, cell: Cell) -> Vec<Cell> {
+        let __pylic_tracing = ::pylic::tracing();
         let [c, r] = cell;
         let mut out = Vec::with_capacity(4);
-        let __pylic_c = if ::pylic::tracing() {
-            ::pylic::site![c]
-                .record_if("grid::Grid::neighbours::if@81:9", ::pylic::gt!(c, 0))
+        let __pylic_c = if __pylic_tracing {
+            ::pylic::instrument::traced(|| {
+                ::pylic::site![c]
+                    .record_if("grid::Grid::neighbours::if@81:9", ::pylic::gt!(c, 0))
+            })
         } else {
             c > 0
         };
         if __pylic_c {
             out.push([c - 1, r]);
         }
-        let __pylic_c = if ::pylic::tracing() {
-            ::pylic::site![c, self.cols]
-                .record_if(
-                    "grid::Grid::neighbours::if@84:9",
-                    ::pylic::lt!(c + 1, self.cols),
-                )
+        let __pylic_c = if __pylic_tracing {
+            ::pylic::instrument::traced(|| {
+                ::pylic::site![c, self.cols]
+                    .record_if(
+                        "grid::Grid::neighbours::if@84:9",
+                        ::pylic::lt!(c + 1, self.cols),
+                    )
+            })
         } else {
             c + 1 < self.cols
         };
         if __pylic_c {
             out.push([c + 1, r]);
         }
-        let __pylic_c = if ::pylic::tracing() {
-            ::pylic::site![r]
-                .record_if("grid::Grid::neighbours::if@87:9", ::pylic::gt!(r, 0))
+        let __pylic_c = if __pylic_tracing {
+            ::pylic::instrument::traced(|| {
+                ::pylic::site![r]
+                    .record_if("grid::Grid::neighbours::if@87:9", ::pylic::gt!(r, 0))
+            })
         } else {
             r > 0
         };
         if __pylic_c {
             out.push([c, r - 1]);
         }
-        let __pylic_c = if ::pylic::tracing() {
-            ::pylic::site![r, self.rows]
-                .record_if(
-                    "grid::Grid::neighbours::if@90:9",
-                    ::pylic::lt!(r + 1, self.rows),
-                )
+        let __pylic_c = if __pylic_tracing {
+            ::pylic::instrument::traced(|| {
+                ::pylic::site![r, self.rows]
+                    .record_if(
+                        "grid::Grid::neighbours::if@90:9",
+                        ::pylic::lt!(r + 1, self.rows),
+                    )
+            })
         } else {
             r + 1 < self.rows
         };
@@ -128,16 +151,21 @@ impl Grid {
             out.push([c, r + 1]);
         }
         let __pylic_v: Vec<Cell> = out;
-        ::pylic::ret!("grid::Grid::neighbours::tail@93:9", __pylic_v)
+        ::pylic::returned!(
+            __pylic_tracing, "grid::Grid::neighbours::tail@93:9", __pylic_v
+        );
+        __pylic_v
     }
     /// Whether the passage between two neighbouring cells is open (false for non-neighbours).
     pub fn is_open(&self, a: Cell, b: Cell) -> bool {
+        let __pylic_tracing = ::pylic::tracing();
         let __pylic_v: bool = match self.passage_slot(a, b) {
             Some((true, k)) => self.open_east[k],
             Some((false, k)) => self.open_north[k],
             None => false,
         };
-        ::pylic::ret!("grid::Grid::is_open::tail@98:9", __pylic_v)
+        ::pylic::returned!(__pylic_tracing, "grid::Grid::is_open::tail@98:9", __pylic_v);
+        __pylic_v
     }
     /// Opens or closes the passage between two neighbouring cells.
     ///
@@ -152,25 +180,32 @@ impl Grid {
     }
     /// The cells reachable from `cell` through one open passage.
     pub fn open_neighbours(&self, cell: Cell) -> Vec<Cell> {
+        let __pylic_tracing = ::pylic::tracing();
         let __pylic_v: Vec<Cell> = self
             .neighbours(cell)
             .into_iter()
             .filter(|&n| self.is_open(cell, n))
             .collect();
-        ::pylic::ret!("grid::Grid::open_neighbours::tail@119:9", __pylic_v)
+        ::pylic::returned!(
+            __pylic_tracing, "grid::Grid::open_neighbours::tail@119:9", __pylic_v
+        );
+        __pylic_v
     }
     /// Shortest sequence of cells from `from` to `to` through open passages (both ends
     /// included), or `None` when `to` is unreachable.
     #[allow(unconditional_panic, arithmetic_overflow)]
     pub fn path(&self, from: Cell, to: Cell) -> Option<Vec<Cell>> {
+        let __pylic_tracing = ::pylic::tracing();
         let mut parent: Vec<Option<Cell>> = vec![None; self.len()];
         let mut seen = vec![false; self.len()];
         let mut queue = VecDeque::from([from]);
         seen[self.index(from)] = true;
         while let Some(cell) = queue.pop_front() {
-            let __pylic_c = if ::pylic::tracing() {
-                ::pylic::site![cell, to]
-                    .record_if("grid::Grid::path::if@133:13", ::pylic::eq!(cell, to))
+            let __pylic_c = if __pylic_tracing {
+                ::pylic::instrument::traced(|| {
+                    ::pylic::site![cell, to]
+                        .record_if("grid::Grid::path::if@133:13", ::pylic::eq!(cell, to))
+                })
             } else {
                 cell == to
             };
@@ -184,20 +219,25 @@ impl Grid {
                 path.reverse();
                 return {
                     let __pylic_v: Option<Vec<Cell>> = Some(path);
-                    ::pylic::ret!("grid::Grid::path::return@141:17", __pylic_v)
+                    ::pylic::returned!(
+                        __pylic_tracing, "grid::Grid::path::return@141:17", __pylic_v
+                    );
+                    __pylic_v
                 };
             }
             for n in self.open_neighbours(cell) {
                 let __pylic_iter = ::pylic::instrument::Iteration::begin(
                     "grid::Grid::path::for@143:13",
-                    ::pylic::site![n],
+                    ::pylic::site![__pylic_tracing; n],
                 );
-                let __pylic_c = if ::pylic::tracing() {
-                    ::pylic::site![seen, self, n]
-                        .record_if(
-                            "grid::Grid::path::if@144:17",
-                            (::pylic::Cond::from_bool(seen[self.index(n)])).not(),
-                        )
+                let __pylic_c = if __pylic_tracing {
+                    ::pylic::instrument::traced(|| {
+                        ::pylic::site![seen, self, n]
+                            .record_if(
+                                "grid::Grid::path::if@144:17",
+                                (::pylic::Cond::from_bool(seen[self.index(n)])).not(),
+                            )
+                    })
                 } else {
                     !seen[self.index(n)]
                 };
@@ -209,12 +249,14 @@ impl Grid {
             }
         }
         let __pylic_v: Option<Vec<Cell>> = None;
-        ::pylic::ret!("grid::Grid::path::tail@151:9", __pylic_v)
+        ::pylic::returned!(__pylic_tracing, "grid::Grid::path::tail@151:9", __pylic_v);
+        __pylic_v
     }
     /// Corridor distance (number of moves through open passages) from `from` to every cell, in
     /// row-major order; `None` for unreachable cells.
     #[allow(unconditional_panic, arithmetic_overflow)]
     pub fn distances(&self, from: Cell) -> Vec<Option<usize>> {
+        let __pylic_tracing = ::pylic::tracing();
         let mut dist = vec![None; self.len()];
         let mut queue = VecDeque::from([from]);
         dist[self.index(from)] = Some(0);
@@ -223,14 +265,16 @@ impl Grid {
             for n in self.open_neighbours(cell) {
                 let __pylic_iter = ::pylic::instrument::Iteration::begin(
                     "grid::Grid::distances::for@162:13",
-                    ::pylic::site![n],
+                    ::pylic::site![__pylic_tracing; n],
                 );
-                let __pylic_c = if ::pylic::tracing() {
-                    ::pylic::site![dist, self, n]
-                        .record_if(
-                            "grid::Grid::distances::if@163:17",
-                            ::pylic::Cond::from_bool(dist[self.index(n)].is_none()),
-                        )
+                let __pylic_c = if __pylic_tracing {
+                    ::pylic::instrument::traced(|| {
+                        ::pylic::site![dist, self, n]
+                            .record_if(
+                                "grid::Grid::distances::if@163:17",
+                                ::pylic::Cond::from_bool(dist[self.index(n)].is_none()),
+                            )
+                    })
                 } else {
                     dist[self.index(n)].is_none()
                 };
@@ -241,16 +285,22 @@ impl Grid {
             }
         }
         let __pylic_v: Vec<Option<usize>> = dist;
-        ::pylic::ret!("grid::Grid::distances::tail@169:9", __pylic_v)
+        ::pylic::returned!(
+            __pylic_tracing, "grid::Grid::distances::tail@169:9", __pylic_v
+        );
+        __pylic_v
     }
     /// The cell with row-major index `k`.
     pub fn cell(&self, k: usize) -> Cell {
+        let __pylic_tracing = ::pylic::tracing();
         let __pylic_v: Cell = [k % self.cols, k / self.cols];
-        ::pylic::ret!("grid::Grid::cell::tail@174:9", __pylic_v)
+        ::pylic::returned!(__pylic_tracing, "grid::Grid::cell::tail@174:9", __pylic_v);
+        __pylic_v
     }
     /// Number of cells reachable from `from` (including itself).
     #[allow(unconditional_panic, arithmetic_overflow)]
     pub fn reachable_count(&self, from: Cell) -> usize {
+        let __pylic_tracing = ::pylic::tracing();
         let mut seen = vec![false; self.len()];
         let mut stack = vec![from];
         seen[self.index(from)] = true;
@@ -260,14 +310,16 @@ impl Grid {
             for n in self.open_neighbours(cell) {
                 let __pylic_iter = ::pylic::instrument::Iteration::begin(
                     "grid::Grid::reachable_count::for@185:13",
-                    ::pylic::site![n],
+                    ::pylic::site![__pylic_tracing; n],
                 );
-                let __pylic_c = if ::pylic::tracing() {
-                    ::pylic::site![seen, self, n]
-                        .record_if(
-                            "grid::Grid::reachable_count::if@186:17",
-                            (::pylic::Cond::from_bool(seen[self.index(n)])).not(),
-                        )
+                let __pylic_c = if __pylic_tracing {
+                    ::pylic::instrument::traced(|| {
+                        ::pylic::site![seen, self, n]
+                            .record_if(
+                                "grid::Grid::reachable_count::if@186:17",
+                                (::pylic::Cond::from_bool(seen[self.index(n)])).not(),
+                            )
+                    })
                 } else {
                     !seen[self.index(n)]
                 };
@@ -278,60 +330,72 @@ impl Grid {
             }
         }
         let __pylic_v: usize = count;
-        ::pylic::ret!("grid::Grid::reachable_count::tail@192:9", __pylic_v)
+        ::pylic::returned!(
+            __pylic_tracing, "grid::Grid::reachable_count::tail@192:9", __pylic_v
+        );
+        __pylic_v
     }
     /// Number of open passages.
     pub fn open_count(&self) -> usize {
+        let __pylic_tracing = ::pylic::tracing();
         let __pylic_v: usize = self
             .open_east
             .iter()
             .chain(&self.open_north)
             .filter(|&&o| o)
             .count();
-        ::pylic::ret!("grid::Grid::open_count::tail@197:9", __pylic_v)
+        ::pylic::returned!(
+            __pylic_tracing, "grid::Grid::open_count::tail@197:9", __pylic_v
+        );
+        __pylic_v
     }
     /// `(is_east_west, slot index)` of the passage between two neighbours.
     #[allow(unconditional_panic, arithmetic_overflow)]
     fn passage_slot(&self, a: Cell, b: Cell) -> Option<(bool, usize)> {
+        let __pylic_tracing = ::pylic::tracing();
         let (lo, hi) = {
-            let __pylic_c = if ::pylic::tracing() {
-                ::pylic::site![a, b]
-                    .record_if(
-                        "grid::Grid::passage_slot::if@206:24",
-                        ::pylic::le!((a[1], a[0]), (b[1], b[0])),
-                    )
+            let __pylic_c = if __pylic_tracing {
+                ::pylic::instrument::traced(|| {
+                    ::pylic::site![a, b]
+                        .record_if(
+                            "grid::Grid::passage_slot::if@206:24",
+                            ::pylic::le!((a[1], a[0]), (b[1], b[0])),
+                        )
+                })
             } else {
                 (a[1], a[0]) <= (b[1], b[0])
             };
             if __pylic_c { (a, b) } else { (b, a) }
         };
-        let __pylic_c = if ::pylic::tracing() {
-            ::pylic::site![lo, hi, self.cols, self.rows]
-                .record_if(
-                    "grid::Grid::passage_slot::if@211:9",
-                    {
-                        let __pylic_a = {
+        let __pylic_c = if __pylic_tracing {
+            ::pylic::instrument::traced(|| {
+                ::pylic::site![lo, hi, self.cols, self.rows]
+                    .record_if(
+                        "grid::Grid::passage_slot::if@211:9",
+                        {
                             let __pylic_a = {
-                                let __pylic_a = ::pylic::eq!(lo[1], hi[1]);
+                                let __pylic_a = {
+                                    let __pylic_a = ::pylic::eq!(lo[1], hi[1]);
+                                    if __pylic_a.taken() {
+                                        __pylic_a.and(::pylic::eq!(lo[0] + 1, hi[0]))
+                                    } else {
+                                        __pylic_a
+                                    }
+                                };
                                 if __pylic_a.taken() {
-                                    __pylic_a.and(::pylic::eq!(lo[0] + 1, hi[0]))
+                                    __pylic_a.and(::pylic::lt!(hi[0], self.cols))
                                 } else {
                                     __pylic_a
                                 }
                             };
                             if __pylic_a.taken() {
-                                __pylic_a.and(::pylic::lt!(hi[0], self.cols))
+                                __pylic_a.and(::pylic::lt!(lo[1], self.rows))
                             } else {
                                 __pylic_a
                             }
-                        };
-                        if __pylic_a.taken() {
-                            __pylic_a.and(::pylic::lt!(lo[1], self.rows))
-                        } else {
-                            __pylic_a
-                        }
-                    },
-                )
+                        },
+                    )
+            })
         } else {
             lo[1] == hi[1] && lo[0] + 1 == hi[0] && hi[0] < self.cols
                 && lo[1] < self.rows
@@ -339,40 +403,45 @@ impl Grid {
         let __pylic_v: Option<(bool, usize)> = if __pylic_c {
             Some((true, lo[1] * (self.cols - 1) + lo[0]))
         } else {
-            let __pylic_c = if ::pylic::tracing() {
-                ::pylic::site![lo, hi, self.rows, self.cols]
-                    .record_if(
-                        "grid::Grid::passage_slot::if@213:16",
-                        {
-                            let __pylic_a = {
+            let __pylic_c = if __pylic_tracing {
+                ::pylic::instrument::traced(|| {
+                    ::pylic::site![lo, hi, self.rows, self.cols]
+                        .record_if(
+                            "grid::Grid::passage_slot::if@213:16",
+                            {
                                 let __pylic_a = {
-                                    let __pylic_a = ::pylic::eq!(lo[0], hi[0]);
+                                    let __pylic_a = {
+                                        let __pylic_a = ::pylic::eq!(lo[0], hi[0]);
+                                        if __pylic_a.taken() {
+                                            __pylic_a.and(::pylic::eq!(lo[1] + 1, hi[1]))
+                                        } else {
+                                            __pylic_a
+                                        }
+                                    };
                                     if __pylic_a.taken() {
-                                        __pylic_a.and(::pylic::eq!(lo[1] + 1, hi[1]))
+                                        __pylic_a.and(::pylic::lt!(hi[1], self.rows))
                                     } else {
                                         __pylic_a
                                     }
                                 };
                                 if __pylic_a.taken() {
-                                    __pylic_a.and(::pylic::lt!(hi[1], self.rows))
+                                    __pylic_a.and(::pylic::lt!(lo[0], self.cols))
                                 } else {
                                     __pylic_a
                                 }
-                            };
-                            if __pylic_a.taken() {
-                                __pylic_a.and(::pylic::lt!(lo[0], self.cols))
-                            } else {
-                                __pylic_a
-                            }
-                        },
-                    )
+                            },
+                        )
+                })
             } else {
                 lo[0] == hi[0] && lo[1] + 1 == hi[1] && hi[1] < self.rows
                     && lo[0] < self.cols
             };
             if __pylic_c { Some((false, lo[1] * self.cols + lo[0])) } else { None }
         };
-        ::pylic::ret!("grid::Grid::passage_slot::tail@211:9", __pylic_v)
+        ::pylic::returned!(
+            __pylic_tracing, "grid::Grid::passage_slot::tail@211:9", __pylic_v
+        );
+        __pylic_v
     }
 }
 #[cfg(test)]
@@ -380,10 +449,11 @@ mod tests {
     use super::*;
     #[test]
     fn carved_maze_is_a_spanning_tree() {
+        let __pylic_tracing = ::pylic::tracing();
         for seed in 0..50 {
             let __pylic_iter = ::pylic::instrument::Iteration::begin(
                 "grid::tests::carved_maze_is_a_spanning_tree::for@227:9",
-                ::pylic::site![seed],
+                ::pylic::site![__pylic_tracing; seed],
             );
             let mut rng = SplitMix64::new(seed);
             let grid = Grid::carve(5, 4, [0, 0], &mut rng);
@@ -393,6 +463,7 @@ mod tests {
     }
     #[test]
     fn path_follows_open_passages() {
+        let __pylic_tracing = ::pylic::tracing();
         let mut rng = SplitMix64::new(3);
         let grid = Grid::carve(6, 6, [0, 0], &mut rng);
         let path = grid.path([0, 0], [5, 5]).expect("perfect maze is connected");
@@ -401,7 +472,7 @@ mod tests {
         for w in path.windows(2) {
             let __pylic_iter = ::pylic::instrument::Iteration::begin(
                 "grid::tests::path_follows_open_passages::for@244:9",
-                ::pylic::site![w],
+                ::pylic::site![__pylic_tracing; w],
             );
             assert!(grid.is_open(w[0], w[1]));
         }

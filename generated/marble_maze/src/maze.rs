@@ -37,6 +37,7 @@ pub struct MazeConfig {
 }
 impl Default for MazeConfig {
     fn default() -> Self {
+        let __pylic_tracing = ::pylic::tracing();
         let __pylic_v: Self = Self {
             cols: 5,
             rows: 5,
@@ -51,7 +52,10 @@ impl Default for MazeConfig {
             goal_radius: 0.5,
             goal_moves: 12,
         };
-        ::pylic::ret!("maze::MazeConfig::default::tail@42:9", __pylic_v)
+        ::pylic::returned!(
+            __pylic_tracing, "maze::MazeConfig::default::tail@42:9", __pylic_v
+        );
+        __pylic_v
     }
 }
 /// A marble maze: walls, start, goal and physics constants.
@@ -106,8 +110,12 @@ pub const DEFAULT_SEED: u64 = BENCHMARK_SEEDS[0];
 impl Maze {
     /// The benchmark maze for `seed` with the default constants ([`MazeConfig::default`]).
     pub fn generate(seed: u64) -> Self {
+        let __pylic_tracing = ::pylic::tracing();
         let __pylic_v: Self = Self::generate_with(seed, &MazeConfig::default());
-        ::pylic::ret!("maze::Maze::generate::tail@113:9", __pylic_v)
+        ::pylic::returned!(
+            __pylic_tracing, "maze::Maze::generate::tail@113:9", __pylic_v
+        );
+        __pylic_v
     }
     /// A maze for `seed` with the given constants.
     ///
@@ -116,12 +124,16 @@ impl Maze {
     /// by [`pick_goal`] at [`MazeConfig::goal_moves`] moves along the corridors. The same seed
     /// and configuration always give the same maze.
     pub fn generate_with(seed: u64, config: &MazeConfig) -> Self {
+        let __pylic_tracing = ::pylic::tracing();
         let mut rng = SplitMix64::new(seed);
         let start_cell = [0, 0];
         let grid = Grid::carve(config.cols, config.rows, start_cell, &mut rng);
         let goal_cell = pick_goal(&grid, start_cell, config.goal_moves);
         let __pylic_v: Self = Self::from_grid(seed, grid, start_cell, goal_cell, config);
-        ::pylic::ret!("maze::Maze::generate_with::tail@127:9", __pylic_v)
+        ::pylic::returned!(
+            __pylic_tracing, "maze::Maze::generate_with::tail@127:9", __pylic_v
+        );
+        __pylic_v
     }
     /// A maze on an explicit grid (for hand-made layouts and tests).
     ///
@@ -134,6 +146,7 @@ impl Maze {
         goal_cell: Cell,
         config: &MazeConfig,
     ) -> Self {
+        let __pylic_tracing = ::pylic::tracing();
         assert!(
             config.cell_size > config.wall_thickness + 2.0 * config.radius,
             "the marble must fit between two walls"
@@ -141,7 +154,7 @@ impl Maze {
         for cell in [start_cell, goal_cell] {
             let __pylic_iter = ::pylic::instrument::Iteration::begin(
                 "maze::Maze::from_grid::for@145:9",
-                ::pylic::site![cell],
+                ::pylic::site![__pylic_tracing; cell],
             );
             assert!(
                 cell[0] < grid.cols && cell[1] < grid.rows,
@@ -173,38 +186,58 @@ impl Maze {
             restitution: config.restitution,
             radius: config.radius,
         };
-        ::pylic::ret!("maze::Maze::from_grid::tail@160:9", __pylic_v)
+        ::pylic::returned!(
+            __pylic_tracing, "maze::Maze::from_grid::tail@160:9", __pylic_v
+        );
+        __pylic_v
     }
     /// The default maze, the first benchmark maze ([`DEFAULT_SEED`]).
     pub fn default_case() -> Self {
+        let __pylic_tracing = ::pylic::tracing();
         let __pylic_v: Self = Self::generate(DEFAULT_SEED);
-        ::pylic::ret!("maze::Maze::default_case::tail@182:9", __pylic_v)
+        ::pylic::returned!(
+            __pylic_tracing, "maze::Maze::default_case::tail@182:9", __pylic_v
+        );
+        __pylic_v
     }
     /// Length of the parameter vector `theta`: two thrust components per step.
     pub fn theta_len(&self) -> usize {
+        let __pylic_tracing = ::pylic::tracing();
         let __pylic_v: usize = 2 * self.horizon;
-        ::pylic::ret!("maze::Maze::theta_len::tail@187:9", __pylic_v)
+        ::pylic::returned!(
+            __pylic_tracing, "maze::Maze::theta_len::tail@187:9", __pylic_v
+        );
+        __pylic_v
     }
     /// Centre of a cell.
     pub fn cell_center(&self, cell: Cell) -> [f64; 2] {
+        let __pylic_tracing = ::pylic::tracing();
         let __pylic_v: [f64; 2] = [
             (cell[0] as f64 + 0.5) * self.cell_size,
             (cell[1] as f64 + 0.5) * self.cell_size,
         ];
-        ::pylic::ret!("maze::Maze::cell_center::tail@192:9", __pylic_v)
+        ::pylic::returned!(
+            __pylic_tracing, "maze::Maze::cell_center::tail@192:9", __pylic_v
+        );
+        __pylic_v
     }
     /// The cell containing a point, or `None` outside the grid.
     pub fn cell_of(&self, p: [f64; 2]) -> Option<Cell> {
+        let __pylic_tracing = ::pylic::tracing();
         let c = (p[0] / self.cell_size).floor();
         let r = (p[1] / self.cell_size).floor();
         let inside = c >= 0.0 && r >= 0.0 && c < self.grid.cols as f64
             && r < self.grid.rows as f64;
         let __pylic_v: Option<Cell> = inside.then_some([c as usize, r as usize]);
-        ::pylic::ret!("maze::Maze::cell_of::tail@203:9", __pylic_v)
+        ::pylic::returned!(
+            __pylic_tracing, "maze::Maze::cell_of::tail@203:9", __pylic_v
+        );
+        __pylic_v
     }
     /// Outer extent of the maze: `(min, max)` corners of the region inside the outer walls'
     /// centre lines.
     pub fn bounds(&self) -> ([f64; 2], [f64; 2]) {
+        let __pylic_tracing = ::pylic::tracing();
         let __pylic_v: ([f64; 2], [f64; 2]) = (
             [0.0, 0.0],
             [
@@ -212,38 +245,55 @@ impl Maze {
                 self.grid.rows as f64 * self.cell_size,
             ],
         );
-        ::pylic::ret!("maze::Maze::bounds::tail@209:9", __pylic_v)
+        ::pylic::returned!(__pylic_tracing, "maze::Maze::bounds::tail@209:9", __pylic_v);
+        __pylic_v
     }
     /// The corridor path from start to goal as cells (both ends included).
     pub fn cell_path(&self) -> Vec<Cell> {
+        let __pylic_tracing = ::pylic::tracing();
         let __pylic_v: Vec<Cell> = self
             .grid
             .path(self.start_cell, self.goal_cell)
             .expect("a generated maze is connected");
-        ::pylic::ret!("maze::Maze::cell_path::tail@220:9", __pylic_v)
+        ::pylic::returned!(
+            __pylic_tracing, "maze::Maze::cell_path::tail@220:9", __pylic_v
+        );
+        __pylic_v
     }
     /// Centres of the cells along the corridor path from start to goal: waypoints for
     /// baselines that are given the route (as the paper's SAC baseline is).
     pub fn waypoints(&self) -> Vec<[f64; 2]> {
+        let __pylic_tracing = ::pylic::tracing();
         let __pylic_v: Vec<[f64; 2]> = self
             .cell_path()
             .into_iter()
             .map(|c| self.cell_center(c))
             .collect();
-        ::pylic::ret!("maze::Maze::waypoints::tail@228:9", __pylic_v)
+        ::pylic::returned!(
+            __pylic_tracing, "maze::Maze::waypoints::tail@228:9", __pylic_v
+        );
+        __pylic_v
     }
     /// Length of the corridor path through cell centres.
     pub fn path_length(&self) -> f64 {
+        let __pylic_tracing = ::pylic::tracing();
         let __pylic_v: f64 = (self.cell_path().len() - 1) as f64 * self.cell_size;
-        ::pylic::ret!("maze::Maze::path_length::tail@236:9", __pylic_v)
+        ::pylic::returned!(
+            __pylic_tracing, "maze::Maze::path_length::tail@236:9", __pylic_v
+        );
+        __pylic_v
     }
     /// Whether a wall box intersects the straight segment from start to goal.
     pub fn straight_line_blocked(&self) -> bool {
+        let __pylic_tracing = ::pylic::tracing();
         let __pylic_v: bool = self
             .obstacles
             .iter()
             .any(|o| o.intersects_segment(self.start, self.goal));
-        ::pylic::ret!("maze::Maze::straight_line_blocked::tail@241:9", __pylic_v)
+        ::pylic::returned!(
+            __pylic_tracing, "maze::Maze::straight_line_blocked::tail@241:9", __pylic_v
+        );
+        __pylic_v
     }
 }
 /// The goal cell: among the cells whose corridor distance from `start` is the largest not
@@ -251,6 +301,7 @@ impl Maze {
 /// index). Every maze thus asks for the same path length, so one horizon suits all of them.
 #[allow(unconditional_panic, arithmetic_overflow)]
 pub fn pick_goal(grid: &Grid, start: Cell, moves: usize) -> Cell {
+    let __pylic_tracing = ::pylic::tracing();
     let dist = grid.distances(start);
     let target = dist
         .iter()
@@ -268,30 +319,32 @@ pub fn pick_goal(grid: &Grid, start: Cell, moves: usize) -> Cell {
     for (k, d) in dist.iter().enumerate() {
         let __pylic_iter = ::pylic::instrument::Iteration::begin(
             "maze::pick_goal::for@265:5",
-            ::pylic::site![k, d],
+            ::pylic::site![__pylic_tracing; k, d],
         );
         let cell = grid.cell(k);
-        let __pylic_c = if ::pylic::tracing() {
-            ::pylic::site![d, target, best, start, cell]
-                .record_if(
-                    "maze::pick_goal::if@267:9",
-                    {
-                        let __pylic_a = ::pylic::eq!(* d, Some(target));
-                        if __pylic_a.taken() {
-                            __pylic_a
-                                .and({
-                                    let __pylic_a = ::pylic::eq!(best, start);
-                                    if __pylic_a.taken() {
-                                        __pylic_a
-                                    } else {
-                                        __pylic_a.or(::pylic::gt!(euclid2(cell), euclid2(best)))
-                                    }
-                                })
-                        } else {
-                            __pylic_a
-                        }
-                    },
-                )
+        let __pylic_c = if __pylic_tracing {
+            ::pylic::instrument::traced(|| {
+                ::pylic::site![d, target, best, start, cell]
+                    .record_if(
+                        "maze::pick_goal::if@267:9",
+                        {
+                            let __pylic_a = ::pylic::eq!(* d, Some(target));
+                            if __pylic_a.taken() {
+                                __pylic_a
+                                    .and({
+                                        let __pylic_a = ::pylic::eq!(best, start);
+                                        if __pylic_a.taken() {
+                                            __pylic_a
+                                        } else {
+                                            __pylic_a.or(::pylic::gt!(euclid2(cell), euclid2(best)))
+                                        }
+                                    })
+                            } else {
+                                __pylic_a
+                            }
+                        },
+                    )
+            })
         } else {
             *d == Some(target) && (best == start || euclid2(cell) > euclid2(best))
         };
@@ -300,19 +353,21 @@ pub fn pick_goal(grid: &Grid, start: Cell, moves: usize) -> Cell {
         }
     }
     let __pylic_v: Cell = best;
-    ::pylic::ret!("maze::pick_goal::tail@271:5", __pylic_v)
+    ::pylic::returned!(__pylic_tracing, "maze::pick_goal::tail@271:5", __pylic_v);
+    __pylic_v
 }
 /// Converts the closed passages and the outer boundary into boxes, one per maximal straight
 /// run of wall along a grid line. Horizontal runs come first (bottom to top), then vertical
 /// runs (left to right), so the order, and hence every obstacle index, is deterministic.
 pub fn wall_boxes(grid: &Grid, cell: f64, thickness: f64) -> Vec<Obstacle> {
+    let __pylic_tracing = ::pylic::tracing();
     let h = 0.5 * thickness;
     let at = |k: usize| k as f64 * cell;
     let mut boxes = Vec::new();
     for j in 0..=grid.rows {
         let __pylic_iter = ::pylic::instrument::Iteration::begin(
             "maze::wall_boxes::for@281:5",
-            ::pylic::site![j],
+            ::pylic::site![__pylic_tracing; j],
         );
         let closed = |c: usize| {
             j == 0 || j == grid.rows || !grid.is_open([c, j - 1], [c, j])
@@ -320,7 +375,7 @@ pub fn wall_boxes(grid: &Grid, cell: f64, thickness: f64) -> Vec<Obstacle> {
         for (a, b) in runs(grid.cols, closed) {
             let __pylic_iter = ::pylic::instrument::Iteration::begin(
                 "maze::wall_boxes::for@283:9",
-                ::pylic::site![a, b],
+                ::pylic::site![__pylic_tracing; a, b],
             );
             boxes
                 .push(
@@ -334,7 +389,7 @@ pub fn wall_boxes(grid: &Grid, cell: f64, thickness: f64) -> Vec<Obstacle> {
     for i in 0..=grid.cols {
         let __pylic_iter = ::pylic::instrument::Iteration::begin(
             "maze::wall_boxes::for@290:5",
-            ::pylic::site![i],
+            ::pylic::site![__pylic_tracing; i],
         );
         let closed = |r: usize| {
             i == 0 || i == grid.cols || !grid.is_open([i - 1, r], [i, r])
@@ -342,7 +397,7 @@ pub fn wall_boxes(grid: &Grid, cell: f64, thickness: f64) -> Vec<Obstacle> {
         for (a, b) in runs(grid.rows, closed) {
             let __pylic_iter = ::pylic::instrument::Iteration::begin(
                 "maze::wall_boxes::for@292:9",
-                ::pylic::site![a, b],
+                ::pylic::site![__pylic_tracing; a, b],
             );
             boxes
                 .push(
@@ -354,17 +409,19 @@ pub fn wall_boxes(grid: &Grid, cell: f64, thickness: f64) -> Vec<Obstacle> {
         }
     }
     let __pylic_v: Vec<Obstacle> = boxes;
-    ::pylic::ret!("maze::wall_boxes::tail@299:5", __pylic_v)
+    ::pylic::returned!(__pylic_tracing, "maze::wall_boxes::tail@299:5", __pylic_v);
+    __pylic_v
 }
 /// Maximal runs `(first, last)` of consecutive indices in `0..n` for which `present` holds.
 #[allow(unconditional_panic, arithmetic_overflow)]
 fn runs(n: usize, present: impl Fn(usize) -> bool) -> Vec<(usize, usize)> {
+    let __pylic_tracing = ::pylic::tracing();
     let mut out = Vec::new();
     let mut first = None;
     for k in 0..n {
         let __pylic_iter = ::pylic::instrument::Iteration::begin(
             "maze::runs::for@306:5",
-            ::pylic::site![k],
+            ::pylic::site![__pylic_tracing; k],
         );
         match (present(k), first) {
             (true, None) => first = Some(k),
@@ -375,7 +432,7 @@ fn runs(n: usize, present: impl Fn(usize) -> bool) -> Vec<(usize, usize)> {
             _ => {}
         }
     }
-    let __pylic_site = ::pylic::site![first];
+    let __pylic_site = ::pylic::site![__pylic_tracing; first];
     if let Some(a) = first {
         let _ = __pylic_site
             .record_if("maze::runs::if_let@316:5", ::pylic::Cond::from_bool(true));
@@ -385,7 +442,8 @@ fn runs(n: usize, present: impl Fn(usize) -> bool) -> Vec<(usize, usize)> {
             .record_if("maze::runs::if_let@316:5", ::pylic::Cond::from_bool(false));
     }
     let __pylic_v: Vec<(usize, usize)> = out;
-    ::pylic::ret!("maze::runs::tail@319:5", __pylic_v)
+    ::pylic::returned!(__pylic_tracing, "maze::runs::tail@319:5", __pylic_v);
+    __pylic_v
 }
 #[cfg(test)]
 mod tests {

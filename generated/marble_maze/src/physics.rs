@@ -22,6 +22,7 @@ pub struct State<S> {
 impl<S: RealField + Copy> State<S> {
     /// The marble at rest at the maze's start.
     pub fn initial(maze: &Maze) -> Self {
+        let __pylic_tracing = ::pylic::tracing();
         let __pylic_v: Self = Self {
             pos: Vector2::new(
                 S::from_subset(&maze.start[0]),
@@ -31,24 +32,33 @@ impl<S: RealField + Copy> State<S> {
             radius: maze.radius,
             reached: false,
         };
-        ::pylic::ret!("physics::State::initial::tail@28:9", __pylic_v)
+        ::pylic::returned!(
+            __pylic_tracing, "physics::State::initial::tail@28:9", __pylic_v
+        );
+        __pylic_v
     }
     /// The same state with every scalar reduced to its `f64` value (drops derivatives).
     pub fn to_f64(&self) -> State<f64> {
+        let __pylic_tracing = ::pylic::tracing();
         let __pylic_v: State<f64> = State {
             pos: self.pos.map(|x| x.to_subset_unchecked()),
             vel: self.vel.map(|x| x.to_subset_unchecked()),
             radius: self.radius,
             reached: self.reached,
         };
-        ::pylic::ret!("physics::State::to_f64::tail@41:9", __pylic_v)
+        ::pylic::returned!(
+            __pylic_tracing, "physics::State::to_f64::tail@41:9", __pylic_v
+        );
+        __pylic_v
     }
 }
 /// The action of one step: each thrust component clipped to `[-1, 1]`.
 pub fn clip<S: RealField + Copy>(x: S, y: S) -> Vector2<S> {
+    let __pylic_tracing = ::pylic::tracing();
     let one = S::one();
     let __pylic_v: Vector2<S> = Vector2::new(x.clamp(-one, one), y.clamp(-one, one));
-    ::pylic::ret!("physics::clip::tail@53:5", __pylic_v)
+    ::pylic::returned!(__pylic_tracing, "physics::clip::tail@53:5", __pylic_v);
+    __pylic_v
 }
 /// One step ignoring walls (semi-implicit Euler):
 /// `vel += (max_thrust * action - drag * vel) * dt`, then `pos += vel * dt`.
@@ -57,6 +67,7 @@ pub fn step_nocoll<S: RealField + Copy>(
     state: &State<S>,
     action: Vector2<S>,
 ) -> State<S> {
+    let __pylic_tracing = ::pylic::tracing();
     let dt = S::from_subset(&maze.dt);
     let thrust = S::from_subset(&maze.max_thrust);
     let drag = S::from_subset(&maze.drag);
@@ -66,12 +77,15 @@ pub fn step_nocoll<S: RealField + Copy>(
         vel,
         ..*state
     };
-    ::pylic::ret!("physics::step_nocoll::tail@67:5", __pylic_v)
+    ::pylic::returned!(__pylic_tracing, "physics::step_nocoll::tail@67:5", __pylic_v);
+    __pylic_v
 }
 /// Signed distance from the marble's surface to an obstacle; negative when penetrating.
 pub fn get_distance<S: RealField + Copy>(state: &State<S>, obs: &Obstacle) -> S {
+    let __pylic_tracing = ::pylic::tracing();
     let __pylic_v: S = disc_box_distance(obs, &state.pos, state.radius);
-    ::pylic::ret!("physics::get_distance::tail@76:5", __pylic_v)
+    ::pylic::returned!(__pylic_tracing, "physics::get_distance::tail@76:5", __pylic_v);
+    __pylic_v
 }
 /// Resolves a contact with obstacle `i`: pushes the marble out of the box along the contact
 /// normal until it just touches, and, if it moves into the wall, reflects the normal component
@@ -82,11 +96,14 @@ pub fn step_coll<S: RealField + Copy>(
     state: &State<S>,
     i: usize,
 ) -> State<S> {
+    let __pylic_tracing = ::pylic::tracing();
     let (dist, normal) = disc_box_contact(&maze.obstacles[i], &state.pos, state.radius);
     let mut next = *state;
-    let __pylic_c = if ::pylic::tracing() {
-        ::pylic::site![dist]
-            .record_if("physics::step_coll::if@85:5", ::pylic::lt!(dist, S::zero()))
+    let __pylic_c = if __pylic_tracing {
+        ::pylic::instrument::traced(|| {
+            ::pylic::site![dist]
+                .record_if("physics::step_coll::if@85:5", ::pylic::lt!(dist, S::zero()))
+        })
     } else {
         dist < S::zero()
     };
@@ -94,9 +111,11 @@ pub fn step_coll<S: RealField + Copy>(
         next.pos -= normal * dist;
     }
     let vn = next.vel.dot(&normal);
-    let __pylic_c = if ::pylic::tracing() {
-        ::pylic::site![vn]
-            .record_if("physics::step_coll::if@89:5", ::pylic::lt!(vn, S::zero()))
+    let __pylic_c = if __pylic_tracing {
+        ::pylic::instrument::traced(|| {
+            ::pylic::site![vn]
+                .record_if("physics::step_coll::if@89:5", ::pylic::lt!(vn, S::zero()))
+        })
     } else {
         vn < S::zero()
     };
@@ -105,21 +124,29 @@ pub fn step_coll<S: RealField + Copy>(
         next.vel -= normal * (vn * bounce);
     }
     let __pylic_v: State<S> = next;
-    ::pylic::ret!("physics::step_coll::tail@93:5", __pylic_v)
+    ::pylic::returned!(__pylic_tracing, "physics::step_coll::tail@93:5", __pylic_v);
+    __pylic_v
 }
 /// Euclidean distance from the marble's centre to the goal point (zero, with zero derivative,
 /// exactly at the goal, where the square root is not differentiable).
 #[allow(unconditional_panic, arithmetic_overflow)]
 pub fn goal_distance<S: RealField + Copy>(maze: &Maze, state: &State<S>) -> S {
+    let __pylic_tracing = ::pylic::tracing();
     let dx = state.pos.x - S::from_subset(&maze.goal[0]);
     let dy = state.pos.y - S::from_subset(&maze.goal[1]);
     let d2 = dx * dx + dy * dy;
-    let __pylic_c = if ::pylic::tracing() {
-        ::pylic::site![d2]
-            .record_if("physics::goal_distance::if@102:5", ::pylic::gt!(d2, S::zero()))
+    let __pylic_c = if __pylic_tracing {
+        ::pylic::instrument::traced(|| {
+            ::pylic::site![d2]
+                .record_if(
+                    "physics::goal_distance::if@102:5",
+                    ::pylic::gt!(d2, S::zero()),
+                )
+        })
     } else {
         d2 > S::zero()
     };
     let __pylic_v: S = if __pylic_c { d2.sqrt() } else { S::zero() };
-    ::pylic::ret!("physics::goal_distance::tail@102:5", __pylic_v)
+    ::pylic::returned!(__pylic_tracing, "physics::goal_distance::tail@102:5", __pylic_v);
+    __pylic_v
 }

@@ -13,35 +13,55 @@ pub struct SplitMix64 {
 impl SplitMix64 {
     /// Creates a generator from a seed; equal seeds give equal sequences.
     pub fn new(seed: u64) -> Self {
+        let __pylic_tracing = ::pylic::tracing();
         let __pylic_v: Self = Self { state: seed };
-        ::pylic::ret!("rng::SplitMix64::new::tail@17:9", __pylic_v)
+        ::pylic::returned!(
+            __pylic_tracing, "rng::SplitMix64::new::tail@17:9", __pylic_v
+        );
+        __pylic_v
     }
     /// Returns the next 64 pseudo-random bits.
     pub fn next_u64(&mut self) -> u64 {
+        let __pylic_tracing = ::pylic::tracing();
         self.state = self.state.wrapping_add(0x9E37_79B9_7F4A_7C15);
         let mut z = self.state;
         z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
         z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
         let __pylic_v: u64 = z ^ (z >> 31);
-        ::pylic::ret!("rng::SplitMix64::next_u64::tail@26:9", __pylic_v)
+        ::pylic::returned!(
+            __pylic_tracing, "rng::SplitMix64::next_u64::tail@26:9", __pylic_v
+        );
+        __pylic_v
     }
     /// Returns a value in `0..n` (Lemire's multiply-shift; `n` must be positive).
     pub fn below(&mut self, n: usize) -> usize {
+        let __pylic_tracing = ::pylic::tracing();
         assert!(n > 0, "SplitMix64::below needs a positive bound");
         let __pylic_v: usize = ((u128::from(self.next_u64()) * n as u128) >> 64)
             as usize;
-        ::pylic::ret!("rng::SplitMix64::below::tail@32:9", __pylic_v)
+        ::pylic::returned!(
+            __pylic_tracing, "rng::SplitMix64::below::tail@32:9", __pylic_v
+        );
+        __pylic_v
     }
     /// Returns a uniform value in `[0, 1)` with 53 random bits.
     pub fn next_f64(&mut self) -> f64 {
+        let __pylic_tracing = ::pylic::tracing();
         let __pylic_v: f64 = (self.next_u64() >> 11) as f64
             * (1.0 / (1u64 << 53) as f64);
-        ::pylic::ret!("rng::SplitMix64::next_f64::tail@37:9", __pylic_v)
+        ::pylic::returned!(
+            __pylic_tracing, "rng::SplitMix64::next_f64::tail@37:9", __pylic_v
+        );
+        __pylic_v
     }
     /// Returns a uniform value in `[lo, hi)`.
     pub fn uniform(&mut self, lo: f64, hi: f64) -> f64 {
+        let __pylic_tracing = ::pylic::tracing();
         let __pylic_v: f64 = lo + (hi - lo) * self.next_f64();
-        ::pylic::ret!("rng::SplitMix64::uniform::tail@42:9", __pylic_v)
+        ::pylic::returned!(
+            __pylic_tracing, "rng::SplitMix64::uniform::tail@42:9", __pylic_v
+        );
+        __pylic_v
     }
 }
 #[cfg(test)]
@@ -55,16 +75,17 @@ mod tests {
     }
     #[test]
     fn below_stays_in_range() {
+        let __pylic_tracing = ::pylic::tracing();
         let mut rng = SplitMix64::new(7);
         for n in 1..20 {
             let __pylic_iter = ::pylic::instrument::Iteration::begin(
                 "rng::tests::below_stays_in_range::for@61:9",
-                ::pylic::site![n],
+                ::pylic::site![__pylic_tracing; n],
             );
             for _ in 0..100 {
                 let __pylic_iter = ::pylic::instrument::Iteration::begin(
                     "rng::tests::below_stays_in_range::for@62:13",
-                    ::pylic::site![],
+                    ::pylic::site![__pylic_tracing;],
                 );
                 assert!(rng.below(n) < n);
             }

@@ -15,24 +15,27 @@ use crate::physics::{State, clip, get_distance, goal_distance, step_coll, step_n
 #[rustfmt::skip]
 #[allow(unconditional_panic, arithmetic_overflow)]
 pub fn simulate<S: RealField + Copy>(maze: &Maze, theta: &[S]) -> State<S> {
+    let __pylic_tracing = ::pylic::tracing();
     check_theta_len(maze, theta.len());
     let mut state = State::initial(maze);
     for t in 0..maze.horizon {
         let __pylic_iter = ::pylic::instrument::Iteration::begin(
             "sim::simulate::for@23:5",
-            ::pylic::site![t],
+            ::pylic::site![__pylic_tracing; t],
         );
         let action = clip(theta[2 * t], theta[2 * t + 1]);
         let mut new_state = step_nocoll(maze, &state, action);
         for i in 0..maze.obstacles.len() {
             let __pylic_iter = ::pylic::instrument::Iteration::begin(
                 "sim::simulate::for@26:9",
-                ::pylic::site![i],
+                ::pylic::site![__pylic_tracing; i],
             );
             let v = get_distance(&new_state, &maze.obstacles[i]);
-            let __pylic_c = if ::pylic::tracing() {
-                ::pylic::site![v]
-                    .record_if("collision_check", ::pylic::lt!(v, S::zero()))
+            let __pylic_c = if __pylic_tracing {
+                ::pylic::instrument::traced(|| {
+                    ::pylic::site![v]
+                        .record_if("collision_check", ::pylic::lt!(v, S::zero()))
+                })
             } else {
                 v < S::zero()
             };
@@ -41,12 +44,14 @@ pub fn simulate<S: RealField + Copy>(maze: &Maze, theta: &[S]) -> State<S> {
             }
         }
         let g = goal_distance(maze, &new_state);
-        let __pylic_c = if ::pylic::tracing() {
-            ::pylic::site![g, maze.goal_radius]
-                .record_if(
-                    "goal_reached",
-                    ::pylic::lt!(g, S::from_subset(& maze.goal_radius)),
-                )
+        let __pylic_c = if __pylic_tracing {
+            ::pylic::instrument::traced(|| {
+                ::pylic::site![g, maze.goal_radius]
+                    .record_if(
+                        "goal_reached",
+                        ::pylic::lt!(g, S::from_subset(& maze.goal_radius)),
+                    )
+            })
         } else {
             g < S::from_subset(&maze.goal_radius)
         };
@@ -56,7 +61,8 @@ pub fn simulate<S: RealField + Copy>(maze: &Maze, theta: &[S]) -> State<S> {
         state = new_state;
     }
     let __pylic_v: State<S> = state;
-    ::pylic::ret!("sim::simulate::tail@38:5", __pylic_v)
+    ::pylic::returned!(__pylic_tracing, "sim::simulate::tail@38:5", __pylic_v);
+    __pylic_v
 }
 /// Everything a plot of one run needs: the state at every step and the contacts in order.
 #[derive(Clone, Debug, PartialEq)]
@@ -72,14 +78,19 @@ pub struct Trajectory<S> {
 impl<S: RealField + Copy> Trajectory<S> {
     /// The final state (equal to what [`simulate`] returns).
     pub fn final_state(&self) -> &State<S> {
+        let __pylic_tracing = ::pylic::tracing();
         let __pylic_v: &State<S> = self
             .states
             .last()
             .expect("a trajectory holds the initial state");
-        ::pylic::ret!("sim::Trajectory::final_state::tail@56:9", __pylic_v)
+        ::pylic::returned!(
+            __pylic_tracing, "sim::Trajectory::final_state::tail@56:9", __pylic_v
+        );
+        __pylic_v
     }
     /// Marble centre positions as `f64` pairs, one per state.
     pub fn positions(&self) -> Vec<[f64; 2]> {
+        let __pylic_tracing = ::pylic::tracing();
         let __pylic_v: Vec<[f64; 2]> = self
             .states
             .iter()
@@ -88,7 +99,10 @@ impl<S: RealField + Copy> Trajectory<S> {
                 [p.x, p.y]
             })
             .collect();
-        ::pylic::ret!("sim::Trajectory::positions::tail@63:9", __pylic_v)
+        ::pylic::returned!(
+            __pylic_tracing, "sim::Trajectory::positions::tail@63:9", __pylic_v
+        );
+        __pylic_v
     }
 }
 /// Runs the same dynamics as [`simulate`] and records every state and contact.
@@ -97,6 +111,7 @@ impl<S: RealField + Copy> Trajectory<S> {
 /// If `theta.len() != maze.theta_len()`.
 #[allow(unconditional_panic, arithmetic_overflow)]
 pub fn trajectory<S: RealField + Copy>(maze: &Maze, theta: &[S]) -> Trajectory<S> {
+    let __pylic_tracing = ::pylic::tracing();
     check_theta_len(maze, theta.len());
     let mut state = State::initial(maze);
     let mut out = Trajectory {
@@ -108,23 +123,25 @@ pub fn trajectory<S: RealField + Copy>(maze: &Maze, theta: &[S]) -> Trajectory<S
     for t in 0..maze.horizon {
         let __pylic_iter = ::pylic::instrument::Iteration::begin(
             "sim::trajectory::for@86:5",
-            ::pylic::site![t],
+            ::pylic::site![__pylic_tracing; t],
         );
         let action = clip(theta[2 * t], theta[2 * t + 1]);
         let mut new_state = step_nocoll(maze, &state, action);
         for i in 0..maze.obstacles.len() {
             let __pylic_iter = ::pylic::instrument::Iteration::begin(
                 "sim::trajectory::for@89:9",
-                ::pylic::site![i],
+                ::pylic::site![__pylic_tracing; i],
             );
-            let __pylic_c = if ::pylic::tracing() {
-                ::pylic::site![new_state, maze.obstacles, i]
-                    .record_if(
-                        "sim::trajectory::if@90:13",
-                        ::pylic::lt!(
-                            get_distance(& new_state, & maze.obstacles[i]), S::zero()
-                        ),
-                    )
+            let __pylic_c = if __pylic_tracing {
+                ::pylic::instrument::traced(|| {
+                    ::pylic::site![new_state, maze.obstacles, i]
+                        .record_if(
+                            "sim::trajectory::if@90:13",
+                            ::pylic::lt!(
+                                get_distance(& new_state, & maze.obstacles[i]), S::zero()
+                            ),
+                        )
+                })
             } else {
                 get_distance(&new_state, &maze.obstacles[i]) < S::zero()
             };
@@ -133,15 +150,17 @@ pub fn trajectory<S: RealField + Copy>(maze: &Maze, theta: &[S]) -> Trajectory<S
                 out.collisions.push((t, i));
             }
         }
-        let __pylic_c = if ::pylic::tracing() {
-            ::pylic::site![maze, new_state, maze.goal_radius]
-                .record_if(
-                    "sim::trajectory::if@95:9",
-                    ::pylic::lt!(
-                        goal_distance(maze, & new_state), S::from_subset(& maze
-                        .goal_radius)
-                    ),
-                )
+        let __pylic_c = if __pylic_tracing {
+            ::pylic::instrument::traced(|| {
+                ::pylic::site![maze, new_state, maze.goal_radius]
+                    .record_if(
+                        "sim::trajectory::if@95:9",
+                        ::pylic::lt!(
+                            goal_distance(maze, & new_state), S::from_subset(& maze
+                            .goal_radius)
+                        ),
+                    )
+            })
         } else {
             goal_distance(maze, &new_state) < S::from_subset(&maze.goal_radius)
         };
@@ -153,7 +172,8 @@ pub fn trajectory<S: RealField + Copy>(maze: &Maze, theta: &[S]) -> Trajectory<S
         out.states.push(state);
     }
     let __pylic_v: Trajectory<S> = out;
-    ::pylic::ret!("sim::trajectory::tail@102:5", __pylic_v)
+    ::pylic::returned!(__pylic_tracing, "sim::trajectory::tail@102:5", __pylic_v);
+    __pylic_v
 }
 /// Panics with a clear message when `theta` has the wrong length.
 fn check_theta_len(maze: &Maze, len: usize) {

@@ -18,6 +18,7 @@ use crate::task::Task;
 /// If `raw` has fewer than four numbers; only the first four are read.
 #[allow(unconditional_panic, arithmetic_overflow)]
 pub fn platform_from_theta(task: &Task, raw: &[f64]) -> [f64; 4] {
+    let __pylic_tracing = ::pylic::tracing();
     let bounds = task.bounds;
     let center = bounds.center();
     let x1 = clamp_or_default(raw[0], bounds.x_min, bounds.x_max, center[0]);
@@ -25,12 +26,14 @@ pub fn platform_from_theta(task: &Task, raw: &[f64]) -> [f64; 4] {
     let x2 = clamp_or_default(raw[2], bounds.x_min, bounds.x_max, center[0]);
     let y2 = clamp_or_default(raw[3], bounds.y_min, bounds.y_max, center[1]);
     let length = (x2 - x1).hypot(y2 - y1);
-    let __pylic_c = if ::pylic::tracing() {
-        ::pylic::site![length, task.max_platform_length]
-            .record_if(
-                "platform::platform_from_theta::if@28:5",
-                ::pylic::gt!(length, task.max_platform_length),
-            )
+    let __pylic_c = if __pylic_tracing {
+        ::pylic::instrument::traced(|| {
+            ::pylic::site![length, task.max_platform_length]
+                .record_if(
+                    "platform::platform_from_theta::if@28:5",
+                    ::pylic::gt!(length, task.max_platform_length),
+                )
+        })
     } else {
         length > task.max_platform_length
     };
@@ -42,32 +45,47 @@ pub fn platform_from_theta(task: &Task, raw: &[f64]) -> [f64; 4] {
         let hy = 0.5 * (y2 - y1) * scale;
         return {
             let __pylic_v: [f64; 4] = [mx - hx, my - hy, mx + hx, my + hy];
-            ::pylic::ret!("platform::platform_from_theta::return@34:9", __pylic_v)
+            ::pylic::returned!(
+                __pylic_tracing, "platform::platform_from_theta::return@34:9", __pylic_v
+            );
+            __pylic_v
         };
     }
     let __pylic_v: [f64; 4] = [x1, y1, x2, y2];
-    ::pylic::ret!("platform::platform_from_theta::tail@36:5", __pylic_v)
+    ::pylic::returned!(
+        __pylic_tracing, "platform::platform_from_theta::tail@36:5", __pylic_v
+    );
+    __pylic_v
 }
 /// `value` clamped into `[lo, hi]`, or `default` when `value` is NaN.
 #[allow(unconditional_panic, arithmetic_overflow)]
 fn clamp_or_default(value: f64, lo: f64, hi: f64, default: f64) -> f64 {
-    let __pylic_c = if ::pylic::tracing() {
-        ::pylic::site![value]
-            .record_if(
-                "platform::clamp_or_default::if@41:5",
-                ::pylic::Cond::from_bool(value.is_nan()),
-            )
+    let __pylic_tracing = ::pylic::tracing();
+    let __pylic_c = if __pylic_tracing {
+        ::pylic::instrument::traced(|| {
+            ::pylic::site![value]
+                .record_if(
+                    "platform::clamp_or_default::if@41:5",
+                    ::pylic::Cond::from_bool(value.is_nan()),
+                )
+        })
     } else {
         value.is_nan()
     };
     if __pylic_c {
         return {
             let __pylic_v: f64 = default;
-            ::pylic::ret!("platform::clamp_or_default::return@42:9", __pylic_v)
+            ::pylic::returned!(
+                __pylic_tracing, "platform::clamp_or_default::return@42:9", __pylic_v
+            );
+            __pylic_v
         };
     }
     let __pylic_v: f64 = value.clamp(lo, hi);
-    ::pylic::ret!("platform::clamp_or_default::tail@44:5", __pylic_v)
+    ::pylic::returned!(
+        __pylic_tracing, "platform::clamp_or_default::tail@44:5", __pylic_v
+    );
+    __pylic_v
 }
 #[cfg(test)]
 mod tests {

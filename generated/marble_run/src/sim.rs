@@ -30,13 +30,19 @@ pub struct Outcome {
 impl Outcome {
     /// Number of boxes hit.
     pub fn hits(&self) -> usize {
+        let __pylic_tracing = ::pylic::tracing();
         let __pylic_v: usize = self.hit_order.len();
-        ::pylic::ret!("sim::Outcome::hits::tail@36:9", __pylic_v)
+        ::pylic::returned!(__pylic_tracing, "sim::Outcome::hits::tail@36:9", __pylic_v);
+        __pylic_v
     }
     /// Whether every box was hit (the task's goal).
     pub fn solved(&self) -> bool {
+        let __pylic_tracing = ::pylic::tracing();
         let __pylic_v: bool = self.hit.iter().all(|&h| h);
-        ::pylic::ret!("sim::Outcome::solved::tail@41:9", __pylic_v)
+        ::pylic::returned!(
+            __pylic_tracing, "sim::Outcome::solved::tail@41:9", __pylic_v
+        );
+        __pylic_v
     }
 }
 /// Runs one episode of `task` with the platforms `theta` and reports what happened.
@@ -53,6 +59,7 @@ impl Outcome {
 #[rustfmt::skip]
 #[allow(unconditional_panic, arithmetic_overflow)]
 pub fn simulate(task: &Task, theta: &[f64]) -> Outcome {
+    let __pylic_tracing = ::pylic::tracing();
     check_theta_len(task, theta);
     let platform_count = task.boxes.len() + 1;
     let mut world = World::new(task);
@@ -65,44 +72,50 @@ pub fn simulate(task: &Task, theta: &[f64]) -> Outcome {
     for step in 0..task.max_steps {
         let __pylic_iter = ::pylic::instrument::Iteration::begin(
             "sim::simulate::for@69:5",
-            ::pylic::site![step],
+            ::pylic::site![__pylic_tracing; step],
         );
         world.step();
         path.push(world.marble_position());
         for b in 0..task.boxes.len() {
             let __pylic_iter = ::pylic::instrument::Iteration::begin(
                 "sim::simulate::for@72:9",
-                ::pylic::site![b],
+                ::pylic::site![__pylic_tracing; b],
             );
             let d = world.marble_box_distance(b);
             closest[b] = closest[b].min(d);
-            let __pylic_c = if ::pylic::tracing() {
-                ::pylic::site![hit, b]
-                    .record_if(
-                        "sim::simulate::if@75:13",
-                        ::pylic::Cond::from_bool(hit[b]),
-                    )
+            let __pylic_c = if __pylic_tracing {
+                ::pylic::instrument::traced(|| {
+                    ::pylic::site![hit, b]
+                        .record_if(
+                            "sim::simulate::if@75:13",
+                            ::pylic::Cond::from_bool(hit[b]),
+                        )
+                })
             } else {
                 hit[b]
             };
             if __pylic_c {
                 continue;
             }
-            let __pylic_c = if ::pylic::tracing() {
-                ::pylic::site![d]
-                    .record_if("box_hit", ::pylic::lt!(d, CONTACT_TOLERANCE))
+            let __pylic_c = if __pylic_tracing {
+                ::pylic::instrument::traced(|| {
+                    ::pylic::site![d]
+                        .record_if("box_hit", ::pylic::lt!(d, CONTACT_TOLERANCE))
+                })
             } else {
                 d < CONTACT_TOLERANCE
             };
             if __pylic_c {
                 hit[b] = true;
                 hit_order.push((step, b));
-                let __pylic_c = if ::pylic::tracing() {
-                    ::pylic::site![placed, platform_count]
-                        .record_if(
-                            "sim::simulate::if@81:17",
-                            ::pylic::lt!(placed, platform_count),
-                        )
+                let __pylic_c = if __pylic_tracing {
+                    ::pylic::instrument::traced(|| {
+                        ::pylic::site![placed, platform_count]
+                            .record_if(
+                                "sim::simulate::if@81:17",
+                                ::pylic::lt!(placed, platform_count),
+                            )
+                    })
                 } else {
                     placed < platform_count
                 };
@@ -112,12 +125,14 @@ pub fn simulate(task: &Task, theta: &[f64]) -> Outcome {
                 }
             }
         }
-        let __pylic_c = if ::pylic::tracing() {
-            ::pylic::site![world]
-                .record_if(
-                    "sim::simulate::if@87:9",
-                    ::pylic::Cond::from_bool(world.marble_out_of_bounds()),
-                )
+        let __pylic_c = if __pylic_tracing {
+            ::pylic::instrument::traced(|| {
+                ::pylic::site![world]
+                    .record_if(
+                        "sim::simulate::if@87:9",
+                        ::pylic::Cond::from_bool(world.marble_out_of_bounds()),
+                    )
+            })
         } else {
             world.marble_out_of_bounds()
         };
@@ -132,7 +147,8 @@ pub fn simulate(task: &Task, theta: &[f64]) -> Outcome {
         platforms: world.platforms().to_vec(),
         closest,
     };
-    ::pylic::ret!("sim::simulate::tail@91:5", __pylic_v)
+    ::pylic::returned!(__pylic_tracing, "sim::simulate::tail@91:5", __pylic_v);
+    __pylic_v
 }
 /// Panics with a clear message unless `theta` has one platform per box plus one.
 fn check_theta_len(task: &Task, theta: &[f64]) {

@@ -25,11 +25,15 @@ pub struct Bounds {
 impl Bounds {
     /// Centre of the rectangle.
     pub fn center(&self) -> [f64; 2] {
+        let __pylic_tracing = ::pylic::tracing();
         let __pylic_v: [f64; 2] = [
             0.5 * (self.x_min + self.x_max),
             0.5 * (self.y_min + self.y_max),
         ];
-        ::pylic::ret!("task::Bounds::center::tail@31:9", __pylic_v)
+        ::pylic::returned!(
+            __pylic_tracing, "task::Bounds::center::tail@31:9", __pylic_v
+        );
+        __pylic_v
     }
 }
 /// A fixed, solid, axis-aligned box the marble must collide with.
@@ -72,18 +76,19 @@ impl Task {
         rows: &[&[[f64; 2]]],
         max_steps: usize,
     ) -> Task {
+        let __pylic_tracing = ::pylic::tracing();
         let mut boxes = Vec::new();
         let mut row_indices = Vec::new();
         for row in rows {
             let __pylic_iter = ::pylic::instrument::Iteration::begin(
                 "task::Task::from_rows::for@82:9",
-                ::pylic::site![row],
+                ::pylic::site![__pylic_tracing; row],
             );
             let mut indices = Vec::new();
             for center in row.iter() {
                 let __pylic_iter = ::pylic::instrument::Iteration::begin(
                     "task::Task::from_rows::for@84:13",
-                    ::pylic::site![center],
+                    ::pylic::site![__pylic_tracing; center],
                 );
                 indices.push(boxes.len());
                 boxes
@@ -110,12 +115,19 @@ impl Task {
             },
             max_platform_length: MAX_PLATFORM_LENGTH,
         };
-        ::pylic::ret!("task::Task::from_rows::tail@93:9", __pylic_v)
+        ::pylic::returned!(
+            __pylic_tracing, "task::Task::from_rows::tail@93:9", __pylic_v
+        );
+        __pylic_v
     }
     /// Length of `theta`: four numbers per platform, `boxes + 1` platforms.
     pub fn theta_len(&self) -> usize {
+        let __pylic_tracing = ::pylic::tracing();
         let __pylic_v: usize = 4 * (self.boxes.len() + 1);
-        ::pylic::ret!("task::Task::theta_len::tail@113:9", __pylic_v)
+        ::pylic::returned!(
+            __pylic_tracing, "task::Task::theta_len::tail@113:9", __pylic_v
+        );
+        __pylic_v
     }
 }
 /// The built-in task `n`, for `n` in `1..=TASK_COUNT`, in order of rising difficulty.
@@ -124,6 +136,7 @@ impl Task {
 ///
 /// If `n` is not in `1..=TASK_COUNT`.
 pub fn task(n: usize) -> Task {
+    let __pylic_tracing = ::pylic::tracing();
     let __pylic_v: Task = match n {
         1 => {
             Task::from_rows(
@@ -187,5 +200,6 @@ pub fn task(n: usize) -> Task {
         }
         _ => panic!("marble_run::task: no task {n}, expected 1..={TASK_COUNT}"),
     };
-    ::pylic::ret!("task::task::tail@123:5", __pylic_v)
+    ::pylic::returned!(__pylic_tracing, "task::task::tail@123:5", __pylic_v);
+    __pylic_v
 }

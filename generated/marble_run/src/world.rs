@@ -40,6 +40,7 @@ pub struct World<'a> {
 impl<'a> World<'a> {
     /// Builds the scene of `task`: the marble at rest at its start and every box, no platform.
     pub fn new(task: &'a Task) -> World<'a> {
+        let __pylic_tracing = ::pylic::tracing();
         let mut physics = PhysicsWorld::new();
         physics.gravity = Vector::new(0.0, GRAVITY);
         physics.integration_parameters.dt = TIMESTEP as f32;
@@ -57,7 +58,7 @@ impl<'a> World<'a> {
         for spec in &task.boxes {
             let __pylic_iter = ::pylic::instrument::Iteration::begin(
                 "world::World::new::for@63:9",
-                ::pylic::site![spec],
+                ::pylic::site![__pylic_tracing; spec],
             );
             let [cx, cy] = spec.center;
             let [hx, hy] = spec.half_extents;
@@ -75,11 +76,13 @@ impl<'a> World<'a> {
             boxes,
             platforms: Vec::new(),
         };
-        ::pylic::ret!("world::World::new::tail@73:9", __pylic_v)
+        ::pylic::returned!(__pylic_tracing, "world::World::new::tail@73:9", __pylic_v);
+        __pylic_v
     }
     /// Places a fixed platform given by four raw numbers (see [`platform_from_theta`]) and
     /// returns the segment as placed, in world coordinates.
     pub fn add_platform(&mut self, raw: &[f64]) -> [f64; 4] {
+        let __pylic_tracing = ::pylic::tracing();
         let segment = platform_from_theta(self.task, raw);
         let [x1, y1, x2, y2] = segment;
         let collider = ColliderBuilder::capsule_from_endpoints(
@@ -92,7 +95,10 @@ impl<'a> World<'a> {
         self.physics.insert_collider(collider, None);
         self.platforms.push(segment);
         let __pylic_v: [f64; 4] = segment;
-        ::pylic::ret!("world::World::add_platform::tail@97:9", __pylic_v)
+        ::pylic::returned!(
+            __pylic_tracing, "world::World::add_platform::tail@97:9", __pylic_v
+        );
+        __pylic_v
     }
     /// Advances the physics by one step of [`TIMESTEP`] seconds.
     pub fn step(&mut self) {
@@ -105,6 +111,7 @@ impl<'a> World<'a> {
     ///
     /// If `b` is not a box index of the task.
     pub fn marble_box_distance(&self, b: usize) -> f64 {
+        let __pylic_tracing = ::pylic::tracing();
         let marble = &self.physics.colliders[self.marble_collider];
         let target = &self.physics.colliders[self.boxes[b]];
         let contact = query::contact(
@@ -118,28 +125,43 @@ impl<'a> World<'a> {
             .ok()
             .flatten()
             .map_or(f64::from(DISTANCE_QUERY_RANGE), |c| f64::from(c.dist));
-        ::pylic::ret!("world::World::marble_box_distance::tail@121:9", __pylic_v)
+        ::pylic::returned!(
+            __pylic_tracing, "world::World::marble_box_distance::tail@121:9", __pylic_v
+        );
+        __pylic_v
     }
     /// Centre of the marble, in world coordinates.
     pub fn marble_position(&self) -> [f64; 2] {
+        let __pylic_tracing = ::pylic::tracing();
         let p = self.physics.bodies[self.marble].translation();
         let __pylic_v: [f64; 2] = [f64::from(p.x), f64::from(p.y)];
-        ::pylic::ret!("world::World::marble_position::tail@130:9", __pylic_v)
+        ::pylic::returned!(
+            __pylic_tracing, "world::World::marble_position::tail@130:9", __pylic_v
+        );
+        __pylic_v
     }
     /// Whether the marble has left the scene to the left, to the right or at the bottom
     /// (it can still come back from above, so the top is open), or its state is not finite.
     pub fn marble_out_of_bounds(&self) -> bool {
+        let __pylic_tracing = ::pylic::tracing();
         let [x, y] = self.marble_position();
         let r = self.task.marble_radius;
         let bounds = self.task.bounds;
         let __pylic_v: bool = !(x > bounds.x_min - r && x < bounds.x_max + r
             && y > bounds.y_min - r);
-        ::pylic::ret!("world::World::marble_out_of_bounds::tail@139:9", __pylic_v)
+        ::pylic::returned!(
+            __pylic_tracing, "world::World::marble_out_of_bounds::tail@139:9", __pylic_v
+        );
+        __pylic_v
     }
     /// The platforms placed so far, as segments `[x1, y1, x2, y2]` in world coordinates.
     pub fn platforms(&self) -> &[[f64; 4]] {
+        let __pylic_tracing = ::pylic::tracing();
         let __pylic_v: &[[f64; 4]] = &self.platforms;
-        ::pylic::ret!("world::World::platforms::tail@144:9", __pylic_v)
+        ::pylic::returned!(
+            __pylic_tracing, "world::World::platforms::tail@144:9", __pylic_v
+        );
+        __pylic_v
     }
 }
 #[cfg(test)]
@@ -153,15 +175,20 @@ mod tests {
         half: [f64; 2],
         radius: f64,
     ) -> f64 {
+        let __pylic_tracing = ::pylic::tracing();
         let qx = (p[0] - center[0]).abs() - half[0];
         let qy = (p[1] - center[1]).abs() - half[1];
         let outside = qx.max(0.0).hypot(qy.max(0.0));
         let inside = qx.max(qy).min(0.0);
         let __pylic_v: f64 = outside + inside - radius;
-        ::pylic::ret!("world::tests::analytic_distance::tail@159:9", __pylic_v)
+        ::pylic::returned!(
+            __pylic_tracing, "world::tests::analytic_distance::tail@159:9", __pylic_v
+        );
+        __pylic_v
     }
     #[test]
     fn distance_follows_the_marble_after_each_step() {
+        let __pylic_tracing = ::pylic::tracing();
         let t = task(7);
         let mut world = World::new(&t);
         world.add_platform(&[0.0, 9.0, 2.0, 8.0]);
@@ -169,14 +196,14 @@ mod tests {
         for _ in 0..120 {
             let __pylic_iter = ::pylic::instrument::Iteration::begin(
                 "world::tests::distance_follows_the_marble_after_each_step::for@168:9",
-                ::pylic::site![],
+                ::pylic::site![__pylic_tracing;],
             );
             world.step();
             let p = world.marble_position();
             for (b, spec) in t.boxes.iter().enumerate() {
                 let __pylic_iter = ::pylic::instrument::Iteration::begin(
                     "world::tests::distance_follows_the_marble_after_each_step::for@171:13",
-                    ::pylic::site![b, spec],
+                    ::pylic::site![__pylic_tracing; b, spec],
                 );
                 let expected = analytic_distance(
                     p,

@@ -207,16 +207,28 @@ fn random_search_solves_task_1() {
     assert!(found);
 }
 
+/// In this crate the label comment is on its `if` line; in an instrumented copy of it (which
+/// runs these same tests, and has no comments left) the label is the ID of one recorded `if`.
 #[test]
 fn the_only_label_is_box_hit_on_its_if_line() {
     let src = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("src");
     let mut labels = Vec::new();
+    let mut recorded = Vec::new();
     for entry in std::fs::read_dir(src).unwrap() {
         let path = entry.unwrap().path();
         let text = std::fs::read_to_string(&path).unwrap();
+        if text.starts_with("// @generated") {
+            recorded.extend(text.matches(".record_if(\"box_hit\"").map(str::to_string));
+            continue;
+        }
         for line in text.lines().filter(|l| l.contains("// ID:")) {
             labels.push(line.trim().to_string());
         }
     }
-    assert_eq!(labels, ["if d < CONTACT_TOLERANCE { // ID: box_hit"]);
+    if recorded.is_empty() {
+        assert_eq!(labels, ["if d < CONTACT_TOLERANCE { // ID: box_hit"]);
+    } else {
+        assert!(labels.is_empty(), "{labels:?}");
+        assert_eq!(recorded.len(), 1);
+    }
 }

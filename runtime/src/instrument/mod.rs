@@ -25,6 +25,24 @@ pub use robustness::{BOOL_MAGNITUDE, Cmp, Cond, TIE_MARGIN};
 use crate::trace::tape::{Captured, Plain, with_tape};
 use std::cell::Cell;
 
+/// Marks the path it is called on as rarely taken: the recording branches of instrumented
+/// code, so that the compiler lays out and optimises the untraced path as the original code.
+#[doc(hidden)]
+#[inline(always)]
+pub fn cold_path() {
+    core::hint::cold_path();
+}
+
+/// Runs the recording of a condition out of line: instrumented functions then stay as small as
+/// the originals on their untraced path, so the compiler inlines and optimises them the same
+/// way. (`#[cold]` also tells it the branch that calls this is rarely taken.)
+#[doc(hidden)]
+#[cold]
+#[inline(never)]
+pub fn traced<R>(f: impl FnOnce() -> R) -> R {
+    f()
+}
+
 /// The captured variables of one record, taken before its condition (or returned expression)
 /// is evaluated, so that a condition that moves a variable cannot invalidate the capture.
 #[derive(Clone, Copy, Debug)]
@@ -46,7 +64,7 @@ impl Site {
     /// Opens a site on the active tape with these captured variables (inert when no tape is
     /// active).
     #[doc(hidden)]
-    #[inline]
+    #[inline(never)]
     pub fn capture(vars: &[(&'static str, Capture<'_>)]) -> Site {
         match with_tape(|t| t.open_site(vars)) {
             Some((vars, scratch)) => Site {
@@ -76,7 +94,7 @@ impl Site {
 
     /// RETURN: records a `ReturnNode` with this site's variables and the returned value.
     #[doc(hidden)]
-    #[inline]
+    #[inline(never)]
     pub fn record_return(self, id: &'static str, value: Capture<'_>) {
         if self.active {
             with_tape(|t| t.record_return(id, self.vars, value.0));
@@ -85,7 +103,7 @@ impl Site {
 
     /// RETURN without captured variables (the common case: one tape access).
     #[doc(hidden)]
-    #[inline]
+    #[inline(never)]
     pub fn record_return_now(id: &'static str, value: Capture<'_>) {
         with_tape(|t| t.record_return(id, (0, 0), value.0));
     }
@@ -113,6 +131,11 @@ impl Iteration {
                 active: false,
             };
         }
+        Iteration::begin_recorded(id, site)
+    }
+
+    #[inline(never)]
+    fn begin_recorded(id: &'static str, site: Site) -> Iteration {
         match with_tape(|t| t.begin_iteration(id, site.vars)) {
             Some(start) => Iteration {
                 id,
@@ -126,13 +149,20 @@ impl Iteration {
             },
         }
     }
+
+    #[inline(never)]
+    fn end_recorded(&self) {
+        if !std::thread::panicking() {
+            with_tape(|t| t.end_iteration(self.id, self.start));
+        }
+    }
 }
 
 impl Drop for Iteration {
     #[inline]
     fn drop(&mut self) {
-        if self.active && !std::thread::panicking() {
-            with_tape(|t| t.end_iteration(self.id, self.start));
+        if self.active {
+            self.end_recorded();
         }
     }
 }

@@ -4,7 +4,7 @@
 //!
 //! ```text
 //! for i in 0..n {                          for i in 0..n {
-//!     body                         =>          let __pylic_iter = ::pylic::instrument::Iteration::begin("id", ::pylic::site![i]);
+//!     body                         =>          let __pylic_iter = ::pylic::instrument::Iteration::begin("id", ::pylic::site![__pylic_tracing; i]);
 //! }                                            body
 //!                                          }
 //! ```
@@ -24,10 +24,11 @@ impl Rewriter<'_> {
         let pos = Position::of(f.for_token.span);
         let vars = self.typed_only(prog_state::bindings(&f.pat));
         let (id, vars) = self.id_for(pos, Kind::For, &vars);
+        let flag = self.flag();
         f.body.stmts.insert(
             0,
             syn::parse_quote!(
-                let __pylic_iter = ::pylic::instrument::Iteration::begin(#id, ::pylic::site![#(#vars),*]);
+                let __pylic_iter = ::pylic::instrument::Iteration::begin(#id, ::pylic::site![#flag; #(#vars),*]);
             ),
         );
     }

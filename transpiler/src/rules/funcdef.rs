@@ -180,9 +180,38 @@ pub(crate) fn allow_constant_branch_lints() -> syn::Attribute {
     syn::parse_quote!(#[allow(unconditional_panic, arithmetic_overflow)])
 }
 
-fn frame_stmt() -> Stmt {
+/// Name of the local that holds whether a tape is active, read once at function entry.
+pub(crate) const FLAG_VAR: &str = "__pylic_tracing";
+
+/// The statements FUNCDEF puts at the top of a body: `__pylic_tracing` when a construct tests
+/// it, and the `?` frame.
+fn prelude(ctx: &FnCtx) -> Vec<Stmt> {
+    let flag = syn::Ident::new(FLAG_VAR, proc_macro2::Span::call_site());
     let frame = syn::Ident::new(FRAME_VAR, proc_macro2::Span::call_site());
-    syn::parse_quote!(let #frame = ::pylic::instrument::Frame::enter();)
+    let mut out = Vec::new();
+    if ctx.uses_flag.get() || ctx.frame {
+        out.push(syn::parse_quote!(let #flag = ::pylic::tracing();));
+    }
+    if ctx.frame {
+        out.push(syn::parse_quote!(let #frame = ::pylic::instrument::Frame::new(#flag);));
+    }
+    out
+}
+
+/// Puts the prelude at the top of a closure's or async block's body.
+fn with_prelude(body: &mut Expr, prelude: Vec<Stmt>) {
+    if prelude.is_empty() {
+        return;
+    }
+    match body {
+        Expr::Block(b) if b.label.is_none() && b.attrs.is_empty() => {
+            b.block.stmts.splice(0..0, prelude);
+        }
+        body => {
+            let inner = std::mem::replace(body, syn::parse_quote!(()));
+            *body = syn::parse_quote!({ #(#prelude)* #inner });
+        }
+    }
 }
 
 impl Rewriter<'_> {
@@ -212,7 +241,7 @@ impl Rewriter<'_> {
         {
             self.pass(|p| p.diverging += 1);
         }
-        self.fns.push(FnCtx { returns, frame });
+        self.fns.push(FnCtx::new(returns, frame));
         self.visit_block_mut(block);
         for (from_end, pos) in tails {
             let Some(index) = block.stmts.len().checked_sub(from_end + 1) else {
@@ -242,10 +271,9 @@ impl Rewriter<'_> {
                 block.stmts[index] = Stmt::Expr(wrapped, None);
             }
         }
-        if frame {
-            block.stmts.insert(0, frame_stmt());
+        if let Some(ctx) = self.fns.pop() {
+            block.stmts.splice(0..0, prelude(&ctx));
         }
-        self.fns.pop();
         // Conditions of nested items count for those items only.
         let mine = self.conditions > conditions;
         self.conditions = conditions;
@@ -264,23 +292,15 @@ impl Rewriter<'_> {
             _ => Returns::Untyped,
         };
         let frame = expr_has_try(&c.body);
-        self.fns.push(FnCtx { returns, frame });
+        self.fns.push(FnCtx::new(returns, frame));
         self.names.push("{closure}".to_string());
         let scope = self.untyped.len();
         self.untyped.extend(prog_state::untyped_params(c));
         self.visit_expr_mut(&mut c.body);
         self.untyped.truncate(scope);
         self.names.pop();
-        self.fns.pop();
-        if frame {
-            match &mut *c.body {
-                Expr::Block(b) if b.label.is_none() => b.block.stmts.insert(0, frame_stmt()),
-                body => {
-                    let inner = std::mem::replace(body, syn::parse_quote!(()));
-                    let stmt = frame_stmt();
-                    *body = syn::parse_quote!({ #stmt #inner });
-                }
-            }
+        if let Some(ctx) = self.fns.pop() {
+            with_prelude(&mut c.body, prelude(&ctx));
         }
     }
 
@@ -288,14 +308,10 @@ impl Rewriter<'_> {
     pub(super) fn async_block(&mut self, a: &mut syn::ExprAsync) {
         let frame = block_has_try(&a.block);
         self.pass(|p| p.closure_tails += 1);
-        self.fns.push(FnCtx {
-            returns: Returns::Untyped,
-            frame,
-        });
+        self.fns.push(FnCtx::new(Returns::Untyped, frame));
         self.visit_block_mut(&mut a.block);
-        self.fns.pop();
-        if frame {
-            a.block.stmts.insert(0, frame_stmt());
+        if let Some(ctx) = self.fns.pop() {
+            a.block.stmts.splice(0..0, prelude(&ctx));
         }
     }
 }

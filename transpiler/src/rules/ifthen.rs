@@ -1,7 +1,7 @@
 //! IFTHEN: `if` (with `else if` chains and `else`), `while` conditions, and `if let`.
 //!
 //! ```text
-//! if c { a } else { b }   =>   let __pylic_c = if ::pylic::tracing() {
+//! if c { a } else { b }   =>   let __pylic_c = if __pylic_tracing {
 //!                                  ::pylic::site![vars].record_if("id", RBST(c))
 //!                              } else {
 //!                                  c
@@ -37,9 +37,17 @@ impl Rewriter<'_> {
     /// accepts and rustc rejects), in which case the condition is copied through as it is.
     fn traced_condition(&mut self, id: &LitStr, vars: &[Expr], cond: &Expr) -> Option<Expr> {
         let traced = robustness::cond(cond);
+        let flag = self.flag();
+        let record = quote::quote!(::pylic::site![#(#vars),*].record_if(#id, #traced));
+        // Out of line when a closure can hold the condition, so the function keeps its size.
+        let record = if robustness::closure_safe(cond) {
+            quote::quote!(::pylic::instrument::traced(|| #record))
+        } else {
+            record
+        };
         let tokens = quote::quote! {
-            if ::pylic::tracing() {
-                ::pylic::site![#(#vars),*].record_if(#id, #traced)
+            if #flag {
+                #record
             } else {
                 #cond
             }
@@ -129,8 +137,9 @@ impl Rewriter<'_> {
                 ))
             }
         }
+        let flag = self.flag();
         syn::parse_quote!({
-            let #site = ::pylic::site![#(#vars),*];
+            let #site = ::pylic::site![#flag; #(#vars),*];
             #i
         })
     }

@@ -63,6 +63,18 @@ pub(crate) struct FnCtx {
     pub(crate) returns: Returns,
     /// The body contains `?`, so it has a `__pylic_frame`.
     pub(crate) frame: bool,
+    /// Some construct of the body tests `__pylic_tracing`, which FUNCDEF then defines.
+    pub(crate) uses_flag: std::cell::Cell<bool>,
+}
+
+impl FnCtx {
+    pub(crate) fn new(returns: Returns, frame: bool) -> FnCtx {
+        FnCtx {
+            returns,
+            frame,
+            uses_flag: std::cell::Cell::new(false),
+        }
+    }
 }
 
 pub(crate) struct Rewriter<'a> {
@@ -163,6 +175,21 @@ impl<'a> Rewriter<'a> {
 
     pub(crate) fn current(&self) -> Option<&FnCtx> {
         self.fns.last()
+    }
+
+    /// The expression that tells whether a tape is active: the enclosing function's
+    /// `__pylic_tracing` (read once at its entry, see `funcdef`), or a thread-local read outside
+    /// any function.
+    pub(crate) fn flag(&self) -> Expr {
+        match self.current() {
+            Some(ctx) => {
+                ctx.uses_flag.set(true);
+                let flag =
+                    proc_macro2::Ident::new(funcdef::FLAG_VAR, proc_macro2::Span::call_site());
+                syn::parse_quote!(#flag)
+            }
+            None => syn::parse_quote!(::pylic::tracing()),
+        }
     }
 
     fn named<R>(&mut self, name: String, f: impl FnOnce(&mut Self) -> R) -> R {

@@ -2,9 +2,14 @@
 //! exits through `?`.
 //!
 //! ```text
-//! return e;   =>  return { let __pylic_v: T = e; ::pylic::ret!("id", __pylic_v) };
+//! return e;   =>  return {
+//!                     let __pylic_v: T = e;
+//!                     ::pylic::returned!(__pylic_tracing, "id", __pylic_v);
+//!                     __pylic_v
+//!                 };
 //! tail        =>  let __pylic_v: T = tail;
-//!                 ::pylic::ret!("id", __pylic_v)
+//!                 ::pylic::returned!(__pylic_tracing, "id", __pylic_v);
+//!                 __pylic_v
 //! e?          =>  match e { __pylic_t => __pylic_frame.passed(__pylic_frame.arm("id", __pylic_t)?) }
 //! ```
 //!
@@ -43,31 +48,41 @@ impl Rewriter<'_> {
         let Some(ctx) = self.current() else {
             return vec![Stmt::Expr(value, None)];
         };
+        if matches!(ctx.returns, Returns::Skip) {
+            return vec![Stmt::Expr(value, None)];
+        }
+        let flag = self.flag();
+        let ctx = self.current().expect("checked above");
         let frame = ctx.frame.then(|| ident(FRAME_VAR));
-        let frame = frame.iter();
         let site_var = ident("__pylic_site");
         let v = ident("__pylic_v");
         let mut stmts: Vec<Stmt> = Vec::new();
         let site: Option<Expr> = (!vars.is_empty()).then(|| {
-            stmts.push(syn::parse_quote!(let #site_var = ::pylic::site![#(#vars),*];));
+            stmts.push(syn::parse_quote!(let #site_var = ::pylic::site![#flag; #(#vars),*];));
             syn::parse_quote!(#site_var)
         });
-        let site = site.iter();
-        let tail: Expr = match &ctx.returns {
-            Returns::Typed(ty) => {
+        let frame_arg = frame.iter();
+        let ty: Option<syn::Type> = match &ctx.returns {
+            Returns::Typed(ty) => Some((**ty).clone()),
+            Returns::Unit => Some(syn::parse_quote!(())),
+            _ => None,
+        };
+        match ty {
+            Some(ty) => {
                 stmts.push(syn::parse_quote!(let #v: #ty = #value;));
-                syn::parse_quote!(::pylic::ret!(#(#frame;)* #id, #v #(, #site)*))
+                stmts.push(match &site {
+                    Some(site) => syn::parse_quote!(
+                        ::pylic::returned!(site #site, #id, #v #(, frame #frame_arg)*);
+                    ),
+                    None => syn::parse_quote!(
+                        ::pylic::returned!(#flag, #id, #v #(, frame #frame_arg)*);
+                    ),
+                });
+                stmts.push(Stmt::Expr(syn::parse_quote!(#v), None));
             }
-            Returns::Unit => {
-                stmts.push(syn::parse_quote!(let #v: () = #value;));
-                syn::parse_quote!(::pylic::ret!(#(#frame;)* #id, #v #(, #site)*))
-            }
-            Returns::Untyped => {
-                let site: Expr = match site.clone().next() {
-                    Some(s) => s.clone(),
-                    None => syn::parse_quote!(::pylic::site![]),
-                };
-                match frame.clone().next() {
+            None => {
+                let site: Expr = site.unwrap_or_else(|| syn::parse_quote!(::pylic::site![#flag;]));
+                let tail: Expr = match frame {
                     // As for `?`: the value (which may `.await`) first, then the frame.
                     Some(f) => match_on(
                         Vec::new(),
@@ -77,11 +92,10 @@ impl Rewriter<'_> {
                         ),
                     ),
                     None => syn::parse_quote!(::pylic::instrument::returned(#id, #site, #value)),
-                }
+                };
+                stmts.push(Stmt::Expr(tail, None));
             }
-            Returns::Skip => value,
-        };
-        stmts.push(Stmt::Expr(tail, None));
+        }
         stmts
     }
 

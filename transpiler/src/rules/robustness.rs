@@ -84,3 +84,33 @@ pub(crate) fn has_let(e: &Expr) -> bool {
     f.visit_expr(e);
     f.0
 }
+
+/// True when a condition can be evaluated inside a closure with the same meaning: it has no
+/// `?`, `return`, `break`, `continue`, `.await` or `yield` (which would leave the closure rather
+/// than the function), and no macro call (which might expand to one of them). Nested closures
+/// and async blocks are fine: their control flow is their own.
+pub(crate) fn closure_safe(e: &Expr) -> bool {
+    use syn::visit::Visit;
+    struct Finder(bool);
+    impl<'ast> Visit<'ast> for Finder {
+        fn visit_expr(&mut self, e: &'ast Expr) {
+            match e {
+                Expr::Try(_)
+                | Expr::Return(_)
+                | Expr::Break(_)
+                | Expr::Continue(_)
+                | Expr::Await(_)
+                | Expr::Yield(_)
+                | Expr::Macro(_) => self.0 = false,
+                Expr::Closure(_) | Expr::Async(_) => {}
+                _ => syn::visit::visit_expr(self, e),
+            }
+        }
+        fn visit_macro(&mut self, _: &'ast syn::Macro) {
+            self.0 = false;
+        }
+    }
+    let mut f = Finder(true);
+    f.visit_expr(e);
+    f.0
+}
