@@ -34,7 +34,7 @@ struct Cli {
     #[arg(long, value_name = "VERSION")]
     runtime_version: Option<String>,
 
-    /// Give the copy its own [workspace] so that it builds outside any workspace.
+    /// Give the copy its own `[workspace]` so that it builds outside any workspace.
     #[arg(long)]
     standalone: bool,
 
