@@ -2,6 +2,7 @@
 //! planner needs (its meaningful events as trace predicates, GROW and CHOOSE), used by the
 //! planner binaries in `src/bin/`.
 
+pub mod marble_maze;
 pub mod marble_run;
 pub mod output;
 pub mod progress;

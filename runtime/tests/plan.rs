@@ -592,3 +592,50 @@ fn score_choose_solves_nodes_again_and_grows_from_each_solution() {
     assert_ne!(solved[0].report.best_theta, solved[1].report.best_theta);
     assert_eq!(result.best.progress, 0.5);
 }
+
+/// A SOLVE that claims a robustness the domain does not confirm: as a gradient solver can, when
+/// its dual-number run differs from the f64 run in the last bits and ρ is within rounding of 0.
+struct Overclaiming;
+
+impl pylic::plan::NodeSolver<BallTask> for Overclaiming {
+    fn solve_node(
+        &self,
+        _: &BallTask,
+        _: &BallEvent,
+        start: &[f64],
+        _: &Free,
+        _: &Budget,
+        _: u64,
+    ) -> Result<pylic::solve::SolveReport, pylic::solve::SolveError> {
+        Ok(pylic::solve::SolveReport {
+            stop: pylic::solve::StopReason::Success,
+            best_rho: Some(1e-16),
+            best_theta: start.to_vec(),
+            calls: 1,
+            evaluations: 1,
+            iterations: 0,
+            runs: 1,
+            failures: Default::default(),
+            elapsed_s: 0.0,
+        })
+    }
+}
+
+#[test]
+fn a_success_is_what_the_domain_evaluates_not_what_the_solver_claims() {
+    // From all zeros the switch is not touched: the domain's robustness is negative.
+    let result = Planner::new(&BallTask, &Overclaiming)
+        .max_attempts(1)
+        .run(&START)
+        .unwrap();
+    let switch = result.tree.get(NodeId(1)).unwrap();
+    assert_eq!(switch.event, Some(BallEvent::Switch { by: SWITCH_BY }));
+    assert_eq!(switch.status(), Status::Failed);
+    let checked = switch.attempts[0].report.best_rho.unwrap();
+    assert_eq!(
+        checked,
+        BallTask.robustness(&switch.event.clone().unwrap(), &START)
+    );
+    assert!(checked <= 0.0);
+    assert_eq!(result.dataset.successes().count(), 0);
+}

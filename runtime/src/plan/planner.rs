@@ -203,7 +203,7 @@ impl<'a, D: Domain, S: NodeSolver<D>, C: Choose<D::Event>, O: Observer<D::Event>
             let seed = derive_seed(self.options.seed, &[id.0 as u64, index as u64]);
             let free = self.domain.free(&run.tree, id);
             let remaining = run.meter.remaining();
-            let report =
+            let mut report =
                 match self
                     .solver
                     .solve_node(self.domain, &event, &start, &free, &remaining, seed)
@@ -218,6 +218,16 @@ impl<'a, D: Domain, S: NodeSolver<D>, C: Choose<D::Event>, O: Observer<D::Event>
                 };
             run.meter.spend(report.calls);
             run.failures.merge(&report.failures);
+            // Algorithm 1's test, ρ(φ, tr(S, θ)) > 0, on the domain's own evaluation (one call): a
+            // gradient solver's value comes from dual numbers, whose real parts can differ from
+            // the f64 run in the last bits, and that decides the outcome when ρ is within rounding
+            // of 0 (the event would then be recorded as happening when it does not). When the
+            // budget allows no check, the solver's value stands.
+            if report.solved()
+                && let Some(rho) = run.check_goal(&event, &report.best_theta)
+            {
+                report.best_rho = Some(rho);
+            }
             let interrupted = match report.stop {
                 StopReason::Budget(e) => planner_bound(e, &remaining, &self.solver.own_budget()),
                 _ => false,
@@ -321,8 +331,8 @@ impl<D: Domain> Run<'_, D> {
             .map_or(StopReason::IterationLimit, |a| a.report.stop)
     }
 
-    /// ISSOLUTION: the goal's robustness at `theta` (one call), `None` when the budget forbids
-    /// the call or the evaluation fails.
+    /// ISSOLUTION (and the check of a SOLVE's success): the robustness of `goal` (any event) at
+    /// `theta` (one call), `None` when the budget forbids the call or the evaluation fails.
     fn check_goal(&mut self, goal: &D::Event, theta: &[f64]) -> Option<f64> {
         self.meter.allows(1).ok()?;
         self.meter.spend(1);

@@ -1,0 +1,211 @@
+//! `marble-maze`: the Pylic planner on a marble maze (Section 4.1 of the paper).
+//!
+//! ```text
+//! cargo run --release --bin marble-maze                       # the default maze
+//! cargo run --release --bin marble-maze -- --maze 7 --svg maze7.svg --json maze7.json
+//! cargo run --release --bin marble-maze -- --goal 'if_or(filter(input, id == "goal_reached" && t <= 150))'
+//! ```
+//!
+//! Exit status: 0 when the goal was reached; 2 when the time budget ran out first; 3 when the
+//! search tree was exhausted without reaching the goal; 1 on errors (bad arguments, an invalid
+//! goal predicate, an unwritable output file).
+
+use clap::Parser;
+use marble_maze_traced::{DEFAULT_SEED, Maze};
+use pylic::plan::{PlanResult, PlanStop, Update};
+use pylic_cases::marble_maze::{Goal, MazeEvent, PlanConfig, Run, plan, svg};
+use pylic_cases::output::{write_atomic, write_json};
+use pylic_cases::progress::PlanProgress;
+use serde::Serialize;
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+/// Solve a marble maze with the Pylic tree planner: bounce off a sequence of walls, found by
+/// gradient ascent through the instrumented simulator, then reach the goal.
+#[derive(Parser, Debug)]
+#[command(
+    name = "marble-maze",
+    version,
+    after_help = "Exit status: 0 goal reached; 2 time budget ran out first; 3 search tree exhausted \
+                  without reaching the goal; 1 error (bad arguments, invalid goal predicate, \
+                  unwritable output)."
+)]
+struct Cli {
+    /// Maze seed (the benchmark mazes are seeds 1 to 25; seed 1 is the default maze).
+    #[arg(long, default_value_t = DEFAULT_SEED)]
+    maze: u64,
+    /// Planner seed: the start theta's small random thrusts.
+    #[arg(long, default_value_t = 0)]
+    seed: u64,
+    /// Wall-time budget in seconds.
+    #[arg(long, default_value_t = 60.0)]
+    budget: f64,
+    /// Worker threads for the gradient passes (default: one per core).
+    #[arg(long)]
+    threads: Option<usize>,
+    /// Write the planner result (tree, record D, progress over time, solution) as JSON here.
+    #[arg(long)]
+    json: Option<PathBuf>,
+    /// Draw the maze, the found trajectory, the walls hit in order, and the goal as SVG here.
+    #[arg(long)]
+    svg: Option<PathBuf>,
+    /// Goal as a trace predicate in text form, instead of the `goal_reached` check, e.g.
+    /// 'if_or(filter(input, id == "goal_reached" && t <= 150))'.
+    #[arg(long)]
+    goal: Option<String>,
+    /// Length in steps of the window after the last event in which the next wall must be hit.
+    #[arg(long)]
+    window: Option<usize>,
+    /// Override planner settings with a JSON object merged into the defaults (see `PlanConfig`
+    /// in the docs), e.g. '{"grow": {"max_children": 8}, "solve": {"tail": "Keep"}}'.
+    #[arg(long)]
+    config: Option<String>,
+    /// No progress bar and no summary (errors are still printed).
+    #[arg(long, short)]
+    quiet: bool,
+}
+
+/// What `--json` writes: the run's inputs and the planner result.
+#[derive(Serialize)]
+struct Report<'a> {
+    maze: u64,
+    goal: String,
+    config: &'a PlanConfig,
+    result: &'a PlanResult<MazeEvent>,
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    match run(&cli) {
+        Ok(code) => code,
+        Err(e) => {
+            eprintln!("marble-maze: {e}");
+            ExitCode::from(1)
+        }
+    }
+}
+
+fn run(cli: &Cli) -> Result<ExitCode, String> {
+    if !(cli.budget.is_finite() && cli.budget >= 0.0) {
+        return Err(format!(
+            "--budget must be a non-negative number of seconds, got {}",
+            cli.budget
+        ));
+    }
+    let maze = Maze::generate(cli.maze);
+    let goal = match &cli.goal {
+        Some(text) => Goal::parse(text, &maze).map_err(|e| e.to_string())?,
+        None => Goal::Reached,
+    };
+    let mut config = PlanConfig {
+        budget_s: cli.budget,
+        seed: cli.seed,
+        ..PlanConfig::default()
+    };
+    if let Some(patch) = &cli.config {
+        config = config.patched(patch)?;
+    }
+    if let Some(w) = cli.window {
+        if w == 0 {
+            return Err("--window must be at least 1".into());
+        }
+        config.grow.window = w;
+    }
+    let mut builder = rayon::ThreadPoolBuilder::new();
+    if let Some(n) = cli.threads {
+        if n == 0 {
+            return Err("--threads must be at least 1".into());
+        }
+        builder = builder.num_threads(n);
+    }
+    let pool = builder.build().map_err(|e| e.to_string())?;
+
+    let mut bar = PlanProgress::new(cli.budget, cli.quiet);
+    let result = pool
+        .install(|| {
+            plan(&maze, goal.clone(), &config, |u: &Update<'_, MazeEvent>| {
+                pylic::plan::Observer::observe(&mut bar, u)
+            })
+        })
+        .map_err(|e| e.to_string())?;
+    bar.finish();
+
+    let theta = result.theta();
+    let sim = Run::of(&maze, theta);
+    if let Some(path) = &cli.json {
+        let report = Report {
+            maze: cli.maze,
+            goal: goal.text(),
+            config: &config,
+            result: &result,
+        };
+        write_json(path, &report).map_err(|e| format!("writing {}: {e}", path.display()))?;
+    }
+    if let Some(path) = &cli.svg {
+        let caption = caption(cli.maze, &result, &sim, maze.dt);
+        let doc = svg::render(&maze, &sim, &caption)?;
+        write_atomic(path, doc.as_bytes())
+            .map_err(|e| format!("writing {}: {e}", path.display()))?;
+    }
+    if !cli.quiet {
+        summary(cli, &result, &sim, &maze);
+    }
+    Ok(match result.stop {
+        PlanStop::Solved => ExitCode::SUCCESS,
+        PlanStop::Budget(_) => ExitCode::from(2),
+        _ => ExitCode::from(3),
+    })
+}
+
+/// One line for the picture.
+fn caption(seed: u64, result: &PlanResult<MazeEvent>, sim: &Run, dt: f64) -> String {
+    let contacts = svg::contacts(sim).len();
+    match sim.goal_at {
+        Some(t) if result.solved() => format!(
+            "maze {seed}: goal at {:.2} s after {contacts} wall contacts (numbered); {} events planned, {} nodes searched",
+            (t + 1) as f64 * dt,
+            result.solution.as_ref().map_or(0, |s| s.events.len()),
+            result.tree.len()
+        ),
+        _ => format!(
+            "maze {seed}: not solved; best progress {:.0}% of the route, {contacts} wall contacts",
+            100.0 * result.best_progress()
+        ),
+    }
+}
+
+fn summary(cli: &Cli, result: &PlanResult<MazeEvent>, sim: &Run, maze: &Maze) {
+    let (unexplored, solved, failed) = result.tree.census();
+    let status = match &result.stop {
+        PlanStop::Solved => "solved".to_string(),
+        PlanStop::Budget(e) => format!("budget ran out ({e:?})"),
+        other => format!("not solved ({other:?})"),
+    };
+    println!(
+        "maze {}: {status} in {:.2} s, {} simulator calls, {} nodes ({solved} solved, {failed} failed, {unexplored} unexplored), best progress {:.0}%",
+        cli.maze,
+        result.elapsed_s,
+        result.calls,
+        result.tree.len(),
+        100.0 * result.best_progress()
+    );
+    let events = match &result.solution {
+        Some(s) => &s.events,
+        None => &result.best.events,
+    };
+    for (k, e) in events.iter().enumerate() {
+        let at = match e {
+            MazeEvent::Hit { hit, .. } => sim.first_hit(hit.obstacle, hit.from, hit.to),
+            MazeEvent::Goal { .. } => sim.goal_at,
+        };
+        let at = at.map_or(String::new(), |t| format!(": at step {t}"));
+        println!("  {}. {e}{at}", k + 1);
+    }
+    if let Some(t) = sim.goal_at {
+        println!(
+            "goal reached at step {t} ({:.2} s of {:.2} s)",
+            (t + 1) as f64 * maze.dt,
+            maze.horizon as f64 * maze.dt
+        );
+    }
+}

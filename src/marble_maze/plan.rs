@@ -1,0 +1,103 @@
+//! One planner run on a maze: the domain, SOLVE, depth-first CHOOSE, a budget and a start.
+
+use super::domain::{GrowOptions, MazeDomain};
+use super::event::MazeEvent;
+use super::goal::Goal;
+use super::solver::{MazeSolver, SolveOptions};
+use marble_maze_traced::{Maze, SplitMix64};
+use pylic::plan::{DepthFirst, Observer, PlanError, PlanResult, Planner};
+use pylic::solve::Budget;
+use serde::{Deserialize, Serialize};
+use std::time::Duration;
+
+/// Everything that determines a planner run on a maze (with the maze and the thread count).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct PlanConfig {
+    /// Wall-time budget in seconds.
+    pub budget_s: f64,
+    /// Simulator-call budget (a gradient pass is a call); `None`: only the time limits. A run
+    /// that stops on calls is deterministic (no wall time involved).
+    #[serde(default)]
+    pub max_calls: Option<u64>,
+    /// Seed of the start theta's small random thrusts (and of the planner).
+    pub seed: u64,
+    /// Amplitude of the start theta's random thrusts (uniform in `[-a, a]`): breaks the ties of
+    /// a marble at rest, where every step of a window is equally close to a wall.
+    pub start_noise: f64,
+    /// GROW's settings.
+    pub grow: GrowOptions,
+    /// SOLVE's settings.
+    pub solve: SolveOptions,
+}
+
+impl Default for PlanConfig {
+    fn default() -> Self {
+        PlanConfig {
+            budget_s: 60.0,
+            max_calls: None,
+            seed: 0,
+            start_noise: 0.05,
+            grow: GrowOptions::default(),
+            solve: SolveOptions::default(),
+        }
+    }
+}
+
+impl PlanConfig {
+    /// This configuration with the fields of the JSON object `patch` replacing its own (nested
+    /// objects merge), e.g. `{"grow": {"window": 80}, "solve": {"lr": 0.1}}`: for tuning from a
+    /// command line.
+    pub fn patched(&self, patch: &str) -> Result<PlanConfig, String> {
+        fn merge(a: &mut serde_json::Value, b: serde_json::Value) {
+            match (a, b) {
+                (serde_json::Value::Object(a), serde_json::Value::Object(b)) => {
+                    for (k, v) in b {
+                        merge(a.entry(k).or_insert(serde_json::Value::Null), v);
+                    }
+                }
+                (a, b) => *a = b,
+            }
+        }
+        let mut value = serde_json::to_value(self).map_err(|e| e.to_string())?;
+        let patch: serde_json::Value =
+            serde_json::from_str(patch).map_err(|e| format!("config patch: {e}"))?;
+        merge(&mut value, patch);
+        serde_json::from_value(value).map_err(|e| format!("config patch: {e}"))
+    }
+}
+
+/// The start theta: small seeded random thrusts.
+pub fn start_theta(maze: &Maze, seed: u64, noise: f64) -> Vec<f64> {
+    let mut rng = SplitMix64::new(seed);
+    (0..maze.theta_len())
+        .map(|_| rng.uniform(-noise, noise))
+        .collect()
+}
+
+/// The planner's budget: the wall time, and the calls when limited.
+pub fn budget(config: &PlanConfig) -> Budget {
+    let time = Budget::time(Duration::from_secs_f64(config.budget_s.max(0.0)));
+    match config.max_calls {
+        Some(n) => time.with_calls(n),
+        None => time,
+    }
+}
+
+/// Runs Algorithm 1 on `maze` with the marble-maze domain (goal `goal`), gradient SOLVE and
+/// depth-first CHOOSE, reporting to `observer`; on the current rayon pool.
+pub fn plan<O: Observer<MazeEvent>>(
+    maze: &Maze,
+    goal: Goal,
+    config: &PlanConfig,
+    observer: O,
+) -> Result<PlanResult<MazeEvent>, PlanError> {
+    let domain = MazeDomain::with(maze.clone(), goal, config.grow.clone());
+    let solver = MazeSolver::new(maze.theta_len(), config.solve.clone());
+    let theta0 = start_theta(maze, config.seed, config.start_noise);
+    Planner::new(&domain, &solver)
+        .choose(DepthFirst)
+        .observe(observer)
+        .budget(budget(config))
+        .seed(config.seed)
+        .run(&theta0)
+}
