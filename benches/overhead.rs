@@ -2,7 +2,7 @@
 //! instrumented simulator with no tape active, and with a tape active, on the same theta.
 //! Runs are interleaved (plain, untraced, traced, plain, ...) and the median of each is
 //! reported, so machine noise hits all three alike. Also prints tape records and bytes per
-//! simulated step.
+//! simulated step, for `f64` traces and for the dual-number traces of gradient SOLVE.
 //!
 //! `cargo bench --bench overhead` (add `-- --quick` for fewer repetitions).
 
@@ -131,4 +131,19 @@ fn main() {
             ],
         );
     row("marble run (task 4)", t, task.max_steps, records, bytes);
+
+    // The tape of gradient SOLVE: the same maze run on the planner's dual numbers.
+    type Dual = num_dual::DualSVec64<{ pylic_cases::marble_maze::solver::CHUNK }>;
+    let th = theta(maze.theta_len(), 7);
+    let dual: Vec<Dual> = th.iter().map(|&x| Dual::from_re(x)).collect();
+    let mut tracer = pylic::Tracer::<Dual>::new();
+    tracer.run(|| marble_maze_traced::simulate::<Dual>(&traced_maze, &dual));
+    println!(
+        "\nMarble maze on `DualSVec64<{}>` (gradient SOLVE's scalar, {} bytes): {:.1} records/step, {:.0} tape bytes/step, {:.2} MB per trace",
+        pylic_cases::marble_maze::solver::CHUNK,
+        std::mem::size_of::<Dual>(),
+        tracer.trace().len() as f64 / maze.horizon as f64,
+        tracer.trace().memory_bytes() as f64 / maze.horizon as f64,
+        tracer.trace().memory_bytes() as f64 / 1e6,
+    );
 }

@@ -1,5 +1,12 @@
-//! Runs the instrumented marble maze many times with no tape active (for profilers):
-//! `cargo run --release --example profile_maze -- [plain|untraced|traced] [runs]`.
+//! Runs the marble maze many times, plain or instrumented, on `f64` or on the dual numbers of
+//! gradient SOLVE (for profilers and quick timings):
+//! `cargo run --release --example profile_maze -- [plain|untraced|traced|dual-plain|dual-traced] [runs]`.
+
+use num_dual::DualSVec64;
+use std::time::Instant;
+
+/// The dual number the marble-maze planner differentiates with.
+type Dual = DualSVec64<{ pylic_cases::marble_maze::solver::CHUNK }>;
 
 fn main() {
     let mut args = std::env::args().skip(1);
@@ -10,8 +17,18 @@ fn main() {
     let theta: Vec<f64> = (0..maze.theta_len())
         .map(|k| ((k * 7919) % 200) as f64 / 100.0 - 1.0)
         .collect();
+    let dual: Vec<Dual> = theta
+        .iter()
+        .enumerate()
+        .map(|(k, &x)| {
+            let d = Dual::from_re(x);
+            if k < 50 { d.derivative(k) } else { d }
+        })
+        .collect();
     let mut tracer = pylic::Tracer::<f64>::new();
+    let mut dual_tracer = pylic::Tracer::<Dual>::new();
     let mut acc = 0.0;
+    let start = Instant::now();
     for _ in 0..runs {
         acc += match mode.as_str() {
             "plain" => marble_maze::simulate::<f64>(&maze, &theta).pos.x,
@@ -21,8 +38,25 @@ fn main() {
                     .pos
                     .x
             }
+            "dual-plain" => marble_maze::simulate::<Dual>(&maze, &dual).pos.x.re,
+            "dual-traced" => {
+                dual_tracer
+                    .run(|| marble_maze_traced::simulate::<Dual>(&traced, &dual))
+                    .pos
+                    .x
+                    .re
+            }
             _ => marble_maze_traced::simulate::<f64>(&traced, &theta).pos.x,
         };
     }
-    println!("{acc}");
+    let per_run = start.elapsed().as_secs_f64() / runs as f64;
+    let bytes = match mode.as_str() {
+        "traced" => tracer.trace().memory_bytes(),
+        "dual-traced" => dual_tracer.trace().memory_bytes(),
+        _ => 0,
+    };
+    println!(
+        "{mode}: {:.1} µs per run, {bytes} tape bytes ({acc})",
+        per_run * 1e6
+    );
 }

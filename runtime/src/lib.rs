@@ -21,4 +21,4 @@ pub mod trace;
 
 pub use instrument::Cond;
 pub use scalar::Scalar;
-pub use trace::{NodeKind, NodeRef, Record, Trace, Tracer, Value, trace, tracing};
+pub use trace::{NodeKind, NodeRef, Record, Trace, Tracer, Value, ValueRef, trace, tracing};

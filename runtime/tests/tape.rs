@@ -61,9 +61,12 @@ fn relu_trace_matches_listing_4() {
     assert_eq!(n.id(), "col");
     assert_eq!(n.kind(), NodeKind::If);
     assert_eq!(*n.robustness().unwrap(), 2.0);
-    assert_eq!(n.var("x"), Some(&Value::Real(-2.0)));
+    assert_eq!(n.var("x").map(|v| v.to_value()), Some(Value::Real(-2.0)));
     assert_eq!(tr.node(1).id(), "relu_ret0");
-    assert_eq!(tr.node(1).returned(), Some(&Value::Real(0.0)));
+    assert_eq!(
+        tr.node(1).returned().map(|v| v.to_value()),
+        Some(Value::Real(0.0))
+    );
 
     let (_, tr) = trace::<f64, _>(|| relu(0.0));
     // a tie of a strict comparison: not taken, negative margin
@@ -92,11 +95,17 @@ fn loops_record_begin_and_end_with_scope() {
         ]
     );
     let guard = tr.node(4);
-    assert_eq!(guard.var("i"), Some(&Value::Int(1)));
+    assert_eq!(guard.var("i").map(|v| v.to_value()), Some(Value::Int(1)));
     assert!(*guard.robustness().unwrap() < 0.0);
     // `x` is only captured by the loop node and reached through the scope chain
-    assert_eq!(guard.var("x"), Some(&Value::Real(-2.0)));
-    assert_eq!(guard.var("v"), Some(&Value::Opaque("&[f64]")));
+    assert_eq!(
+        guard.var("x").map(|v| v.to_value()),
+        Some(Value::Real(-2.0))
+    );
+    assert_eq!(
+        guard.var("v").map(|v| v.to_value()),
+        Some(Value::Opaque("&[f64]"))
+    );
     assert!(matches!(tr.node(3).record(), Record::ForIterStart));
 }
 
@@ -167,8 +176,14 @@ fn flagged_forms_record_only_with_a_tape() {
     assert_eq!(r, 0.5);
     assert_eq!(tr.len(), 2);
     assert_eq!(tr.node(1).id(), "clamp_tail");
-    assert_eq!(tr.node(1).returned(), Some(&Value::Real(0.5)));
-    assert_eq!(tr.node(1).var("hi"), Some(&Value::Real(1.0)));
+    assert_eq!(
+        tr.node(1).returned().map(|v| v.to_value()),
+        Some(Value::Real(0.5))
+    );
+    assert_eq!(
+        tr.node(1).var("hi").map(|v| v.to_value()),
+        Some(Value::Real(1.0))
+    );
     let (_, tr) = trace::<f64, _>(|| clamp_flagged(2.0, 1.0));
     assert_eq!(tr.node(1).id(), "clamp_ret");
 }

@@ -6,9 +6,8 @@
 //! keep their type, integers and booleans are stored as such, anything else by its type name.
 
 pub(crate) use crate::trace::tape::Captured;
-use crate::trace::tape::Plain;
+use crate::trace::tape::{ErasedReal, Plain};
 use nalgebra::RealField;
-use std::any::Any;
 
 /// A value to capture, for the autoref-specialised capture methods.
 #[doc(hidden)]
@@ -21,7 +20,7 @@ pub struct Capture<'a>(pub(crate) Captured<'a>);
 #[inline]
 fn real<T: RealField>(x: &T) -> Capture<'_> {
     let re = nalgebra::convert_ref_unchecked::<T, f64>(x);
-    Capture(Captured::Real(x as &dyn Any, re))
+    Capture(Captured::Real(ErasedReal::new(x), re))
 }
 
 /// Highest priority: a real value.

@@ -26,9 +26,8 @@
 //! the margin of the right sign replaces it. NaN operands give NaN, which no predicate counts as
 //! satisfied.
 
-use crate::trace::tape::{Held, with_tape};
+use crate::trace::tape::{ErasedReal, Held, with_tape};
 use nalgebra::RealField;
-use std::any::Any;
 
 /// Robustness magnitude at ties of the operands, with the sign of the comparison's outcome.
 pub const TIE_MARGIN: f64 = 1e-9;
@@ -159,7 +158,7 @@ pub(crate) fn atom_real<T: RealField>(taken: bool, d: T) -> Cond {
         Adjust::AddMargin(m) => (d + nalgebra::convert::<f64, T>(m), v + m),
         Adjust::Replace(m) => (nalgebra::convert::<f64, T>(m), m),
     };
-    let held = with_tape(|t| t.push_atom(&d as &dyn Any, value))
+    let held = with_tape(|t| t.push_atom(ErasedReal::new(&d), value))
         .map(|slot| Held::Slot {
             slot,
             negated: false,

@@ -10,7 +10,7 @@
 use super::ast::{Aggregate, ArithOp, Comparison, Predicate, Real, TraceExpr};
 use super::node_test::{Conjuncts, lookup};
 use super::view::TraceView;
-use crate::{NodeRef, Scalar, Trace, Value};
+use crate::{NodeRef, Scalar, Trace, ValueRef};
 
 /// The result of evaluating a predicate on a trace.
 #[derive(Clone, Debug, PartialEq)]
@@ -193,7 +193,7 @@ impl Evaluator {
     }
 
     fn aggregate<S: Scalar>(&mut self, agg: &Aggregate, e: &TraceExpr<S>, trace: &Trace<S>) -> S {
-        fn number<S: Scalar>(v: &Value<S>) -> S {
+        fn number<S: Scalar>(v: ValueRef<'_, S>) -> S {
             v.as_scalar().unwrap_or_else(|| S::constant(f64::NAN))
         }
         match agg {
@@ -224,7 +224,7 @@ impl Evaluator {
             }
             Aggregate::Min(x) | Aggregate::Max(x) => {
                 let is_max = matches!(agg, Aggregate::Max(_));
-                let mut best: Option<&Value<S>> = None;
+                let mut best: Option<ValueRef<'_, S>> = None;
                 let mut best_value = 0.0;
                 self.visit(e, trace, &mut |n| {
                     if let Some(v) = lookup(trace, n.index(), x) {

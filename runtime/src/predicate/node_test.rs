@@ -13,7 +13,7 @@
 
 use super::ast::{Filter, NodeComparison, NodeValue};
 use super::view::TraceView;
-use crate::{NodeKind, NodeRef, Scalar, Trace, Value};
+use crate::{NodeKind, NodeRef, Scalar, Trace, ValueRef};
 
 /// Longest `&&` chain tested as a flat list; longer ones are tested as a tree.
 const FLAT: usize = 16;
@@ -112,7 +112,7 @@ impl<'f, S: Scalar> Conjuncts<'f, S> {
         n: NodeRef<'v, S>,
     ) -> bool {
         // the last variable looked up, for `t >= 0 && t <= 60`
-        let mut last: Option<(&'f str, Option<&'v Value<S>>)> = None;
+        let mut last: Option<(&'f str, Option<ValueRef<'v, S>>)> = None;
         for atom in &mut self.items[..self.len] {
             let ok = match *atom {
                 Atom::Id(id, ref mut known) => {
@@ -136,7 +136,7 @@ impl<'f, S: Scalar> Conjuncts<'f, S> {
                             v
                         }
                     };
-                    v.and_then(Value::as_f64).is_some_and(|v| op.holds(v, c))
+                    v.and_then(|v| v.as_f64()).is_some_and(|v| op.holds(v, c))
                 }
                 Atom::Kind(k) => n.kind() == k,
                 Atom::Const(b) => b,
@@ -155,7 +155,7 @@ struct NodeUnderTest<'f, 'v, S> {
     view: TraceView<'v, S>,
     i: usize,
     n: NodeRef<'v, S>,
-    last: Option<(&'f str, Option<&'v Value<S>>)>,
+    last: Option<(&'f str, Option<ValueRef<'v, S>>)>,
 }
 
 impl<'f, 'v, S: Scalar> NodeUnderTest<'f, 'v, S> {
@@ -190,7 +190,7 @@ impl<'f, 'v, S: Scalar> NodeUnderTest<'f, 'v, S> {
     }
 
     #[inline]
-    fn var(&mut self, x: &'f str) -> Option<&'v Value<S>> {
+    fn var(&mut self, x: &'f str) -> Option<ValueRef<'v, S>> {
         if let Some((name, v)) = self.last
             && same_name(name, x)
         {
@@ -222,7 +222,7 @@ pub(super) fn lookup<'t, S: Scalar>(
     trace: &'t Trace<S>,
     index: usize,
     x: &str,
-) -> Option<&'t Value<S>> {
+) -> Option<ValueRef<'t, S>> {
     let (nodes, vars) = (&trace.nodes, &trace.vars);
     let mut index = index;
     // `scope` is `u32::MAX` past the outermost iteration: `get` ends the walk there.
@@ -231,7 +231,7 @@ pub(super) fn lookup<'t, S: Scalar>(
         while k < end {
             let (name, v) = vars.get(k)?;
             if same_name(name, x) {
-                return Some(v);
+                return Some(v.get(&trace.reals));
             }
             k += 1;
         }

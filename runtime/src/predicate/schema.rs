@@ -144,8 +144,8 @@ impl Schema {
         for n in trace.nodes() {
             let vars = self.ids.entry(Cow::Borrowed(n.id())).or_default();
             for (name, _) in n.prog_state() {
-                if !vars.contains(*name) {
-                    vars.insert(Cow::Borrowed(*name));
+                if !vars.contains(name) {
+                    vars.insert(Cow::Borrowed(name));
                 }
             }
         }

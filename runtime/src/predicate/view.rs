@@ -1,6 +1,6 @@
 //! [`TraceView`]: the value of a trace expression, a subsequence of a trace's records.
 
-use crate::{NodeRef, Scalar, Trace, Value};
+use crate::{NodeRef, Scalar, Trace, ValueRef};
 
 /// A trace as a trace expression sees it: all records of a [`Trace`] (`input`), or the
 /// subsequence of them that a filter kept. This is what user functions mu(trace) and user filters
@@ -103,12 +103,12 @@ impl<'t, S: Scalar> TraceView<'t, S> {
 
     /// The value of variable `name` at the last record that binds it (what the built-in
     /// `last(e, name)` reads).
-    pub fn last_var(&self, name: &str) -> Option<&'t Value<S>> {
+    pub fn last_var(&self, name: &str) -> Option<ValueRef<'t, S>> {
         self.nodes().rev().find_map(|n| n.var(name))
     }
 
     /// The value of variable `name` at the first record that binds it.
-    pub fn first_var(&self, name: &str) -> Option<&'t Value<S>> {
+    pub fn first_var(&self, name: &str) -> Option<ValueRef<'t, S>> {
         self.nodes().find_map(|n| n.var(name))
     }
 }

@@ -6,4 +6,5 @@ mod value;
 
 pub use node::{NodeKind, NodeRef, Record, Trace};
 pub use tape::{LimitExceeded, Tracer, trace, tracing};
-pub use value::Value;
+pub(crate) use value::Slot;
+pub use value::{Value, ValueRef};

@@ -1,6 +1,6 @@
 //! Trace records: Grammar 1 of the paper.
 
-use super::Value;
+use super::{Slot, Value, ValueRef};
 use crate::Scalar;
 use std::ops::Range;
 
@@ -40,11 +40,21 @@ pub enum NodeKind {
     Return,
 }
 
+/// A record's kind and payload as the tape stores it: reals by their index in
+/// [`Trace::reals`], so that a record is a few words whatever the scalar type.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) enum Stored {
+    If { robustness: u32 },
+    ForIterStart,
+    ForIterEnd,
+    Return { value: Slot },
+}
+
 /// One record on the tape.
 #[derive(Clone, Debug, PartialEq)]
-pub(crate) struct Node<S> {
+pub(crate) struct Node {
     pub(crate) id: &'static str,
-    pub(crate) record: Record<S>,
+    pub(crate) record: Stored,
     /// This node's own captured variables, a range of [`Trace::vars`].
     pub(crate) vars: Range<u32>,
     /// Index of the innermost loop-iteration start node open when this node was recorded.
@@ -53,14 +63,17 @@ pub(crate) struct Node<S> {
 
 /// An execution trace: the sequence of records of one run, the paper's `tr(S, theta)`.
 ///
-/// Records share one arena of captured variables, so recording allocates nothing per node once
-/// the arena has grown. A node's prog_state is its own captured variables followed by those of
+/// Records share one arena of captured variables and one of scalars (robustness values and real
+/// variables), so recording allocates nothing per node once the arenas have grown, and a record
+/// or an integer variable stays a few words even when the scalar is a dual number of hundreds
+/// of bytes. A node's prog_state is its own captured variables followed by those of
 /// the loop iterations enclosing it at run time (innermost first), so an `if` inside
 /// `for i in ...` inside `for t in ...` sees `i` and `t`, also across function calls.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct Trace<S> {
-    pub(crate) nodes: Vec<Node<S>>,
-    pub(crate) vars: Vec<(&'static str, Value<S>)>,
+    pub(crate) nodes: Vec<Node>,
+    pub(crate) vars: Vec<(&'static str, Slot)>,
+    pub(crate) reals: Vec<S>,
 }
 
 impl<S: Scalar> Trace<S> {
@@ -69,6 +82,7 @@ impl<S: Scalar> Trace<S> {
         Trace {
             nodes: Vec::new(),
             vars: Vec::new(),
+            reals: Vec::new(),
         }
     }
 
@@ -128,16 +142,19 @@ impl<S: Scalar> Trace<S> {
         seen
     }
 
-    /// Bytes the trace's records and captured variables occupy (not counting spare capacity).
+    /// Bytes the trace's records, captured variables and scalars occupy (not counting spare
+    /// capacity).
     pub fn memory_bytes(&self) -> usize {
-        self.nodes.len() * std::mem::size_of::<Node<S>>()
-            + self.vars.len() * std::mem::size_of::<(&'static str, Value<S>)>()
+        self.nodes.len() * std::mem::size_of::<Node>()
+            + self.vars.len() * std::mem::size_of::<(&'static str, Slot)>()
+            + self.reals.len() * std::mem::size_of::<S>()
     }
 
     /// Clears the trace, keeping its allocations for reuse.
     pub fn clear(&mut self) {
         self.nodes.clear();
         self.vars.clear();
+        self.reals.clear();
     }
 }
 
@@ -157,7 +174,7 @@ impl<S> Clone for NodeRef<'_, S> {
 impl<S> Copy for NodeRef<'_, S> {}
 
 impl<'t, S: Scalar> NodeRef<'t, S> {
-    fn node(&self) -> &'t Node<S> {
+    fn node(&self) -> &'t Node {
         &self.trace.nodes[self.index]
     }
 
@@ -174,38 +191,55 @@ impl<'t, S: Scalar> NodeRef<'t, S> {
     /// The record's kind.
     pub fn kind(&self) -> NodeKind {
         match self.node().record {
-            Record::If { .. } => NodeKind::If,
-            Record::ForIterStart => NodeKind::ForIterStart,
-            Record::ForIterEnd => NodeKind::ForIterEnd,
-            Record::Return { .. } => NodeKind::Return,
+            Stored::If { .. } => NodeKind::If,
+            Stored::ForIterStart => NodeKind::ForIterStart,
+            Stored::ForIterEnd => NodeKind::ForIterEnd,
+            Stored::Return { .. } => NodeKind::Return,
         }
     }
 
-    /// The record with its payload.
-    pub fn record(&self) -> &'t Record<S> {
-        &self.node().record
+    /// The record with its payload (an owned copy: see [`NodeRef::robustness`] and
+    /// [`NodeRef::returned`] for borrows).
+    pub fn record(&self) -> Record<S> {
+        match self.node().record {
+            Stored::If { robustness } => Record::If {
+                robustness: self.trace.reals[robustness as usize].clone(),
+            },
+            Stored::ForIterStart => Record::ForIterStart,
+            Stored::ForIterEnd => Record::ForIterEnd,
+            Stored::Return { value } => Record::Return {
+                value: value.get(&self.trace.reals).to_value(),
+            },
+        }
     }
 
     /// The robustness of an `IfNode`; `None` for other kinds.
+    #[inline]
     pub fn robustness(&self) -> Option<&'t S> {
-        match &self.node().record {
-            Record::If { robustness } => Some(robustness),
+        match self.node().record {
+            Stored::If { robustness } => Some(&self.trace.reals[robustness as usize]),
             _ => None,
         }
     }
 
     /// The returned value of a `ReturnNode`; `None` for other kinds.
-    pub fn returned(&self) -> Option<&'t Value<S>> {
-        match &self.node().record {
-            Record::Return { value } => Some(value),
+    pub fn returned(&self) -> Option<ValueRef<'t, S>> {
+        match self.node().record {
+            Stored::Return { value } => Some(value.get(&self.trace.reals)),
             _ => None,
         }
     }
 
     /// The node's own captured variables (for loop nodes: the loop variables).
-    pub fn own_vars(&self) -> &'t [(&'static str, Value<S>)] {
+    pub fn own_vars(
+        &self,
+    ) -> impl ExactSizeIterator<Item = (&'static str, ValueRef<'t, S>)> + DoubleEndedIterator + use<'t, S>
+    {
         let r = &self.node().vars;
-        &self.trace.vars[r.start as usize..r.end as usize]
+        let reals = &self.trace.reals;
+        self.trace.vars[r.start as usize..r.end as usize]
+            .iter()
+            .map(move |(name, slot)| (*name, slot.get(reals)))
     }
 
     /// The loop-iteration start node enclosing this record at run time, if any.
@@ -220,21 +254,21 @@ impl<'t, S: Scalar> NodeRef<'t, S> {
     /// The whole prog_state: own variables, then those of the enclosing loop iterations,
     /// innermost first. A name may occur more than once (shadowing); [`NodeRef::var`] returns the
     /// first.
-    pub fn prog_state(&self) -> impl Iterator<Item = &'t (&'static str, Value<S>)> + 't {
+    pub fn prog_state(&self) -> impl Iterator<Item = (&'static str, ValueRef<'t, S>)> + use<'t, S> {
         let mut current = Some(*self);
         std::iter::from_fn(move || {
             let n = current?;
             current = n.enclosing_iteration();
-            Some(n.own_vars().iter())
+            Some(n.own_vars())
         })
         .flatten()
     }
 
     /// The value of variable `name` in this record's prog_state (innermost binding wins).
-    pub fn var(&self, name: &str) -> Option<&'t Value<S>> {
+    pub fn var(&self, name: &str) -> Option<ValueRef<'t, S>> {
         let mut n = *self;
         loop {
-            if let Some((_, v)) = n.own_vars().iter().find(|(k, _)| *k == name) {
+            if let Some((_, v)) = n.own_vars().find(|(k, _)| *k == name) {
                 return Some(v);
             }
             n = n.enclosing_iteration()?;

@@ -13,12 +13,13 @@
 //! the catching. Only instrumented constructs record, so a loop with no `if`, `while`, `for` or
 //! `return` inside it (nor in what it calls) cannot be stopped this way.
 
-use super::node::{NO_SCOPE, Node, Record};
-use super::{Trace, Value};
+use super::node::{NO_SCOPE, Node, Stored};
+use super::{Slot, Trace};
 use crate::Scalar;
 use crate::instrument::Capture;
-use std::any::Any;
+use std::any::{Any, TypeId};
 use std::cell::Cell;
+use std::marker::PhantomData;
 use std::ptr::NonNull;
 
 /// A trace under construction, with the scratch space the robustness helpers use.
@@ -75,11 +76,40 @@ pub(crate) enum Held {
     Slot { slot: u32, negated: bool },
 }
 
+/// A reference to a real of the instrumented code's own type, with that type erased: the type's
+/// `TypeId` is taken where the type is known (a constant there), so that the tape tells "this is
+/// my scalar" by comparing two ids instead of a virtual `Any::type_id` call per value.
+#[derive(Clone, Copy)]
+pub(crate) struct ErasedReal<'a> {
+    ptr: *const (),
+    ty: TypeId,
+    _borrow: PhantomData<&'a ()>,
+}
+
+impl<'a> ErasedReal<'a> {
+    #[inline(always)]
+    pub(crate) fn new<T: 'static>(x: &'a T) -> Self {
+        ErasedReal {
+            ptr: (x as *const T).cast(),
+            ty: TypeId::of::<T>(),
+            _borrow: PhantomData,
+        }
+    }
+
+    /// The value, when it is of type `S`.
+    #[inline(always)]
+    fn downcast<S: 'static>(&self) -> Option<&'a S> {
+        // SAFETY: `ptr` came from a `&'a T` with `TypeId::of::<T>() == ty`; equal ids mean
+        // `T == S`, and the borrow lives for `'a`.
+        (self.ty == TypeId::of::<S>()).then(|| unsafe { &*self.ptr.cast::<S>() })
+    }
+}
+
 /// A captured value with its type erased: a real, as a reference to the instrumented code's own
 /// real type (kept as is when that is the tape's scalar) and as `f64` (lifted otherwise); or a
 /// plain value.
 pub(crate) enum Captured<'a> {
-    Real(&'a dyn Any, f64),
+    Real(ErasedReal<'a>, f64),
     Plain(Plain),
 }
 
@@ -89,7 +119,7 @@ pub(crate) trait ErasedTape {
     fn open_site(&mut self, vars: &[(&'static str, Capture<'_>)]) -> ((u32, u32), u32);
     /// Pushes a real atom robustness value (`x` is of the instrumented code's real type `T`;
     /// kept as is when `T` is the tape's scalar, else lifted from `re`). Returns its slot.
-    fn push_atom(&mut self, x: &dyn Any, re: f64) -> u32;
+    fn push_atom(&mut self, x: ErasedReal<'_>, re: f64) -> u32;
     fn record_if(&mut self, id: &'static str, vars: (u32, u32), scratch: u32, rob: Held);
     fn record_return(&mut self, id: &'static str, vars: (u32, u32), value: Captured<'_>);
     fn begin_iteration(&mut self, id: &'static str, vars: (u32, u32)) -> u32;
@@ -106,14 +136,22 @@ impl<S: Scalar> Tape<S> {
         }
     }
 
-    fn lift(x: &dyn Any, re: f64) -> S {
-        match x.downcast_ref::<S>() {
+    #[inline]
+    fn lift(x: ErasedReal<'_>, re: f64) -> S {
+        match x.downcast::<S>() {
             Some(s) => s.clone(),
             None => S::constant(re),
         }
     }
 
-    fn push_node(&mut self, id: &'static str, record: Record<S>, vars: (u32, u32)) -> u32 {
+    /// Puts a scalar into the trace's arena; returns its index.
+    #[inline]
+    fn push_real(&mut self, x: S) -> u32 {
+        self.trace.reals.push(x);
+        (self.trace.reals.len() - 1) as u32
+    }
+
+    fn push_node(&mut self, id: &'static str, record: Stored, vars: (u32, u32)) -> u32 {
         let index = self.trace.nodes.len() as u32;
         if let Some(limit) = self.limit
             && self.trace.nodes.len() >= limit
@@ -133,12 +171,14 @@ impl<S: Scalar> Tape<S> {
 }
 
 impl<S: Scalar> Tape<S> {
-    fn value(c: &Captured<'_>) -> Value<S> {
+    /// Stores a captured value: reals into the arena of scalars, the rest in the slot itself.
+    #[inline]
+    fn slot(&mut self, c: &Captured<'_>) -> Slot {
         match c {
-            Captured::Real(x, re) => Value::Real(Self::lift(*x, *re)),
-            Captured::Plain(Plain::Int(i)) => Value::Int(*i),
-            Captured::Plain(Plain::Bool(b)) => Value::Bool(*b),
-            Captured::Plain(Plain::Opaque(t)) => Value::Opaque(t),
+            Captured::Real(x, re) => Slot::Real(self.push_real(Self::lift(*x, *re))),
+            Captured::Plain(Plain::Int(i)) => Slot::Int(*i),
+            Captured::Plain(Plain::Bool(b)) => Slot::Bool(*b),
+            Captured::Plain(Plain::Opaque(t)) => Slot::Opaque(t),
         }
     }
 
@@ -157,14 +197,15 @@ impl<S: Scalar> Tape<S> {
 impl<S: Scalar> ErasedTape for Tape<S> {
     fn open_site(&mut self, vars: &[(&'static str, Capture<'_>)]) -> ((u32, u32), u32) {
         let start = self.trace.vars.len() as u32;
-        self.trace
-            .vars
-            .extend(vars.iter().map(|(name, c)| (*name, Self::value(&c.0))));
+        for (name, c) in vars {
+            let slot = self.slot(&c.0);
+            self.trace.vars.push((name, slot));
+        }
         let end = self.trace.vars.len() as u32;
         ((start, end), self.scratch.len() as u32)
     }
 
-    fn push_atom(&mut self, x: &dyn Any, re: f64) -> u32 {
+    fn push_atom(&mut self, x: ErasedReal<'_>, re: f64) -> u32 {
         self.scratch.push(Self::lift(x, re));
         (self.scratch.len() - 1) as u32
     }
@@ -180,18 +221,19 @@ impl<S: Scalar> ErasedTape for Tape<S> {
         };
         self.scratch.truncate(scratch as usize);
         let vars = self.checked(vars);
-        self.push_node(id, Record::If { robustness }, vars);
+        let robustness = self.push_real(robustness);
+        self.push_node(id, Stored::If { robustness }, vars);
     }
 
     fn record_return(&mut self, id: &'static str, vars: (u32, u32), value: Captured<'_>) {
-        let value = Self::value(&value);
+        let value = self.slot(&value);
         let vars = self.checked(vars);
-        self.push_node(id, Record::Return { value }, vars);
+        self.push_node(id, Stored::Return { value }, vars);
     }
 
     fn begin_iteration(&mut self, id: &'static str, vars: (u32, u32)) -> u32 {
         let vars = self.checked(vars);
-        let index = self.push_node(id, Record::ForIterStart, vars);
+        let index = self.push_node(id, Stored::ForIterStart, vars);
         self.scope = index;
         index
     }
@@ -201,12 +243,12 @@ impl<S: Scalar> ErasedTape for Tape<S> {
         let Some(node) = self.trace.nodes.get(start as usize) else {
             return;
         };
-        if node.id != id || node.record != Record::ForIterStart {
+        if node.id != id || node.record != Stored::ForIterStart {
             return;
         }
         let (vars, parent) = ((node.vars.start, node.vars.end), node.scope);
         self.scope = parent;
-        self.push_node(id, Record::ForIterEnd, vars);
+        self.push_node(id, Stored::ForIterEnd, vars);
     }
 }
 
