@@ -1,0 +1,237 @@
+//! The cost of SOLVE's inner loops, as ratios measured in one run (a bench binary that prints
+//! tables; rounds are interleaved and the median of each variant is reported, so machine noise
+//! hits all variants alike):
+//!
+//! 1. **Gradient cost** (marble maze): one robustness gradient of a Listing 2 event with every
+//!    thrust free (400 coordinates, chunked forward mode with the planner's chunk size), against
+//!    one plain simulation and one traced `f64` robustness evaluation; on rayon pools of 1 and 2
+//!    threads.
+//! 2. **Parallel scaling** (marble run, CMA-ES): one population of candidates evaluated on pools
+//!    of 1 and 2 threads, and a fixed number of whole CMA-ES generations (sampling and updates
+//!    included).
+//!
+//! `cargo bench --bench solve` (add `-- --quick` for fewer repetitions).
+
+use marble_maze_traced::Maze;
+use pylic::plan::{Domain, EventObjective};
+use pylic::solve::{Budget, Cmaes, CmaesOptions, Free, gradient};
+use pylic_cases::marble_maze::solver::CHUNK;
+use pylic_cases::marble_maze::{Hit, MazeDomain, MazeEvent};
+use pylic_cases::marble_run::{MarbleRun, RunEvent};
+use rayon::prelude::*;
+use std::hint::black_box;
+use std::time::{Duration, Instant};
+
+fn median(mut v: Vec<Duration>) -> Duration {
+    v.sort();
+    v[v.len() / 2]
+}
+
+/// Times `reps` interleaved rounds of the variants (each run `inner` times per round) and returns
+/// the median time of one run of each.
+fn compare(reps: usize, inner: usize, variants: &mut [&mut dyn FnMut()]) -> Vec<Duration> {
+    let mut times: Vec<Vec<Duration>> = vec![Vec::new(); variants.len()];
+    for _ in 0..reps {
+        for (k, f) in variants.iter_mut().enumerate() {
+            let t = Instant::now();
+            for _ in 0..inner {
+                f();
+            }
+            times[k].push(t.elapsed() / inner as u32);
+        }
+    }
+    times.into_iter().map(median).collect()
+}
+
+fn pool(threads: usize) -> rayon::ThreadPool {
+    rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .expect("a rayon pool")
+}
+
+/// Deterministic thrusts in `[-1, 1]`.
+fn theta(n: usize, seed: u64) -> Vec<f64> {
+    let mut s = seed;
+    (0..n)
+        .map(|_| {
+            s = s
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            ((s >> 11) as f64 / (1u64 << 53) as f64) * 2.0 - 1.0
+        })
+        .collect()
+}
+
+fn ms(d: Duration) -> f64 {
+    d.as_secs_f64() * 1e3
+}
+
+fn gradient_table(quick: bool) {
+    let plain_maze = marble_maze::Maze::default_case();
+    let domain = MazeDomain::new(Maze::default_case());
+    let event = MazeEvent::Hit {
+        hit: Hit {
+            obstacle: 4,
+            from: 0,
+            to: 99,
+        },
+        keep: None,
+    };
+    let objective = EventObjective {
+        domain: &domain,
+        event: &event,
+    };
+    let th = theta(plain_maze.theta_len(), 3);
+    let free: Vec<usize> = (0..th.len()).collect();
+    let (one, two) = (pool(1), pool(2));
+    let g1 = one.install(|| gradient::<CHUNK, _>(&objective, &th, &free).expect("gradient"));
+    let g2 = two.install(|| gradient::<CHUNK, _>(&objective, &th, &free).expect("gradient"));
+    assert_eq!(g1, g2, "the gradient does not depend on the thread count");
+    let t = compare(
+        if quick { 5 } else { 15 },
+        1,
+        &mut [
+            &mut || {
+                for _ in 0..100 {
+                    black_box(marble_maze::simulate::<f64>(&plain_maze, black_box(&th)));
+                }
+            },
+            &mut || {
+                for _ in 0..10 {
+                    black_box(domain.robustness(&event, black_box(&th)));
+                }
+            },
+            &mut || {
+                one.install(|| black_box(gradient::<CHUNK, _>(&objective, black_box(&th), &free)))
+                    .ok();
+            },
+            &mut || {
+                two.install(|| black_box(gradient::<CHUNK, _>(&objective, black_box(&th), &free)))
+                    .ok();
+            },
+        ],
+    );
+    let plain = t[0] / 100;
+    let traced = t[1] / 10;
+    println!(
+        "Gradient of `hit obstacle 4 in steps 0..=99` on the default maze, {} free thrusts, chunk {CHUNK} ({} passes):\n",
+        free.len(),
+        g1.calls
+    );
+    println!("| what | ms | × plain simulation |");
+    println!("|---|---:|---:|");
+    let row = |name: &str, d: Duration| {
+        println!(
+            "| {name} | {:.3} | {:.1} |",
+            ms(d),
+            d.as_secs_f64() / plain.as_secs_f64()
+        );
+    };
+    row("plain simulation (f64)", plain);
+    row("robustness: traced simulation + predicate (f64)", traced);
+    row("gradient, 1 thread", t[2]);
+    row("gradient, 2 threads", t[3]);
+    println!(
+        "\nGradient speed-up from 1 to 2 threads: {:.2}x\n",
+        t[2].as_secs_f64() / t[3].as_secs_f64()
+    );
+}
+
+fn scaling_table(quick: bool) {
+    let domain = MarbleRun::new(4);
+    let goal = RunEvent::Goal;
+    let start = domain.start();
+    let population: Vec<Vec<f64>> = (0..16)
+        .map(|k| {
+            start
+                .iter()
+                .zip(theta(start.len(), 100 + k))
+                .map(|(s, d)| s + 0.05 * d)
+                .collect()
+        })
+        .collect();
+    let generations = 3;
+    let cmaes = Cmaes::new(CmaesOptions {
+        population: Some(16),
+        max_generations: Some(generations),
+        margin: f64::MAX,
+        seed: 5,
+        ..CmaesOptions::default()
+    })
+    .with_bounds(domain.bounds());
+    let objective = EventObjective {
+        domain: &domain,
+        event: &goal,
+    };
+    let (one, two) = (pool(1), pool(2));
+    let evaluate = |p: &rayon::ThreadPool| {
+        p.install(|| {
+            population
+                .par_iter()
+                .map(|th| domain.robustness(&goal, th))
+                .collect::<Vec<f64>>()
+        })
+    };
+    assert_eq!(
+        evaluate(&one),
+        evaluate(&two),
+        "results do not depend on the thread count"
+    );
+    let solve = |p: &rayon::ThreadPool| {
+        p.install(|| {
+            cmaes
+                .solve_in(&objective, &start, &Free::All, &Budget::UNLIMITED)
+                .expect("cmaes")
+        })
+    };
+    let (r1, r2) = (solve(&one), solve(&two));
+    assert_eq!(
+        (r1.best_theta.clone(), r1.calls),
+        (r2.best_theta, r2.calls),
+        "a CMA-ES run does not depend on the thread count"
+    );
+    let t = compare(
+        if quick { 3 } else { 9 },
+        1,
+        &mut [
+            &mut || {
+                black_box(evaluate(&one));
+            },
+            &mut || {
+                black_box(evaluate(&two));
+            },
+            &mut || {
+                black_box(solve(&one));
+            },
+            &mut || {
+                black_box(solve(&two));
+            },
+        ],
+    );
+    println!(
+        "CMA-ES on marble-run task 4 ({} parameters), population 16:\n",
+        start.len()
+    );
+    println!("| what | 1 thread (ms) | 2 threads (ms) | speed-up |");
+    println!("|---|---:|---:|---:|");
+    println!(
+        "| one population (16 traced simulations + predicate) | {:.1} | {:.1} | {:.2}x |",
+        ms(t[0]),
+        ms(t[1]),
+        t[0].as_secs_f64() / t[1].as_secs_f64()
+    );
+    println!(
+        "| {generations} CMA-ES generations ({} calls) | {:.1} | {:.1} | {:.2}x |",
+        r1.calls,
+        ms(t[2]),
+        ms(t[3]),
+        t[2].as_secs_f64() / t[3].as_secs_f64()
+    );
+}
+
+fn main() {
+    let quick = std::env::args().any(|a| a == "--quick");
+    gradient_table(quick);
+    scaling_table(quick);
+}
