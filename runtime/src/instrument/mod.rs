@@ -150,10 +150,13 @@ impl Iteration {
         }
     }
 
+    /// Takes the guard's fields by value, not `&self`: a reference passed to an out-of-line call
+    /// would make every guard live in memory, so that the untraced path stored it on each
+    /// iteration.
     #[inline(never)]
-    fn end_recorded(&self) {
+    fn end_recorded(id: &'static str, start: u32) {
         if !std::thread::panicking() {
-            with_tape(|t| t.end_iteration(self.id, self.start));
+            with_tape(|t| t.end_iteration(id, start));
         }
     }
 }
@@ -162,7 +165,7 @@ impl Drop for Iteration {
     #[inline]
     fn drop(&mut self) {
         if self.active {
-            self.end_recorded();
+            Iteration::end_recorded(self.id, self.start);
         }
     }
 }
