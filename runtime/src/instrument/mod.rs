@@ -48,7 +48,6 @@ pub fn traced<R>(f: impl FnOnce() -> R) -> R {
 #[derive(Clone, Copy, Debug)]
 pub struct Site {
     vars: (u32, u32),
-    scratch: u32,
     active: bool,
 }
 
@@ -57,7 +56,6 @@ impl Site {
     #[doc(hidden)]
     pub const INACTIVE: Site = Site {
         vars: (0, 0),
-        scratch: 0,
         active: false,
     };
 
@@ -67,11 +65,7 @@ impl Site {
     #[inline(never)]
     pub fn capture(vars: &[(&'static str, Capture<'_>)]) -> Site {
         match with_tape(|t| t.open_site(vars)) {
-            Some((vars, scratch)) => Site {
-                vars,
-                scratch,
-                active: true,
-            },
+            Some(vars) => Site { vars, active: true },
             None => Site::INACTIVE,
         }
     }
@@ -87,7 +81,7 @@ impl Site {
     #[inline]
     pub fn record_if(self, id: &'static str, cond: Cond) -> bool {
         if self.active {
-            with_tape(|t| t.record_if(id, self.vars, self.scratch, cond.held()));
+            with_tape(|t| t.record_if(id, self.vars, cond.held()));
         }
         cond.taken()
     }

@@ -22,11 +22,14 @@ use std::cell::Cell;
 use std::marker::PhantomData;
 use std::ptr::NonNull;
 
-/// A trace under construction, with the scratch space the robustness helpers use.
+/// A trace under construction.
+///
+/// The robustness values of a condition's atoms go straight into the trace's arena of scalars:
+/// a condition's robustness is always one of its atoms' values (`&&` and `||` pick one, `!`
+/// negates), so its IfNode refers to that atom's slot and no scalar is copied again (a dual
+/// number of the gradient solver is hundreds of bytes).
 pub(crate) struct Tape<S> {
     pub(crate) trace: Trace<S>,
-    /// Robustness values of the atoms of the condition(s) being evaluated.
-    scratch: Vec<S>,
     /// Innermost open loop-iteration start node.
     scope: u32,
     /// Most records one run may make (see [`Tracer::with_limit`]).
@@ -68,8 +71,8 @@ pub(crate) enum Plain {
     Opaque(&'static str),
 }
 
-/// A robustness value held by instrumented code: either a constant or a slot of the tape's
-/// scratch (so that the value keeps the tape's scalar type, derivatives included).
+/// A robustness value held by instrumented code: either a constant or a slot of the trace's
+/// arena of scalars (so that the value keeps the tape's scalar type, derivatives included).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub(crate) enum Held {
     Const(f64),
@@ -115,12 +118,12 @@ pub(crate) enum Captured<'a> {
 
 /// The tape behind a type-erased pointer: instrumented code does not know the scalar type.
 pub(crate) trait ErasedTape {
-    /// Pushes the variables of a new site; returns their range and the scratch mark.
-    fn open_site(&mut self, vars: &[(&'static str, Capture<'_>)]) -> ((u32, u32), u32);
+    /// Pushes the variables of a new site; returns their range.
+    fn open_site(&mut self, vars: &[(&'static str, Capture<'_>)]) -> (u32, u32);
     /// Pushes a real atom robustness value (`x` is of the instrumented code's real type `T`;
     /// kept as is when `T` is the tape's scalar, else lifted from `re`). Returns its slot.
     fn push_atom(&mut self, x: ErasedReal<'_>, re: f64) -> u32;
-    fn record_if(&mut self, id: &'static str, vars: (u32, u32), scratch: u32, rob: Held);
+    fn record_if(&mut self, id: &'static str, vars: (u32, u32), rob: Held);
     fn record_return(&mut self, id: &'static str, vars: (u32, u32), value: Captured<'_>);
     fn begin_iteration(&mut self, id: &'static str, vars: (u32, u32)) -> u32;
     fn end_iteration(&mut self, id: &'static str, start: u32);
@@ -130,18 +133,21 @@ impl<S: Scalar> Tape<S> {
     pub(crate) fn new(trace: Trace<S>) -> Self {
         Tape {
             trace,
-            scratch: Vec::new(),
             scope: NO_SCOPE,
             limit: None,
         }
     }
 
+    /// Puts a captured real into the trace's arena: cloned straight into place when it is of the
+    /// tape's scalar type, lifted from its `f64` value otherwise. Returns its index.
     #[inline]
-    fn lift(x: ErasedReal<'_>, re: f64) -> S {
+    fn push_lifted(&mut self, x: ErasedReal<'_>, re: f64) -> u32 {
         match x.downcast::<S>() {
-            Some(s) => s.clone(),
-            None => S::constant(re),
+            // `extend_from_slice` clones into the buffer: one copy, not a clone and a move.
+            Some(s) => self.trace.reals.extend_from_slice(std::slice::from_ref(s)),
+            None => self.trace.reals.push(S::constant(re)),
         }
+        (self.trace.reals.len() - 1) as u32
     }
 
     /// Puts a scalar into the trace's arena; returns its index.
@@ -175,7 +181,7 @@ impl<S: Scalar> Tape<S> {
     #[inline]
     fn slot(&mut self, c: &Captured<'_>) -> Slot {
         match c {
-            Captured::Real(x, re) => Slot::Real(self.push_real(Self::lift(*x, *re))),
+            Captured::Real(x, re) => Slot::Real(self.push_lifted(*x, *re)),
             Captured::Plain(Plain::Int(i)) => Slot::Int(*i),
             Captured::Plain(Plain::Bool(b)) => Slot::Bool(*b),
             Captured::Plain(Plain::Opaque(t)) => Slot::Opaque(t),
@@ -195,33 +201,35 @@ impl<S: Scalar> Tape<S> {
 }
 
 impl<S: Scalar> ErasedTape for Tape<S> {
-    fn open_site(&mut self, vars: &[(&'static str, Capture<'_>)]) -> ((u32, u32), u32) {
+    fn open_site(&mut self, vars: &[(&'static str, Capture<'_>)]) -> (u32, u32) {
         let start = self.trace.vars.len() as u32;
         for (name, c) in vars {
             let slot = self.slot(&c.0);
             self.trace.vars.push((name, slot));
         }
         let end = self.trace.vars.len() as u32;
-        ((start, end), self.scratch.len() as u32)
+        (start, end)
     }
 
     fn push_atom(&mut self, x: ErasedReal<'_>, re: f64) -> u32 {
-        self.scratch.push(Self::lift(x, re));
-        (self.scratch.len() - 1) as u32
+        self.push_lifted(x, re)
     }
 
-    fn record_if(&mut self, id: &'static str, vars: (u32, u32), scratch: u32, rob: Held) {
+    fn record_if(&mut self, id: &'static str, vars: (u32, u32), rob: Held) {
+        let reals = &self.trace.reals;
         let robustness = match rob {
-            Held::Const(c) => S::constant(c),
-            Held::Slot { slot, negated } => match self.scratch.get(slot as usize) {
-                Some(s) if negated => -s.clone(),
-                Some(s) => s.clone(),
-                None => S::constant(f64::NAN),
-            },
+            Held::Slot { slot, negated } if (slot as usize) < reals.len() => {
+                if negated {
+                    let s = -reals[slot as usize].clone();
+                    self.push_real(s)
+                } else {
+                    slot
+                }
+            }
+            Held::Slot { .. } => self.push_real(S::constant(f64::NAN)),
+            Held::Const(c) => self.push_real(S::constant(c)),
         };
-        self.scratch.truncate(scratch as usize);
         let vars = self.checked(vars);
-        let robustness = self.push_real(robustness);
         self.push_node(id, Stored::If { robustness }, vars);
     }
 
@@ -372,7 +380,6 @@ impl<S: Scalar> Tracer<S> {
     /// run would exceed it.
     pub fn run<R>(&mut self, f: impl FnOnce() -> R) -> R {
         self.tape.trace.clear();
-        self.tape.scratch.clear();
         self.tape.scope = NO_SCOPE;
         let _active = Activation::new(&mut self.tape);
         f()
