@@ -6,30 +6,11 @@
 //!
 //! `cargo bench --bench overhead` (add `-- --quick` for fewer repetitions).
 
+use pylic_cases::timing::{compare, uniform_theta as theta};
 use std::hint::black_box;
-use std::time::{Duration, Instant};
+use std::time::Duration;
 
-fn median(mut v: Vec<Duration>) -> Duration {
-    v.sort();
-    v[v.len() / 2]
-}
-
-/// Times `reps` rounds of the three variants, each round running every variant `inner` times.
-fn compare(reps: usize, inner: usize, mut f: [&mut dyn FnMut(); 3]) -> [Duration; 3] {
-    let mut times: [Vec<Duration>; 3] = Default::default();
-    for _ in 0..reps {
-        for (k, g) in f.iter_mut().enumerate() {
-            let t = Instant::now();
-            for _ in 0..inner {
-                g();
-            }
-            times[k].push(t.elapsed() / inner as u32);
-        }
-    }
-    times.map(median)
-}
-
-fn row(name: &str, t: [Duration; 3], steps: usize, records: usize, bytes: usize) {
+fn row(name: &str, t: &[Duration], steps: usize, records: usize, bytes: usize) {
     let ns = |d: Duration| d.as_secs_f64() * 1e9;
     println!(
         "| {name} | {:.1} | {:.1} ({:.3}x) | {:.1} ({:.3}x) | {:.1} | {:.0} |",
@@ -41,18 +22,6 @@ fn row(name: &str, t: [Duration; 3], steps: usize, records: usize, bytes: usize)
         records as f64 / steps as f64,
         bytes as f64 / steps as f64,
     );
-}
-
-fn theta(n: usize, seed: u64) -> Vec<f64> {
-    let mut s = seed;
-    (0..n)
-        .map(|_| {
-            s = s
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            ((s >> 11) as f64 / (1u64 << 53) as f64) * 2.0 - 1.0
-        })
-        .collect()
 }
 
 fn main() {
@@ -74,7 +43,7 @@ fn main() {
     let t = compare(
         reps,
         if quick { 20 } else { 200 },
-        [
+        &mut [
             &mut || {
                 black_box(marble_maze::simulate::<f64>(
                     black_box(&maze),
@@ -96,7 +65,7 @@ fn main() {
     );
     row(
         "marble maze (default maze, 200 steps)",
-        t,
+        &t,
         maze.horizon,
         records,
         bytes,
@@ -113,7 +82,7 @@ fn main() {
         compare(
             if quick { 3 } else { 11 },
             if quick { 2 } else { 5 },
-            [
+            &mut [
                 &mut || {
                     black_box(marble_run::simulate(black_box(&task), black_box(&th)));
                 },
@@ -130,7 +99,7 @@ fn main() {
                 },
             ],
         );
-    row("marble run (task 4)", t, task.max_steps, records, bytes);
+    row("marble run (task 4)", &t, task.max_steps, records, bytes);
 
     // The tape of gradient SOLVE: the same maze run on the planner's dual numbers.
     type Dual = num_dual::DualSVec64<{ pylic_cases::marble_maze::solver::CHUNK }>;

@@ -18,49 +18,16 @@ use pylic::solve::{Budget, Cmaes, CmaesOptions, Free, gradient};
 use pylic_cases::marble_maze::solver::CHUNK;
 use pylic_cases::marble_maze::{Hit, MazeDomain, MazeEvent};
 use pylic_cases::marble_run::{MarbleRun, RunEvent};
+use pylic_cases::timing::{compare, uniform_theta as theta};
 use rayon::prelude::*;
 use std::hint::black_box;
-use std::time::{Duration, Instant};
-
-fn median(mut v: Vec<Duration>) -> Duration {
-    v.sort();
-    v[v.len() / 2]
-}
-
-/// Times `reps` interleaved rounds of the variants (each run `inner` times per round) and returns
-/// the median time of one run of each.
-fn compare(reps: usize, inner: usize, variants: &mut [&mut dyn FnMut()]) -> Vec<Duration> {
-    let mut times: Vec<Vec<Duration>> = vec![Vec::new(); variants.len()];
-    for _ in 0..reps {
-        for (k, f) in variants.iter_mut().enumerate() {
-            let t = Instant::now();
-            for _ in 0..inner {
-                f();
-            }
-            times[k].push(t.elapsed() / inner as u32);
-        }
-    }
-    times.into_iter().map(median).collect()
-}
+use std::time::Duration;
 
 fn pool(threads: usize) -> rayon::ThreadPool {
     rayon::ThreadPoolBuilder::new()
         .num_threads(threads)
         .build()
         .expect("a rayon pool")
-}
-
-/// Deterministic thrusts in `[-1, 1]`.
-fn theta(n: usize, seed: u64) -> Vec<f64> {
-    let mut s = seed;
-    (0..n)
-        .map(|_| {
-            s = s
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            ((s >> 11) as f64 / (1u64 << 53) as f64) * 2.0 - 1.0
-        })
-        .collect()
 }
 
 fn ms(d: Duration) -> f64 {

@@ -2,7 +2,9 @@
 //! planner needs (its meaningful events as trace predicates, GROW and CHOOSE), used by the
 //! planner binaries in `src/bin/`.
 
+pub mod cli;
 pub mod marble_maze;
 pub mod marble_run;
 pub mod output;
 pub mod progress;
+pub mod timing;

@@ -13,6 +13,7 @@
 use clap::Parser;
 use marble_maze_traced::{BENCHMARK_SEEDS, Maze};
 use pylic::plan::PlanStop;
+use pylic_cases::cli::{load_average, read_json_lines, thread_pool};
 use pylic_cases::marble_maze::{Goal, PlanConfig, Run, plan, svg};
 use pylic_cases::output::append_json_line;
 use pylic_cases::progress::PlanProgress;
@@ -84,15 +85,6 @@ struct Line {
     load: Option<f64>,
 }
 
-fn load_average() -> Option<f64> {
-    std::fs::read_to_string("/proc/loadavg")
-        .ok()?
-        .split_whitespace()
-        .next()?
-        .parse()
-        .ok()
-}
-
 fn main() -> ExitCode {
     let cli = Cli::parse();
     match run(&cli) {
@@ -115,21 +107,13 @@ fn run(cli: &Cli) -> Result<(), String> {
     };
     let mut lines: Vec<Line> = Vec::new();
     if cli.resume && cli.out.exists() {
-        let text = std::fs::read_to_string(&cli.out)
-            .map_err(|e| format!("reading {}: {e}", cli.out.display()))?;
-        for l in text.lines().filter(|l| !l.trim().is_empty()) {
-            let line: Line = serde_json::from_str(l)
-                .map_err(|e| format!("{}: bad line {l:?}: {e}", cli.out.display()))?;
+        for line in read_json_lines::<Line>(&cli.out)? {
             if seeds.contains(&line.maze) && !lines.iter().any(|x| x.maze == line.maze) {
                 lines.push(line);
             }
         }
     }
-    let mut builder = rayon::ThreadPoolBuilder::new();
-    if let Some(n) = cli.threads {
-        builder = builder.num_threads(n.max(1));
-    }
-    let pool = builder.build().map_err(|e| e.to_string())?;
+    let pool = thread_pool(cli.threads)?;
     let mut config = PlanConfig {
         budget_s: cli.budget,
         seed: cli.seed,

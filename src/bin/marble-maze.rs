@@ -13,6 +13,7 @@
 use clap::Parser;
 use marble_maze_traced::{DEFAULT_SEED, Maze};
 use pylic::plan::{PlanResult, PlanStop, Update};
+use pylic_cases::cli::thread_pool;
 use pylic_cases::marble_maze::{Goal, MazeEvent, PlanConfig, Run, plan, svg};
 use pylic_cases::output::{write_atomic, write_json};
 use pylic_cases::progress::PlanProgress;
@@ -111,14 +112,7 @@ fn run(cli: &Cli) -> Result<ExitCode, String> {
         }
         config.grow.window = w;
     }
-    let mut builder = rayon::ThreadPoolBuilder::new();
-    if let Some(n) = cli.threads {
-        if n == 0 {
-            return Err("--threads must be at least 1".into());
-        }
-        builder = builder.num_threads(n);
-    }
-    let pool = builder.build().map_err(|e| e.to_string())?;
+    let pool = thread_pool(cli.threads)?;
 
     let mut bar = PlanProgress::new(cli.budget, cli.quiet);
     let result = pool

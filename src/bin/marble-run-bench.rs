@@ -15,6 +15,7 @@
 use clap::Parser;
 use pylic::plan::{Observer, PlanStop, Update};
 use pylic::solve::Budget;
+use pylic_cases::cli::{load_average, read_json_lines, thread_pool};
 use pylic_cases::marble_run::baseline::{BaselineSettings, plain_cmaes};
 use pylic_cases::marble_run::{DEFAULT_SLACK, MarbleRun, PlanSettings, RunEvent, plan};
 use pylic_cases::output::append_json_line;
@@ -95,15 +96,6 @@ struct Line {
     load: Option<f64>,
 }
 
-fn load_average() -> Option<f64> {
-    std::fs::read_to_string("/proc/loadavg")
-        .ok()?
-        .split_whitespace()
-        .next()?
-        .parse()
-        .ok()
-}
-
 fn main() -> ExitCode {
     let cli = Cli::parse();
     match run(&cli) {
@@ -143,11 +135,7 @@ fn run(cli: &Cli) -> Result<(), String> {
         &["pylic"]
     };
     let mut lines = read_previous(cli, &tasks, methods)?;
-    let mut builder = rayon::ThreadPoolBuilder::new();
-    if let Some(n) = cli.threads {
-        builder = builder.num_threads(n.max(1));
-    }
-    let pool = builder.build().map_err(|e| e.to_string())?;
+    let pool = thread_pool(cli.threads)?;
     let budget = Budget::time(Duration::from_secs_f64(cli.budget));
     for &n in &tasks {
         for &method in methods {
@@ -184,11 +172,7 @@ fn read_previous(cli: &Cli, tasks: &[usize], methods: &[&str]) -> Result<Vec<Lin
     if !(cli.resume && cli.out.exists()) {
         return Ok(lines);
     }
-    let text = std::fs::read_to_string(&cli.out)
-        .map_err(|e| format!("reading {}: {e}", cli.out.display()))?;
-    for l in text.lines().filter(|l| !l.trim().is_empty()) {
-        let line: Line = serde_json::from_str(l)
-            .map_err(|e| format!("{}: bad line {l:?}: {e}", cli.out.display()))?;
+    for line in read_json_lines::<Line>(&cli.out)? {
         let wanted = tasks.contains(&line.task) && methods.contains(&line.method.as_str());
         let seen = lines
             .iter()

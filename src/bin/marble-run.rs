@@ -18,6 +18,7 @@ use clap::Parser;
 use pylic::plan::{Domain, PlanResult, PlanStop, Update};
 use pylic::predicate::{Functions, Predicate};
 use pylic::solve::Budget;
+use pylic_cases::cli::thread_pool;
 use pylic_cases::marble_run::{MarbleRun, PlanSettings, RunEvent, plan, svg};
 use pylic_cases::output::{write_atomic, write_json};
 use pylic_cases::progress::PlanProgress;
@@ -136,14 +137,7 @@ fn run(cli: &Cli) -> Result<ExitCode, String> {
         budget,
         ..PlanSettings::default()
     };
-    let mut builder = rayon::ThreadPoolBuilder::new();
-    if let Some(n) = cli.threads {
-        if n == 0 {
-            return Err("--threads must be at least 1".into());
-        }
-        builder = builder.num_threads(n);
-    }
-    let pool = builder.build().map_err(|e| e.to_string())?;
+    let pool = thread_pool(cli.threads)?;
 
     let mut bar = PlanProgress::new(cli.budget, cli.quiet);
     let result = pool

@@ -1,0 +1,61 @@
+//! What the planner and bench binaries share: their thread pool, reading back a JSON lines
+//! results file, and the machine's load.
+
+use serde::de::DeserializeOwned;
+use std::path::Path;
+
+/// A rayon pool of `threads` workers (default: one per core); `Some(0)` is an error.
+pub fn thread_pool(threads: Option<usize>) -> Result<rayon::ThreadPool, String> {
+    let mut builder = rayon::ThreadPoolBuilder::new();
+    if let Some(n) = threads {
+        if n == 0 {
+            return Err("--threads must be at least 1".into());
+        }
+        builder = builder.num_threads(n);
+    }
+    builder.build().map_err(|e| e.to_string())
+}
+
+/// The records of a JSON lines file (blank lines skipped); an error names the file and the bad
+/// line.
+pub fn read_json_lines<T: DeserializeOwned>(path: &Path) -> Result<Vec<T>, String> {
+    let text =
+        std::fs::read_to_string(path).map_err(|e| format!("reading {}: {e}", path.display()))?;
+    text.lines()
+        .enumerate()
+        .filter(|(_, l)| !l.trim().is_empty())
+        .map(|(k, l)| {
+            serde_json::from_str(l)
+                .map_err(|e| format!("{}:{}: bad line {l:?}: {e}", path.display(), k + 1))
+        })
+        .collect()
+}
+
+/// The 1-minute load average (Linux), recorded beside benchmark results: other work on the
+/// machine slows a planner down.
+pub fn load_average() -> Option<f64> {
+    std::fs::read_to_string("/proc/loadavg")
+        .ok()?
+        .split_whitespace()
+        .next()?
+        .parse()
+        .ok()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn zero_threads_is_an_error_and_a_bad_line_is_named() {
+        assert!(thread_pool(Some(0)).is_err());
+        assert_eq!(thread_pool(Some(2)).unwrap().current_num_threads(), 2);
+        let path = std::env::temp_dir().join(format!("pylic-cli-{}.jsonl", std::process::id()));
+        std::fs::write(&path, "1\n\n2\nx\n").unwrap();
+        let err = read_json_lines::<u32>(&path).unwrap_err();
+        assert!(err.contains(":4: bad line \"x\""), "{err}");
+        std::fs::write(&path, "1\n\n2\n").unwrap();
+        assert_eq!(read_json_lines::<u32>(&path).unwrap(), vec![1, 2]);
+        std::fs::remove_file(&path).unwrap();
+    }
+}
