@@ -7,11 +7,17 @@
 //! modification times, which keeps cargo from rebuilding them), and files the copy no longer
 //! has are removed. The output directory is marked as the transpiler's own with a
 //! `.pylic-generated` file; a non-empty directory without that mark is never touched.
+//!
+//! The files are read and transpiled in parallel on the current rayon pool (the global one, or
+//! the pool a caller runs [`Transpiler::run`] in with `ThreadPool::install`), and their results
+//! are taken in the sorted walk order, so the copy, the report and the errors (the first one
+//! names the first failing file) do not depend on the number of threads.
 
 use crate::error::Error;
 pub use crate::manifest::Runtime;
 use crate::manifest::{self, Edit, absolute};
 use crate::rules::Site;
+use rayon::prelude::*;
 use std::collections::{BTreeMap, BTreeSet};
 use std::path::{Path, PathBuf};
 
@@ -52,6 +58,21 @@ impl Report {
     pub fn is_fresh(&self) -> bool {
         self.changed.is_empty() && self.removed.is_empty()
     }
+}
+
+/// What one input file gives the copy.
+enum Done {
+    /// Not copied (`Cargo.lock`).
+    Skip,
+    /// A problem with the file (a manifest that cannot be rewritten, a file not in UTF-8).
+    Failed(Error),
+    /// These bytes (a rewritten manifest, or a file copied as it is).
+    Copy(Vec<u8>),
+    /// A Rust file of `src/`: its line count and its transpiled text (or why not).
+    Rust {
+        lines: usize,
+        out: Result<crate::FileOutput, Error>,
+    },
 }
 
 struct Plan {
@@ -96,7 +117,8 @@ impl Transpiler {
         self
     }
 
-    /// Transpiles and writes the copy; returns what changed.
+    /// Transpiles and writes the copy; returns what changed. Files are transpiled in parallel
+    /// on the current rayon pool (see the module docs); the result does not depend on it.
     pub fn run(&self) -> Result<Report, Error> {
         let plan = self.plan()?;
         self.write(plan)
@@ -130,6 +152,10 @@ impl Transpiler {
         let roots_2015 = std::fs::read_to_string(input.join("Cargo.toml"))
             .map(|text| manifest::edition_2015_roots(&text, &input))
             .unwrap_or_default();
+        // The walk is sequential and sorted; the files are then read and transpiled in
+        // parallel (on the current rayon pool: the global one, or the one a caller `install`s),
+        // and their results are taken in walk order, so the output, the report and the errors
+        // are the same whatever the number of threads.
         let walk = walkdir::WalkDir::new(&input)
             .sort_by_file_name()
             .into_iter()
@@ -137,6 +163,7 @@ impl Transpiler {
                 let name = e.file_name().to_string_lossy();
                 e.depth() == 0 || !(name == "target" || name.starts_with('.') || e.path() == output)
             });
+        let mut entries = Vec::new();
         for entry in walk {
             let entry = entry.map_err(|e| {
                 let path = e
@@ -145,68 +172,46 @@ impl Transpiler {
                     .unwrap_or_else(|| input.clone());
                 Error::io(&path, std::io::Error::other(e.to_string()))
             })?;
-            if !entry.file_type().is_file() {
-                continue;
+            if entry.file_type().is_file() {
+                entries.push(entry.into_path());
             }
-            let rel = entry
-                .path()
-                .strip_prefix(&input)
-                .unwrap_or(entry.path())
-                .to_path_buf();
-            let shown = self.input.join(&rel);
-            let bytes = std::fs::read(entry.path()).map_err(|e| Error::io(&shown, e))?;
-            if rel == Path::new("Cargo.toml") {
-                let text = String::from_utf8_lossy(&bytes);
-                let edit = Edit {
-                    input: &input,
-                    output: &output,
-                    runtime: &self.runtime,
-                    suffix: &self.suffix,
-                    standalone: self.standalone,
-                    has_lib: input.join("src/lib.rs").is_file(),
-                };
-                match manifest::rewrite(&text, &shown, &edit) {
-                    Ok(t) => {
-                        files.insert(rel, t.into_bytes());
-                    }
-                    Err(e) => errors.push(e),
+        }
+        let has_lib = input.join("src/lib.rs").is_file();
+        let results: Vec<(PathBuf, PathBuf, Result<Done, Error>)> = entries
+            .par_iter()
+            .map(|path| {
+                let rel = path.strip_prefix(&input).unwrap_or(path).to_path_buf();
+                let shown = self.input.join(&rel);
+                let done = self.one_file(path, &rel, &shown, &input, &output, has_lib, &roots_2015);
+                (rel, shown, done)
+            })
+            .collect();
+        for (rel, shown, done) in results {
+            match done {
+                // As when files were read one by one: an unreadable file stops the run.
+                Err(e) => return Err(e),
+                Ok(Done::Failed(e)) => errors.push(e),
+                Ok(Done::Skip) => {}
+                Ok(Done::Copy(bytes)) => {
+                    files.insert(rel, bytes);
                 }
-            } else if rel.starts_with("src") && rel.extension().is_some_and(|x| x == "rs") {
-                let Ok(source) = String::from_utf8(bytes) else {
-                    errors.push(Error::source(
-                        &shown,
-                        crate::Position { line: 1, column: 1 },
-                        "not UTF-8",
-                    ));
-                    continue;
-                };
-                report.rust_files += 1;
-                report.lines += source.lines().count();
-                let extern_runtime = roots_2015.contains(&rel);
-                // The header names the source relative to the copy, so that the copy is the
-                // same wherever the workspace is checked out.
-                let origin = manifest::relative(&output, &input.join(&rel));
-                match crate::file::transpile_file(
-                    &source,
-                    &shown,
-                    &origin,
-                    &module_path(&rel),
-                    extern_runtime,
-                ) {
-                    Ok(out) => {
-                        for (name, pos) in out.labels {
-                            labels.entry(name).or_default().push((shown.clone(), pos));
+                Ok(Done::Rust { lines, out }) => {
+                    report.rust_files += 1;
+                    report.lines += lines;
+                    match out {
+                        Ok(out) => {
+                            for (name, pos) in out.labels {
+                                labels.entry(name).or_default().push((shown.clone(), pos));
+                            }
+                            report.passed_through += out.passed_through;
+                            report
+                                .sites
+                                .extend(out.sites.into_iter().map(|s| (rel.clone(), s)));
+                            files.insert(rel, out.text.into_bytes());
                         }
-                        report.passed_through += out.passed_through;
-                        report
-                            .sites
-                            .extend(out.sites.into_iter().map(|s| (rel.clone(), s)));
-                        files.insert(rel, out.text.into_bytes());
+                        Err(e) => errors.push(e),
                     }
-                    Err(e) => errors.push(e),
                 }
-            } else if rel != Path::new("Cargo.lock") {
-                files.insert(rel, bytes);
             }
         }
         for (name, places) in &labels {
@@ -232,11 +237,14 @@ impl Transpiler {
             PathBuf::from("rustfmt.toml"),
             RUSTFMT_TOML.as_bytes().to_vec(),
         );
-        for (rel, bytes) in &files {
-            if std::fs::read(output.join(rel)).ok().as_deref() != Some(bytes.as_slice()) {
-                report.changed.push(rel.clone());
-            }
-        }
+        let all: Vec<(&PathBuf, &Vec<u8>)> = files.iter().collect();
+        report.changed = all
+            .par_iter()
+            .filter(|(rel, bytes)| {
+                std::fs::read(output.join(rel)).ok().as_deref() != Some(bytes.as_slice())
+            })
+            .map(|(rel, _)| (*rel).clone())
+            .collect();
         report.removed = existing_files(&output)
             .into_iter()
             .filter(|rel| !files.contains_key(rel))
@@ -245,6 +253,64 @@ impl Transpiler {
             .sites
             .sort_by(|a, b| (&a.0, a.1.position, a.1.kind).cmp(&(&b.0, b.1.position, b.1.kind)));
         Ok(Plan { files, report })
+    }
+
+    /// Reads one file of the input crate and produces what the copy holds for it; an error is
+    /// a file that cannot be read.
+    #[allow(clippy::too_many_arguments)]
+    fn one_file(
+        &self,
+        path: &Path,
+        rel: &Path,
+        shown: &Path,
+        input: &Path,
+        output: &Path,
+        has_lib: bool,
+        roots_2015: &[PathBuf],
+    ) -> Result<Done, Error> {
+        let bytes = std::fs::read(path).map_err(|e| Error::io(shown, e))?;
+        if rel == Path::new("Cargo.toml") {
+            let text = String::from_utf8_lossy(&bytes);
+            let edit = Edit {
+                input,
+                output,
+                runtime: &self.runtime,
+                suffix: &self.suffix,
+                standalone: self.standalone,
+                has_lib,
+            };
+            Ok(match manifest::rewrite(&text, shown, &edit) {
+                Ok(t) => Done::Copy(t.into_bytes()),
+                Err(e) => Done::Failed(e),
+            })
+        } else if rel.starts_with("src") && rel.extension().is_some_and(|x| x == "rs") {
+            let Ok(source) = String::from_utf8(bytes) else {
+                return Ok(Done::Failed(Error::source(
+                    shown,
+                    crate::Position { line: 1, column: 1 },
+                    "not UTF-8",
+                )));
+            };
+            let extern_runtime = roots_2015.iter().any(|r| r == rel);
+            // The header names the source relative to the copy, so that the copy is the
+            // same wherever the workspace is checked out.
+            let origin = manifest::relative(output, &input.join(rel));
+            let out = crate::file::transpile_file(
+                &source,
+                shown,
+                &origin,
+                &module_path(rel),
+                extern_runtime,
+            );
+            Ok(Done::Rust {
+                lines: source.lines().count(),
+                out,
+            })
+        } else if rel != Path::new("Cargo.lock") {
+            Ok(Done::Copy(bytes))
+        } else {
+            Ok(Done::Skip)
+        }
     }
 
     fn write(&self, plan: Plan) -> Result<Report, Error> {

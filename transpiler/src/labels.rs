@@ -62,6 +62,12 @@ impl Kind {
     }
 }
 
+/// False when `source` cannot hold a label (or a malformed one): every label comment contains
+/// `ID:`, so [`scan`] finds nothing in a file without that text.
+pub(crate) fn may_have_labels(source: &str) -> bool {
+    source.contains("ID:")
+}
+
 /// Finds the labels of one file. `tokens` is the file's token stream, used to skip `// ID:`
 /// text inside string literals.
 pub(crate) fn scan(

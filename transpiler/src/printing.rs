@@ -18,32 +18,32 @@ use syn::visit::{self, Visit};
 use syn::visit_mut::{self, VisitMut};
 
 /// The source text of `file`.
-pub(crate) fn unparse(file: &syn::File) -> String {
-    let mut fixed = file.clone();
-    ParenthesizeClosureChains.visit_file_mut(&mut fixed);
-    let file = &fixed;
-    if printable(|v| v.visit_file(file)) {
-        let text = prettyplease::unparse(file);
+///
+/// Takes the tree by value: the closure-chain fix-up is applied to it in place (the tree is not
+/// needed afterwards), which spares a deep copy of every file.
+pub(crate) fn unparse(mut file: syn::File) -> String {
+    ParenthesizeClosureChains.visit_file_mut(&mut file);
+    if printable(|v| v.visit_file(&file)) {
+        let text = prettyplease::unparse(&file);
         if syn::parse_file(&text).is_ok() {
             return text;
         }
     }
-    let mut head = file.clone();
-    head.items.clear();
+    let items = std::mem::take(&mut file.items);
+    let head = file;
     let mut out = prettyplease::unparse(&head);
-    for item in &file.items {
-        let mut pretty = None;
-        if printable(|v| v.visit_item(item)) {
-            let mut one = head.clone();
-            one.shebang = None;
-            one.frontmatter = None;
-            one.attrs.clear();
-            one.items = vec![item.clone()];
-            let text = prettyplease::unparse(&one);
-            if syn::parse_file(&text).is_ok() {
-                pretty = Some(text);
-            }
-        }
+    let mut one = syn::File {
+        shebang: None,
+        frontmatter: None,
+        attrs: Vec::new(),
+        items: Vec::new(),
+    };
+    for item in items {
+        one.items.push(item);
+        let pretty = printable(|v| v.visit_item(&one.items[0]))
+            .then(|| prettyplease::unparse(&one))
+            .filter(|text| syn::parse_file(text).is_ok());
+        let item = one.items.pop().expect("the item pushed above");
         match pretty {
             Some(text) => out.push_str(&text),
             None => {

@@ -88,11 +88,13 @@ impl Rewriter<'_> {
             return Expr::If(i);
         };
         let var = Ident::new(COND_VAR, proc_macro2::Span::call_site());
-        *i.cond = syn::parse_quote!(#var);
-        syn::parse_quote!({
-            let #var = #cond;
-            #i
-        })
+        *i.cond = super::local_expr(COND_VAR);
+        // `{ let __pylic_c = cond; i }`, built as a tree: `i` holds the whole `if` (see
+        // `block_expr`).
+        let hole = Ident::new(super::HOLE, proc_macro2::Span::call_site());
+        let mut local: Stmt = syn::parse_quote!(let #var = #hole;);
+        super::fill_init(&mut local, cond);
+        super::block_expr(vec![local, Stmt::Expr(Expr::If(i), None)])
     }
 
     pub(super) fn rule_while(&mut self, w: &mut ExprWhile) {
@@ -126,8 +128,8 @@ impl Rewriter<'_> {
                     b.block.stmts.insert(0, unmatched)
                 }
                 other => {
-                    let inner = std::mem::replace(other, syn::parse_quote!(()));
-                    *other = syn::parse_quote!({ #unmatched #inner });
+                    let inner = std::mem::replace(other, Expr::PLACEHOLDER);
+                    *other = super::block_expr(vec![unmatched, Stmt::Expr(inner, None)]);
                 }
             },
             None => {
@@ -138,9 +140,7 @@ impl Rewriter<'_> {
             }
         }
         let flag = self.flag();
-        syn::parse_quote!({
-            let #site = ::pylic::site![#flag; #(#vars),*];
-            #i
-        })
+        let local: Stmt = syn::parse_quote!(let #site = ::pylic::site![#flag; #(#vars),*];);
+        super::block_expr(vec![local, Stmt::Expr(Expr::If(i), None)])
     }
 }

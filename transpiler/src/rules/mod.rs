@@ -184,9 +184,7 @@ impl<'a> Rewriter<'a> {
         match self.current() {
             Some(ctx) => {
                 ctx.uses_flag.set(true);
-                let flag =
-                    proc_macro2::Ident::new(funcdef::FLAG_VAR, proc_macro2::Span::call_site());
-                syn::parse_quote!(#flag)
+                local_expr(funcdef::FLAG_VAR)
             }
             None => syn::parse_quote!(::pylic::tracing()),
         }
@@ -197,6 +195,44 @@ impl<'a> Rewriter<'a> {
         let r = f(self);
         self.names.pop();
         r
+    }
+}
+
+/// `{ stmts }` as an expression, built as a tree. Parsing it from tokens would print and read
+/// back every statement again, and an `if`'s statements hold all of its branches (nested `if`s
+/// would be read back once per enclosing `if`); the tree is the one parsing gives.
+pub(crate) fn block_expr(stmts: Vec<Stmt>) -> Expr {
+    Expr::Block(syn::ExprBlock {
+        attrs: Vec::new(),
+        label: None,
+        block: Block {
+            brace_token: Default::default(),
+            stmts,
+        },
+    })
+}
+
+/// The expression naming the local `name`, as `parse_quote!(#name)` gives it.
+pub(crate) fn local_expr(name: &str) -> Expr {
+    Expr::Path(syn::ExprPath {
+        attrs: Vec::new(),
+        qself: None,
+        path: proc_macro2::Ident::new(name, proc_macro2::Span::call_site()).into(),
+    })
+}
+
+/// The name of the placeholder in templates whose hole is filled with a tree afterwards (see
+/// `ret::record_return`): the template is parsed alone, the value is moved in, not printed and
+/// read back.
+pub(crate) const HOLE: &str = "__pylic_hole";
+
+/// Puts `value` in place of the initializer of `let .. = __pylic_hole;` (a parsed template).
+pub(crate) fn fill_init(local: &mut Stmt, value: Expr) {
+    if let Stmt::Local(syn::Local {
+        init: Some(init), ..
+    }) = local
+    {
+        *init.expr = value;
     }
 }
 
@@ -311,7 +347,20 @@ impl VisitMut for Rewriter<'_> {
         match e {
             Expr::If(i) => {
                 visit_mut::visit_expr_if_mut(self, i);
-                let taken = std::mem::replace(i, syn::parse_quote!(if true {}));
+                // (The placeholder is overwritten right away.)
+                let taken = std::mem::replace(
+                    i,
+                    syn::ExprIf {
+                        attrs: Vec::new(),
+                        if_token: Default::default(),
+                        cond: Box::new(Expr::PLACEHOLDER),
+                        then_branch: Block {
+                            brace_token: Default::default(),
+                            stmts: Vec::new(),
+                        },
+                        else_branch: None,
+                    },
+                );
                 *e = self.rule_if(taken);
             }
             Expr::While(w) => {

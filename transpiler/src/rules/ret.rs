@@ -59,7 +59,7 @@ impl Rewriter<'_> {
         let mut stmts: Vec<Stmt> = Vec::new();
         let site: Option<Expr> = (!vars.is_empty()).then(|| {
             stmts.push(syn::parse_quote!(let #site_var = ::pylic::site![#flag; #(#vars),*];));
-            syn::parse_quote!(#site_var)
+            super::local_expr("__pylic_site")
         });
         let frame_arg = frame.iter();
         let ty: Option<syn::Type> = match &ctx.returns {
@@ -69,7 +69,11 @@ impl Rewriter<'_> {
         };
         match ty {
             Some(ty) => {
-                stmts.push(syn::parse_quote!(let #v: #ty = #value;));
+                // The value (often a function's whole tail) is moved into the parsed template.
+                let hole = ident(super::HOLE);
+                let mut local: Stmt = syn::parse_quote!(let #v: #ty = #hole;);
+                super::fill_init(&mut local, value);
+                stmts.push(local);
                 stmts.push(match &site {
                     Some(site) => syn::parse_quote!(
                         ::pylic::returned!(site #site, #id, #v #(, frame #frame_arg)*);
@@ -78,7 +82,7 @@ impl Rewriter<'_> {
                         ::pylic::returned!(#flag, #id, #v #(, frame #frame_arg)*);
                     ),
                 });
-                stmts.push(Stmt::Expr(syn::parse_quote!(#v), None));
+                stmts.push(Stmt::Expr(super::local_expr("__pylic_v"), None));
             }
             None => {
                 let site: Expr = site.unwrap_or_else(|| syn::parse_quote!(::pylic::site![#flag;]));
@@ -91,7 +95,17 @@ impl Rewriter<'_> {
                             __pylic_r => #f.returning(::pylic::instrument::returned(#id, #site, __pylic_r))
                         ),
                     ),
-                    None => syn::parse_quote!(::pylic::instrument::returned(#id, #site, #value)),
+                    None => {
+                        let hole = ident(super::HOLE);
+                        let mut call: Expr =
+                            syn::parse_quote!(::pylic::instrument::returned(#id, #site, #hole));
+                        if let Expr::Call(c) = &mut call
+                            && let Some(last) = c.args.last_mut()
+                        {
+                            *last = value;
+                        }
+                        call
+                    }
                 };
                 stmts.push(Stmt::Expr(tail, None));
             }
@@ -118,8 +132,8 @@ impl Rewriter<'_> {
         let stmts = self.record_return(id, vars, value);
         let expr: Expr = match <[Stmt; 1]>::try_from(stmts) {
             Ok([Stmt::Expr(e, None)]) => e,
-            Ok([other]) => syn::parse_quote!({ #other }),
-            Err(stmts) => syn::parse_quote!({ #(#stmts)* }),
+            Ok([other]) => super::block_expr(vec![other]),
+            Err(stmts) => super::block_expr(stmts),
         };
         r.expr = Some(Box::new(expr));
     }
