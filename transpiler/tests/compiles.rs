@@ -140,8 +140,10 @@ fn cargo(dir: &Path, command: &str, features: &[&str]) {
         std::fs::copy(workspace().join("Cargo.lock"), &lock).unwrap();
     }
     let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".to_string());
+    // Not `--offline`: with `cargo test -p pylic-transpiler` on a fresh machine the registry
+    // cache lacks the runtime's dependencies (nalgebra and the rest), and cargo must fetch them.
     let out = Command::new(cargo)
-        .args([command, "--offline", "--quiet", "--lib"])
+        .args([command, "--quiet", "--lib"])
         .args(features)
         .current_dir(dir)
         .env("CARGO_TARGET_DIR", scratch().join("target"))

@@ -177,7 +177,7 @@ fn loop_breaks(l: &syn::ExprLoop) -> bool {
 /// attribute hides nothing that could happen: the original compiled, so these lints found
 /// nothing in it.
 pub(crate) fn allow_constant_branch_lints() -> syn::Attribute {
-    syn::parse_quote!(#[allow(unconditional_panic, arithmetic_overflow)])
+    super::templates::allow_constant_branch_lints()
 }
 
 /// Name of the local that holds whether a tape is active, read once at function entry.
@@ -186,14 +186,12 @@ pub(crate) const FLAG_VAR: &str = "__pylic_tracing";
 /// The statements FUNCDEF puts at the top of a body: `__pylic_tracing` when a construct tests
 /// it, and the `?` frame.
 fn prelude(ctx: &FnCtx) -> Vec<Stmt> {
-    let flag = syn::Ident::new(FLAG_VAR, proc_macro2::Span::call_site());
-    let frame = syn::Ident::new(FRAME_VAR, proc_macro2::Span::call_site());
     let mut out = Vec::new();
     if ctx.uses_flag.get() || ctx.frame {
-        out.push(syn::parse_quote!(let #flag = ::pylic::tracing();));
+        out.push(super::templates::flag_local());
     }
     if ctx.frame {
-        out.push(syn::parse_quote!(let #frame = ::pylic::instrument::Frame::new(#flag);));
+        out.push(super::templates::frame_local());
     }
     out
 }

@@ -16,6 +16,7 @@ mod ifthen;
 pub(crate) mod prog_state;
 mod ret;
 pub(crate) mod robustness;
+mod templates;
 
 use crate::error::Position;
 use crate::labels::{Attached, Kind};

@@ -69,19 +69,12 @@ impl Rewriter<'_> {
         };
         match ty {
             Some(ty) => {
-                // The value (often a function's whole tail) is moved into the parsed template.
-                let hole = ident(super::HOLE);
-                let mut local: Stmt = syn::parse_quote!(let #v: #ty = #hole;);
-                super::fill_init(&mut local, value);
-                stmts.push(local);
-                stmts.push(match &site {
-                    Some(site) => syn::parse_quote!(
-                        ::pylic::returned!(site #site, #id, #v #(, frame #frame_arg)*);
-                    ),
-                    None => syn::parse_quote!(
-                        ::pylic::returned!(#flag, #id, #v #(, frame #frame_arg)*);
-                    ),
-                });
+                // The value (often a function's whole tail) is moved into the template.
+                stmts.push(super::templates::typed_local(ty, value));
+                stmts.push(super::templates::returned(match &site {
+                    Some(site) => quote::quote!(site #site, #id, #v #(, frame #frame_arg)*),
+                    None => quote::quote!(#flag, #id, #v #(, frame #frame_arg)*),
+                }));
                 stmts.push(Stmt::Expr(super::local_expr("__pylic_v"), None));
             }
             None => {
