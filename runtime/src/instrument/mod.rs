@@ -91,7 +91,7 @@ impl Site {
     #[inline(never)]
     pub fn record_return(self, id: &'static str, value: Capture<'_>) {
         if self.active {
-            with_tape(|t| t.record_return(id, self.vars, value.0));
+            with_tape(|t| t.record_return(id, self.vars, &value.0));
         }
     }
 
@@ -99,7 +99,7 @@ impl Site {
     #[doc(hidden)]
     #[inline(never)]
     pub fn record_return_now(id: &'static str, value: Capture<'_>) {
-        with_tape(|t| t.record_return(id, (0, 0), value.0));
+        with_tape(|t| t.record_return(id, (0, 0), &value.0));
     }
 }
 
@@ -231,7 +231,7 @@ impl Drop for Frame {
             && !std::thread::panicking()
             && let Some(id) = self.armed.get()
         {
-            with_tape(|t| t.record_return(id, (0, 0), Captured::Plain(Plain::Opaque("?"))));
+            with_tape(|t| t.record_return(id, (0, 0), &Captured::Plain(Plain::Opaque("?"))));
         }
     }
 }
@@ -243,7 +243,7 @@ impl Drop for Frame {
 pub fn returned<T>(id: &'static str, site: Site, value: T) -> T {
     if site.active {
         let name = std::any::type_name::<T>();
-        with_tape(|t| t.record_return(id, site.vars, Captured::Plain(Plain::Opaque(name))));
+        with_tape(|t| t.record_return(id, site.vars, &Captured::Plain(Plain::Opaque(name))));
     }
     value
 }

@@ -80,12 +80,16 @@ pub(crate) enum Held {
 }
 
 /// A reference to a real of the instrumented code's own type, with that type erased: the type's
-/// `TypeId` is taken where the type is known (a constant there), so that the tape tells "this is
-/// my scalar" by comparing two ids instead of a virtual `Any::type_id` call per value.
+/// `TypeId` is taken where the type is known, as a reference to a constant, so that the tape
+/// tells "this is my scalar" by comparing two ids instead of a virtual `Any::type_id` call per
+/// value. The id is behind a `&'static` rather than inline: an inline 16-byte id sat at an
+/// offset that straddled the two 16-byte stores a caller copies the value with, and every
+/// comparison then waited for a failed store-to-load forward (a third of `record_return`'s time
+/// on the marble maze).
 #[derive(Clone, Copy)]
 pub(crate) struct ErasedReal<'a> {
     ptr: *const (),
-    ty: TypeId,
+    ty: &'static TypeId,
     _borrow: PhantomData<&'a ()>,
 }
 
@@ -94,7 +98,7 @@ impl<'a> ErasedReal<'a> {
     pub(crate) fn new<T: 'static>(x: &'a T) -> Self {
         ErasedReal {
             ptr: (x as *const T).cast(),
-            ty: TypeId::of::<T>(),
+            ty: const { &TypeId::of::<T>() },
             _borrow: PhantomData,
         }
     }
@@ -102,9 +106,9 @@ impl<'a> ErasedReal<'a> {
     /// The value, when it is of type `S`.
     #[inline(always)]
     fn downcast<S: 'static>(&self) -> Option<&'a S> {
-        // SAFETY: `ptr` came from a `&'a T` with `TypeId::of::<T>() == ty`; equal ids mean
+        // SAFETY: `ptr` came from a `&'a T` with `TypeId::of::<T>() == *ty`; equal ids mean
         // `T == S`, and the borrow lives for `'a`.
-        (self.ty == TypeId::of::<S>()).then(|| unsafe { &*self.ptr.cast::<S>() })
+        (*self.ty == TypeId::of::<S>()).then(|| unsafe { &*self.ptr.cast::<S>() })
     }
 }
 
@@ -124,7 +128,7 @@ pub(crate) trait ErasedTape {
     /// kept as is when `T` is the tape's scalar, else lifted from `re`). Returns its slot.
     fn push_atom(&mut self, x: ErasedReal<'_>, re: f64) -> u32;
     fn record_if(&mut self, id: &'static str, vars: (u32, u32), rob: Held);
-    fn record_return(&mut self, id: &'static str, vars: (u32, u32), value: Captured<'_>);
+    fn record_return(&mut self, id: &'static str, vars: (u32, u32), value: &Captured<'_>);
     fn begin_iteration(&mut self, id: &'static str, vars: (u32, u32)) -> u32;
     fn end_iteration(&mut self, id: &'static str, start: u32);
 }
@@ -233,8 +237,8 @@ impl<S: Scalar> ErasedTape for Tape<S> {
         self.push_node(id, Stored::If { robustness }, vars);
     }
 
-    fn record_return(&mut self, id: &'static str, vars: (u32, u32), value: Captured<'_>) {
-        let value = self.slot(&value);
+    fn record_return(&mut self, id: &'static str, vars: (u32, u32), value: &Captured<'_>) {
+        let value = self.slot(value);
         let vars = self.checked(vars);
         self.push_node(id, Stored::Return { value }, vars);
     }
@@ -251,7 +255,9 @@ impl<S: Scalar> ErasedTape for Tape<S> {
         let Some(node) = self.trace.nodes.get(start as usize) else {
             return;
         };
-        if node.id != id || node.record != Stored::ForIterStart {
+        // The same literal is almost always the same address: skip the byte comparison then.
+        let same_id = std::ptr::eq(node.id, id) || node.id == id;
+        if !same_id || node.record != Stored::ForIterStart {
             return;
         }
         let (vars, parent) = ((node.vars.start, node.vars.end), node.scope);
