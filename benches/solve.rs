@@ -10,7 +10,8 @@
 //!    of 1 and 2 threads, and a fixed number of whole CMA-ES generations (sampling and updates
 //!    included).
 //!
-//! `cargo bench --bench solve` (add `-- --quick` for fewer repetitions).
+//! `cargo bench --bench solve` (add `-- --quick` for fewer repetitions, `-- gradient` or
+//! `-- scaling` for one table).
 
 use marble_maze_traced::Maze;
 use pylic::plan::{Domain, EventObjective};
@@ -198,7 +199,17 @@ fn scaling_table(quick: bool) {
 }
 
 fn main() {
-    let quick = std::env::args().any(|a| a == "--quick");
-    gradient_table(quick);
-    scaling_table(quick);
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    let quick = args.iter().any(|a| a == "--quick");
+    // `gradient` or `scaling` picks one table; neither (or `--bench`, which cargo adds) runs both.
+    let only = |name: &str| {
+        let named = args.iter().any(|a| a == "gradient" || a == "scaling");
+        !named || args.iter().any(|a| a == name)
+    };
+    if only("gradient") {
+        gradient_table(quick);
+    }
+    if only("scaling") {
+        scaling_table(quick);
+    }
 }
