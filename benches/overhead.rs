@@ -104,9 +104,53 @@ fn main() {
     // The tape of gradient SOLVE: the same maze run on the planner's dual numbers.
     type Dual = num_dual::DualSVec64<{ pylic_cases::marble_maze::solver::CHUNK }>;
     let th = theta(maze.theta_len(), 7);
-    let dual: Vec<Dual> = th.iter().map(|&x| Dual::from_re(x)).collect();
+    // Seeded as gradient SOLVE seeds a chunk: the first CHUNK thrusts carry unit derivatives
+    // (an unseeded dual number has no derivative part and costs next to an f64).
+    let dual: Vec<Dual> = th
+        .iter()
+        .enumerate()
+        .map(|(k, &x)| {
+            let d = Dual::from_re(x);
+            if k < pylic_cases::marble_maze::solver::CHUNK {
+                d.derivative(k)
+            } else {
+                d
+            }
+        })
+        .collect();
     let mut tracer = pylic::Tracer::<Dual>::new();
     tracer.run(|| marble_maze_traced::simulate::<Dual>(&traced_maze, &dual));
+    let (records, bytes) = (tracer.trace().len(), tracer.trace().memory_bytes());
+    let t = compare(
+        reps,
+        if quick { 2 } else { 20 },
+        &mut [
+            &mut || {
+                black_box(marble_maze::simulate::<Dual>(
+                    black_box(&maze),
+                    black_box(&dual),
+                ));
+            },
+            &mut || {
+                black_box(marble_maze_traced::simulate::<Dual>(
+                    black_box(&traced_maze),
+                    black_box(&dual),
+                ));
+            },
+            &mut || {
+                black_box(tracer.run(|| {
+                    marble_maze_traced::simulate::<Dual>(black_box(&traced_maze), black_box(&dual))
+                }));
+            },
+        ],
+    );
+    row(
+        "marble maze on dual numbers (gradient SOLVE's scalar)",
+        &t,
+        maze.horizon,
+        records,
+        bytes,
+    );
     println!(
         "\nMarble maze on `DualSVec64<{}>` (gradient SOLVE's scalar, {} bytes): {:.1} records/step, {:.0} tape bytes/step, {:.2} MB per trace",
         pylic_cases::marble_maze::solver::CHUNK,
