@@ -3,6 +3,7 @@
 //! planner binaries in `src/bin/`.
 
 pub mod cli;
+pub mod figure;
 pub mod marble_maze;
 pub mod marble_run;
 pub mod output;
