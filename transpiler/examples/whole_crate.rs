@@ -51,7 +51,7 @@ fn show(name: &str, tr: &pylic::Trace<f64>) {
     let numeric = tr.if_nodes().filter(|n| n.robustness().is_some_and(|r| r.abs() != 1.0));
     for n in numeric.take(10) {
         let rob = n.robustness().map(|r| format!(" robustness {r:+.4}")).unwrap_or_default();
-        let vars: Vec<String> = n.own_vars().iter().map(|(k, v)| format!("{k}={v}")).collect();
+        let vars: Vec<String> = n.own_vars().map(|(k, v)| format!("{k}={v}")).collect();
         println!("  {:?} {}{rob} [{}]", n.kind(), n.id(), vars.join(", "));
     }
 }

@@ -33,6 +33,11 @@ pub struct PassThrough {
     /// Conditions whose instrumented form would not parse (syntax syn accepts and rustc
     /// rejects, found by fuzzing): copied as they are.
     pub unparsable_conditions: usize,
+    /// `for` loops, outside any versioned loop, that are not versioned (they hold an item, a
+    /// statement macro other than a few std ones, or a closure or async block): with no tape
+    /// active they run instrumented (see the FORLOOP rule). Loops nested in one may be
+    /// versioned, or counted here too.
+    pub unversioned_loops: usize,
 }
 
 impl PassThrough {
@@ -55,6 +60,10 @@ impl PassThrough {
                 "conditions that would not parse instrumented",
                 self.unparsable_conditions,
             ),
+            (
+                "for loops not versioned (items, macros or closures inside)",
+                self.unversioned_loops,
+            ),
         ]
     }
 
@@ -76,5 +85,6 @@ impl AddAssign for PassThrough {
         self.unit_fn_ends += o.unit_fn_ends;
         self.diverging += o.diverging;
         self.unparsable_conditions += o.unparsable_conditions;
+        self.unversioned_loops += o.unversioned_loops;
     }
 }

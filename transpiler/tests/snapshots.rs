@@ -357,3 +357,82 @@ fn step(state: &mut State, boxes: &[Box2]) {
 "#,
     );
 }
+
+/// FORLOOP's loop versioning: outermost loops run as in the source with no tape active; loops
+/// nested in a versioned loop are not versioned again; loops that hold an item, a statement
+/// macro outside the std allowlist, or a closure or async block are not versioned (a loop
+/// nested in one may be); a closure's own loops are versioned on the closure's flag.
+#[test]
+fn loop_versioning() {
+    check(
+        "loop_versioning",
+        r#"
+fn versioned(v: &[Vec<f64>], out: &mut Vec<f64>) -> usize {
+    let mut hits = 0;
+    'rows: for row in v { // ID: row_loop
+        for &x in row {
+            if x < 0.0 { // ID: negative
+                continue 'rows;
+            }
+            println!("{x}");
+            debug_assert!(x.is_finite());
+            hits += 1;
+        }
+        out.push(row.len() as f64);
+    }
+    #[cfg(feature = "extra")]
+    for k in 0..3 {
+        hits += k;
+    }
+    hits
+}
+
+fn with_item(v: &[f64]) -> f64 {
+    let mut s = 0.0;
+    for x in v {
+        fn twice(y: f64) -> f64 { 2.0 * y }
+        s += twice(*x);
+    }
+    s
+}
+
+fn with_macro(v: &[f64]) -> usize {
+    let mut n = 0;
+    for x in v {
+        thread_local!(static SEEN: u8 = 0);
+        for k in 0..3 {
+            if *x > k as f64 {
+                n += 1;
+            }
+        }
+    }
+    n
+}
+
+fn with_closure(v: &[f64]) -> Vec<Box<dyn Fn(f64) -> bool>> {
+    let mut fs: Vec<Box<dyn Fn(f64) -> bool>> = Vec::new();
+    for &x in v {
+        fs.push(Box::new(move |y| y < x));
+    }
+    for x in v.iter().map(|x| x * 2.0) {
+        if x > 1.0 {
+            fs.clear();
+        }
+    }
+    fs
+}
+
+fn closure_loops(v: &[f64]) -> impl Fn(f64) -> usize + '_ {
+    move |lim| {
+        let mut n = 0;
+        for x in v {
+            if *x < lim {
+                n += 1;
+            }
+        }
+        n
+    }
+}
+"#,
+    );
+}

@@ -75,83 +75,103 @@ impl Obstacle {
     }
     /// Whether the closed segment from `a` to `b` touches the closed box (slab method).
     #[allow(unconditional_panic, arithmetic_overflow)]
+    #[allow(clippy::collapsible_if, clippy::collapsible_else_if)]
     pub fn intersects_segment(&self, a: [f64; 2], b: [f64; 2]) -> bool {
         let __pylic_tracing = ::pylic::tracing();
         let (lo, hi) = (self.min(), self.max());
         let (mut t0, mut t1) = (0.0_f64, 1.0_f64);
-        for k in 0..2 {
-            let __pylic_iter = ::pylic::instrument::Iteration::begin(
-                "geometry::Obstacle::intersects_segment::for@62:9",
-                ::pylic::site![__pylic_tracing; k],
-            );
-            let d = b[k] - a[k];
-            let __pylic_c = if __pylic_tracing {
-                ::pylic::instrument::traced(|| {
-                    ::pylic::site![d]
-                        .record_if(
-                            "geometry::Obstacle::intersects_segment::if@64:13",
-                            ::pylic::eq!(d, 0.0),
-                        )
-                })
-            } else {
-                d == 0.0
-            };
-            if __pylic_c {
-                let __pylic_c = if __pylic_tracing {
-                    ::pylic::instrument::traced(|| {
-                        ::pylic::site![a, k, lo, hi]
-                            .record_if(
-                                "geometry::Obstacle::intersects_segment::if@65:17",
-                                {
-                                    let __pylic_a = ::pylic::lt!(a[k], lo[k]);
-                                    if __pylic_a.taken() {
-                                        __pylic_a
-                                    } else {
-                                        __pylic_a.or(::pylic::gt!(a[k], hi[k]))
-                                    }
-                                },
-                            )
-                    })
+        if !__pylic_tracing {
+            for k in 0..2 {
+                let d = b[k] - a[k];
+                if d == 0.0 {
+                    if a[k] < lo[k] || a[k] > hi[k] {
+                        return false;
+                    }
                 } else {
-                    a[k] < lo[k] || a[k] > hi[k]
-                };
-                if __pylic_c {
-                    return {
-                        let __pylic_v: bool = false;
-                        ::pylic::returned!(
-                            __pylic_tracing,
-                            "geometry::Obstacle::intersects_segment::return@66:21",
-                            __pylic_v
-                        );
-                        __pylic_v
-                    };
+                    let ta = (lo[k] - a[k]) / d;
+                    let tb = (hi[k] - a[k]) / d;
+                    t0 = t0.max(ta.min(tb));
+                    t1 = t1.min(ta.max(tb));
+                    if t0 > t1 {
+                        return false;
+                    }
                 }
-            } else {
-                let ta = (lo[k] - a[k]) / d;
-                let tb = (hi[k] - a[k]) / d;
-                t0 = t0.max(ta.min(tb));
-                t1 = t1.min(ta.max(tb));
+            }
+        } else {
+            for k in 0..2 {
+                let __pylic_iter = ::pylic::instrument::Iteration::begin(
+                    "geometry::Obstacle::intersects_segment::for@62:9",
+                    ::pylic::site![__pylic_tracing; k],
+                );
+                let d = b[k] - a[k];
                 let __pylic_c = if __pylic_tracing {
                     ::pylic::instrument::traced(|| {
-                        ::pylic::site![t0, t1]
+                        ::pylic::site![d]
                             .record_if(
-                                "geometry::Obstacle::intersects_segment::if@73:17",
-                                ::pylic::gt!(t0, t1),
+                                "geometry::Obstacle::intersects_segment::if@64:13",
+                                ::pylic::eq!(d, 0.0),
                             )
                     })
                 } else {
-                    t0 > t1
+                    d == 0.0
                 };
                 if __pylic_c {
-                    return {
-                        let __pylic_v: bool = false;
-                        ::pylic::returned!(
-                            __pylic_tracing,
-                            "geometry::Obstacle::intersects_segment::return@74:21",
-                            __pylic_v
-                        );
-                        __pylic_v
+                    let __pylic_c = if __pylic_tracing {
+                        ::pylic::instrument::traced(|| {
+                            ::pylic::site![a, k, lo, hi]
+                                .record_if(
+                                    "geometry::Obstacle::intersects_segment::if@65:17",
+                                    {
+                                        let __pylic_a = ::pylic::lt!(a[k], lo[k]);
+                                        if __pylic_a.taken() {
+                                            __pylic_a
+                                        } else {
+                                            __pylic_a.or(::pylic::gt!(a[k], hi[k]))
+                                        }
+                                    },
+                                )
+                        })
+                    } else {
+                        a[k] < lo[k] || a[k] > hi[k]
                     };
+                    if __pylic_c {
+                        return {
+                            let __pylic_v: bool = false;
+                            ::pylic::returned!(
+                                __pylic_tracing,
+                                "geometry::Obstacle::intersects_segment::return@66:21",
+                                __pylic_v
+                            );
+                            __pylic_v
+                        };
+                    }
+                } else {
+                    let ta = (lo[k] - a[k]) / d;
+                    let tb = (hi[k] - a[k]) / d;
+                    t0 = t0.max(ta.min(tb));
+                    t1 = t1.min(ta.max(tb));
+                    let __pylic_c = if __pylic_tracing {
+                        ::pylic::instrument::traced(|| {
+                            ::pylic::site![t0, t1]
+                                .record_if(
+                                    "geometry::Obstacle::intersects_segment::if@73:17",
+                                    ::pylic::gt!(t0, t1),
+                                )
+                        })
+                    } else {
+                        t0 > t1
+                    };
+                    if __pylic_c {
+                        return {
+                            let __pylic_v: bool = false;
+                            ::pylic::returned!(
+                                __pylic_tracing,
+                                "geometry::Obstacle::intersects_segment::return@74:21",
+                                __pylic_v
+                            );
+                            __pylic_v
+                        };
+                    }
                 }
             }
         }
@@ -319,22 +339,33 @@ mod tests {
         assert!((d + 0.35).abs() < 1e-12 && n == Vector2::new(1.0, 0.0));
     }
     #[test]
+    #[allow(clippy::collapsible_if, clippy::collapsible_else_if)]
     fn distance_only_agrees_with_contact() {
         let __pylic_tracing = ::pylic::tracing();
         let b = Obstacle::from_corners([0.3, -0.2], [0.5, 2.0]);
-        for i in -30..30 {
-            let __pylic_iter = ::pylic::instrument::Iteration::begin(
-                "geometry::tests::distance_only_agrees_with_contact::for@147:9",
-                ::pylic::site![__pylic_tracing; i],
-            );
-            for j in -30..30 {
+        if !__pylic_tracing {
+            for i in -30..30 {
+                for j in -30..30 {
+                    let p = Vector2::new(0.1 * f64::from(i), 0.1 * f64::from(j));
+                    let d = disc_box_distance(&b, &p, 0.2);
+                    assert!((d - disc_box_contact(& b, & p, 0.2).0).abs() < 1e-12);
+                }
+            }
+        } else {
+            for i in -30..30 {
                 let __pylic_iter = ::pylic::instrument::Iteration::begin(
-                    "geometry::tests::distance_only_agrees_with_contact::for@148:13",
-                    ::pylic::site![__pylic_tracing; j],
+                    "geometry::tests::distance_only_agrees_with_contact::for@147:9",
+                    ::pylic::site![__pylic_tracing; i],
                 );
-                let p = Vector2::new(0.1 * f64::from(i), 0.1 * f64::from(j));
-                let d = disc_box_distance(&b, &p, 0.2);
-                assert!((d - disc_box_contact(& b, & p, 0.2).0).abs() < 1e-12);
+                for j in -30..30 {
+                    let __pylic_iter = ::pylic::instrument::Iteration::begin(
+                        "geometry::tests::distance_only_agrees_with_contact::for@148:13",
+                        ::pylic::site![__pylic_tracing; j],
+                    );
+                    let p = Vector2::new(0.1 * f64::from(i), 0.1 * f64::from(j));
+                    let d = disc_box_distance(&b, &p, 0.2);
+                    assert!((d - disc_box_contact(& b, & p, 0.2).0).abs() < 1e-12);
+                }
             }
         }
     }

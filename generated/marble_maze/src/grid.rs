@@ -194,6 +194,7 @@ impl Grid {
     /// Shortest sequence of cells from `from` to `to` through open passages (both ends
     /// included), or `None` when `to` is unreachable.
     #[allow(unconditional_panic, arithmetic_overflow)]
+    #[allow(clippy::collapsible_if, clippy::collapsible_else_if)]
     pub fn path(&self, from: Cell, to: Cell) -> Option<Vec<Cell>> {
         let __pylic_tracing = ::pylic::tracing();
         let mut parent: Vec<Option<Cell>> = vec![None; self.len()];
@@ -225,26 +226,36 @@ impl Grid {
                     __pylic_v
                 };
             }
-            for n in self.open_neighbours(cell) {
-                let __pylic_iter = ::pylic::instrument::Iteration::begin(
-                    "grid::Grid::path::for@143:13",
-                    ::pylic::site![__pylic_tracing; n],
-                );
-                let __pylic_c = if __pylic_tracing {
-                    ::pylic::instrument::traced(|| {
-                        ::pylic::site![seen, self, n]
-                            .record_if(
-                                "grid::Grid::path::if@144:17",
-                                (::pylic::Cond::from_bool(seen[self.index(n)])).not(),
-                            )
-                    })
-                } else {
-                    !seen[self.index(n)]
-                };
-                if __pylic_c {
-                    seen[self.index(n)] = true;
-                    parent[self.index(n)] = Some(cell);
-                    queue.push_back(n);
+            if !__pylic_tracing {
+                for n in self.open_neighbours(cell) {
+                    if !seen[self.index(n)] {
+                        seen[self.index(n)] = true;
+                        parent[self.index(n)] = Some(cell);
+                        queue.push_back(n);
+                    }
+                }
+            } else {
+                for n in self.open_neighbours(cell) {
+                    let __pylic_iter = ::pylic::instrument::Iteration::begin(
+                        "grid::Grid::path::for@143:13",
+                        ::pylic::site![__pylic_tracing; n],
+                    );
+                    let __pylic_c = if __pylic_tracing {
+                        ::pylic::instrument::traced(|| {
+                            ::pylic::site![seen, self, n]
+                                .record_if(
+                                    "grid::Grid::path::if@144:17",
+                                    (::pylic::Cond::from_bool(seen[self.index(n)])).not(),
+                                )
+                        })
+                    } else {
+                        !seen[self.index(n)]
+                    };
+                    if __pylic_c {
+                        seen[self.index(n)] = true;
+                        parent[self.index(n)] = Some(cell);
+                        queue.push_back(n);
+                    }
                 }
             }
         }
@@ -255,6 +266,7 @@ impl Grid {
     /// Corridor distance (number of moves through open passages) from `from` to every cell, in
     /// row-major order; `None` for unreachable cells.
     #[allow(unconditional_panic, arithmetic_overflow)]
+    #[allow(clippy::collapsible_if, clippy::collapsible_else_if)]
     pub fn distances(&self, from: Cell) -> Vec<Option<usize>> {
         let __pylic_tracing = ::pylic::tracing();
         let mut dist = vec![None; self.len()];
@@ -262,25 +274,34 @@ impl Grid {
         dist[self.index(from)] = Some(0);
         while let Some(cell) = queue.pop_front() {
             let d = dist[self.index(cell)].unwrap_or(0);
-            for n in self.open_neighbours(cell) {
-                let __pylic_iter = ::pylic::instrument::Iteration::begin(
-                    "grid::Grid::distances::for@162:13",
-                    ::pylic::site![__pylic_tracing; n],
-                );
-                let __pylic_c = if __pylic_tracing {
-                    ::pylic::instrument::traced(|| {
-                        ::pylic::site![dist, self, n]
-                            .record_if(
-                                "grid::Grid::distances::if@163:17",
-                                ::pylic::Cond::from_bool(dist[self.index(n)].is_none()),
-                            )
-                    })
-                } else {
-                    dist[self.index(n)].is_none()
-                };
-                if __pylic_c {
-                    dist[self.index(n)] = Some(d + 1);
-                    queue.push_back(n);
+            if !__pylic_tracing {
+                for n in self.open_neighbours(cell) {
+                    if dist[self.index(n)].is_none() {
+                        dist[self.index(n)] = Some(d + 1);
+                        queue.push_back(n);
+                    }
+                }
+            } else {
+                for n in self.open_neighbours(cell) {
+                    let __pylic_iter = ::pylic::instrument::Iteration::begin(
+                        "grid::Grid::distances::for@162:13",
+                        ::pylic::site![__pylic_tracing; n],
+                    );
+                    let __pylic_c = if __pylic_tracing {
+                        ::pylic::instrument::traced(|| {
+                            ::pylic::site![dist, self, n]
+                                .record_if(
+                                    "grid::Grid::distances::if@163:17",
+                                    ::pylic::Cond::from_bool(dist[self.index(n)].is_none()),
+                                )
+                        })
+                    } else {
+                        dist[self.index(n)].is_none()
+                    };
+                    if __pylic_c {
+                        dist[self.index(n)] = Some(d + 1);
+                        queue.push_back(n);
+                    }
                 }
             }
         }
@@ -299,6 +320,7 @@ impl Grid {
     }
     /// Number of cells reachable from `from` (including itself).
     #[allow(unconditional_panic, arithmetic_overflow)]
+    #[allow(clippy::collapsible_if, clippy::collapsible_else_if)]
     pub fn reachable_count(&self, from: Cell) -> usize {
         let __pylic_tracing = ::pylic::tracing();
         let mut seen = vec![false; self.len()];
@@ -307,25 +329,34 @@ impl Grid {
         let mut count = 0;
         while let Some(cell) = stack.pop() {
             count += 1;
-            for n in self.open_neighbours(cell) {
-                let __pylic_iter = ::pylic::instrument::Iteration::begin(
-                    "grid::Grid::reachable_count::for@185:13",
-                    ::pylic::site![__pylic_tracing; n],
-                );
-                let __pylic_c = if __pylic_tracing {
-                    ::pylic::instrument::traced(|| {
-                        ::pylic::site![seen, self, n]
-                            .record_if(
-                                "grid::Grid::reachable_count::if@186:17",
-                                (::pylic::Cond::from_bool(seen[self.index(n)])).not(),
-                            )
-                    })
-                } else {
-                    !seen[self.index(n)]
-                };
-                if __pylic_c {
-                    seen[self.index(n)] = true;
-                    stack.push(n);
+            if !__pylic_tracing {
+                for n in self.open_neighbours(cell) {
+                    if !seen[self.index(n)] {
+                        seen[self.index(n)] = true;
+                        stack.push(n);
+                    }
+                }
+            } else {
+                for n in self.open_neighbours(cell) {
+                    let __pylic_iter = ::pylic::instrument::Iteration::begin(
+                        "grid::Grid::reachable_count::for@185:13",
+                        ::pylic::site![__pylic_tracing; n],
+                    );
+                    let __pylic_c = if __pylic_tracing {
+                        ::pylic::instrument::traced(|| {
+                            ::pylic::site![seen, self, n]
+                                .record_if(
+                                    "grid::Grid::reachable_count::if@186:17",
+                                    (::pylic::Cond::from_bool(seen[self.index(n)])).not(),
+                                )
+                        })
+                    } else {
+                        !seen[self.index(n)]
+                    };
+                    if __pylic_c {
+                        seen[self.index(n)] = true;
+                        stack.push(n);
+                    }
                 }
             }
         }
@@ -448,20 +479,31 @@ impl Grid {
 mod tests {
     use super::*;
     #[test]
+    #[allow(clippy::collapsible_if, clippy::collapsible_else_if)]
     fn carved_maze_is_a_spanning_tree() {
         let __pylic_tracing = ::pylic::tracing();
-        for seed in 0..50 {
-            let __pylic_iter = ::pylic::instrument::Iteration::begin(
-                "grid::tests::carved_maze_is_a_spanning_tree::for@227:9",
-                ::pylic::site![__pylic_tracing; seed],
-            );
-            let mut rng = SplitMix64::new(seed);
-            let grid = Grid::carve(5, 4, [0, 0], &mut rng);
-            assert_eq!(grid.reachable_count([0, 0]), grid.len());
-            assert_eq!(grid.open_count(), grid.len() - 1);
+        if !__pylic_tracing {
+            for seed in 0..50 {
+                let mut rng = SplitMix64::new(seed);
+                let grid = Grid::carve(5, 4, [0, 0], &mut rng);
+                assert_eq!(grid.reachable_count([0, 0]), grid.len());
+                assert_eq!(grid.open_count(), grid.len() - 1);
+            }
+        } else {
+            for seed in 0..50 {
+                let __pylic_iter = ::pylic::instrument::Iteration::begin(
+                    "grid::tests::carved_maze_is_a_spanning_tree::for@227:9",
+                    ::pylic::site![__pylic_tracing; seed],
+                );
+                let mut rng = SplitMix64::new(seed);
+                let grid = Grid::carve(5, 4, [0, 0], &mut rng);
+                assert_eq!(grid.reachable_count([0, 0]), grid.len());
+                assert_eq!(grid.open_count(), grid.len() - 1);
+            }
         }
     }
     #[test]
+    #[allow(clippy::collapsible_if, clippy::collapsible_else_if)]
     fn path_follows_open_passages() {
         let __pylic_tracing = ::pylic::tracing();
         let mut rng = SplitMix64::new(3);
@@ -469,12 +511,18 @@ mod tests {
         let path = grid.path([0, 0], [5, 5]).expect("perfect maze is connected");
         assert_eq!(path.first(), Some(& [0, 0]));
         assert_eq!(path.last(), Some(& [5, 5]));
-        for w in path.windows(2) {
-            let __pylic_iter = ::pylic::instrument::Iteration::begin(
-                "grid::tests::path_follows_open_passages::for@244:9",
-                ::pylic::site![__pylic_tracing; w],
-            );
-            assert!(grid.is_open(w[0], w[1]));
+        if !__pylic_tracing {
+            for w in path.windows(2) {
+                assert!(grid.is_open(w[0], w[1]));
+            }
+        } else {
+            for w in path.windows(2) {
+                let __pylic_iter = ::pylic::instrument::Iteration::begin(
+                    "grid::tests::path_follows_open_passages::for@244:9",
+                    ::pylic::site![__pylic_tracing; w],
+                );
+                assert!(grid.is_open(w[0], w[1]));
+            }
         }
     }
     #[test]

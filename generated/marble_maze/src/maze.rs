@@ -139,6 +139,7 @@ impl Maze {
     ///
     /// # Panics
     /// If a cell lies outside the grid or the configuration has a non-positive size.
+    #[allow(clippy::collapsible_if, clippy::collapsible_else_if)]
     pub fn from_grid(
         seed: u64,
         grid: Grid,
@@ -151,15 +152,24 @@ impl Maze {
             config.cell_size > config.wall_thickness + 2.0 * config.radius,
             "the marble must fit between two walls"
         );
-        for cell in [start_cell, goal_cell] {
-            let __pylic_iter = ::pylic::instrument::Iteration::begin(
-                "maze::Maze::from_grid::for@145:9",
-                ::pylic::site![__pylic_tracing; cell],
-            );
-            assert!(
-                cell[0] < grid.cols && cell[1] < grid.rows,
-                "cell {cell:?} is outside the {}x{} grid", grid.cols, grid.rows
-            );
+        if !__pylic_tracing {
+            for cell in [start_cell, goal_cell] {
+                assert!(
+                    cell[0] < grid.cols && cell[1] < grid.rows,
+                    "cell {cell:?} is outside the {}x{} grid", grid.cols, grid.rows
+                );
+            }
+        } else {
+            for cell in [start_cell, goal_cell] {
+                let __pylic_iter = ::pylic::instrument::Iteration::begin(
+                    "maze::Maze::from_grid::for@145:9",
+                    ::pylic::site![__pylic_tracing; cell],
+                );
+                assert!(
+                    cell[0] < grid.cols && cell[1] < grid.rows,
+                    "cell {cell:?} is outside the {}x{} grid", grid.cols, grid.rows
+                );
+            }
         }
         let obstacles = wall_boxes(&grid, config.cell_size, config.wall_thickness);
         let center = |c: Cell| {
@@ -300,6 +310,7 @@ impl Maze {
 /// exceeding `moves`, the one farthest from `start` in a straight line (ties: lowest row-major
 /// index). Every maze thus asks for the same path length, so one horizon suits all of them.
 #[allow(unconditional_panic, arithmetic_overflow)]
+#[allow(clippy::collapsible_if, clippy::collapsible_else_if)]
 pub fn pick_goal(grid: &Grid, start: Cell, moves: usize) -> Cell {
     let __pylic_tracing = ::pylic::tracing();
     let dist = grid.distances(start);
@@ -316,40 +327,49 @@ pub fn pick_goal(grid: &Grid, start: Cell, moves: usize) -> Cell {
         dx * dx + dy * dy
     };
     let mut best = start;
-    for (k, d) in dist.iter().enumerate() {
-        let __pylic_iter = ::pylic::instrument::Iteration::begin(
-            "maze::pick_goal::for@265:5",
-            ::pylic::site![__pylic_tracing; k, d],
-        );
-        let cell = grid.cell(k);
-        let __pylic_c = if __pylic_tracing {
-            ::pylic::instrument::traced(|| {
-                ::pylic::site![d, target, best, start, cell]
-                    .record_if(
-                        "maze::pick_goal::if@267:9",
-                        {
-                            let __pylic_a = ::pylic::eq!(* d, Some(target));
-                            if __pylic_a.taken() {
-                                __pylic_a
-                                    .and({
-                                        let __pylic_a = ::pylic::eq!(best, start);
-                                        if __pylic_a.taken() {
-                                            __pylic_a
-                                        } else {
-                                            __pylic_a.or(::pylic::gt!(euclid2(cell), euclid2(best)))
-                                        }
-                                    })
-                            } else {
-                                __pylic_a
-                            }
-                        },
-                    )
-            })
-        } else {
-            *d == Some(target) && (best == start || euclid2(cell) > euclid2(best))
-        };
-        if __pylic_c {
-            best = cell;
+    if !__pylic_tracing {
+        for (k, d) in dist.iter().enumerate() {
+            let cell = grid.cell(k);
+            if *d == Some(target) && (best == start || euclid2(cell) > euclid2(best)) {
+                best = cell;
+            }
+        }
+    } else {
+        for (k, d) in dist.iter().enumerate() {
+            let __pylic_iter = ::pylic::instrument::Iteration::begin(
+                "maze::pick_goal::for@265:5",
+                ::pylic::site![__pylic_tracing; k, d],
+            );
+            let cell = grid.cell(k);
+            let __pylic_c = if __pylic_tracing {
+                ::pylic::instrument::traced(|| {
+                    ::pylic::site![d, target, best, start, cell]
+                        .record_if(
+                            "maze::pick_goal::if@267:9",
+                            {
+                                let __pylic_a = ::pylic::eq!(* d, Some(target));
+                                if __pylic_a.taken() {
+                                    __pylic_a
+                                        .and({
+                                            let __pylic_a = ::pylic::eq!(best, start);
+                                            if __pylic_a.taken() {
+                                                __pylic_a
+                                            } else {
+                                                __pylic_a.or(::pylic::gt!(euclid2(cell), euclid2(best)))
+                                            }
+                                        })
+                                } else {
+                                    __pylic_a
+                                }
+                            },
+                        )
+                })
+            } else {
+                *d == Some(target) && (best == start || euclid2(cell) > euclid2(best))
+            };
+            if __pylic_c {
+                best = cell;
+            }
         }
     }
     let __pylic_v: Cell = best;
@@ -359,6 +379,7 @@ pub fn pick_goal(grid: &Grid, start: Cell, moves: usize) -> Cell {
 /// Converts the closed passages and the outer boundary into boxes, one per maximal straight
 /// run of wall along a grid line. Horizontal runs come first (bottom to top), then vertical
 /// runs (left to right), so the order, and hence every obstacle index, is deterministic.
+#[allow(clippy::collapsible_if, clippy::collapsible_else_if)]
 pub fn wall_boxes(grid: &Grid, cell: f64, thickness: f64) -> Vec<Obstacle> {
     let __pylic_tracing = ::pylic::tracing();
     let h = 0.5 * thickness;
@@ -372,18 +393,30 @@ pub fn wall_boxes(grid: &Grid, cell: f64, thickness: f64) -> Vec<Obstacle> {
         let closed = |c: usize| {
             j == 0 || j == grid.rows || !grid.is_open([c, j - 1], [c, j])
         };
-        for (a, b) in runs(grid.cols, closed) {
-            let __pylic_iter = ::pylic::instrument::Iteration::begin(
-                "maze::wall_boxes::for@283:9",
-                ::pylic::site![__pylic_tracing; a, b],
-            );
-            boxes
-                .push(
-                    Obstacle::from_corners(
-                        [at(a) - h, at(j) - h],
-                        [at(b + 1) + h, at(j) + h],
-                    ),
+        if !__pylic_tracing {
+            for (a, b) in runs(grid.cols, closed) {
+                boxes
+                    .push(
+                        Obstacle::from_corners(
+                            [at(a) - h, at(j) - h],
+                            [at(b + 1) + h, at(j) + h],
+                        ),
+                    );
+            }
+        } else {
+            for (a, b) in runs(grid.cols, closed) {
+                let __pylic_iter = ::pylic::instrument::Iteration::begin(
+                    "maze::wall_boxes::for@283:9",
+                    ::pylic::site![__pylic_tracing; a, b],
                 );
+                boxes
+                    .push(
+                        Obstacle::from_corners(
+                            [at(a) - h, at(j) - h],
+                            [at(b + 1) + h, at(j) + h],
+                        ),
+                    );
+            }
         }
     }
     for i in 0..=grid.cols {
@@ -394,18 +427,30 @@ pub fn wall_boxes(grid: &Grid, cell: f64, thickness: f64) -> Vec<Obstacle> {
         let closed = |r: usize| {
             i == 0 || i == grid.cols || !grid.is_open([i - 1, r], [i, r])
         };
-        for (a, b) in runs(grid.rows, closed) {
-            let __pylic_iter = ::pylic::instrument::Iteration::begin(
-                "maze::wall_boxes::for@292:9",
-                ::pylic::site![__pylic_tracing; a, b],
-            );
-            boxes
-                .push(
-                    Obstacle::from_corners(
-                        [at(i) - h, at(a) - h],
-                        [at(i) + h, at(b + 1) + h],
-                    ),
+        if !__pylic_tracing {
+            for (a, b) in runs(grid.rows, closed) {
+                boxes
+                    .push(
+                        Obstacle::from_corners(
+                            [at(i) - h, at(a) - h],
+                            [at(i) + h, at(b + 1) + h],
+                        ),
+                    );
+            }
+        } else {
+            for (a, b) in runs(grid.rows, closed) {
+                let __pylic_iter = ::pylic::instrument::Iteration::begin(
+                    "maze::wall_boxes::for@292:9",
+                    ::pylic::site![__pylic_tracing; a, b],
                 );
+                boxes
+                    .push(
+                        Obstacle::from_corners(
+                            [at(i) - h, at(a) - h],
+                            [at(i) + h, at(b + 1) + h],
+                        ),
+                    );
+            }
         }
     }
     let __pylic_v: Vec<Obstacle> = boxes;
@@ -414,22 +459,36 @@ pub fn wall_boxes(grid: &Grid, cell: f64, thickness: f64) -> Vec<Obstacle> {
 }
 /// Maximal runs `(first, last)` of consecutive indices in `0..n` for which `present` holds.
 #[allow(unconditional_panic, arithmetic_overflow)]
+#[allow(clippy::collapsible_if, clippy::collapsible_else_if)]
 fn runs(n: usize, present: impl Fn(usize) -> bool) -> Vec<(usize, usize)> {
     let __pylic_tracing = ::pylic::tracing();
     let mut out = Vec::new();
     let mut first = None;
-    for k in 0..n {
-        let __pylic_iter = ::pylic::instrument::Iteration::begin(
-            "maze::runs::for@306:5",
-            ::pylic::site![__pylic_tracing; k],
-        );
-        match (present(k), first) {
-            (true, None) => first = Some(k),
-            (false, Some(a)) => {
-                out.push((a, k - 1));
-                first = None;
+    if !__pylic_tracing {
+        for k in 0..n {
+            match (present(k), first) {
+                (true, None) => first = Some(k),
+                (false, Some(a)) => {
+                    out.push((a, k - 1));
+                    first = None;
+                }
+                _ => {}
             }
-            _ => {}
+        }
+    } else {
+        for k in 0..n {
+            let __pylic_iter = ::pylic::instrument::Iteration::begin(
+                "maze::runs::for@306:5",
+                ::pylic::site![__pylic_tracing; k],
+            );
+            match (present(k), first) {
+                (true, None) => first = Some(k),
+                (false, Some(a)) => {
+                    out.push((a, k - 1));
+                    first = None;
+                }
+                _ => {}
+            }
         }
     }
     let __pylic_site = ::pylic::site![__pylic_tracing; first];

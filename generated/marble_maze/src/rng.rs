@@ -74,20 +74,29 @@ mod tests {
         assert_eq!(rng.next_u64(), 0x6E78_9E6A_A1B9_65F4);
     }
     #[test]
+    #[allow(clippy::collapsible_if, clippy::collapsible_else_if)]
     fn below_stays_in_range() {
         let __pylic_tracing = ::pylic::tracing();
         let mut rng = SplitMix64::new(7);
-        for n in 1..20 {
-            let __pylic_iter = ::pylic::instrument::Iteration::begin(
-                "rng::tests::below_stays_in_range::for@61:9",
-                ::pylic::site![__pylic_tracing; n],
-            );
-            for _ in 0..100 {
+        if !__pylic_tracing {
+            for n in 1..20 {
+                for _ in 0..100 {
+                    assert!(rng.below(n) < n);
+                }
+            }
+        } else {
+            for n in 1..20 {
                 let __pylic_iter = ::pylic::instrument::Iteration::begin(
-                    "rng::tests::below_stays_in_range::for@62:13",
-                    ::pylic::site![__pylic_tracing;],
+                    "rng::tests::below_stays_in_range::for@61:9",
+                    ::pylic::site![__pylic_tracing; n],
                 );
-                assert!(rng.below(n) < n);
+                for _ in 0..100 {
+                    let __pylic_iter = ::pylic::instrument::Iteration::begin(
+                        "rng::tests::below_stays_in_range::for@62:13",
+                        ::pylic::site![__pylic_tracing;],
+                    );
+                    assert!(rng.below(n) < n);
+                }
             }
         }
     }

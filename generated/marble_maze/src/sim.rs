@@ -14,51 +14,70 @@ use crate::physics::{State, clip, get_distance, goal_distance, step_coll, step_n
 /// If `theta.len() != maze.theta_len()`.
 #[rustfmt::skip]
 #[allow(unconditional_panic, arithmetic_overflow)]
+#[allow(clippy::collapsible_if, clippy::collapsible_else_if)]
 pub fn simulate<S: RealField + Copy>(maze: &Maze, theta: &[S]) -> State<S> {
     let __pylic_tracing = ::pylic::tracing();
     check_theta_len(maze, theta.len());
     let mut state = State::initial(maze);
-    for t in 0..maze.horizon {
-        let __pylic_iter = ::pylic::instrument::Iteration::begin(
-            "sim::simulate::for@23:5",
-            ::pylic::site![__pylic_tracing; t],
-        );
-        let action = clip(theta[2 * t], theta[2 * t + 1]);
-        let mut new_state = step_nocoll(maze, &state, action);
-        for i in 0..maze.obstacles.len() {
+    if !__pylic_tracing {
+        for t in 0..maze.horizon {
+            let action = clip(theta[2 * t], theta[2 * t + 1]);
+            let mut new_state = step_nocoll(maze, &state, action);
+            for i in 0..maze.obstacles.len() {
+                let v = get_distance(&new_state, &maze.obstacles[i]);
+                if v < S::zero() {
+                    new_state = step_coll(maze, &new_state, i);
+                }
+            }
+            let g = goal_distance(maze, &new_state);
+            if g < S::from_subset(&maze.goal_radius) {
+                new_state.reached = true;
+            }
+            state = new_state;
+        }
+    } else {
+        for t in 0..maze.horizon {
             let __pylic_iter = ::pylic::instrument::Iteration::begin(
-                "sim::simulate::for@26:9",
-                ::pylic::site![__pylic_tracing; i],
+                "sim::simulate::for@23:5",
+                ::pylic::site![__pylic_tracing; t],
             );
-            let v = get_distance(&new_state, &maze.obstacles[i]);
+            let action = clip(theta[2 * t], theta[2 * t + 1]);
+            let mut new_state = step_nocoll(maze, &state, action);
+            for i in 0..maze.obstacles.len() {
+                let __pylic_iter = ::pylic::instrument::Iteration::begin(
+                    "sim::simulate::for@26:9",
+                    ::pylic::site![__pylic_tracing; i],
+                );
+                let v = get_distance(&new_state, &maze.obstacles[i]);
+                let __pylic_c = if __pylic_tracing {
+                    ::pylic::instrument::traced(|| {
+                        ::pylic::site![v]
+                            .record_if("collision_check", ::pylic::lt!(v, S::zero()))
+                    })
+                } else {
+                    v < S::zero()
+                };
+                if __pylic_c {
+                    new_state = step_coll(maze, &new_state, i);
+                }
+            }
+            let g = goal_distance(maze, &new_state);
             let __pylic_c = if __pylic_tracing {
                 ::pylic::instrument::traced(|| {
-                    ::pylic::site![v]
-                        .record_if("collision_check", ::pylic::lt!(v, S::zero()))
+                    ::pylic::site![g, maze.goal_radius]
+                        .record_if(
+                            "goal_reached",
+                            ::pylic::lt!(g, S::from_subset(& maze.goal_radius)),
+                        )
                 })
             } else {
-                v < S::zero()
+                g < S::from_subset(&maze.goal_radius)
             };
             if __pylic_c {
-                new_state = step_coll(maze, &new_state, i);
+                new_state.reached = true;
             }
+            state = new_state;
         }
-        let g = goal_distance(maze, &new_state);
-        let __pylic_c = if __pylic_tracing {
-            ::pylic::instrument::traced(|| {
-                ::pylic::site![g, maze.goal_radius]
-                    .record_if(
-                        "goal_reached",
-                        ::pylic::lt!(g, S::from_subset(& maze.goal_radius)),
-                    )
-            })
-        } else {
-            g < S::from_subset(&maze.goal_radius)
-        };
-        if __pylic_c {
-            new_state.reached = true;
-        }
-        state = new_state;
     }
     let __pylic_v: State<S> = state;
     ::pylic::returned!(__pylic_tracing, "sim::simulate::tail@38:5", __pylic_v);
@@ -110,6 +129,7 @@ impl<S: RealField + Copy> Trajectory<S> {
 /// # Panics
 /// If `theta.len() != maze.theta_len()`.
 #[allow(unconditional_panic, arithmetic_overflow)]
+#[allow(clippy::collapsible_if, clippy::collapsible_else_if)]
 pub fn trajectory<S: RealField + Copy>(maze: &Maze, theta: &[S]) -> Trajectory<S> {
     let __pylic_tracing = ::pylic::tracing();
     check_theta_len(maze, theta.len());
@@ -120,56 +140,75 @@ pub fn trajectory<S: RealField + Copy>(maze: &Maze, theta: &[S]) -> Trajectory<S
         goal_reached_at: None,
     };
     out.states.push(state);
-    for t in 0..maze.horizon {
-        let __pylic_iter = ::pylic::instrument::Iteration::begin(
-            "sim::trajectory::for@86:5",
-            ::pylic::site![__pylic_tracing; t],
-        );
-        let action = clip(theta[2 * t], theta[2 * t + 1]);
-        let mut new_state = step_nocoll(maze, &state, action);
-        for i in 0..maze.obstacles.len() {
+    if !__pylic_tracing {
+        for t in 0..maze.horizon {
+            let action = clip(theta[2 * t], theta[2 * t + 1]);
+            let mut new_state = step_nocoll(maze, &state, action);
+            for i in 0..maze.obstacles.len() {
+                if get_distance(&new_state, &maze.obstacles[i]) < S::zero() {
+                    new_state = step_coll(maze, &new_state, i);
+                    out.collisions.push((t, i));
+                }
+            }
+            if goal_distance(maze, &new_state) < S::from_subset(&maze.goal_radius) {
+                new_state.reached = true;
+                out.goal_reached_at.get_or_insert(t);
+            }
+            state = new_state;
+            out.states.push(state);
+        }
+    } else {
+        for t in 0..maze.horizon {
             let __pylic_iter = ::pylic::instrument::Iteration::begin(
-                "sim::trajectory::for@89:9",
-                ::pylic::site![__pylic_tracing; i],
+                "sim::trajectory::for@86:5",
+                ::pylic::site![__pylic_tracing; t],
             );
+            let action = clip(theta[2 * t], theta[2 * t + 1]);
+            let mut new_state = step_nocoll(maze, &state, action);
+            for i in 0..maze.obstacles.len() {
+                let __pylic_iter = ::pylic::instrument::Iteration::begin(
+                    "sim::trajectory::for@89:9",
+                    ::pylic::site![__pylic_tracing; i],
+                );
+                let __pylic_c = if __pylic_tracing {
+                    ::pylic::instrument::traced(|| {
+                        ::pylic::site![new_state, maze.obstacles, i]
+                            .record_if(
+                                "sim::trajectory::if@90:13",
+                                ::pylic::lt!(
+                                    get_distance(& new_state, & maze.obstacles[i]), S::zero()
+                                ),
+                            )
+                    })
+                } else {
+                    get_distance(&new_state, &maze.obstacles[i]) < S::zero()
+                };
+                if __pylic_c {
+                    new_state = step_coll(maze, &new_state, i);
+                    out.collisions.push((t, i));
+                }
+            }
             let __pylic_c = if __pylic_tracing {
                 ::pylic::instrument::traced(|| {
-                    ::pylic::site![new_state, maze.obstacles, i]
+                    ::pylic::site![maze, new_state, maze.goal_radius]
                         .record_if(
-                            "sim::trajectory::if@90:13",
+                            "sim::trajectory::if@95:9",
                             ::pylic::lt!(
-                                get_distance(& new_state, & maze.obstacles[i]), S::zero()
+                                goal_distance(maze, & new_state), S::from_subset(& maze
+                                .goal_radius)
                             ),
                         )
                 })
             } else {
-                get_distance(&new_state, &maze.obstacles[i]) < S::zero()
+                goal_distance(maze, &new_state) < S::from_subset(&maze.goal_radius)
             };
             if __pylic_c {
-                new_state = step_coll(maze, &new_state, i);
-                out.collisions.push((t, i));
+                new_state.reached = true;
+                out.goal_reached_at.get_or_insert(t);
             }
+            state = new_state;
+            out.states.push(state);
         }
-        let __pylic_c = if __pylic_tracing {
-            ::pylic::instrument::traced(|| {
-                ::pylic::site![maze, new_state, maze.goal_radius]
-                    .record_if(
-                        "sim::trajectory::if@95:9",
-                        ::pylic::lt!(
-                            goal_distance(maze, & new_state), S::from_subset(& maze
-                            .goal_radius)
-                        ),
-                    )
-            })
-        } else {
-            goal_distance(maze, &new_state) < S::from_subset(&maze.goal_radius)
-        };
-        if __pylic_c {
-            new_state.reached = true;
-            out.goal_reached_at.get_or_insert(t);
-        }
-        state = new_state;
-        out.states.push(state);
     }
     let __pylic_v: Trajectory<S> = out;
     ::pylic::returned!(__pylic_tracing, "sim::trajectory::tail@102:5", __pylic_v);

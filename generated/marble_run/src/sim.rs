@@ -58,6 +58,7 @@ impl Outcome {
 /// If `theta.len() != task.theta_len()`.
 #[rustfmt::skip]
 #[allow(unconditional_panic, arithmetic_overflow)]
+#[allow(clippy::collapsible_if, clippy::collapsible_else_if)]
 pub fn simulate(task: &Task, theta: &[f64]) -> Outcome {
     let __pylic_tracing = ::pylic::tracing();
     check_theta_len(task, theta);
@@ -69,75 +70,100 @@ pub fn simulate(task: &Task, theta: &[f64]) -> Outcome {
     let mut closest = vec![f64::INFINITY; task.boxes.len()];
     let mut path = Vec::with_capacity(task.max_steps);
     let mut placed = 1;
-    for step in 0..task.max_steps {
-        let __pylic_iter = ::pylic::instrument::Iteration::begin(
-            "sim::simulate::for@69:5",
-            ::pylic::site![__pylic_tracing; step],
-        );
-        world.step();
-        path.push(world.marble_position());
-        for b in 0..task.boxes.len() {
-            let __pylic_iter = ::pylic::instrument::Iteration::begin(
-                "sim::simulate::for@72:9",
-                ::pylic::site![__pylic_tracing; b],
-            );
-            let d = world.marble_box_distance(b);
-            closest[b] = closest[b].min(d);
-            let __pylic_c = if __pylic_tracing {
-                ::pylic::instrument::traced(|| {
-                    ::pylic::site![hit, b]
-                        .record_if(
-                            "sim::simulate::if@75:13",
-                            ::pylic::Cond::from_bool(hit[b]),
-                        )
-                })
-            } else {
-                hit[b]
-            };
-            if __pylic_c {
-                continue;
+    if !__pylic_tracing {
+        for step in 0..task.max_steps {
+            world.step();
+            path.push(world.marble_position());
+            for b in 0..task.boxes.len() {
+                let d = world.marble_box_distance(b);
+                closest[b] = closest[b].min(d);
+                if hit[b] {
+                    continue;
+                }
+                if d < CONTACT_TOLERANCE {
+                    hit[b] = true;
+                    hit_order.push((step, b));
+                    if placed < platform_count {
+                        world.add_platform(&theta[4 * placed..4 * placed + 4]);
+                        placed += 1;
+                    }
+                }
             }
-            let __pylic_c = if __pylic_tracing {
-                ::pylic::instrument::traced(|| {
-                    ::pylic::site![d]
-                        .record_if("box_hit", ::pylic::lt!(d, CONTACT_TOLERANCE))
-                })
-            } else {
-                d < CONTACT_TOLERANCE
-            };
-            if __pylic_c {
-                hit[b] = true;
-                hit_order.push((step, b));
+            if world.marble_out_of_bounds() {
+                break;
+            }
+        }
+    } else {
+        for step in 0..task.max_steps {
+            let __pylic_iter = ::pylic::instrument::Iteration::begin(
+                "sim::simulate::for@69:5",
+                ::pylic::site![__pylic_tracing; step],
+            );
+            world.step();
+            path.push(world.marble_position());
+            for b in 0..task.boxes.len() {
+                let __pylic_iter = ::pylic::instrument::Iteration::begin(
+                    "sim::simulate::for@72:9",
+                    ::pylic::site![__pylic_tracing; b],
+                );
+                let d = world.marble_box_distance(b);
+                closest[b] = closest[b].min(d);
                 let __pylic_c = if __pylic_tracing {
                     ::pylic::instrument::traced(|| {
-                        ::pylic::site![placed, platform_count]
+                        ::pylic::site![hit, b]
                             .record_if(
-                                "sim::simulate::if@81:17",
-                                ::pylic::lt!(placed, platform_count),
+                                "sim::simulate::if@75:13",
+                                ::pylic::Cond::from_bool(hit[b]),
                             )
                     })
                 } else {
-                    placed < platform_count
+                    hit[b]
                 };
                 if __pylic_c {
-                    world.add_platform(&theta[4 * placed..4 * placed + 4]);
-                    placed += 1;
+                    continue;
+                }
+                let __pylic_c = if __pylic_tracing {
+                    ::pylic::instrument::traced(|| {
+                        ::pylic::site![d]
+                            .record_if("box_hit", ::pylic::lt!(d, CONTACT_TOLERANCE))
+                    })
+                } else {
+                    d < CONTACT_TOLERANCE
+                };
+                if __pylic_c {
+                    hit[b] = true;
+                    hit_order.push((step, b));
+                    let __pylic_c = if __pylic_tracing {
+                        ::pylic::instrument::traced(|| {
+                            ::pylic::site![placed, platform_count]
+                                .record_if(
+                                    "sim::simulate::if@81:17",
+                                    ::pylic::lt!(placed, platform_count),
+                                )
+                        })
+                    } else {
+                        placed < platform_count
+                    };
+                    if __pylic_c {
+                        world.add_platform(&theta[4 * placed..4 * placed + 4]);
+                        placed += 1;
+                    }
                 }
             }
-        }
-        let __pylic_c = if __pylic_tracing {
-            ::pylic::instrument::traced(|| {
-                ::pylic::site![world]
-                    .record_if(
-                        "sim::simulate::if@87:9",
-                        ::pylic::Cond::from_bool(world.marble_out_of_bounds()),
-                    )
-            })
-        } else {
-            world.marble_out_of_bounds()
-        };
-        if __pylic_c {
-            break;
+            let __pylic_c = if __pylic_tracing {
+                ::pylic::instrument::traced(|| {
+                    ::pylic::site![world]
+                        .record_if(
+                            "sim::simulate::if@87:9",
+                            ::pylic::Cond::from_bool(world.marble_out_of_bounds()),
+                        )
+                })
+            } else {
+                world.marble_out_of_bounds()
+            };
+            if __pylic_c {
+                break;
+            }
         }
     }
     let __pylic_v: Outcome = Outcome {

@@ -70,6 +70,7 @@ pub struct Task {
 impl Task {
     /// Builds a task from rows of box centres (top row first); every box gets the
     /// default size, and the marble, bounds and platform length are the built-in ones.
+    #[allow(clippy::collapsible_if, clippy::collapsible_else_if)]
     pub fn from_rows(
         name: &str,
         description: &str,
@@ -79,25 +80,40 @@ impl Task {
         let __pylic_tracing = ::pylic::tracing();
         let mut boxes = Vec::new();
         let mut row_indices = Vec::new();
-        for row in rows {
-            let __pylic_iter = ::pylic::instrument::Iteration::begin(
-                "task::Task::from_rows::for@82:9",
-                ::pylic::site![__pylic_tracing; row],
-            );
-            let mut indices = Vec::new();
-            for center in row.iter() {
-                let __pylic_iter = ::pylic::instrument::Iteration::begin(
-                    "task::Task::from_rows::for@84:13",
-                    ::pylic::site![__pylic_tracing; center],
-                );
-                indices.push(boxes.len());
-                boxes
-                    .push(BoxSpec {
-                        center: *center,
-                        half_extents: BOX_HALF_EXTENTS,
-                    });
+        if !__pylic_tracing {
+            for row in rows {
+                let mut indices = Vec::new();
+                for center in row.iter() {
+                    indices.push(boxes.len());
+                    boxes
+                        .push(BoxSpec {
+                            center: *center,
+                            half_extents: BOX_HALF_EXTENTS,
+                        });
+                }
+                row_indices.push(indices);
             }
-            row_indices.push(indices);
+        } else {
+            for row in rows {
+                let __pylic_iter = ::pylic::instrument::Iteration::begin(
+                    "task::Task::from_rows::for@82:9",
+                    ::pylic::site![__pylic_tracing; row],
+                );
+                let mut indices = Vec::new();
+                for center in row.iter() {
+                    let __pylic_iter = ::pylic::instrument::Iteration::begin(
+                        "task::Task::from_rows::for@84:13",
+                        ::pylic::site![__pylic_tracing; center],
+                    );
+                    indices.push(boxes.len());
+                    boxes
+                        .push(BoxSpec {
+                            center: *center,
+                            half_extents: BOX_HALF_EXTENTS,
+                        });
+                }
+                row_indices.push(indices);
+            }
         }
         let __pylic_v: Task = Task {
             name: name.to_string(),

@@ -39,6 +39,7 @@ pub struct World<'a> {
 }
 impl<'a> World<'a> {
     /// Builds the scene of `task`: the marble at rest at its start and every box, no platform.
+    #[allow(clippy::collapsible_if, clippy::collapsible_else_if)]
     pub fn new(task: &'a Task) -> World<'a> {
         let __pylic_tracing = ::pylic::tracing();
         let mut physics = PhysicsWorld::new();
@@ -55,18 +56,30 @@ impl<'a> World<'a> {
                     .restitution(MARBLE_RESTITUTION),
             );
         let mut boxes = Vec::with_capacity(task.boxes.len());
-        for spec in &task.boxes {
-            let __pylic_iter = ::pylic::instrument::Iteration::begin(
-                "world::World::new::for@63:9",
-                ::pylic::site![__pylic_tracing; spec],
-            );
-            let [cx, cy] = spec.center;
-            let [hx, hy] = spec.half_extents;
-            let collider = ColliderBuilder::cuboid(hx as f32, hy as f32)
-                .translation(Vector::new(cx as f32, cy as f32))
-                .friction(BOX_FRICTION)
-                .restitution(BOX_RESTITUTION);
-            boxes.push(physics.insert_collider(collider, None));
+        if !__pylic_tracing {
+            for spec in &task.boxes {
+                let [cx, cy] = spec.center;
+                let [hx, hy] = spec.half_extents;
+                let collider = ColliderBuilder::cuboid(hx as f32, hy as f32)
+                    .translation(Vector::new(cx as f32, cy as f32))
+                    .friction(BOX_FRICTION)
+                    .restitution(BOX_RESTITUTION);
+                boxes.push(physics.insert_collider(collider, None));
+            }
+        } else {
+            for spec in &task.boxes {
+                let __pylic_iter = ::pylic::instrument::Iteration::begin(
+                    "world::World::new::for@63:9",
+                    ::pylic::site![__pylic_tracing; spec],
+                );
+                let [cx, cy] = spec.center;
+                let [hx, hy] = spec.half_extents;
+                let collider = ColliderBuilder::cuboid(hx as f32, hy as f32)
+                    .translation(Vector::new(cx as f32, cy as f32))
+                    .friction(BOX_FRICTION)
+                    .restitution(BOX_RESTITUTION);
+                boxes.push(physics.insert_collider(collider, None));
+            }
         }
         let __pylic_v: World<'a> = World {
             task,
@@ -187,33 +200,52 @@ mod tests {
         __pylic_v
     }
     #[test]
+    #[allow(clippy::collapsible_if, clippy::collapsible_else_if)]
     fn distance_follows_the_marble_after_each_step() {
         let __pylic_tracing = ::pylic::tracing();
         let t = task(7);
         let mut world = World::new(&t);
         world.add_platform(&[0.0, 9.0, 2.0, 8.0]);
         let mut touched = false;
-        for _ in 0..120 {
-            let __pylic_iter = ::pylic::instrument::Iteration::begin(
-                "world::tests::distance_follows_the_marble_after_each_step::for@168:9",
-                ::pylic::site![__pylic_tracing;],
-            );
-            world.step();
-            let p = world.marble_position();
-            for (b, spec) in t.boxes.iter().enumerate() {
+        if !__pylic_tracing {
+            for _ in 0..120 {
+                world.step();
+                let p = world.marble_position();
+                for (b, spec) in t.boxes.iter().enumerate() {
+                    let expected = analytic_distance(
+                        p,
+                        spec.center,
+                        spec.half_extents,
+                        t.marble_radius,
+                    );
+                    let d = world.marble_box_distance(b);
+                    assert!((d - expected).abs() < 1e-4, "box {b}: {d} vs {expected}");
+                    touched |= d < 0.01;
+                }
+            }
+        } else {
+            for _ in 0..120 {
                 let __pylic_iter = ::pylic::instrument::Iteration::begin(
-                    "world::tests::distance_follows_the_marble_after_each_step::for@171:13",
-                    ::pylic::site![__pylic_tracing; b, spec],
+                    "world::tests::distance_follows_the_marble_after_each_step::for@168:9",
+                    ::pylic::site![__pylic_tracing;],
                 );
-                let expected = analytic_distance(
-                    p,
-                    spec.center,
-                    spec.half_extents,
-                    t.marble_radius,
-                );
-                let d = world.marble_box_distance(b);
-                assert!((d - expected).abs() < 1e-4, "box {b}: {d} vs {expected}");
-                touched |= d < 0.01;
+                world.step();
+                let p = world.marble_position();
+                for (b, spec) in t.boxes.iter().enumerate() {
+                    let __pylic_iter = ::pylic::instrument::Iteration::begin(
+                        "world::tests::distance_follows_the_marble_after_each_step::for@171:13",
+                        ::pylic::site![__pylic_tracing; b, spec],
+                    );
+                    let expected = analytic_distance(
+                        p,
+                        spec.center,
+                        spec.half_extents,
+                        t.marble_radius,
+                    );
+                    let d = world.marble_box_distance(b);
+                    assert!((d - expected).abs() < 1e-4, "box {b}: {d} vs {expected}");
+                    touched |= d < 0.01;
+                }
             }
         }
         assert!(touched, "the ramp leads onto box 0");

@@ -180,6 +180,14 @@ pub(crate) fn allow_constant_branch_lints() -> syn::Attribute {
     super::templates::allow_constant_branch_lints()
 }
 
+/// `#[allow(clippy::collapsible_if, clippy::collapsible_else_if)]`, for functions with a
+/// versioned loop (see `forloop`). The loop's original copy is the source without its
+/// comments, and clippy does not suggest collapsing `if`s that a comment separates (a `// ID:`
+/// label often does): without the comment the copy would get a lint the source does not.
+pub(crate) fn allow_copied_loop_lints() -> syn::Attribute {
+    super::templates::allow_copied_loop_lints()
+}
+
 /// Name of the local that holds whether a tape is active, read once at function entry.
 pub(crate) const FLAG_VAR: &str = "__pylic_tracing";
 
@@ -213,15 +221,16 @@ fn with_prelude(body: &mut Expr, prelude: Vec<Stmt>) {
 }
 
 impl Rewriter<'_> {
-    /// FUNCDEF for a function or method body. Returns true when a condition in the body (not
-    /// in a nested item) was instrumented: the function then gets
-    /// [`allow_constant_branch_lints`].
-    pub(super) fn function(&mut self, sig: &Signature, block: &mut Block) -> bool {
+    /// FUNCDEF for a function or method body. Returns the lint attributes the function gets:
+    /// [`allow_constant_branch_lints`] when a condition in the body (not in a nested item) was
+    /// instrumented, [`allow_copied_loop_lints`] when a loop in it was versioned.
+    pub(super) fn function(&mut self, sig: &Signature, block: &mut Block) -> Vec<syn::Attribute> {
         if sig.constness.is_some() {
             self.pass(|p| p.const_fns += 1);
-            return false;
+            return Vec::new();
         }
         let conditions = self.conditions;
+        let versioned_loops = self.versioned_loops;
         let returns = Returns::of(&sig.output);
         match returns {
             Returns::Unit => self.pass(|p| p.unit_fn_ends += 1),
@@ -272,10 +281,17 @@ impl Rewriter<'_> {
         if let Some(ctx) = self.fns.pop() {
             block.stmts.splice(0..0, prelude(&ctx));
         }
-        // Conditions of nested items count for those items only.
-        let mine = self.conditions > conditions;
+        // Conditions and loops of nested items count for those items only.
+        let mut lints = Vec::new();
+        if self.conditions > conditions {
+            lints.push(allow_constant_branch_lints());
+        }
+        if self.versioned_loops > versioned_loops {
+            lints.push(allow_copied_loop_lints());
+        }
         self.conditions = conditions;
-        mine
+        self.versioned_loops = versioned_loops;
+        lints
     }
 
     /// FUNCDEF for a closure.

@@ -66,6 +66,9 @@ pub(crate) struct FnCtx {
     pub(crate) frame: bool,
     /// Some construct of the body tests `__pylic_tracing`, which FUNCDEF then defines.
     pub(crate) uses_flag: std::cell::Cell<bool>,
+    /// How many versioned `for` loops (see `forloop`) enclose the construct being rewritten:
+    /// loops inside one are not versioned again.
+    pub(crate) versioned: std::cell::Cell<usize>,
 }
 
 impl FnCtx {
@@ -74,6 +77,7 @@ impl FnCtx {
             returns,
             frame,
             uses_flag: std::cell::Cell::new(false),
+            versioned: std::cell::Cell::new(0),
         }
     }
 }
@@ -93,6 +97,8 @@ pub(crate) struct Rewriter<'a> {
     pub(crate) untyped: Vec<String>,
     /// Number of conditions instrumented so far (`if`, `while`), in either mode.
     pub(crate) conditions: usize,
+    /// Number of `for` loops versioned so far (see `forloop`), in either mode.
+    pub(crate) versioned_loops: usize,
 }
 
 impl<'a> Rewriter<'a> {
@@ -106,6 +112,7 @@ impl<'a> Rewriter<'a> {
             passed: PassThrough::default(),
             untyped: Vec::new(),
             conditions: 0,
+            versioned_loops: 0,
         }
     }
 
@@ -272,24 +279,21 @@ fn type_name(ty: &Type) -> String {
 impl VisitMut for Rewriter<'_> {
     fn visit_item_fn_mut(&mut self, i: &mut syn::ItemFn) {
         let name = i.sig.ident.to_string();
-        if self.named(name, |s| s.function(&i.sig, &mut i.block)) {
-            i.attrs.push(funcdef::allow_constant_branch_lints());
-        }
+        let lints = self.named(name, |s| s.function(&i.sig, &mut i.block));
+        i.attrs.extend(lints);
     }
 
     fn visit_impl_item_fn_mut(&mut self, i: &mut syn::ImplItemFn) {
         let name = i.sig.ident.to_string();
-        if self.named(name, |s| s.function(&i.sig, &mut i.block)) {
-            i.attrs.push(funcdef::allow_constant_branch_lints());
-        }
+        let lints = self.named(name, |s| s.function(&i.sig, &mut i.block));
+        i.attrs.extend(lints);
     }
 
     fn visit_trait_item_fn_mut(&mut self, i: &mut syn::TraitItemFn) {
         let name = i.sig.ident.to_string();
-        if let Some(block) = &mut i.default
-            && self.named(name, |s| s.function(&i.sig, block))
-        {
-            i.attrs.push(funcdef::allow_constant_branch_lints());
+        if let Some(block) = &mut i.default {
+            let lints = self.named(name, |s| s.function(&i.sig, block));
+            i.attrs.extend(lints);
         }
     }
 
@@ -380,9 +384,15 @@ impl VisitMut for Rewriter<'_> {
                     self.untyped
                         .extend(bound.iter().filter_map(prog_state::root));
                 }
+                // The original copy of a versioned loop is taken before anything in it is
+                // rewritten.
+                let original = self.begin_versioned(f);
                 visit_mut::visit_expr_for_loop_mut(self, f);
                 self.rule_for(f);
                 self.untyped.truncate(scope);
+                if let Some(original) = original {
+                    self.end_versioned(original, e);
+                }
             }
             Expr::Return(r) => {
                 visit_mut::visit_expr_return_mut(self, r);

@@ -13,6 +13,7 @@ struct Templates {
     typed_local: Stmt,
     returned: Stmt,
     allow: Attribute,
+    allow_copied: Attribute,
 }
 
 thread_local! {
@@ -25,6 +26,9 @@ thread_local! {
         typed_local: syn::parse_quote!(let __pylic_v: () = __pylic_hole;),
         returned: syn::parse_quote!(::pylic::returned!();),
         allow: syn::parse_quote!(#[allow(unconditional_panic, arithmetic_overflow)]),
+        allow_copied: syn::parse_quote!(
+            #[allow(clippy::collapsible_if, clippy::collapsible_else_if)]
+        ),
     };
 }
 
@@ -65,6 +69,11 @@ pub(crate) fn returned(tokens: TokenStream) -> Stmt {
 /// `#[allow(unconditional_panic, arithmetic_overflow)]`
 pub(crate) fn allow_constant_branch_lints() -> Attribute {
     TEMPLATES.with(|t| t.allow.clone())
+}
+
+/// `#[allow(clippy::collapsible_if, clippy::collapsible_else_if)]`
+pub(crate) fn allow_copied_loop_lints() -> Attribute {
+    TEMPLATES.with(|t| t.allow_copied.clone())
 }
 
 #[cfg(test)]
