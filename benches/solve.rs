@@ -161,7 +161,11 @@ fn scaling_table(quick: bool) {
     );
     let t = compare(
         if quick { 3 } else { 9 },
-        1,
+        // Several runs back to back per sample, as SOLVE runs generations: a pool whose workers
+        // have gone to sleep (as they do while the other variants run) takes milliseconds on
+        // this virtual machine to get both of them working again, which would dominate a
+        // single 2 ms population.
+        5,
         &mut [
             &mut || {
                 black_box(evaluate(&one));
