@@ -41,6 +41,10 @@ const CASES: &[(&str, &str)] = &[
         "closure_block_chains",
         include_str!("regressions/closure_block_chains.rs"),
     ),
+    (
+        "late_inferred_type",
+        include_str!("regressions/late_inferred_type.rs"),
+    ),
 ];
 
 /// A crate in edition 2015, where `::pylic::..` paths name the crate root, not the extern
@@ -196,17 +200,6 @@ fn an_edition_2015_crate_builds_instrumented() {
 fn a_no_std_crate_with_strict_lints_builds_instrumented() {
     let attrs = "//! Strict.\n#![no_std]\n#![forbid(unsafe_code)]\n#![deny(warnings, missing_docs, unused_results, unused_qualifications, rust_2018_idioms)]\n";
     let original = write_crate_with("strict", "2021", attrs, &[("queries", STRICT_NO_STD)]);
-    check(&original, &[]);
-    build(&instrument(&original), &[]);
-}
-
-/// An open bug, kept so that it is not forgotten: see the file's doc comment. Run with
-/// `cargo test -p pylic-transpiler --release --test compiles -- --ignored`.
-#[test]
-#[ignore = "open bug: captures of variables whose type is inferred from the condition"]
-fn open_late_inferred_type_builds_instrumented() {
-    let case = include_str!("regressions_open/late_inferred_type.rs");
-    let original = write_crate("late_inferred", "2024", &[("late", case)]);
     check(&original, &[]);
     build(&instrument(&original), &[]);
 }

@@ -104,7 +104,9 @@ impl Obstacle {
                     ::pylic::site![__pylic_tracing; k],
                 );
                 let d = b[k] - a[k];
-                let __pylic_c = if __pylic_tracing {
+                let __pylic_c = if !__pylic_tracing {
+                    d == 0.0
+                } else {
                     ::pylic::instrument::traced(|| {
                         ::pylic::site![d]
                             .record_if(
@@ -112,11 +114,11 @@ impl Obstacle {
                                 ::pylic::eq!(d, 0.0),
                             )
                     })
-                } else {
-                    d == 0.0
                 };
                 if __pylic_c {
-                    let __pylic_c = if __pylic_tracing {
+                    let __pylic_c = if !__pylic_tracing {
+                        a[k] < lo[k] || a[k] > hi[k]
+                    } else {
                         ::pylic::instrument::traced(|| {
                             ::pylic::site![a, k, lo, hi]
                                 .record_if(
@@ -131,8 +133,6 @@ impl Obstacle {
                                     },
                                 )
                         })
-                    } else {
-                        a[k] < lo[k] || a[k] > hi[k]
                     };
                     if __pylic_c {
                         return {
@@ -150,7 +150,9 @@ impl Obstacle {
                     let tb = (hi[k] - a[k]) / d;
                     t0 = t0.max(ta.min(tb));
                     t1 = t1.min(ta.max(tb));
-                    let __pylic_c = if __pylic_tracing {
+                    let __pylic_c = if !__pylic_tracing {
+                        t0 > t1
+                    } else {
                         ::pylic::instrument::traced(|| {
                             ::pylic::site![t0, t1]
                                 .record_if(
@@ -158,8 +160,6 @@ impl Obstacle {
                                     ::pylic::gt!(t0, t1),
                                 )
                         })
-                    } else {
-                        t0 > t1
                     };
                     if __pylic_c {
                         return {
@@ -201,7 +201,9 @@ pub fn disc_box_distance<S: RealField + Copy>(
     let qy = (pos.y - S::from_subset(&obs.center[1])).abs()
         - S::from_subset(&obs.half_extents[1]);
     let r = S::from_subset(&radius);
-    let __pylic_c = if __pylic_tracing {
+    let __pylic_c = if !__pylic_tracing {
+        qx > S::zero() && qy > S::zero()
+    } else {
         ::pylic::instrument::traced(|| {
             ::pylic::site![qx, qy]
                 .record_if(
@@ -216,8 +218,6 @@ pub fn disc_box_distance<S: RealField + Copy>(
                     },
                 )
         })
-    } else {
-        qx > S::zero() && qy > S::zero()
     };
     let __pylic_v: S = if __pylic_c {
         (qx * qx + qy * qy).sqrt() - r
@@ -241,7 +241,9 @@ pub fn disc_box_contact<S: RealField + Copy>(
     let dx = pos.x - S::from_subset(&obs.center[0]);
     let dy = pos.y - S::from_subset(&obs.center[1]);
     let sx = {
-        let __pylic_c = if __pylic_tracing {
+        let __pylic_c = if !__pylic_tracing {
+            dx < S::zero()
+        } else {
             ::pylic::instrument::traced(|| {
                 ::pylic::site![dx]
                     .record_if(
@@ -249,13 +251,13 @@ pub fn disc_box_contact<S: RealField + Copy>(
                         ::pylic::lt!(dx, S::zero()),
                     )
             })
-        } else {
-            dx < S::zero()
         };
         if __pylic_c { -S::one() } else { S::one() }
     };
     let sy = {
-        let __pylic_c = if __pylic_tracing {
+        let __pylic_c = if !__pylic_tracing {
+            dy < S::zero()
+        } else {
             ::pylic::instrument::traced(|| {
                 ::pylic::site![dy]
                     .record_if(
@@ -263,15 +265,15 @@ pub fn disc_box_contact<S: RealField + Copy>(
                         ::pylic::lt!(dy, S::zero()),
                     )
             })
-        } else {
-            dy < S::zero()
         };
         if __pylic_c { -S::one() } else { S::one() }
     };
     let qx = dx * sx - S::from_subset(&obs.half_extents[0]);
     let qy = dy * sy - S::from_subset(&obs.half_extents[1]);
     let r = S::from_subset(&radius);
-    let __pylic_c = if __pylic_tracing {
+    let __pylic_c = if !__pylic_tracing {
+        qx > S::zero() && qy > S::zero()
+    } else {
         ::pylic::instrument::traced(|| {
             ::pylic::site![qx, qy]
                 .record_if(
@@ -286,14 +288,14 @@ pub fn disc_box_contact<S: RealField + Copy>(
                     },
                 )
         })
-    } else {
-        qx > S::zero() && qy > S::zero()
     };
     let __pylic_v: (S, Vector2<S>) = if __pylic_c {
         let d = (qx * qx + qy * qy).sqrt();
         (d - r, Vector2::new(sx * qx / d, sy * qy / d))
     } else {
-        let __pylic_c = if __pylic_tracing {
+        let __pylic_c = if !__pylic_tracing {
+            qx > qy
+        } else {
             ::pylic::instrument::traced(|| {
                 ::pylic::site![qx, qy]
                     .record_if(
@@ -301,8 +303,6 @@ pub fn disc_box_contact<S: RealField + Copy>(
                         ::pylic::gt!(qx, qy),
                     )
             })
-        } else {
-            qx > qy
         };
         if __pylic_c {
             (qx - r, Vector2::new(sx, S::zero()))

@@ -47,7 +47,9 @@ impl Grid {
                 .into_iter()
                 .filter(|&n| !visited[grid.index(n)])
                 .collect();
-            let __pylic_c = if __pylic_tracing {
+            let __pylic_c = if !__pylic_tracing {
+                unvisited.is_empty()
+            } else {
                 ::pylic::instrument::traced(|| {
                     ::pylic::site![unvisited]
                         .record_if(
@@ -55,8 +57,6 @@ impl Grid {
                             ::pylic::Cond::from_bool(unvisited.is_empty()),
                         )
                 })
-            } else {
-                unvisited.is_empty()
             };
             if __pylic_c {
                 stack.pop();
@@ -100,18 +100,20 @@ impl Grid {
         let __pylic_tracing = ::pylic::tracing();
         let [c, r] = cell;
         let mut out = Vec::with_capacity(4);
-        let __pylic_c = if __pylic_tracing {
+        let __pylic_c = if !__pylic_tracing {
+            c > 0
+        } else {
             ::pylic::instrument::traced(|| {
                 ::pylic::site![c]
                     .record_if("grid::Grid::neighbours::if@81:9", ::pylic::gt!(c, 0))
             })
-        } else {
-            c > 0
         };
         if __pylic_c {
             out.push([c - 1, r]);
         }
-        let __pylic_c = if __pylic_tracing {
+        let __pylic_c = if !__pylic_tracing {
+            c + 1 < self.cols
+        } else {
             ::pylic::instrument::traced(|| {
                 ::pylic::site![c, self.cols]
                     .record_if(
@@ -119,24 +121,24 @@ impl Grid {
                         ::pylic::lt!(c + 1, self.cols),
                     )
             })
-        } else {
-            c + 1 < self.cols
         };
         if __pylic_c {
             out.push([c + 1, r]);
         }
-        let __pylic_c = if __pylic_tracing {
+        let __pylic_c = if !__pylic_tracing {
+            r > 0
+        } else {
             ::pylic::instrument::traced(|| {
                 ::pylic::site![r]
                     .record_if("grid::Grid::neighbours::if@87:9", ::pylic::gt!(r, 0))
             })
-        } else {
-            r > 0
         };
         if __pylic_c {
             out.push([c, r - 1]);
         }
-        let __pylic_c = if __pylic_tracing {
+        let __pylic_c = if !__pylic_tracing {
+            r + 1 < self.rows
+        } else {
             ::pylic::instrument::traced(|| {
                 ::pylic::site![r, self.rows]
                     .record_if(
@@ -144,8 +146,6 @@ impl Grid {
                         ::pylic::lt!(r + 1, self.rows),
                     )
             })
-        } else {
-            r + 1 < self.rows
         };
         if __pylic_c {
             out.push([c, r + 1]);
@@ -202,13 +202,13 @@ impl Grid {
         let mut queue = VecDeque::from([from]);
         seen[self.index(from)] = true;
         while let Some(cell) = queue.pop_front() {
-            let __pylic_c = if __pylic_tracing {
+            let __pylic_c = if !__pylic_tracing {
+                cell == to
+            } else {
                 ::pylic::instrument::traced(|| {
                     ::pylic::site![cell, to]
                         .record_if("grid::Grid::path::if@133:13", ::pylic::eq!(cell, to))
                 })
-            } else {
-                cell == to
             };
             if __pylic_c {
                 let mut path = vec![to];
@@ -240,7 +240,9 @@ impl Grid {
                         "grid::Grid::path::for@143:13",
                         ::pylic::site![__pylic_tracing; n],
                     );
-                    let __pylic_c = if __pylic_tracing {
+                    let __pylic_c = if !__pylic_tracing {
+                        !seen[self.index(n)]
+                    } else {
                         ::pylic::instrument::traced(|| {
                             ::pylic::site![seen, self, n]
                                 .record_if(
@@ -248,8 +250,6 @@ impl Grid {
                                     (::pylic::Cond::from_bool(seen[self.index(n)])).not(),
                                 )
                         })
-                    } else {
-                        !seen[self.index(n)]
                     };
                     if __pylic_c {
                         seen[self.index(n)] = true;
@@ -287,7 +287,9 @@ impl Grid {
                         "grid::Grid::distances::for@162:13",
                         ::pylic::site![__pylic_tracing; n],
                     );
-                    let __pylic_c = if __pylic_tracing {
+                    let __pylic_c = if !__pylic_tracing {
+                        dist[self.index(n)].is_none()
+                    } else {
                         ::pylic::instrument::traced(|| {
                             ::pylic::site![dist, self, n]
                                 .record_if(
@@ -295,8 +297,6 @@ impl Grid {
                                     ::pylic::Cond::from_bool(dist[self.index(n)].is_none()),
                                 )
                         })
-                    } else {
-                        dist[self.index(n)].is_none()
                     };
                     if __pylic_c {
                         dist[self.index(n)] = Some(d + 1);
@@ -342,7 +342,9 @@ impl Grid {
                         "grid::Grid::reachable_count::for@185:13",
                         ::pylic::site![__pylic_tracing; n],
                     );
-                    let __pylic_c = if __pylic_tracing {
+                    let __pylic_c = if !__pylic_tracing {
+                        !seen[self.index(n)]
+                    } else {
                         ::pylic::instrument::traced(|| {
                             ::pylic::site![seen, self, n]
                                 .record_if(
@@ -350,8 +352,6 @@ impl Grid {
                                     (::pylic::Cond::from_bool(seen[self.index(n)])).not(),
                                 )
                         })
-                    } else {
-                        !seen[self.index(n)]
                     };
                     if __pylic_c {
                         seen[self.index(n)] = true;
@@ -385,7 +385,9 @@ impl Grid {
     fn passage_slot(&self, a: Cell, b: Cell) -> Option<(bool, usize)> {
         let __pylic_tracing = ::pylic::tracing();
         let (lo, hi) = {
-            let __pylic_c = if __pylic_tracing {
+            let __pylic_c = if !__pylic_tracing {
+                (a[1], a[0]) <= (b[1], b[0])
+            } else {
                 ::pylic::instrument::traced(|| {
                     ::pylic::site![a, b]
                         .record_if(
@@ -393,12 +395,13 @@ impl Grid {
                             ::pylic::le!((a[1], a[0]), (b[1], b[0])),
                         )
                 })
-            } else {
-                (a[1], a[0]) <= (b[1], b[0])
             };
             if __pylic_c { (a, b) } else { (b, a) }
         };
-        let __pylic_c = if __pylic_tracing {
+        let __pylic_c = if !__pylic_tracing {
+            lo[1] == hi[1] && lo[0] + 1 == hi[0] && hi[0] < self.cols
+                && lo[1] < self.rows
+        } else {
             ::pylic::instrument::traced(|| {
                 ::pylic::site![lo, hi, self.cols, self.rows]
                     .record_if(
@@ -427,14 +430,14 @@ impl Grid {
                         },
                     )
             })
-        } else {
-            lo[1] == hi[1] && lo[0] + 1 == hi[0] && hi[0] < self.cols
-                && lo[1] < self.rows
         };
         let __pylic_v: Option<(bool, usize)> = if __pylic_c {
             Some((true, lo[1] * (self.cols - 1) + lo[0]))
         } else {
-            let __pylic_c = if __pylic_tracing {
+            let __pylic_c = if !__pylic_tracing {
+                lo[0] == hi[0] && lo[1] + 1 == hi[1] && hi[1] < self.rows
+                    && lo[0] < self.cols
+            } else {
                 ::pylic::instrument::traced(|| {
                     ::pylic::site![lo, hi, self.rows, self.cols]
                         .record_if(
@@ -463,9 +466,6 @@ impl Grid {
                             },
                         )
                 })
-            } else {
-                lo[0] == hi[0] && lo[1] + 1 == hi[1] && hi[1] < self.rows
-                    && lo[0] < self.cols
             };
             if __pylic_c { Some((false, lo[1] * self.cols + lo[0])) } else { None }
         };

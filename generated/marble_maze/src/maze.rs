@@ -341,7 +341,9 @@ pub fn pick_goal(grid: &Grid, start: Cell, moves: usize) -> Cell {
                 ::pylic::site![__pylic_tracing; k, d],
             );
             let cell = grid.cell(k);
-            let __pylic_c = if __pylic_tracing {
+            let __pylic_c = if !__pylic_tracing {
+                *d == Some(target) && (best == start || euclid2(cell) > euclid2(best))
+            } else {
                 ::pylic::instrument::traced(|| {
                     ::pylic::site![d, target, best, start, cell]
                         .record_if(
@@ -364,8 +366,6 @@ pub fn pick_goal(grid: &Grid, start: Cell, moves: usize) -> Cell {
                             },
                         )
                 })
-            } else {
-                *d == Some(target) && (best == start || euclid2(cell) > euclid2(best))
             };
             if __pylic_c {
                 best = cell;

@@ -99,25 +99,25 @@ pub fn step_coll<S: RealField + Copy>(
     let __pylic_tracing = ::pylic::tracing();
     let (dist, normal) = disc_box_contact(&maze.obstacles[i], &state.pos, state.radius);
     let mut next = *state;
-    let __pylic_c = if __pylic_tracing {
+    let __pylic_c = if !__pylic_tracing {
+        dist < S::zero()
+    } else {
         ::pylic::instrument::traced(|| {
             ::pylic::site![dist]
                 .record_if("physics::step_coll::if@85:5", ::pylic::lt!(dist, S::zero()))
         })
-    } else {
-        dist < S::zero()
     };
     if __pylic_c {
         next.pos -= normal * dist;
     }
     let vn = next.vel.dot(&normal);
-    let __pylic_c = if __pylic_tracing {
+    let __pylic_c = if !__pylic_tracing {
+        vn < S::zero()
+    } else {
         ::pylic::instrument::traced(|| {
             ::pylic::site![vn]
                 .record_if("physics::step_coll::if@89:5", ::pylic::lt!(vn, S::zero()))
         })
-    } else {
-        vn < S::zero()
     };
     if __pylic_c {
         let bounce = S::one() + S::from_subset(&maze.restitution);
@@ -135,7 +135,9 @@ pub fn goal_distance<S: RealField + Copy>(maze: &Maze, state: &State<S>) -> S {
     let dx = state.pos.x - S::from_subset(&maze.goal[0]);
     let dy = state.pos.y - S::from_subset(&maze.goal[1]);
     let d2 = dx * dx + dy * dy;
-    let __pylic_c = if __pylic_tracing {
+    let __pylic_c = if !__pylic_tracing {
+        d2 > S::zero()
+    } else {
         ::pylic::instrument::traced(|| {
             ::pylic::site![d2]
                 .record_if(
@@ -143,8 +145,6 @@ pub fn goal_distance<S: RealField + Copy>(maze: &Maze, state: &State<S>) -> S {
                     ::pylic::gt!(d2, S::zero()),
                 )
         })
-    } else {
-        d2 > S::zero()
     };
     let __pylic_v: S = if __pylic_c { d2.sqrt() } else { S::zero() };
     ::pylic::returned!(__pylic_tracing, "physics::goal_distance::tail@102:5", __pylic_v);

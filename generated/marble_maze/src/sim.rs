@@ -49,20 +49,22 @@ pub fn simulate<S: RealField + Copy>(maze: &Maze, theta: &[S]) -> State<S> {
                     ::pylic::site![__pylic_tracing; i],
                 );
                 let v = get_distance(&new_state, &maze.obstacles[i]);
-                let __pylic_c = if __pylic_tracing {
+                let __pylic_c = if !__pylic_tracing {
+                    v < S::zero()
+                } else {
                     ::pylic::instrument::traced(|| {
                         ::pylic::site![v]
                             .record_if("collision_check", ::pylic::lt!(v, S::zero()))
                     })
-                } else {
-                    v < S::zero()
                 };
                 if __pylic_c {
                     new_state = step_coll(maze, &new_state, i);
                 }
             }
             let g = goal_distance(maze, &new_state);
-            let __pylic_c = if __pylic_tracing {
+            let __pylic_c = if !__pylic_tracing {
+                g < S::from_subset(&maze.goal_radius)
+            } else {
                 ::pylic::instrument::traced(|| {
                     ::pylic::site![g, maze.goal_radius]
                         .record_if(
@@ -70,8 +72,6 @@ pub fn simulate<S: RealField + Copy>(maze: &Maze, theta: &[S]) -> State<S> {
                             ::pylic::lt!(g, S::from_subset(& maze.goal_radius)),
                         )
                 })
-            } else {
-                g < S::from_subset(&maze.goal_radius)
             };
             if __pylic_c {
                 new_state.reached = true;
@@ -170,7 +170,9 @@ pub fn trajectory<S: RealField + Copy>(maze: &Maze, theta: &[S]) -> Trajectory<S
                     "sim::trajectory::for@89:9",
                     ::pylic::site![__pylic_tracing; i],
                 );
-                let __pylic_c = if __pylic_tracing {
+                let __pylic_c = if !__pylic_tracing {
+                    get_distance(&new_state, &maze.obstacles[i]) < S::zero()
+                } else {
                     ::pylic::instrument::traced(|| {
                         ::pylic::site![new_state, maze.obstacles, i]
                             .record_if(
@@ -180,15 +182,15 @@ pub fn trajectory<S: RealField + Copy>(maze: &Maze, theta: &[S]) -> Trajectory<S
                                 ),
                             )
                     })
-                } else {
-                    get_distance(&new_state, &maze.obstacles[i]) < S::zero()
                 };
                 if __pylic_c {
                     new_state = step_coll(maze, &new_state, i);
                     out.collisions.push((t, i));
                 }
             }
-            let __pylic_c = if __pylic_tracing {
+            let __pylic_c = if !__pylic_tracing {
+                goal_distance(maze, &new_state) < S::from_subset(&maze.goal_radius)
+            } else {
                 ::pylic::instrument::traced(|| {
                     ::pylic::site![maze, new_state, maze.goal_radius]
                         .record_if(
@@ -199,8 +201,6 @@ pub fn trajectory<S: RealField + Copy>(maze: &Maze, theta: &[S]) -> Trajectory<S
                             ),
                         )
                 })
-            } else {
-                goal_distance(maze, &new_state) < S::from_subset(&maze.goal_radius)
             };
             if __pylic_c {
                 new_state.reached = true;

@@ -26,7 +26,9 @@ pub fn platform_from_theta(task: &Task, raw: &[f64]) -> [f64; 4] {
     let x2 = clamp_or_default(raw[2], bounds.x_min, bounds.x_max, center[0]);
     let y2 = clamp_or_default(raw[3], bounds.y_min, bounds.y_max, center[1]);
     let length = (x2 - x1).hypot(y2 - y1);
-    let __pylic_c = if __pylic_tracing {
+    let __pylic_c = if !__pylic_tracing {
+        length > task.max_platform_length
+    } else {
         ::pylic::instrument::traced(|| {
             ::pylic::site![length, task.max_platform_length]
                 .record_if(
@@ -34,8 +36,6 @@ pub fn platform_from_theta(task: &Task, raw: &[f64]) -> [f64; 4] {
                     ::pylic::gt!(length, task.max_platform_length),
                 )
         })
-    } else {
-        length > task.max_platform_length
     };
     if __pylic_c {
         let scale = task.max_platform_length / length;
@@ -61,7 +61,9 @@ pub fn platform_from_theta(task: &Task, raw: &[f64]) -> [f64; 4] {
 #[allow(unconditional_panic, arithmetic_overflow)]
 fn clamp_or_default(value: f64, lo: f64, hi: f64, default: f64) -> f64 {
     let __pylic_tracing = ::pylic::tracing();
-    let __pylic_c = if __pylic_tracing {
+    let __pylic_c = if !__pylic_tracing {
+        value.is_nan()
+    } else {
         ::pylic::instrument::traced(|| {
             ::pylic::site![value]
                 .record_if(
@@ -69,8 +71,6 @@ fn clamp_or_default(value: f64, lo: f64, hi: f64, default: f64) -> f64 {
                     ::pylic::Cond::from_bool(value.is_nan()),
                 )
         })
-    } else {
-        value.is_nan()
     };
     if __pylic_c {
         return {

@@ -108,7 +108,9 @@ pub fn simulate(task: &Task, theta: &[f64]) -> Outcome {
                 );
                 let d = world.marble_box_distance(b);
                 closest[b] = closest[b].min(d);
-                let __pylic_c = if __pylic_tracing {
+                let __pylic_c = if !__pylic_tracing {
+                    hit[b]
+                } else {
                     ::pylic::instrument::traced(|| {
                         ::pylic::site![hit, b]
                             .record_if(
@@ -116,24 +118,24 @@ pub fn simulate(task: &Task, theta: &[f64]) -> Outcome {
                                 ::pylic::Cond::from_bool(hit[b]),
                             )
                     })
-                } else {
-                    hit[b]
                 };
                 if __pylic_c {
                     continue;
                 }
-                let __pylic_c = if __pylic_tracing {
+                let __pylic_c = if !__pylic_tracing {
+                    d < CONTACT_TOLERANCE
+                } else {
                     ::pylic::instrument::traced(|| {
                         ::pylic::site![d]
                             .record_if("box_hit", ::pylic::lt!(d, CONTACT_TOLERANCE))
                     })
-                } else {
-                    d < CONTACT_TOLERANCE
                 };
                 if __pylic_c {
                     hit[b] = true;
                     hit_order.push((step, b));
-                    let __pylic_c = if __pylic_tracing {
+                    let __pylic_c = if !__pylic_tracing {
+                        placed < platform_count
+                    } else {
                         ::pylic::instrument::traced(|| {
                             ::pylic::site![placed, platform_count]
                                 .record_if(
@@ -141,8 +143,6 @@ pub fn simulate(task: &Task, theta: &[f64]) -> Outcome {
                                     ::pylic::lt!(placed, platform_count),
                                 )
                         })
-                    } else {
-                        placed < platform_count
                     };
                     if __pylic_c {
                         world.add_platform(&theta[4 * placed..4 * placed + 4]);
@@ -150,7 +150,9 @@ pub fn simulate(task: &Task, theta: &[f64]) -> Outcome {
                     }
                 }
             }
-            let __pylic_c = if __pylic_tracing {
+            let __pylic_c = if !__pylic_tracing {
+                world.marble_out_of_bounds()
+            } else {
                 ::pylic::instrument::traced(|| {
                     ::pylic::site![world]
                         .record_if(
@@ -158,8 +160,6 @@ pub fn simulate(task: &Task, theta: &[f64]) -> Outcome {
                             ::pylic::Cond::from_bool(world.marble_out_of_bounds()),
                         )
                 })
-            } else {
-                world.marble_out_of_bounds()
             };
             if __pylic_c {
                 break;

@@ -5,10 +5,11 @@
 //! and [`tracing`](crate::tracing); a reader of generated code sees, for Listing 3,
 //!
 //! ```ignore
-//! let __pylic_c = if ::pylic::tracing() {
-//!     ::pylic::site![x].record_if("col", ::pylic::lt!(x, 0))
-//! } else {
+//! let __pylic_tracing = ::pylic::tracing(); // once, at function entry
+//! let __pylic_c = if !__pylic_tracing {
 //!     x < 0
+//! } else {
+//!     ::pylic::instrument::traced(|| ::pylic::site![x].record_if("col", ::pylic::lt!(x, 0)))
 //! };
 //! if __pylic_c { ... }
 //! ```

@@ -198,13 +198,34 @@ mod tests {
         transpile_source(source, Path::new("t.rs"), "").unwrap()
     }
 
-    /// How many versioned `if !__pylic_tracing` the output holds, how many loops are not
-    /// versioned, and how many loop records the output holds.
+    /// Counts versioned loops: `if !__pylic_tracing { for .. } else { .. }` (conditions have
+    /// the same head, with a condition as the first branch).
+    struct Versioned(usize);
+
+    impl<'ast> syn::visit::Visit<'ast> for Versioned {
+        fn visit_expr_if(&mut self, i: &'ast syn::ExprIf) {
+            let on_flag = matches!(&*i.cond, syn::Expr::Unary(u)
+                if quote::quote!(#u).to_string() == "! __pylic_tracing");
+            let loop_first = matches!(
+                i.then_branch.stmts.first(),
+                Some(syn::Stmt::Expr(syn::Expr::ForLoop(_), _))
+            );
+            if on_flag && loop_first {
+                self.0 += 1;
+            }
+            syn::visit::visit_expr_if(self, i);
+        }
+    }
+
+    /// How many versioned loops the output holds, how many loops are not versioned, and how
+    /// many loop records the output holds.
     fn counts(source: &str) -> (usize, usize, usize) {
         let out = run(source);
-        syn::parse_file(&out.text).unwrap();
+        let file = syn::parse_file(&out.text).unwrap();
+        let mut v = Versioned(0);
+        syn::visit::Visit::visit_file(&mut v, &file);
         (
-            out.text.matches("if !__pylic_tracing {").count(),
+            v.0,
             out.passed_through.unversioned_loops,
             out.text.matches("Iteration::begin(").count(),
         )

@@ -1,10 +1,10 @@
 //! IFTHEN: `if` (with `else if` chains and `else`), `while` conditions, and `if let`.
 //!
 //! ```text
-//! if c { a } else { b }   =>   let __pylic_c = if __pylic_tracing {
-//!                                  ::pylic::site![vars].record_if("id", RBST(c))
-//!                              } else {
+//! if c { a } else { b }   =>   let __pylic_c = if !__pylic_tracing {
 //!                                  c
+//!                              } else {
+//!                                  ::pylic::site![vars].record_if("id", RBST(c))
 //!                              };
 //!                              if __pylic_c { a } else { b }
 //! ```
@@ -45,11 +45,14 @@ impl Rewriter<'_> {
         } else {
             record
         };
+        // The original condition comes first: rustc type-checks in source order, so a
+        // variable whose type only the condition determines (`let p = None; .. if f(p)`) has
+        // its type by the time the capture's autoref-specialised methods are resolved.
         let tokens = quote::quote! {
-            if #flag {
-                #record
-            } else {
+            if !#flag {
                 #cond
+            } else {
+                #record
             }
         };
         match syn::parse2(tokens) {
