@@ -9,8 +9,7 @@
 //!
 //! Choosing `N`: each dual operation costs about `N + 1` flops, so the arithmetic is nearly flat
 //! in `N`, and larger chunks amortise the per-pass overhead (running and taping the simulator).
-//! The ignored test `gradient_cost` in `runtime/tests/solve.rs` prints a table
-//! (`cargo test --release -p pylic --test solve -- --ignored --nocapture gradient_cost`). For a
+//! `cargo bench -p pylic --bench solve_tables -- gradient` prints a table. For a
 //! taped 400-input function of about 25k operations (0.036 ms on `f64`), fastest of 7 runs on the
 //! shared 2-core machine, 1 thread:
 //!
