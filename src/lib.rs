@@ -1,7 +1,9 @@
 //! The Pylic case studies: for each simulator in `sims/`, the domain knowledge the paper's
 //! planner needs (its meaningful events as trace predicates, GROW and CHOOSE), used by the
-//! planner binaries in `src/bin/`.
+//! planner binaries in `src/bin/`; and the CEM-MPC baseline ([`cem_mpc`]) shared by both case
+//! studies.
 
+pub mod cem_mpc;
 pub mod cli;
 pub mod figure;
 pub mod marble_maze;

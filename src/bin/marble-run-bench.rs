@@ -1,22 +1,28 @@
 //! `marble-run-bench`: the planner on the seven marble-run tasks, one fixed budget each, and
-//! optionally the paper's baseline (plain CMA-ES on the whole theta, restarted until the budget
-//! runs out) with the same budget.
+//! optionally the paper's baselines with the same budget and threads: plain CMA-ES on the whole
+//! theta, restarted until the budget runs out (`--baseline`, method `cmaes`), and the CEM-MPC
+//! over the platform placements (method `cem`).
 //!
 //! ```text
 //! cargo run --release --bin marble-run-bench -- --budget 60 --seed 1 --baseline --out results/marble_run_bench.jsonl
+//! cargo run --release --bin marble-run-bench -- --budget 60 --methods pylic,cmaes,cem --out results/marble_run_cem.jsonl
 //! ```
 //!
 //! Writes one JSON line per task and method as soon as it is done (a killed run keeps what it
-//! finished; `--resume` skips what is already in the file), then prints a table: per task and
-//! method whether it was solved, the time to solve, simulator calls and the boxes hit; then per
-//! method the solved count and the median and maximum time and calls to solve. The machine's
+//! finished; `--resume` skips what is already in the file), with the final progress (boxes hit
+//! over boxes) and the progress over time (`progress_series`, `[[seconds, progress], ...]`),
+//! then prints a table: per task and method whether it was solved, the time to solve,
+//! simulator calls and the boxes hit; then per method the solved count and the median and
+//! maximum time and calls to solve. Every method's call is one `simulate` run. The machine's
 //! load average is recorded with every line: other work on the machine slows the runs down.
 
 use clap::Parser;
 use pylic::plan::{Observer, PlanStop, Update};
 use pylic::solve::Budget;
+use pylic_cases::cem_mpc::CemSettings;
 use pylic_cases::cli::{load_average, read_json_lines, thread_pool};
 use pylic_cases::marble_run::baseline::{BaselineSettings, plain_cmaes};
+use pylic_cases::marble_run::mpc;
 use pylic_cases::marble_run::{DEFAULT_SLACK, MarbleRun, PlanSettings, RunEvent, plan};
 use pylic_cases::output::append_json_line;
 use pylic_cases::progress::PlanProgress;
@@ -47,9 +53,18 @@ struct Cli {
     /// Skip the tasks and methods already in `--out` (and put them in the table).
     #[arg(long)]
     resume: bool,
-    /// Also run the baseline: plain CMA-ES on the whole theta with random restarts.
+    /// Also run the baseline: plain CMA-ES on the whole theta with random restarts (the same
+    /// as adding `cmaes` to `--methods`).
     #[arg(long)]
     baseline: bool,
+    /// Methods to run, comma-separated: `pylic` (the tree planner), `cmaes` (plain CMA-ES) and
+    /// `cem` (the CEM-MPC baseline).
+    #[arg(long, value_delimiter = ',', default_value = "pylic")]
+    methods: Vec<String>,
+    /// Override the CEM-MPC's settings with a JSON object merged into its defaults, e.g.
+    /// '{"population": 128, "iterations": 8}'.
+    #[arg(long)]
+    cem_config: Option<String>,
     /// GROW's deadline slack (see `marble-run --help`).
     #[arg(long, default_value_t = DEFAULT_SLACK)]
     slack: f64,
@@ -64,7 +79,8 @@ struct Cli {
 /// One task's outcome for one method: a line of the JSON lines file.
 #[derive(Clone, Debug, Serialize, Deserialize)]
 struct Line {
-    /// `pylic` (the tree planner) or `cmaes` (plain CMA-ES on the whole theta).
+    /// `pylic` (the tree planner), `cmaes` (plain CMA-ES on the whole theta) or `cem` (the
+    /// CEM-MPC).
     method: String,
     /// Task number.
     task: usize,
@@ -82,7 +98,13 @@ struct Line {
     calls: u64,
     /// Boxes hit by the best theta found.
     best_hits: usize,
-    /// Search-tree nodes (pylic) or CMA-ES runs (cmaes).
+    /// Best progress: boxes hit over boxes.
+    #[serde(default)]
+    progress: Option<f64>,
+    /// Best progress over time, `[seconds, progress]` at the start and at every improvement.
+    #[serde(default)]
+    progress_series: Vec<(f64, f64)>,
+    /// Search-tree nodes (pylic), CMA-ES runs (cmaes) or episodes (cem).
     nodes: usize,
     /// GROW's deadline slack (pylic; `None`: no deadlines).
     slack: Option<f64>,
@@ -129,11 +151,26 @@ fn run(cli: &Cli) -> Result<(), String> {
         ));
     }
     let slack = (!cli.no_deadline).then_some(cli.slack);
-    let methods: &[&str] = if cli.baseline {
-        &["pylic", "cmaes"]
-    } else {
-        &["pylic"]
-    };
+    let mut methods: Vec<&str> = Vec::new();
+    for m in &cli.methods {
+        let Some(known) = METHODS.iter().find(|k| **k == m.trim()) else {
+            return Err(format!(
+                "unknown method {m:?}; methods are {}",
+                METHODS.join(", ")
+            ));
+        };
+        if !methods.contains(known) {
+            methods.push(known);
+        }
+    }
+    if cli.baseline && !methods.contains(&"cmaes") {
+        methods.push("cmaes");
+    }
+    if methods.is_empty() {
+        return Err("--methods names no method".into());
+    }
+    let methods = &methods[..];
+    check_cem_config(cli)?;
     let mut lines = read_previous(cli, &tasks, methods)?;
     let pool = thread_pool(cli.threads)?;
     let budget = Budget::time(Duration::from_secs_f64(cli.budget));
@@ -145,6 +182,7 @@ fn run(cli: &Cli) -> Result<(), String> {
             let load = load_average();
             let line = match method {
                 "pylic" => pool.install(|| planner_line(cli, n, slack, budget, load))?,
+                "cem" => pool.install(|| cem_line(cli, n, budget, load))?,
                 _ => pool.install(|| baseline_line(cli, n, budget, load)),
             };
             append_json_line(&cli.out, &line)
@@ -164,6 +202,78 @@ fn run(cli: &Cli) -> Result<(), String> {
     lines.sort_by_key(|l| l.task);
     print_table(&lines, methods, cli.budget);
     Ok(())
+}
+
+/// The methods this binary knows.
+const METHODS: [&str; 3] = ["pylic", "cmaes", "cem"];
+
+/// The CEM-MPC settings for `task`: its defaults with `--seed` and `--cem-config` applied.
+fn cem_settings(cli: &Cli, task: &marble_run::Task) -> Result<CemSettings, String> {
+    let settings = mpc::default_settings(task, cli.seed);
+    let Some(text) = &cli.cem_config else {
+        return Ok(settings);
+    };
+    let mut value = serde_json::to_value(&settings).map_err(|e| e.to_string())?;
+    let patch: serde_json::Value =
+        serde_json::from_str(text).map_err(|e| format!("--cem-config: {e}"))?;
+    let serde_json::Value::Object(patch) = patch else {
+        return Err("--cem-config must be a JSON object".into());
+    };
+    for (k, v) in patch {
+        if value.get(&k).is_none() {
+            return Err(format!("--cem-config: no setting {k:?}"));
+        }
+        value[k] = v;
+    }
+    let settings: CemSettings =
+        serde_json::from_value(value).map_err(|e| format!("--cem-config: {e}"))?;
+    settings.validate().map_err(|e| e.to_string())?;
+    Ok(settings)
+}
+
+/// Checks `--cem-config` before anything runs (on every task, whose horizons differ).
+fn check_cem_config(cli: &Cli) -> Result<(), String> {
+    for n in 1..=marble_run::TASK_COUNT {
+        cem_settings(cli, &marble_run::task(n))?;
+    }
+    Ok(())
+}
+
+/// The CEM-MPC over the platform placements of task `n`.
+fn cem_line(cli: &Cli, n: usize, budget: Budget, load: Option<f64>) -> Result<Line, String> {
+    let task = marble_run::task(n);
+    let settings = cem_settings(cli, &task)?;
+    let r = mpc::solve(&task, &settings, &budget).map_err(|e| e.to_string())?;
+    let boxes = task.boxes.len();
+    let env = mpc::RunEnv::new(task.clone()).map_err(|e| e.to_string())?;
+    if r.solved && !marble_run::simulate(&task, &env.theta(&r.actions, &[])).solved() {
+        return Err(format!(
+            "task {n}: the CEM-MPC's platforms do not hit every box when replayed"
+        ));
+    }
+    Ok(Line {
+        method: "cem".into(),
+        task: n,
+        name: task.name.clone(),
+        boxes,
+        solved: r.solved,
+        stop: format!("{:?}", r.stop),
+        elapsed_s: r.elapsed_s,
+        calls: r.calls,
+        best_hits: (r.progress * boxes as f64).round() as usize,
+        progress: Some(r.progress),
+        progress_series: r
+            .progress_series
+            .iter()
+            .map(|s| (s.elapsed_s, s.progress))
+            .collect(),
+        nodes: r.episodes as usize,
+        slack: None,
+        budget_s: cli.budget,
+        seed: cli.seed,
+        threads: rayon::current_num_threads(),
+        load,
+    })
 }
 
 /// With `--resume`, the lines of `--out` for these tasks and methods.
@@ -218,6 +328,12 @@ fn planner_line(
         elapsed_s: result.elapsed_s,
         calls: result.calls,
         best_hits: domain.hit_count(result.theta()),
+        progress: Some(result.best_progress()),
+        progress_series: result
+            .progress
+            .iter()
+            .map(|s| (s.elapsed_s, s.progress))
+            .collect(),
         nodes: result.tree.len(),
         slack,
         budget_s: cli.budget,
@@ -245,6 +361,8 @@ fn baseline_line(cli: &Cli, n: usize, budget: Budget, load: Option<f64>) -> Line
         elapsed_s: r.elapsed_s,
         calls: r.calls,
         best_hits: r.best_hits,
+        progress: Some(r.best_hits as f64 / task.boxes.len().max(1) as f64),
+        progress_series: r.progress_series.clone(),
         nodes: r.runs as usize,
         slack: None,
         budget_s: cli.budget,

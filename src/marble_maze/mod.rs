@@ -32,11 +32,13 @@
 //! - **Progress**: the fraction of the route (arc length along the waypoint polyline,
 //!   [`Route`]) that the committed part of the run, up to the node's event, has covered.
 //!
-//! [`plan()`] runs it; [`svg`] draws a run.
+//! [`plan()`] runs it; [`svg`] draws a run; [`mpc`] is the CEM-MPC baseline on the plain
+//! simulator.
 
 pub mod domain;
 pub mod event;
 pub mod goal;
+pub mod mpc;
 pub mod plan;
 pub mod rank;
 pub mod route;

@@ -7,6 +7,8 @@ use pylic::solve::{
     Budget, Cmaes, CmaesOptions, Exhausted, Free, Restarts, StopReason, splitmix64,
 };
 use serde::{Deserialize, Serialize};
+use std::sync::Mutex;
+use std::sync::atomic::{AtomicUsize, Ordering};
 use std::time::Instant;
 
 /// The objective the baseline maximises, positive exactly when every box is hit:
@@ -14,6 +16,11 @@ use std::time::Instant;
 /// to a box it did not hit (`d >= CONTACT_TOLERANCE > 0`, so the last term is below 1/2 unless
 /// every box is hit, when it is 1/2).
 pub fn surrogate(task: &Task, theta: &[f64]) -> f64 {
+    surrogate_and_hits(task, theta).0
+}
+
+/// [`surrogate`] and the number of boxes hit, from one simulator run.
+pub fn surrogate_and_hits(task: &Task, theta: &[f64]) -> (f64, usize) {
     let o = simulate(task, theta);
     let closest_missed = o
         .closest
@@ -27,7 +34,10 @@ pub fn surrogate(task: &Task, theta: &[f64]) -> f64 {
     } else {
         1.0
     };
-    o.hits() as f64 - task.boxes.len() as f64 + 0.5 + 0.5 * shaping
+    (
+        o.hits() as f64 - task.boxes.len() as f64 + 0.5 + 0.5 * shaping,
+        o.hits(),
+    )
 }
 
 /// What the baseline found.
@@ -45,6 +55,10 @@ pub struct BaselineResult {
     pub best_hits: usize,
     /// The best theta found.
     pub theta: Vec<f64>,
+    /// Most boxes hit by any theta evaluated, over time: `(seconds, hits / boxes)` at the start
+    /// and whenever it grows.
+    #[serde(default)]
+    pub progress_series: Vec<(f64, f64)>,
 }
 
 /// Settings of the baseline.
@@ -88,7 +102,21 @@ pub fn plain_cmaes(task: &Task, budget: Budget, settings: &BaselineSettings) -> 
     let bounds =
         super::domain::platform_bounds([b.x_min, b.y_min, b.x_max, b.y_max], task.boxes.len() + 1);
     let started = Instant::now();
-    let objective = |theta: &[f64]| surrogate(task, theta);
+    let boxes = task.boxes.len().max(1) as f64;
+    let most_hits = AtomicUsize::new(0);
+    let series = Mutex::new(vec![(0.0, 0.0)]);
+    let objective = |theta: &[f64]| {
+        let (value, hits) = surrogate_and_hits(task, theta);
+        if hits > most_hits.fetch_max(hits, Ordering::Relaxed)
+            && let Ok(mut s) = series.lock()
+        {
+            let p = hits as f64 / boxes;
+            if s.last().is_none_or(|&(_, q)| p > q) {
+                s.push((started.elapsed().as_secs_f64(), p));
+            }
+        }
+        value
+    };
     let mut result = BaselineResult {
         solved: false,
         calls: 0,
@@ -96,6 +124,7 @@ pub fn plain_cmaes(task: &Task, budget: Budget, settings: &BaselineSettings) -> 
         runs: 0,
         best_hits: 0,
         theta: Vec::new(),
+        progress_series: Vec::new(),
     };
     let mut best_rho = f64::NEG_INFINITY;
     loop {
@@ -136,5 +165,6 @@ pub fn plain_cmaes(task: &Task, budget: Budget, settings: &BaselineSettings) -> 
         }
     }
     result.elapsed_s = started.elapsed().as_secs_f64();
+    result.progress_series = series.into_inner().unwrap_or_default();
     result
 }

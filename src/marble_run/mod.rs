@@ -15,11 +15,13 @@
 //!   ([`RunSolver`]).
 //!
 //! [`plan`] puts them together; [`baseline`] is the paper's comparison, plain CMA-ES on the
-//! whole theta; [`svg`] draws a run.
+//! whole theta; [`mpc`] the CEM-MPC baseline over the platform placements; [`svg`] draws a
+//! run.
 
 pub mod baseline;
 mod domain;
 mod event;
+pub mod mpc;
 mod planner;
 mod solver;
 pub mod svg;
