@@ -21,7 +21,8 @@ use std::process::ExitCode;
 struct Cli {
     /// A case study as `NAME=FILE[,FILE...]`: its panel title and the JSON lines files of its
     /// methods (records of one method on one task may come from any of the files; a later
-    /// record of the same method and task replaces an earlier one). Repeat for more rows.
+    /// record of the same method and task replaces an earlier one). `FILE#OLD=NEW[;..]` renames
+    /// that file's methods. Repeat for more rows.
     #[arg(long = "case", required = true)]
     cases: Vec<String>,
     /// Where to write the SVG.
@@ -35,7 +36,21 @@ fn case(spec: &str) -> Result<CaseStudy, String> {
         .ok_or_else(|| format!("--case {spec:?}: expected NAME=FILE[,FILE...]"))?;
     let mut runs: Vec<RunRecord> = Vec::new();
     for file in files.split(',').filter(|f| !f.is_empty()) {
-        for r in read_json_lines::<RunRecord>(Path::new(file))? {
+        // `FILE#old=new;old2=new2` renames methods of that file (two variants of one method
+        // from different files get their own lines)
+        let (file, renames) = file.split_once('#').unwrap_or((file, ""));
+        let renames: Vec<(&str, &str)> = renames
+            .split(';')
+            .filter(|r| !r.is_empty())
+            .map(|r| {
+                r.split_once('=')
+                    .ok_or_else(|| format!("--case {spec:?}: expected #OLD=NEW, got {r:?}"))
+            })
+            .collect::<Result<_, _>>()?;
+        for mut r in read_json_lines::<RunRecord>(Path::new(file))? {
+            if let Some((_, new)) = renames.iter().find(|(old, _)| *old == r.method) {
+                r.method = new.to_string();
+            }
             runs.retain(|o| (o.method.as_str(), o.task) != (r.method.as_str(), r.task));
             runs.push(r);
         }
