@@ -175,6 +175,28 @@ impl std::fmt::Display for CemError {
 impl std::error::Error for CemError {}
 
 impl CemSettings {
+    /// These settings with the fields named in the JSON object `patch` replaced (how the bench
+    /// binaries' `--cem-config` takes them), validated; an unknown field, a value of the wrong
+    /// type or settings that do not make sense are errors that say which.
+    pub fn patched(&self, patch: &str) -> Result<CemSettings, String> {
+        let mut value = serde_json::to_value(self).map_err(|e| e.to_string())?;
+        let patch: serde_json::Value =
+            serde_json::from_str(patch).map_err(|e| format!("--cem-config: {e}"))?;
+        let serde_json::Value::Object(patch) = patch else {
+            return Err("--cem-config must be a JSON object".into());
+        };
+        for (k, v) in patch {
+            if value.get(&k).is_none() {
+                return Err(format!("--cem-config: no setting {k:?}"));
+            }
+            value[k] = v;
+        }
+        let settings: CemSettings =
+            serde_json::from_value(value).map_err(|e| format!("--cem-config: {e}"))?;
+        settings.validate().map_err(|e| e.to_string())?;
+        Ok(settings)
+    }
+
     /// Checks that the settings make sense.
     pub fn validate(&self) -> Result<(), CemError> {
         let err = |m: String| Err(CemError(m));
@@ -518,6 +540,20 @@ pub fn run<E: Env>(
 mod tests {
     use super::*;
     use std::time::Duration;
+
+    #[test]
+    fn settings_are_patched_from_json_and_bad_patches_say_why() {
+        let base = CemSettings::default();
+        let p = base.patched(r#"{"horizon": 7, "population": 12}"#).unwrap();
+        assert_eq!((p.horizon, p.population), (7, 12));
+        assert_eq!(p.elites, base.elites, "other settings are kept");
+        let e = base.patched(r#"{"horizn": 7}"#).unwrap_err();
+        assert!(e.contains("no setting \"horizn\""), "{e}");
+        assert!(base.patched(r#"{"horizon": "long"}"#).is_err());
+        assert!(base.patched("[1]").unwrap_err().contains("JSON object"));
+        assert!(base.patched("{").unwrap_err().starts_with("--cem-config"));
+        assert!(base.patched(r#"{"population": 0}"#).is_err(), "validated");
+    }
 
     /// A point on a line that must reach `goal` within `steps` moves of at most 1.
     struct Line {

@@ -227,25 +227,10 @@ fn run(cli: &Cli) -> Result<(), String> {
 /// The CEM-MPC settings: the maze defaults with `--seed` and `--cem-config` applied.
 fn cem_settings(cli: &Cli) -> Result<CemSettings, String> {
     let settings = mpc::default_settings(cli.seed);
-    let Some(text) = &cli.cem_config else {
-        return Ok(settings);
-    };
-    let mut value = serde_json::to_value(&settings).map_err(|e| e.to_string())?;
-    let patch: serde_json::Value =
-        serde_json::from_str(text).map_err(|e| format!("--cem-config: {e}"))?;
-    let serde_json::Value::Object(patch) = patch else {
-        return Err("--cem-config must be a JSON object".into());
-    };
-    for (k, v) in patch {
-        if value.get(&k).is_none() {
-            return Err(format!("--cem-config: no setting {k:?}"));
-        }
-        value[k] = v;
+    match &cli.cem_config {
+        Some(text) => settings.patched(text),
+        None => Ok(settings),
     }
-    let settings: CemSettings =
-        serde_json::from_value(value).map_err(|e| format!("--cem-config: {e}"))?;
-    settings.validate().map_err(|e| e.to_string())?;
-    Ok(settings)
 }
 
 /// The CEM-MPC baseline on maze `seed`, on the plain simulator.
