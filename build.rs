@@ -4,7 +4,7 @@
 
 use std::path::Path;
 
-const CASES: [&str; 2] = ["marble_maze", "marble_run"];
+const CASES: [&str; 3] = ["marble_maze", "marble_run", "password_locomotion"];
 
 fn main() {
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));

@@ -9,5 +9,6 @@ pub mod figure;
 pub mod marble_maze;
 pub mod marble_run;
 pub mod output;
+pub mod password_locomotion;
 pub mod progress;
 pub mod timing;

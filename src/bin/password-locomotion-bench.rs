@@ -1,0 +1,290 @@
+//! `password-locomotion-bench`: the planner on the fifteen password-locomotion tasks (every
+//! password of distinct buttons, length 1 to 3), one fixed budget each.
+//!
+//! ```text
+//! cargo run --release --bin password-locomotion-bench -- --budget 60 --threads 2 --out results/password_locomotion_bench.jsonl
+//! ```
+//!
+//! Writes one JSON line per task as soon as it is done (a killed run keeps what it finished;
+//! `--resume` skips the tasks already in the file), with the final progress (correct password
+//! prefix over `len + 1`, 1 at the target) and the progress over time (`progress_series`,
+//! `[[seconds, progress], ...]`), then prints a table (per task: solved, time to solve,
+//! simulator calls, nodes, the presses of the result) and a summary line (solved count, median
+//! and maximum time and calls to solve). A call is one `simulate` run. The machine's load
+//! average is recorded with every line: other work on the machine slows the runs down.
+
+use clap::Parser;
+use pylic::plan::{Observer, PlanStop, Update};
+use pylic::solve::Budget;
+use pylic_cases::cli::{load_average, read_json_lines, thread_pool};
+use pylic_cases::output::append_json_line;
+use pylic_cases::password_locomotion::{
+    ChooseSettings, GrowOptions, PasswordDomain, PasswordEvent, PlanSettings, SolveSettings, plan,
+};
+use pylic_cases::progress::PlanProgress;
+use serde::{Deserialize, Serialize};
+use std::path::PathBuf;
+use std::process::ExitCode;
+use std::time::Duration;
+
+/// Run the password-locomotion planner on the tasks and print a table.
+#[derive(Parser, Debug)]
+#[command(name = "password-locomotion-bench", version, about, long_about = None)]
+struct Cli {
+    /// Wall-time budget per task, in seconds.
+    #[arg(long, default_value_t = 60.0)]
+    budget: f64,
+    /// Tasks to run (comma-separated, 1 to 15; default: all).
+    #[arg(long, value_delimiter = ',')]
+    tasks: Vec<usize>,
+    /// Planner seed.
+    #[arg(long, default_value_t = 0)]
+    seed: u64,
+    /// Worker threads (default: one per core).
+    #[arg(long)]
+    threads: Option<usize>,
+    /// Simulator calls one SOLVE call may spend (default: the planner's).
+    #[arg(long)]
+    solve_calls: Option<u64>,
+    /// Offer the goal after every press (the paper's GROW), not only once the walls are open.
+    #[arg(long)]
+    goal_when_closed: bool,
+    /// Most SOLVE calls per node (1: the paper's depth-first CHOOSE, which never retries).
+    #[arg(long, default_value_t = ChooseSettings::default().max_attempts)]
+    max_attempts: usize,
+    /// JSON lines file, one line per task.
+    #[arg(long, default_value = "results/password_locomotion_bench.jsonl")]
+    out: PathBuf,
+    /// Skip the tasks already in `--out` (and put them in the table).
+    #[arg(long)]
+    resume: bool,
+    /// No progress bar.
+    #[arg(long, short)]
+    quiet: bool,
+}
+
+/// One task's outcome: a line of the JSON lines file.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+struct Line {
+    /// Always `pylic` (the tree planner).
+    method: String,
+    /// Task number.
+    task: usize,
+    /// Task name.
+    name: String,
+    /// The password.
+    password: Vec<usize>,
+    /// Whether the target was reached within the budget.
+    solved: bool,
+    /// Why the run stopped.
+    stop: String,
+    /// Seconds the run took (until solved, or the whole budget).
+    elapsed_s: f64,
+    /// Simulator calls (until solved, or in the whole run).
+    calls: u64,
+    /// Best progress: correct password prefix over `len + 1`, 1 at the target.
+    progress: f64,
+    /// Best progress over time, `[seconds, progress]` at the start, at every improvement and
+    /// at the end.
+    progress_series: Vec<(f64, f64)>,
+    /// Search-tree nodes.
+    nodes: usize,
+    /// Failed SOLVE calls.
+    failed: usize,
+    /// Whether GROW offered the goal after every press (the paper's rule).
+    #[serde(default)]
+    goal_when_closed: bool,
+    /// Buttons pressed under the result's theta, in order.
+    presses: Vec<usize>,
+    /// Per-task budget, seconds.
+    budget_s: f64,
+    /// Seed.
+    seed: u64,
+    /// Worker threads.
+    threads: usize,
+    /// The 1-minute load average when the run started.
+    load: Option<f64>,
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    match run(&cli) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("password-locomotion-bench: {e}");
+            ExitCode::from(1)
+        }
+    }
+}
+
+fn run(cli: &Cli) -> Result<(), String> {
+    let count = password_locomotion_traced::TASK_COUNT;
+    if !(cli.budget.is_finite() && cli.budget > 0.0) {
+        return Err(format!("--budget must be positive, got {}", cli.budget));
+    }
+    if cli.max_attempts == 0 {
+        return Err("--max-attempts must be at least 1".into());
+    }
+    if cli.solve_calls == Some(0) {
+        return Err("--solve-calls must be at least 1".into());
+    }
+    let tasks: Vec<usize> = if cli.tasks.is_empty() {
+        (1..=count).collect()
+    } else {
+        cli.tasks.clone()
+    };
+    if let Some(bad) = tasks.iter().find(|n| !(1..=count).contains(n)) {
+        return Err(format!("no task {bad}; tasks are 1 to {count}"));
+    }
+    let mut lines = read_previous(cli, &tasks)?;
+    let pool = thread_pool(cli.threads)?;
+    let budget = Budget::time(Duration::from_secs_f64(cli.budget));
+    for &n in &tasks {
+        if lines.iter().any(|l| l.task == n) {
+            continue;
+        }
+        let load = load_average();
+        let line = pool.install(|| planner_line(cli, n, budget, load))?;
+        append_json_line(&cli.out, &line)
+            .map_err(|e| format!("writing {}: {e}", cli.out.display()))?;
+        eprintln!(
+            "task {n} ({}): {} in {:.2} s, {} calls, progress {:.2} (load {:.1})",
+            line.name,
+            if line.solved { "solved" } else { "NOT solved" },
+            line.elapsed_s,
+            line.calls,
+            line.progress,
+            load.unwrap_or(f64::NAN)
+        );
+        lines.push(line);
+    }
+    lines.sort_by_key(|l| l.task);
+    print_table(&lines, cli.budget);
+    Ok(())
+}
+
+/// With `--resume`, the lines of `--out` for these tasks.
+fn read_previous(cli: &Cli, tasks: &[usize]) -> Result<Vec<Line>, String> {
+    let mut lines: Vec<Line> = Vec::new();
+    if !(cli.resume && cli.out.exists()) {
+        return Ok(lines);
+    }
+    for line in read_json_lines::<Line>(&cli.out)? {
+        let wanted = line.method == "pylic" && tasks.contains(&line.task);
+        if wanted && !lines.iter().any(|x| x.task == line.task) {
+            lines.push(line);
+        }
+    }
+    Ok(lines)
+}
+
+/// The tree planner on task `n`.
+fn planner_line(cli: &Cli, n: usize, budget: Budget, load: Option<f64>) -> Result<Line, String> {
+    let domain = PasswordDomain::new(n).with_options(GrowOptions {
+        goal_when_closed: cli.goal_when_closed,
+        ..GrowOptions::default()
+    });
+    let mut solve = SolveSettings::default();
+    if let Some(c) = cli.solve_calls {
+        solve.calls = c;
+    }
+    let settings = PlanSettings {
+        seed: cli.seed,
+        budget,
+        solve,
+        choose: ChooseSettings {
+            max_attempts: cli.max_attempts,
+        },
+    };
+    let mut bar = PlanProgress::new(cli.budget, cli.quiet);
+    let result = plan(&domain, &settings, |u: &Update<'_, PasswordEvent>| {
+        bar.observe(u)
+    })
+    .map_err(|e| e.to_string())?;
+    bar.finish();
+    let (_, _, failed) = result.tree.census();
+    Ok(Line {
+        method: "pylic".into(),
+        task: n,
+        name: domain.task().name.clone(),
+        password: domain.task().password.clone(),
+        solved: result.solved(),
+        stop: match &result.stop {
+            PlanStop::Budget(e) => format!("budget ({e:?})"),
+            other => format!("{other:?}"),
+        },
+        elapsed_s: result.elapsed_s,
+        calls: result.calls,
+        progress: result.best_progress(),
+        progress_series: result
+            .progress
+            .iter()
+            .map(|s| (s.elapsed_s, s.progress))
+            .collect(),
+        nodes: result.tree.len(),
+        failed,
+        goal_when_closed: cli.goal_when_closed,
+        presses: domain.observe(result.theta()).outcome.press_order(),
+        budget_s: cli.budget,
+        seed: cli.seed,
+        threads: result.threads,
+        load,
+    })
+}
+
+/// The median of sorted `v` (the mean of the middle two for an even count; NaN when empty).
+fn median(v: &[f64]) -> f64 {
+    match v.len() {
+        0 => f64::NAN,
+        n if n % 2 == 1 => v[n / 2],
+        n => 0.5 * (v[n / 2 - 1] + v[n / 2]),
+    }
+}
+
+/// Digits joined by dashes, e.g. `2-0`.
+fn dashed(v: &[usize]) -> String {
+    let s: Vec<String> = v.iter().map(usize::to_string).collect();
+    s.join("-")
+}
+
+fn print_table(lines: &[Line], budget: f64) {
+    println!(
+        "| task | password | solved | time to solve (s) | simulator calls | nodes | failed | presses | progress |"
+    );
+    println!(
+        "|-----:|:---------|:------:|------------------:|----------------:|------:|-------:|:--------|---------:|"
+    );
+    for l in lines {
+        println!(
+            "| {} | {} | {} | {} | {} | {} | {} | {} | {:.2} |",
+            l.task,
+            dashed(&l.password),
+            if l.solved { "yes" } else { "no" },
+            if l.solved {
+                format!("{:.2}", l.elapsed_s)
+            } else {
+                format!("> {budget:.0}")
+            },
+            l.calls,
+            l.nodes,
+            l.failed,
+            dashed(&l.presses),
+            l.progress
+        );
+    }
+    println!();
+    let solved: Vec<&Line> = lines.iter().filter(|l| l.solved).collect();
+    let mut times: Vec<f64> = solved.iter().map(|l| l.elapsed_s).collect();
+    times.sort_by(f64::total_cmp);
+    let mut calls: Vec<f64> = solved.iter().map(|l| l.calls as f64).collect();
+    calls.sort_by(f64::total_cmp);
+    println!(
+        "pylic: solved {}/{} within {budget:.0} s each; to solve: time median {:.2} s, max {:.2} s; simulator calls median {:.0}, max {:.0}",
+        solved.len(),
+        lines.len(),
+        median(&times),
+        times.last().copied().unwrap_or(f64::NAN),
+        median(&calls),
+        calls.last().copied().unwrap_or(f64::NAN),
+    );
+}

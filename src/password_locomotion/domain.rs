@@ -1,0 +1,349 @@
+//! Password locomotion as a planning domain (Section 4.2): robustness by tracing the
+//! instrumented simulator, the paper's GROW, the progress metric and the action segments SOLVE
+//! may change.
+
+use super::event::{BUTTON_PRESS, NEW_PRESS, PASSWORD_ENTERED, PasswordEvent};
+use password_locomotion_traced::{Outcome, Task, simulate, task};
+use pylic::Trace;
+use pylic::plan::{Domain, NodeId, Tree};
+use pylic::predicate::{BindError, Evaluator, Schema};
+use pylic::solve::{Bounds, Free};
+use pylic::trace::Tracer;
+use serde::{Deserialize, Serialize};
+use std::cell::RefCell;
+
+thread_local! {
+    /// One tracer and one predicate evaluator per thread, reused between runs.
+    static TRACING: RefCell<(Tracer<f64>, Evaluator)> = RefCell::new((Tracer::new(), Evaluator::new()));
+}
+
+/// The tunable domain knowledge of GROW.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct GrowOptions {
+    /// Length, in steps, of the window after the parent's press in which the next button must
+    /// be pressed (Listing 2's `0 <= t <= 60` is a window of 61 steps). The default, 240 steps
+    /// (4 s), leaves time to turn round and cross between the two buttons furthest apart, and
+    /// keeps a slow press from eating the time the later events need.
+    pub window: usize,
+    /// Offer the goal after every press, as the paper's GROW does. Off by default: the goal is
+    /// offered only once the trace shows the walls open (the `password_entered` branch taken by
+    /// the node's press), because the target is walled in until then (the paper's task
+    /// description), and a SOLVE of the goal against closed walls can only fail.
+    pub goal_when_closed: bool,
+}
+
+impl Default for GrowOptions {
+    fn default() -> Self {
+        GrowOptions {
+            window: 240,
+            goal_when_closed: false,
+        }
+    }
+}
+
+/// What one traced run of the simulator showed, read off the trace.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Observation {
+    /// The simulator's own report.
+    pub outcome: Outcome,
+    /// `(step, button)` of every press: the `new_press` IfNodes that were taken, with their
+    /// `t` and `i`.
+    pub presses: Vec<(usize, usize)>,
+    /// `(step, button, presses before)` of every `button_press` IfNode that was taken (the
+    /// rover's centre inside a button's disc), in trace order.
+    pub inside: Vec<(usize, usize, usize)>,
+    /// The step of the taken `password_entered` IfNode: when the walls opened.
+    pub opened_at: Option<usize>,
+}
+
+impl Observation {
+    /// The first step `t` in `(after, by]` at which the rover's centre was inside `button`'s
+    /// disc with `presses` presses before: where [`PasswordEvent::Press`] holds
+    /// (`after = None`: from step 0).
+    pub fn press_step(
+        &self,
+        button: usize,
+        presses: usize,
+        after: Option<usize>,
+        by: usize,
+    ) -> Option<usize> {
+        self.inside
+            .iter()
+            .find(|&&(t, i, n)| {
+                i == button && n == presses && after.is_none_or(|s| t > s) && t <= by
+            })
+            .map(|&(t, _, _)| t)
+    }
+
+    /// The buttons pressed up to and including step `s`, in order (none for `None`, which
+    /// stands for "before the first step").
+    pub fn presses_until(&self, s: Option<usize>) -> Vec<usize> {
+        match s {
+            None => Vec::new(),
+            Some(s) => self
+                .presses
+                .iter()
+                .filter(|&&(t, _)| t <= s)
+                .map(|&(_, b)| b)
+                .collect(),
+        }
+    }
+}
+
+/// `(t, i)` of every IfNode labelled `id` that was taken, in trace order.
+fn taken(trace: &Trace<f64>, id: &str) -> Vec<(usize, usize)> {
+    trace
+        .with_id(id)
+        .filter(|n| n.robustness().is_some_and(|r| *r > 0.0))
+        .filter_map(|n| {
+            let t = n.var("t")?.as_int()?;
+            let i = n.var("i")?.as_int()?;
+            Some((usize::try_from(t).ok()?, usize::try_from(i).ok()?))
+        })
+        .collect()
+}
+
+/// The password-locomotion domain of the paper's Section 4.2, on the 2-D rover.
+///
+/// - **Events**: [`PasswordEvent::Press`] ("press button `j` after the parent's press, within
+///   a window") and [`PasswordEvent::Goal`] ("reach the target").
+/// - **GROW** traces the solved node's theta and reads the presses up to the node's press and
+///   the opening of the walls off the trace (the `new_press`, `button_press` and
+///   `password_entered` records). It returns "press `j` next" for every button not pressed
+///   yet, and the goal: first, once the trace shows the walls open by the node's press;
+///   otherwise not at all, unless [`GrowOptions::goal_when_closed`] (the paper's rule) puts it
+///   last. Because every press event asks for the *next* press, the presses on the trace are
+///   exactly the events on the node's path (no stray press in between). The planner is never
+///   told the password: it sees only the simulator's trace.
+/// - **Free coordinates**: the action segments that start after the parent's press; earlier
+///   segments stay as the parent left them, so (the simulator being deterministic) every
+///   press up to the parent's happens exactly as before.
+/// - **Progress**: the correct password prefix entered by the node's press, over
+///   `password.len() + 1`: `k / (len + 1)` for the longest `k` such that the presses so far end
+///   with the password's first `k` buttons (`len / (len + 1)` once the walls are open), and 1
+///   at the goal. Only this metric, which is for reporting, reads the password.
+pub struct PasswordDomain {
+    task: Task,
+    options: GrowOptions,
+}
+
+impl PasswordDomain {
+    /// The domain of built-in task `n` (`1..=TASK_COUNT`) with the default GROW options.
+    ///
+    /// # Panics
+    ///
+    /// If there is no task `n`.
+    pub fn new(n: usize) -> PasswordDomain {
+        PasswordDomain::for_task(task(n))
+    }
+
+    /// The domain of `task` with the default GROW options.
+    pub fn for_task(task: Task) -> PasswordDomain {
+        PasswordDomain {
+            task,
+            options: GrowOptions::default(),
+        }
+    }
+
+    /// This domain with other GROW options.
+    pub fn with_options(mut self, options: GrowOptions) -> PasswordDomain {
+        self.options = options;
+        self
+    }
+
+    /// The task.
+    pub fn task(&self) -> &Task {
+        &self.task
+    }
+
+    /// The GROW options.
+    pub fn options(&self) -> &GrowOptions {
+        &self.options
+    }
+
+    /// The planner's start theta: no force at all (the rover stays at its start).
+    pub fn start(&self) -> Vec<f64> {
+        vec![0.0; self.task.theta_len()]
+    }
+
+    /// Box bounds on theta: every action in `[-1, 1]`.
+    pub fn bounds(&self) -> Bounds {
+        Bounds::uniform(self.task.theta_len(), -1.0, 1.0).expect("[-1, 1] is an interval")
+    }
+
+    /// The IDs and variables of the simulator's traces, from a probe run of a theta that
+    /// drives over button 2 (so that every labelled `if` is recorded).
+    pub fn schema(&self) -> Schema {
+        let theta = [0.0, 0.6].repeat(self.task.segments());
+        self.with_trace(&theta, |_, trace, _| Schema::from_trace(trace))
+    }
+
+    /// Checks the predicates of the events GROW makes, and the goal, against
+    /// [`PasswordDomain::schema`].
+    pub fn validate(&self) -> Result<(), BindError> {
+        let schema = self.schema();
+        for button in 0..self.task.buttons.len() {
+            for after in [None, Some(0)] {
+                let e = PasswordEvent::Press {
+                    button,
+                    presses: 0,
+                    after,
+                    by: self.task.horizon - 1,
+                };
+                e.predicate().check(&schema)?;
+            }
+        }
+        PasswordEvent::Goal { after: Some(0) }
+            .predicate()
+            .check(&schema)?;
+        PasswordEvent::GOAL.predicate().check(&schema)
+    }
+
+    /// Runs the instrumented simulator on `theta` under this thread's tracer and hands the
+    /// outcome, the trace and the evaluator to `f`.
+    fn with_trace<R>(
+        &self,
+        theta: &[f64],
+        f: impl FnOnce(&Outcome, &Trace<f64>, &mut Evaluator) -> R,
+    ) -> R {
+        TRACING.with(|cell| {
+            let mut guard = cell.borrow_mut();
+            let (tracer, evaluator) = &mut *guard;
+            let outcome = tracer.run(|| simulate(&self.task, theta));
+            f(&outcome, tracer.trace(), evaluator)
+        })
+    }
+
+    /// One traced run of `theta`: the outcome and what the trace shows.
+    pub fn observe(&self, theta: &[f64]) -> Observation {
+        self.with_trace(theta, |outcome, trace, _| Observation {
+            outcome: outcome.clone(),
+            presses: taken(trace, NEW_PRESS),
+            inside: trace
+                .with_id(BUTTON_PRESS)
+                .filter(|n| n.robustness().is_some_and(|r| *r > 0.0))
+                .filter_map(|node| {
+                    let t = usize::try_from(node.var("t")?.as_int()?).ok()?;
+                    let i = usize::try_from(node.var("i")?.as_int()?).ok()?;
+                    let n = usize::try_from(node.var("n")?.as_int()?).ok()?;
+                    Some((t, i, n))
+                })
+                .collect(),
+            opened_at: trace
+                .with_id(PASSWORD_ENTERED)
+                .filter(|n| n.robustness().is_some_and(|r| *r > 0.0))
+                .find_map(|n| usize::try_from(n.var("t")?.as_int()?).ok()),
+        })
+    }
+
+    /// The step at which a node's press happens in `o` (`None` for the root and for goals).
+    pub fn event_step(&self, event: Option<&PasswordEvent>, o: &Observation) -> Option<usize> {
+        match event? {
+            PasswordEvent::Press {
+                button,
+                presses,
+                after,
+                by,
+            } => o.press_step(*button, *presses, *after, *by),
+            PasswordEvent::Goal { .. } => None,
+        }
+    }
+
+    /// The first action segment that starts after step `s` (0 for `None`).
+    pub fn first_free_segment(&self, s: Option<usize>) -> usize {
+        s.map_or(0, |s| self.task.segment_of(s) + 1)
+    }
+
+    /// The paper's progress metric for the presses up to step `s` of `o` (see the type's
+    /// documentation); the goal's 1 is the planner's.
+    pub fn prefix_progress(&self, o: &Observation, s: Option<usize>) -> f64 {
+        let password = &self.task.password;
+        let len = password.len();
+        let opened = o.opened_at.is_some_and(|t| s.is_some_and(|s| t <= s));
+        let k = if opened {
+            len
+        } else {
+            let h = o.presses_until(s);
+            (0..=len)
+                .rev()
+                .find(|&k| h.ends_with(&password[..k]))
+                .unwrap_or(0)
+        };
+        k as f64 / (len + 1) as f64
+    }
+}
+
+impl Domain for PasswordDomain {
+    type Event = PasswordEvent;
+
+    fn robustness(&self, event: &PasswordEvent, theta: &[f64]) -> f64 {
+        let p = event.predicate();
+        self.with_trace(theta, |_, trace, evaluator| evaluator.robustness(&p, trace))
+    }
+
+    fn goal(&self) -> PasswordEvent {
+        PasswordEvent::GOAL
+    }
+
+    /// The paper's GROW (see [`PasswordDomain`]): from the node's press at step `s`, "press
+    /// `j` in steps `s + 1 ..= s + window`" for every button no event on the path pressed,
+    /// and "reach the target after `s`": first when the walls are open by step `s`, else last
+    /// with [`GrowOptions::goal_when_closed`] and not at all without.
+    fn grow(&self, tree: &Tree<PasswordEvent>, node: NodeId, theta: &[f64]) -> Vec<PasswordEvent> {
+        let o = self.observe(theta);
+        let event = tree.get(node).and_then(|n| n.event.as_ref());
+        if matches!(event, Some(PasswordEvent::Goal { .. })) {
+            return Vec::new();
+        }
+        let s = self.event_step(event, &o);
+        if event.is_some() && s.is_none() {
+            return Vec::new(); // the node's press does not happen at its theta
+        }
+        if self.first_free_segment(s) >= self.task.segments() {
+            return Vec::new(); // no action left to change
+        }
+        let from = s.map_or(0, |s| s + 1);
+        let by = (from + self.options.window.max(1) - 1).min(self.task.horizon - 1);
+        let pressed = o.presses_until(s);
+        let presses = (0..self.task.buttons.len())
+            .filter(|b| !pressed.contains(b))
+            .map(|button| PasswordEvent::Press {
+                button,
+                presses: pressed.len(),
+                after: s,
+                by,
+            });
+        let goal = PasswordEvent::Goal { after: s };
+        let open = o.opened_at.is_some_and(|t| s.is_some_and(|s| t <= s));
+        if open {
+            std::iter::once(goal).chain(presses).collect()
+        } else if self.options.goal_when_closed {
+            presses.chain(std::iter::once(goal)).collect()
+        } else {
+            presses.collect()
+        }
+    }
+
+    /// The correct password prefix entered by the node's press, over `len + 1`.
+    fn progress(&self, tree: &Tree<PasswordEvent>, node: NodeId, theta: &[f64]) -> f64 {
+        let o = self.observe(theta);
+        let event = tree.get(node).and_then(|n| n.event.as_ref());
+        if matches!(event, Some(PasswordEvent::Goal { .. })) && o.outcome.solved() {
+            return 1.0;
+        }
+        let s = self.event_step(event, &o);
+        self.prefix_progress(&o, s)
+    }
+
+    /// The action segments that start after the parent's press (all of them for children of
+    /// the root).
+    fn free(&self, tree: &Tree<PasswordEvent>, node: NodeId) -> Free {
+        let Some(event) = tree.get(node).and_then(|n| n.event.as_ref()) else {
+            return Free::All;
+        };
+        let k = self
+            .first_free_segment(event.after())
+            .min(self.task.segments());
+        Free::Range(2 * k..self.task.theta_len())
+    }
+}
