@@ -198,6 +198,14 @@ pub fn render(cases: &[CaseStudy]) -> Result<String, String> {
         return Err("no case study to draw".into());
     }
     let (panel_w, panel_h) = (480u32, 300u32);
+    // one colour per method name across all panels
+    let mut names: Vec<String> = Vec::new();
+    for m in cases.iter().flat_map(CaseStudy::methods) {
+        if !names.contains(&m) {
+            names.push(m);
+        }
+    }
+    let colour_of = |m: &str| colour(names.iter().position(|n| n == m).unwrap_or(0));
     let mut svg = String::new();
     {
         let root = SVGBackend::with_string(&mut svg, (2 * panel_w, panel_h * cases.len() as u32))
@@ -230,8 +238,8 @@ pub fn render(cases: &[CaseStudy]) -> Result<String, String> {
                 .y_label_formatter(&|y| format!("{y:.0}"))
                 .draw()
                 .map_err(err)?;
-            for (k, m) in methods.iter().enumerate() {
-                let c = colour(k);
+            for m in &methods {
+                let c = colour_of(m);
                 let points: Vec<(f64, f64)> = grid
                     .iter()
                     .map(|&t| (t, case.solved_by(m, t) as f64))
@@ -267,8 +275,8 @@ pub fn render(cases: &[CaseStudy]) -> Result<String, String> {
                 .x_label_formatter(&|x| format!("{x:.0}"))
                 .draw()
                 .map_err(err)?;
-            for (k, m) in methods.iter().enumerate() {
-                let c = colour(k);
+            for m in &methods {
+                let c = colour_of(m);
                 let stats: Vec<(f64, MedianInterval)> =
                     grid.iter().map(|&t| (t, case.progress_at(m, t))).collect();
                 let band: Vec<(f64, f64)> = stats
