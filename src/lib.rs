@@ -1,6 +1,6 @@
 //! The Pylic case studies: for each simulator in `sims/`, the domain knowledge the paper's
 //! planner needs (its meaningful events as trace predicates, GROW and CHOOSE), used by the
-//! planner binaries in `src/bin/`; and the CEM-MPC baseline ([`cem_mpc`]) shared by both case
+//! planner binaries in `src/bin/`; and the CEM-MPC baseline ([`cem_mpc`]) shared by the case
 //! studies.
 
 pub mod cem_mpc;

@@ -245,3 +245,40 @@ fn the_planner_solves_a_one_button_password_quickly() {
         &doc[..200.min(doc.len())]
     );
 }
+
+#[test]
+fn the_cem_mpc_baseline_solves_a_one_button_password_and_replays_on_the_traced_sim() {
+    use pylic_cases::cem_mpc::CemSettings;
+    use pylic_cases::password_locomotion::mpc;
+    let plain = password_locomotion::task(1); // password [0]
+    let settings = CemSettings {
+        population: 24,
+        elites: 4,
+        iterations: 2,
+        ..mpc::default_settings(0)
+    };
+    let r = mpc::solve(
+        &plain,
+        mpc::PwReward::Dense,
+        &settings,
+        &Budget::calls(8_000),
+    )
+    .unwrap();
+    assert!(r.mpc.solved, "{:?}", r.mpc);
+    assert!(r.mpc.calls <= 8_000);
+    let theta = mpc::theta(&plain, &r.mpc.actions);
+    let o = PasswordDomain::new(1).observe(&theta).outcome;
+    assert!(o.solved());
+    assert_eq!(o.press_order().first(), Some(&0));
+    // Budget exhaustion with the sparse reward: a result, not a panic.
+    let r = mpc::solve(
+        &plain,
+        mpc::PwReward::Waypoints,
+        &settings,
+        &Budget::calls(30),
+    )
+    .unwrap();
+    // The candidates stop at the budget; an executed decision may add one call past it.
+    assert!((30..=31).contains(&r.mpc.calls), "{}", r.mpc.calls);
+    assert!(!r.mpc.solved && !r.mpc.progress_series.is_empty());
+}

@@ -1,8 +1,10 @@
 //! `password-locomotion-bench`: the planner on the fifteen password-locomotion tasks (every
-//! password of distinct buttons, length 1 to 3), one fixed budget each.
+//! password of distinct buttons, length 1 to 3), one fixed budget each, and optionally the
+//! paper's CEM-MPC baseline (`--methods pylic,cem`) with the same budget and threads.
 //!
 //! ```text
 //! cargo run --release --bin password-locomotion-bench -- --budget 60 --threads 2 --out results/password_locomotion_bench.jsonl
+//! cargo run --release --bin password-locomotion-bench -- --methods cem --budget 30 --threads 2 --out results/password_locomotion_cem.jsonl
 //! ```
 //!
 //! Writes one JSON line per task as soon as it is done (a killed run keeps what it finished;
@@ -10,16 +12,27 @@
 //! prefix over `len + 1`, 1 at the target) and the progress over time (`progress_series`,
 //! `[[seconds, progress], ...]`), then prints a table (per task: solved, time to solve,
 //! simulator calls, nodes, the presses of the result) and a summary line (solved count, median
-//! and maximum time and calls to solve). A call is one `simulate` run. The machine's load
-//! average is recorded with every line: other work on the machine slows the runs down.
+//! and maximum time and calls to solve) per method. A planner call is one `simulate` run. The
+//! machine's load average is recorded with every line: other work on the machine slows the runs
+//! down.
+//!
+//! The CEM-MPC (`pylic_cases::password_locomotion::mpc`) is given the password as waypoints
+//! (its buttons in order, then the target); `--cem-reward waypoints` (the default, the
+//! paper's) rewards each waypoint reached, `--cem-reward dense` adds minus the distance still
+//! to go along the waypoints at every step. A CEM-MPC call is one candidate evaluated: a
+//! simulator run from the start (the committed segments re-simulated) to the end of the
+//! candidate's at most `H` segments, so it is a partial run; the table's "runs' worth" (physics
+//! steps simulated over the 720 of a run) is the figure that compares with the planner's calls.
 
 use clap::Parser;
 use pylic::plan::{Observer, PlanStop, Update};
 use pylic::solve::Budget;
+use pylic_cases::cem_mpc::CemSettings;
 use pylic_cases::cli::{load_average, read_json_lines, thread_pool};
 use pylic_cases::output::append_json_line;
 use pylic_cases::password_locomotion::{
-    ChooseSettings, GrowOptions, PasswordDomain, PasswordEvent, PlanSettings, SolveSettings, plan,
+    ChooseSettings, GrowOptions, PasswordDomain, PasswordEvent, PlanSettings, SolveSettings, mpc,
+    plan,
 };
 use pylic_cases::progress::PlanProgress;
 use serde::{Deserialize, Serialize};
@@ -61,12 +74,29 @@ struct Cli {
     /// No progress bar.
     #[arg(long, short)]
     quiet: bool,
+    /// Methods to run, comma-separated: `pylic` (the tree planner) and `cem` (the CEM-MPC
+    /// baseline, given the password).
+    #[arg(long, value_delimiter = ',', default_value = "pylic")]
+    methods: Vec<String>,
+    /// Override the CEM-MPC's settings with a JSON object merged into its defaults, e.g.
+    /// '{"horizon": 8, "population": 96}'.
+    #[arg(long)]
+    cem_config: Option<String>,
+    /// The CEM-MPC's reward: `waypoints` (the paper's, after Sartoretti et al.: a reward for
+    /// each waypoint, the next password button and then the target, first reached; the
+    /// default) or `dense` (the waypoint rewards plus minus the distance still to go along the
+    /// waypoints at every step, a stronger baseline than the paper's).
+    #[arg(long, default_value = "waypoints")]
+    cem_reward: String,
 }
+
+/// The methods this binary knows.
+const METHODS: [&str; 2] = ["pylic", "cem"];
 
 /// One task's outcome: a line of the JSON lines file.
 #[derive(Clone, Debug, Serialize, Deserialize)]
 struct Line {
-    /// Always `pylic` (the tree planner).
+    /// `pylic` (the tree planner) or `cem` (the CEM-MPC baseline).
     method: String,
     /// Task number.
     task: usize,
@@ -80,16 +110,24 @@ struct Line {
     stop: String,
     /// Seconds the run took (until solved, or the whole budget).
     elapsed_s: f64,
-    /// Simulator calls (until solved, or in the whole run).
+    /// Simulator calls (until solved, or in the whole run; CEM-MPC: candidates evaluated and
+    /// decisions executed, each a partial run from the start).
     calls: u64,
+    /// Whole simulator runs' worth of physics steps (CEM-MPC only: every re-simulated prefix
+    /// included, over the 720 steps of a run).
+    #[serde(default)]
+    runs_worth: Option<f64>,
+    /// The CEM-MPC's reward (`waypoints` or `dense`; CEM-MPC only).
+    #[serde(default)]
+    cem_reward: Option<String>,
     /// Best progress: correct password prefix over `len + 1`, 1 at the target.
     progress: f64,
     /// Best progress over time, `[seconds, progress]` at the start, at every improvement and
     /// at the end.
     progress_series: Vec<(f64, f64)>,
-    /// Search-tree nodes.
+    /// Search-tree nodes (CEM-MPC: episodes).
     nodes: usize,
-    /// Failed SOLVE calls.
+    /// Failed SOLVE calls (CEM-MPC: candidates whose evaluation failed).
     failed: usize,
     /// Whether GROW offered the goal after every press (the paper's rule).
     #[serde(default)]
@@ -136,42 +174,134 @@ fn run(cli: &Cli) -> Result<(), String> {
     if let Some(bad) = tasks.iter().find(|n| !(1..=count).contains(n)) {
         return Err(format!("no task {bad}; tasks are 1 to {count}"));
     }
-    let mut lines = read_previous(cli, &tasks)?;
+    let mut methods: Vec<&str> = Vec::new();
+    for m in &cli.methods {
+        let Some(known) = METHODS.iter().find(|k| **k == m.trim()) else {
+            return Err(format!(
+                "unknown method {m:?}; methods are {}",
+                METHODS.join(", ")
+            ));
+        };
+        if !methods.contains(known) {
+            methods.push(known);
+        }
+    }
+    if methods.is_empty() {
+        return Err("--methods names no method".into());
+    }
+    let cem = cem_settings(cli)?;
+    let reward = match cli.cem_reward.as_str() {
+        "waypoints" => mpc::PwReward::Waypoints,
+        "dense" => mpc::PwReward::Dense,
+        other => {
+            return Err(format!(
+                "unknown --cem-reward {other:?}; rewards are waypoints, dense"
+            ));
+        }
+    };
+    let mut lines = read_previous(cli, &tasks, &methods)?;
     let pool = thread_pool(cli.threads)?;
     let budget = Budget::time(Duration::from_secs_f64(cli.budget));
     for &n in &tasks {
-        if lines.iter().any(|l| l.task == n) {
-            continue;
+        for &method in &methods {
+            if lines.iter().any(|l| l.task == n && l.method == method) {
+                continue;
+            }
+            let load = load_average();
+            let line = match method {
+                "cem" => pool.install(|| cem_line(cli, n, reward, &cem, budget, load))?,
+                _ => pool.install(|| planner_line(cli, n, budget, load))?,
+            };
+            append_json_line(&cli.out, &line)
+                .map_err(|e| format!("writing {}: {e}", cli.out.display()))?;
+            eprintln!(
+                "task {n} ({}) {method}: {} in {:.2} s, {} calls, progress {:.2} (load {:.1})",
+                line.name,
+                if line.solved { "solved" } else { "NOT solved" },
+                line.elapsed_s,
+                line.calls,
+                line.progress,
+                load.unwrap_or(f64::NAN)
+            );
+            lines.push(line);
         }
-        let load = load_average();
-        let line = pool.install(|| planner_line(cli, n, budget, load))?;
-        append_json_line(&cli.out, &line)
-            .map_err(|e| format!("writing {}: {e}", cli.out.display()))?;
-        eprintln!(
-            "task {n} ({}): {} in {:.2} s, {} calls, progress {:.2} (load {:.1})",
-            line.name,
-            if line.solved { "solved" } else { "NOT solved" },
-            line.elapsed_s,
-            line.calls,
-            line.progress,
-            load.unwrap_or(f64::NAN)
-        );
-        lines.push(line);
     }
     lines.sort_by_key(|l| l.task);
-    print_table(&lines, cli.budget);
+    print_table(&lines, &methods, cli.budget);
     Ok(())
 }
 
-/// With `--resume`, the lines of `--out` for these tasks.
-fn read_previous(cli: &Cli, tasks: &[usize]) -> Result<Vec<Line>, String> {
+/// The CEM-MPC settings: the password-locomotion defaults with `--seed` and `--cem-config`
+/// applied.
+fn cem_settings(cli: &Cli) -> Result<CemSettings, String> {
+    let settings = mpc::default_settings(cli.seed);
+    match &cli.cem_config {
+        Some(text) => settings.patched(text),
+        None => Ok(settings),
+    }
+}
+
+/// The CEM-MPC baseline on task `n`, on the plain simulator; its solution is checked by
+/// replaying it on the instrumented one.
+fn cem_line(
+    cli: &Cli,
+    n: usize,
+    reward: mpc::PwReward,
+    settings: &CemSettings,
+    budget: Budget,
+    load: Option<f64>,
+) -> Result<Line, String> {
+    let plain = password_locomotion::task(n);
+    let r = mpc::solve(&plain, reward, settings, &budget).map_err(|e| e.to_string())?;
+    let domain = PasswordDomain::new(n);
+    let theta = mpc::theta(&plain, &r.mpc.actions);
+    let outcome = domain.observe(&theta).outcome;
+    if r.mpc.solved && !outcome.solved() {
+        return Err(format!(
+            "task {n}: the CEM-MPC's solution does not reach the target when replayed"
+        ));
+    }
+    Ok(Line {
+        method: "cem".into(),
+        task: n,
+        name: plain.name.clone(),
+        password: plain.password.clone(),
+        solved: r.mpc.solved,
+        stop: format!("{:?}", r.mpc.stop),
+        elapsed_s: r.mpc.elapsed_s,
+        calls: r.mpc.calls,
+        runs_worth: Some(r.physics_steps as f64 / plain.horizon as f64),
+        cem_reward: Some(cli.cem_reward.clone()),
+        progress: r.mpc.progress,
+        progress_series: r
+            .mpc
+            .progress_series
+            .iter()
+            .map(|s| (s.elapsed_s, s.progress))
+            .collect(),
+        nodes: r.mpc.episodes as usize,
+        failed: r.mpc.failures as usize,
+        goal_when_closed: false,
+        presses: outcome.press_order(),
+        budget_s: cli.budget,
+        seed: cli.seed,
+        threads: rayon::current_num_threads(),
+        load,
+    })
+}
+
+/// With `--resume`, the lines of `--out` for these tasks and methods.
+fn read_previous(cli: &Cli, tasks: &[usize], methods: &[&str]) -> Result<Vec<Line>, String> {
     let mut lines: Vec<Line> = Vec::new();
     if !(cli.resume && cli.out.exists()) {
         return Ok(lines);
     }
     for line in read_json_lines::<Line>(&cli.out)? {
-        let wanted = line.method == "pylic" && tasks.contains(&line.task);
-        if wanted && !lines.iter().any(|x| x.task == line.task) {
+        let wanted = methods.contains(&line.method.as_str()) && tasks.contains(&line.task);
+        let seen = lines
+            .iter()
+            .any(|x| x.task == line.task && x.method == line.method);
+        if wanted && !seen {
             lines.push(line);
         }
     }
@@ -215,6 +345,8 @@ fn planner_line(cli: &Cli, n: usize, budget: Budget, load: Option<f64>) -> Resul
         },
         elapsed_s: result.elapsed_s,
         calls: result.calls,
+        runs_worth: None,
+        cem_reward: None,
         progress: result.best_progress(),
         progress_series: result
             .progress
@@ -247,18 +379,19 @@ fn dashed(v: &[usize]) -> String {
     s.join("-")
 }
 
-fn print_table(lines: &[Line], budget: f64) {
+fn print_table(lines: &[Line], methods: &[&str], budget: f64) {
     println!(
-        "| task | password | solved | time to solve (s) | simulator calls | nodes | failed | presses | progress |"
+        "| task | password | method | solved | time to solve (s) | simulator calls | runs' worth | nodes | failed | presses | progress |"
     );
     println!(
-        "|-----:|:---------|:------:|------------------:|----------------:|------:|-------:|:--------|---------:|"
+        "|-----:|:---------|:-------|:------:|------------------:|----------------:|------------:|------:|-------:|:--------|---------:|"
     );
     for l in lines {
         println!(
-            "| {} | {} | {} | {} | {} | {} | {} | {} | {:.2} |",
+            "| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {:.2} |",
             l.task,
             dashed(&l.password),
+            l.method,
             if l.solved { "yes" } else { "no" },
             if l.solved {
                 format!("{:.2}", l.elapsed_s)
@@ -266,6 +399,8 @@ fn print_table(lines: &[Line], budget: f64) {
                 format!("> {budget:.0}")
             },
             l.calls,
+            l.runs_worth
+                .map_or(l.calls.to_string(), |w| format!("{w:.0}")),
             l.nodes,
             l.failed,
             dashed(&l.presses),
@@ -273,18 +408,29 @@ fn print_table(lines: &[Line], budget: f64) {
         );
     }
     println!();
-    let solved: Vec<&Line> = lines.iter().filter(|l| l.solved).collect();
-    let mut times: Vec<f64> = solved.iter().map(|l| l.elapsed_s).collect();
-    times.sort_by(f64::total_cmp);
-    let mut calls: Vec<f64> = solved.iter().map(|l| l.calls as f64).collect();
-    calls.sort_by(f64::total_cmp);
-    println!(
-        "pylic: solved {}/{} within {budget:.0} s each; to solve: time median {:.2} s, max {:.2} s; simulator calls median {:.0}, max {:.0}",
-        solved.len(),
-        lines.len(),
-        median(&times),
-        times.last().copied().unwrap_or(f64::NAN),
-        median(&calls),
-        calls.last().copied().unwrap_or(f64::NAN),
-    );
+    for m in methods {
+        let of: Vec<&Line> = lines.iter().filter(|l| l.method == *m).collect();
+        let solved: Vec<&&Line> = of.iter().filter(|l| l.solved).collect();
+        let sorted = |f: &dyn Fn(&Line) -> f64| {
+            let mut v: Vec<f64> = solved.iter().map(|l| f(l)).collect();
+            v.sort_by(f64::total_cmp);
+            v
+        };
+        let times = sorted(&|l| l.elapsed_s);
+        let calls = sorted(&|l| l.calls as f64);
+        let worth = sorted(&|l| l.runs_worth.unwrap_or(l.calls as f64));
+        let mut progress: Vec<f64> = of.iter().map(|l| l.progress).collect();
+        progress.sort_by(f64::total_cmp);
+        println!(
+            "{m}: solved {}/{} within {budget:.0} s each; to solve: time median {:.2} s, max {:.2} s; simulator calls median {:.0}, max {:.0}; runs' worth median {:.0}; final progress median {:.2}",
+            solved.len(),
+            of.len(),
+            median(&times),
+            times.last().copied().unwrap_or(f64::NAN),
+            median(&calls),
+            calls.last().copied().unwrap_or(f64::NAN),
+            median(&worth),
+            median(&progress),
+        );
+    }
 }

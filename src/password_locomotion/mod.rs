@@ -25,10 +25,12 @@
 //!   press ([`solver`]).
 //! - **Progress** is the correct password prefix entered over `len + 1`, and 1 at the goal.
 //!
-//! [`plan`] puts them together; [`svg`] draws a run.
+//! [`plan`] puts them together; [`svg`] draws a run. [`mpc`] is the paper's CEM-MPC baseline
+//! (given the password as waypoints) on the plain simulator.
 
 mod domain;
 mod event;
+pub mod mpc;
 mod planner;
 pub mod svg;
 

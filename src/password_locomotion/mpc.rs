@@ -1,0 +1,528 @@
+//! The CEM-MPC baseline on password locomotion (Section 4.2): the paper's second baseline,
+//! [`crate::cem_mpc`] over the plain simulator (`sims/password_locomotion`, no tracing),
+//! **given the password** as domain knowledge, encoded as a sequence of waypoints: the buttons
+//! of the password in order, then the target (as the paper's baselines are given it).
+//!
+//! - **Decisions**: the 24 action segments; one action is one segment's two forces (in
+//!   `[-1, 1]`), applied for `segment_steps` physics steps.
+//! - **State** ([`PwState`]): the committed segments and what they did (presses, the walls'
+//!   opening, the target, the waypoints reached). A rapier world is not `Clone` (in rapier2d
+//!   0.36 the rigid-body, collider, joint and narrow-phase sets are, but the `PhysicsWorld`
+//!   that the simulator holds, with its physics pipeline and CCD solver, is not), so the state
+//!   cannot carry the physics: every evaluation **re-simulates the committed prefix from the
+//!   start** (a fresh [`World`], as `simulate` builds one per episode), then the candidate's
+//!   segments, with the plain simulator's public [`World`] in exactly the order of
+//!   `password_locomotion::simulate` (so the committed segments of a whole episode give
+//!   `simulate`'s outcome bit for bit, pinned by a test). As in [`crate::marble_run::mpc`],
+//!   nothing in the simulator crate changes.
+//! - **Waypoints**: `password[0], ..., password[len - 1]` (button centres), then the target.
+//!   The waypoint index `k` of a moment is the planner's prefix: the longest `k` such that the
+//!   presses so far end with the password's first `k` buttons (`len` once the walls are open,
+//!   `len + 1` once the target is reached); a wrong press sends it back, as the keypad does.
+//! - **Reward** ([`PwReward`]): [`PwReward::Waypoints`] (the paper's, after Sartoretti et
+//!   al.): `1 / (len + 1)` for each waypoint reached beyond the furthest one reached so far in
+//!   the episode (a wrong press and a re-press pay nothing twice), so an episode's rewards sum
+//!   to its progress. [`PwReward::Dense`] adds, at every physics step, minus the distance still
+//!   to go along the waypoints, `|p - W[k]| + sum of the legs W[k] -> ... -> target`, over that
+//!   distance from the start and over `segment_steps` (at most about 1 per segment). It is
+//!   "minus the distance to the next waypoint" made continuous where a waypoint is reached (the
+//!   remaining legs are added), so reaching a waypoint never lowers it; it punishes a wrong
+//!   press (the next waypoint goes back) and, summed over the steps, rewards arriving early.
+//!   Without it the sparse reward sees nothing until a candidate happens to reach the next
+//!   waypoint within the horizon. A candidate's cost is the negative sum over its steps.
+//! - **Progress**: the planner's metric, the correct password prefix over `len + 1` (`len`
+//!   once the walls are open), 1 at the target, best over the committed run so far.
+//!
+//! # What a call is
+//! One call of the controller is one candidate evaluated (see [`crate::cem_mpc`]): one
+//! simulator run from the start up to the end of the candidate's segments (the committed
+//! prefix re-simulated, then at most `H` candidate segments), or one executed decision (the
+//! committed prefix and the new segment). So a call is a partial simulator run; the physics
+//! steps actually simulated are counted ([`PwEnv::physics_steps`]), and divided by the
+//! horizon (720) they give the whole runs' worth, the figure that compares with the planner's
+//! calls (whole `simulate` runs).
+
+use crate::cem_mpc::{CemError, CemSettings, Env, MpcResult};
+use password_locomotion::{Task, World, keypad_matches};
+use pylic::solve::Budget;
+use std::sync::atomic::{AtomicU64, Ordering};
+
+/// The reward the CEM-MPC maximises on password locomotion.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum PwReward {
+    /// Sparse (the paper's, after Sartoretti et al.): a reward per waypoint (the next password
+    /// button, then the target) first reached.
+    #[default]
+    Waypoints,
+    /// The waypoint rewards plus a dense shaping term: minus the distance still to go along
+    /// the waypoints, at every step.
+    Dense,
+}
+
+/// What the committed segments did (the part of an episode that can be cloned).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Summary {
+    /// Physics steps simulated.
+    pub t: usize,
+    /// Whether the rover's centre was inside each button's disc after the last step.
+    pub on: Vec<bool>,
+    /// `(step, button)` of every press, as `simulate` reports them.
+    pub presses: Vec<(usize, usize)>,
+    /// The step at which the walls opened.
+    pub opened_at: Option<usize>,
+    /// The first step at which the rover's centre was inside the target's disc.
+    pub reached_at: Option<usize>,
+    /// The rover's centre after the last step (the start before the first).
+    pub position: [f64; 2],
+    /// The furthest waypoint index reached so far (`0..=len + 1`).
+    pub best: usize,
+}
+
+/// The controller's state: the committed segments and what they did.
+#[derive(Clone, Debug, PartialEq)]
+pub struct PwState {
+    /// The committed actions, flat (two numbers per segment).
+    pub committed: Vec<f64>,
+    /// What they did.
+    pub summary: Summary,
+}
+
+impl PwState {
+    /// Segments committed.
+    pub fn segments(&self) -> usize {
+        self.committed.len() / 2
+    }
+}
+
+/// An episode being simulated: a fresh world and its summary.
+struct Episode<'a> {
+    env: &'a PwEnv,
+    world: World,
+    s: Summary,
+}
+
+impl Episode<'_> {
+    /// One segment with the action `(ax, ay)`: the steps of `simulate`'s loop, in its order.
+    /// Returns the reward of the segment's steps (accumulated only when `score`); stops after
+    /// the step that reaches the target when `stop_at_goal`.
+    fn segment(&mut self, ax: f64, ay: f64, score: bool, stop_at_goal: bool) -> f64 {
+        let task = &self.env.task;
+        let end = ((self.s.t / task.segment_steps.max(1) + 1) * task.segment_steps.max(1))
+            .min(task.horizon);
+        let mut reward = 0.0;
+        let mut simulated = 0;
+        while self.s.t < end {
+            let t = self.s.t;
+            self.world.set_action(ax, ay);
+            self.world.step();
+            simulated += 1;
+            let p = self.world.rover_position();
+            self.s.position = p;
+            let r = task.button_radius;
+            for i in 0..task.buttons.len() {
+                let d = distance(p, task.buttons[i]);
+                let n = self.s.presses.len();
+                if d < r {
+                    if !self.s.on[i] {
+                        self.s.on[i] = true;
+                        self.s.presses.push((t, i));
+                        if n + 1 >= task.password.len()
+                            && self.world.walls_closed()
+                            && keypad_matches(&self.s.presses, &task.password)
+                        {
+                            self.world.open_walls();
+                            self.s.opened_at = Some(t);
+                        }
+                    }
+                } else {
+                    self.s.on[i] = false;
+                }
+            }
+            let g = distance(p, task.target);
+            if g < task.target_radius && self.s.reached_at.is_none() {
+                self.s.reached_at = Some(t);
+            }
+            self.s.t += 1;
+            let k = self.env.waypoint(&self.s);
+            if score {
+                let per = 1.0 / (task.password.len() + 1) as f64;
+                reward += k.saturating_sub(self.s.best) as f64 * per;
+                if self.env.reward == PwReward::Dense {
+                    reward -= self.env.to_go(p, k)
+                        / (self.env.start_to_go * task.segment_steps.max(1) as f64);
+                }
+            }
+            self.s.best = self.s.best.max(k);
+            if stop_at_goal && self.s.reached_at.is_some() {
+                break;
+            }
+        }
+        self.env
+            .physics_steps
+            .fetch_add(simulated, Ordering::Relaxed);
+        reward
+    }
+}
+
+/// Euclidean distance between two points (as `simulate` computes it).
+fn distance(a: [f64; 2], b: [f64; 2]) -> f64 {
+    (a[0] - b[0]).hypot(a[1] - b[1])
+}
+
+/// Password locomotion as an [`Env`] for the CEM-MPC.
+#[derive(Debug)]
+pub struct PwEnv {
+    task: Task,
+    /// Which reward.
+    pub reward: PwReward,
+    /// The waypoints: the password's buttons in order, then the target.
+    waypoints: Vec<[f64; 2]>,
+    /// The distance to go along the waypoints from the start (the dense term's scale).
+    start_to_go: f64,
+    /// Physics steps simulated by this environment so far (every replay included).
+    physics_steps: AtomicU64,
+}
+
+impl PwEnv {
+    /// The environment of `task` with the given reward.
+    pub fn new(task: Task, reward: PwReward) -> Result<PwEnv, CemError> {
+        if task.horizon == 0 || task.segment_steps == 0 {
+            return Err(CemError(format!(
+                "task {:?} has no steps or empty segments",
+                task.name
+            )));
+        }
+        if task.password.is_empty() || task.password.iter().any(|&b| b >= task.buttons.len()) {
+            return Err(CemError(format!(
+                "task {:?} has an empty password or one naming no button",
+                task.name
+            )));
+        }
+        let waypoints: Vec<[f64; 2]> = task
+            .password
+            .iter()
+            .map(|&b| task.buttons[b])
+            .chain(std::iter::once(task.target))
+            .collect();
+        let mut env = PwEnv {
+            task,
+            reward,
+            waypoints,
+            start_to_go: 1.0,
+            physics_steps: AtomicU64::new(0),
+        };
+        env.start_to_go = env.to_go(env.task.start, 0).max(1e-9);
+        Ok(env)
+    }
+
+    /// The task.
+    pub fn task(&self) -> &Task {
+        &self.task
+    }
+
+    /// The waypoints: the password's button centres in order, then the target.
+    pub fn waypoints(&self) -> &[[f64; 2]] {
+        &self.waypoints
+    }
+
+    /// Physics steps simulated so far by this environment, every re-simulated prefix
+    /// included; over the task's horizon, whole simulator runs' worth.
+    pub fn physics_steps(&self) -> u64 {
+        self.physics_steps.load(Ordering::Relaxed)
+    }
+
+    /// The waypoint index of `s`: `len + 1` at the target, `len` once the walls are open,
+    /// else the longest `k` such that the presses end with the password's first `k` buttons.
+    pub fn waypoint(&self, s: &Summary) -> usize {
+        let password = &self.task.password;
+        let len = password.len();
+        if s.reached_at.is_some() {
+            return len + 1;
+        }
+        if s.opened_at.is_some() {
+            return len;
+        }
+        (0..=len)
+            .rev()
+            .find(|&k| {
+                s.presses.len() >= k
+                    && s.presses[s.presses.len() - k..]
+                        .iter()
+                        .map(|&(_, b)| b)
+                        .eq(password[..k].iter().copied())
+            })
+            .unwrap_or(0)
+    }
+
+    /// The distance still to go from `p` with waypoint `k` next: to `W[k]`, then along the
+    /// waypoints to the target (0 once the target is reached).
+    pub fn to_go(&self, p: [f64; 2], k: usize) -> f64 {
+        let w = &self.waypoints;
+        if k >= w.len() {
+            return 0.0;
+        }
+        distance(p, w[k])
+            + w[k..]
+                .windows(2)
+                .map(|pair| distance(pair[0], pair[1]))
+                .sum::<f64>()
+    }
+
+    /// A fresh episode at the start.
+    fn episode(&self) -> Episode<'_> {
+        Episode {
+            env: self,
+            world: World::new(&self.task),
+            s: self.initial_summary(),
+        }
+    }
+
+    fn initial_summary(&self) -> Summary {
+        Summary {
+            t: 0,
+            on: vec![false; self.task.buttons.len()],
+            presses: Vec::new(),
+            opened_at: None,
+            reached_at: None,
+            position: self.task.start,
+            best: 0,
+        }
+    }
+
+    /// Re-simulates `committed` from the start (no reward), then `actions` (flat, scored,
+    /// stopping at the target); the episode and the reward of `actions`.
+    fn replay(&self, committed: &[f64], actions: &[f64]) -> (Episode<'_>, f64) {
+        let mut e = self.episode();
+        for a in committed.chunks(2) {
+            e.segment(a[0], a.get(1).copied().unwrap_or(0.0), false, false);
+        }
+        let mut total = 0.0;
+        for a in actions.chunks(2) {
+            if e.s.t >= self.task.horizon || e.s.reached_at.is_some() {
+                break;
+            }
+            total += e.segment(a[0], a.get(1).copied().unwrap_or(0.0), true, true);
+        }
+        (e, total)
+    }
+
+    /// The summary of a whole run of `theta` (every segment, not stopping at the target):
+    /// what `password_locomotion::simulate` reports, computed step by step.
+    pub fn run(&self, theta: &[f64]) -> Summary {
+        let mut e = self.episode();
+        for a in theta.chunks(2) {
+            e.segment(a[0], a.get(1).copied().unwrap_or(0.0), false, false);
+        }
+        e.s
+    }
+}
+
+impl Env for PwEnv {
+    type State = PwState;
+
+    fn initial(&self) -> PwState {
+        PwState {
+            committed: Vec::new(),
+            summary: self.initial_summary(),
+        }
+    }
+
+    fn action_dim(&self) -> usize {
+        2
+    }
+
+    fn action_bounds(&self) -> (Vec<f64>, Vec<f64>) {
+        (vec![-1.0, -1.0], vec![1.0, 1.0])
+    }
+
+    fn steps_left(&self, s: &PwState) -> usize {
+        self.task.segments().saturating_sub(s.segments())
+    }
+
+    /// Commits the segment `a`: re-simulates the committed prefix and the new segment (one
+    /// call), and returns the new segment's reward.
+    fn step(&self, s: &mut PwState, a: &[f64]) -> f64 {
+        let (e, reward) = self.replay(&s.committed, &a[..2]);
+        s.committed.extend_from_slice(&a[..2]);
+        s.summary = e.s;
+        reward
+    }
+
+    /// The reward of `actions` after the committed prefix (re-simulated first).
+    fn segment_reward(&self, s: &PwState, actions: &[f64]) -> f64 {
+        self.replay(&s.committed, actions).1
+    }
+
+    fn success(&self, s: &PwState) -> bool {
+        s.summary.reached_at.is_some()
+    }
+
+    /// The planner's progress: the furthest waypoint index reached over `len + 1`.
+    fn progress(&self, s: &PwState) -> f64 {
+        s.summary.best as f64 / (self.task.password.len() + 1) as f64
+    }
+}
+
+/// The CEM-MPC settings used for password locomotion: a horizon of 6 segments (3 s, enough to
+/// cross between the two buttons furthest apart from rest), 48 candidates, 6 elites, 3
+/// iterations, one segment committed per decision.
+pub fn default_settings(seed: u64) -> CemSettings {
+    CemSettings {
+        horizon: 6,
+        population: 48,
+        elites: 6,
+        iterations: 3,
+        execute: 1,
+        keep_elites: 4,
+        seed,
+        ..CemSettings::default()
+    }
+}
+
+/// What [`solve`] returns: the controller's result and the physics steps it simulated.
+#[derive(Clone, Debug, PartialEq)]
+pub struct PwResult {
+    /// The controller's result; `actions` are the committed segments of the best episode
+    /// (padded with zero force to a whole theta by [`theta`]).
+    pub mpc: MpcResult,
+    /// Physics steps simulated (every re-simulated prefix included).
+    pub physics_steps: u64,
+}
+
+/// The whole theta of `actions` (committed segments), padded with zero force.
+pub fn theta(task: &Task, actions: &[f64]) -> Vec<f64> {
+    let mut theta: Vec<f64> = actions.iter().copied().take(task.theta_len()).collect();
+    theta.resize(task.theta_len(), 0.0);
+    theta
+}
+
+/// Runs the CEM-MPC on `task` with `reward` within `budget` (on the current rayon pool).
+pub fn solve(
+    task: &Task,
+    reward: PwReward,
+    settings: &CemSettings,
+    budget: &Budget,
+) -> Result<PwResult, CemError> {
+    let env = PwEnv::new(task.clone(), reward)?;
+    let mpc = crate::cem_mpc::run(&env, settings, budget)?;
+    Ok(PwResult {
+        mpc,
+        physics_steps: env.physics_steps(),
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use password_locomotion::{simulate, task};
+    use rand::{Rng, SeedableRng};
+    use rand_chacha::ChaCha8Rng;
+
+    #[test]
+    fn the_step_sequence_reproduces_simulate() {
+        for n in [1, 8, 13] {
+            let task = task(n);
+            let env = PwEnv::new(task.clone(), PwReward::Dense).unwrap();
+            let mut rng = ChaCha8Rng::seed_from_u64(n as u64);
+            let theta: Vec<f64> = (0..task.theta_len())
+                .map(|_| rng.random_range(-1.2..1.2))
+                .collect();
+            let o = simulate(&task, &theta);
+            let whole = env.run(&theta);
+            assert_eq!(whole.presses, o.presses);
+            assert_eq!(whole.opened_at, o.opened_at);
+            assert_eq!(whole.reached_at, o.reached_at);
+            assert_eq!(whole.position, *o.path.last().unwrap());
+            assert_eq!(whole.t, task.horizon);
+            // Env steps, one segment each, up to the target (where an episode ends).
+            let mut s = env.initial();
+            let mut total = 0.0;
+            for a in theta.chunks(2) {
+                if env.done(&s) {
+                    break;
+                }
+                total += env.step(&mut s, a);
+            }
+            assert!(total.is_finite());
+            let stop = s.summary.t;
+            assert_eq!(s.summary.reached_at, o.reached_at);
+            let upto: Vec<_> = o.presses.iter().filter(|p| p.0 < stop).copied().collect();
+            assert_eq!(s.summary.presses, upto);
+            assert_eq!(s.summary.position, o.path[stop - 1]);
+        }
+    }
+
+    #[test]
+    fn a_scripted_solution_is_rewarded_per_waypoint() {
+        // Password [2]: straight up presses button 2, opens the walls and reaches the target.
+        let task = task(3);
+        let env = PwEnv::new(task.clone(), PwReward::Waypoints).unwrap();
+        let mut s = env.initial();
+        let mut total = 0.0;
+        while !env.done(&s) {
+            total += env.step(&mut s, &[0.0, 0.6]);
+        }
+        assert!(env.success(&s));
+        assert_eq!(env.progress(&s), 1.0);
+        assert!((total - 1.0).abs() < 1e-12, "{total}");
+        let dense = PwEnv::new(task.clone(), PwReward::Dense).unwrap();
+        let still = dense.segment_reward(&dense.initial(), &[0.0, 0.0].repeat(4));
+        let up = dense.segment_reward(&dense.initial(), &[0.0, 0.6].repeat(4));
+        assert!(up > still, "{up} vs {still}");
+        assert!(env.physics_steps() > 0);
+    }
+
+    fn small() -> CemSettings {
+        CemSettings {
+            horizon: 6,
+            population: 24,
+            elites: 4,
+            iterations: 2,
+            ..default_settings(0)
+        }
+    }
+
+    #[test]
+    fn solves_a_one_button_password_with_the_dense_reward() {
+        let task = task(3); // password [2]
+        let r = solve(&task, PwReward::Dense, &small(), &Budget::calls(6_000)).unwrap();
+        assert!(r.mpc.solved, "{:?}", r.mpc);
+        assert_eq!(r.mpc.progress, 1.0);
+        assert!(simulate(&task, &theta(&task, &r.mpc.actions)).solved());
+        assert!(r.physics_steps > 0);
+    }
+
+    #[test]
+    fn budget_exhaustion_returns_a_result() {
+        let task = task(12);
+        let r = solve(&task, PwReward::Waypoints, &small(), &Budget::calls(50)).unwrap();
+        assert!(!r.mpc.solved);
+        assert_eq!(r.mpc.calls, 50);
+        assert!(r.mpc.progress < 1.0);
+    }
+
+    #[test]
+    fn same_seed_same_result_on_one_and_two_threads() {
+        let task = task(5);
+        let go = |threads| {
+            let pool = rayon::ThreadPoolBuilder::new()
+                .num_threads(threads)
+                .build()
+                .unwrap();
+            pool.install(|| solve(&task, PwReward::Dense, &small(), &Budget::calls(400)).unwrap())
+        };
+        let (a, b) = (go(1), go(2));
+        assert_eq!(a.mpc.actions, b.mpc.actions);
+        assert_eq!(a.mpc.calls, b.mpc.calls);
+        assert_eq!(a.mpc.progress, b.mpc.progress);
+        assert_eq!(a.physics_steps, b.physics_steps);
+        let series = |r: &PwResult| {
+            r.mpc
+                .progress_series
+                .iter()
+                .map(|s| (s.calls, s.progress))
+                .collect::<Vec<_>>()
+        };
+        assert_eq!(series(&a), series(&b));
+    }
+}
