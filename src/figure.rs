@@ -95,9 +95,14 @@ impl CaseStudy {
         out
     }
 
-    /// The largest budget among the records: the time axis ends there.
+    /// Where the time axis ends: the smallest of the methods' budgets (each method's largest),
+    /// so that no method is drawn past the time it was given.
     pub fn budget(&self) -> f64 {
-        self.runs.iter().map(|r| r.budget_s).fold(0.0, f64::max)
+        self.methods()
+            .iter()
+            .map(|m| self.of(m).map(|r| r.budget_s).fold(0.0, f64::max))
+            .fold(f64::INFINITY, f64::min)
+            .min(self.runs.iter().map(|r| r.budget_s).fold(0.0, f64::max))
     }
 
     fn of<'a>(&'a self, method: &'a str) -> impl Iterator<Item = &'a RunRecord> + 'a {
@@ -387,6 +392,13 @@ mod tests {
         assert_eq!(case.solved_by("pylic", 10.0), 2);
         assert_eq!(case.solved_by("cem", 10.0), 1);
         assert_eq!(case.budget(), 10.0);
+        let mut mixed = case.clone();
+        mixed.runs[3].budget_s = 4.0;
+        assert_eq!(
+            mixed.budget(),
+            4.0,
+            "the axis ends at the smallest method budget"
+        );
     }
 
     #[test]
