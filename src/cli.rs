@@ -1,6 +1,7 @@
 //! What the planner and bench binaries share: their thread pool, reading back a JSON lines
-//! results file, and the machine's load.
+//! results file, the summary line of a planner run, and the machine's load.
 
+use pylic::plan::{PlanResult, PlanStop};
 use serde::de::DeserializeOwned;
 use std::path::Path;
 
@@ -29,6 +30,24 @@ pub fn read_json_lines<T: DeserializeOwned>(path: &Path) -> Result<Vec<T>, Strin
                 .map_err(|e| format!("{}:{}: bad line {l:?}: {e}", path.display(), k + 1))
         })
         .collect()
+}
+
+/// The line the planner binaries print about a run: `TITLE: STATUS in T s, N simulator calls,
+/// M nodes (S solved, F failed, U unexplored), best progress P%`.
+pub fn plan_summary<E>(title: &str, result: &PlanResult<E>) -> String {
+    let (unexplored, solved, failed) = result.tree.census();
+    let status = match &result.stop {
+        PlanStop::Solved => "solved".to_string(),
+        PlanStop::Budget(e) => format!("budget ran out ({e:?})"),
+        other => format!("not solved ({other:?})"),
+    };
+    format!(
+        "{title}: {status} in {:.2} s, {} simulator calls, {} nodes ({solved} solved, {failed} failed, {unexplored} unexplored), best progress {:.0}%",
+        result.elapsed_s,
+        result.calls,
+        result.tree.len(),
+        100.0 * result.best_progress()
+    )
 }
 
 /// The 1-minute load average (Linux), recorded beside benchmark results: other work on the

@@ -13,7 +13,7 @@
 use clap::Parser;
 use marble_maze_traced::{DEFAULT_SEED, Maze};
 use pylic::plan::{PlanResult, PlanStop, Update};
-use pylic_cases::cli::thread_pool;
+use pylic_cases::cli::{plan_summary, thread_pool};
 use pylic_cases::marble_maze::{Goal, MazeEvent, PlanConfig, Run, plan, svg};
 use pylic_cases::output::{write_atomic, write_json};
 use pylic_cases::progress::PlanProgress;
@@ -169,20 +169,7 @@ fn caption(seed: u64, result: &PlanResult<MazeEvent>, sim: &Run, dt: f64) -> Str
 }
 
 fn summary(cli: &Cli, result: &PlanResult<MazeEvent>, sim: &Run, maze: &Maze) {
-    let (unexplored, solved, failed) = result.tree.census();
-    let status = match &result.stop {
-        PlanStop::Solved => "solved".to_string(),
-        PlanStop::Budget(e) => format!("budget ran out ({e:?})"),
-        other => format!("not solved ({other:?})"),
-    };
-    println!(
-        "maze {}: {status} in {:.2} s, {} simulator calls, {} nodes ({solved} solved, {failed} failed, {unexplored} unexplored), best progress {:.0}%",
-        cli.maze,
-        result.elapsed_s,
-        result.calls,
-        result.tree.len(),
-        100.0 * result.best_progress()
-    );
+    println!("{}", plan_summary(&format!("maze {}", cli.maze), result));
     let events = match &result.solution {
         Some(s) => &s.events,
         None => &result.best.events,

@@ -18,7 +18,7 @@ use clap::Parser;
 use pylic::plan::{Domain, PlanResult, PlanStop, Update};
 use pylic::predicate::{Functions, Predicate};
 use pylic::solve::Budget;
-use pylic_cases::cli::thread_pool;
+use pylic_cases::cli::{plan_summary, thread_pool};
 use pylic_cases::marble_run::{MarbleRun, PlanSettings, RunEvent, plan, svg};
 use pylic_cases::output::{write_atomic, write_json};
 use pylic_cases::progress::PlanProgress;
@@ -205,20 +205,12 @@ fn replay(cli: &Cli, domain: &MarbleRun, theta: &[f64]) -> Result<ExitCode, Stri
 }
 
 fn summary(cli: &Cli, domain: &MarbleRun, result: &PlanResult<RunEvent>) {
-    let (unexplored, solved, failed) = result.tree.census();
-    let status = match &result.stop {
-        PlanStop::Solved => "solved".to_string(),
-        PlanStop::Budget(e) => format!("budget ran out ({e:?})"),
-        other => format!("not solved ({other:?})"),
-    };
     println!(
-        "task {} ({}): {status} in {:.2} s, {} simulator calls, {} nodes ({solved} solved, {failed} failed, {unexplored} unexplored), best progress {:.0}%",
-        cli.task,
-        domain.task().name,
-        result.elapsed_s,
-        result.calls,
-        result.tree.len(),
-        100.0 * result.best_progress()
+        "{}",
+        plan_summary(
+            &format!("task {} ({})", cli.task, domain.task().name),
+            result
+        )
     );
     let events = match &result.solution {
         Some(s) => &s.events,

@@ -18,7 +18,7 @@ use clap::Parser;
 use password_locomotion_traced::{TASK_COUNT, Task, all_passwords};
 use pylic::plan::{Domain, PlanResult, PlanStop, Update};
 use pylic::solve::Budget;
-use pylic_cases::cli::thread_pool;
+use pylic_cases::cli::{plan_summary, thread_pool};
 use pylic_cases::output::{write_atomic, write_json};
 use pylic_cases::password_locomotion::{
     ChooseSettings, GrowOptions, PasswordDomain, PasswordEvent, PlanSettings, plan, svg,
@@ -246,19 +246,7 @@ fn replay(
 }
 
 fn summary(title: &str, domain: &PasswordDomain, result: &PlanResult<PasswordEvent>) {
-    let (unexplored, solved, failed) = result.tree.census();
-    let status = match &result.stop {
-        PlanStop::Solved => "solved".to_string(),
-        PlanStop::Budget(e) => format!("budget ran out ({e:?})"),
-        other => format!("not solved ({other:?})"),
-    };
-    println!(
-        "{title}: {status} in {:.2} s, {} simulator calls, {} nodes ({solved} solved, {failed} failed, {unexplored} unexplored), best progress {:.0}%",
-        result.elapsed_s,
-        result.calls,
-        result.tree.len(),
-        100.0 * result.best_progress()
-    );
+    println!("{}", plan_summary(title, result));
     let events = match &result.solution {
         Some(s) => &s.events,
         None => &result.best.events,
