@@ -50,6 +50,16 @@ pub fn plan_summary<E>(title: &str, result: &PlanResult<E>) -> String {
     )
 }
 
+/// The median of sorted `v` (the mean of the middle two for an even count; NaN when empty):
+/// the bench binaries' summaries.
+pub fn median(v: &[f64]) -> f64 {
+    match v.len() {
+        0 => f64::NAN,
+        n if n % 2 == 1 => v[n / 2],
+        n => 0.5 * (v[n / 2 - 1] + v[n / 2]),
+    }
+}
+
 /// The 1-minute load average (Linux), recorded beside benchmark results: other work on the
 /// machine slows a planner down.
 pub fn load_average() -> Option<f64> {
@@ -76,5 +86,12 @@ mod tests {
         std::fs::write(&path, "1\n\n2\n").unwrap();
         assert_eq!(read_json_lines::<u32>(&path).unwrap(), vec![1, 2]);
         std::fs::remove_file(&path).unwrap();
+    }
+
+    #[test]
+    fn median_of_odd_even_and_no_values() {
+        assert_eq!(median(&[1.0, 2.0, 9.0]), 2.0);
+        assert_eq!(median(&[1.0, 2.0, 4.0, 9.0]), 3.0);
+        assert!(median(&[]).is_nan());
     }
 }

@@ -25,7 +25,7 @@ use marble_maze_traced::{BENCHMARK_SEEDS, Maze};
 use pylic::plan::PlanStop;
 use pylic::solve::Budget;
 use pylic_cases::cem_mpc::CemSettings;
-use pylic_cases::cli::{load_average, read_json_lines, thread_pool};
+use pylic_cases::cli::{load_average, median, read_json_lines, thread_pool};
 use pylic_cases::marble_maze::{Goal, PlanConfig, Run, mpc, plan, svg};
 use pylic_cases::output::append_json_line;
 use pylic_cases::progress::PlanProgress;
@@ -330,15 +330,6 @@ fn planner_line(
         threads: result.threads,
         load,
     })
-}
-
-/// The median of sorted `v` (the mean of the middle two for an even count; NaN when empty).
-fn median(v: &[f64]) -> f64 {
-    match v.len() {
-        0 => f64::NAN,
-        n if n % 2 == 1 => v[n / 2],
-        n => 0.5 * (v[n / 2 - 1] + v[n / 2]),
-    }
 }
 
 fn print_table(lines: &[Line], methods: &[&str], budget: f64) {

@@ -20,7 +20,7 @@ use clap::Parser;
 use pylic::plan::{Observer, PlanStop, Update};
 use pylic::solve::Budget;
 use pylic_cases::cem_mpc::CemSettings;
-use pylic_cases::cli::{load_average, read_json_lines, thread_pool};
+use pylic_cases::cli::{load_average, median, read_json_lines, thread_pool};
 use pylic_cases::marble_run::baseline::{BaselineSettings, plain_cmaes};
 use pylic_cases::marble_run::mpc;
 use pylic_cases::marble_run::{DEFAULT_SLACK, MarbleRun, PlanSettings, RunEvent, plan};
@@ -354,15 +354,6 @@ fn baseline_line(cli: &Cli, n: usize, budget: Budget, load: Option<f64>) -> Line
         seed: cli.seed,
         threads: rayon::current_num_threads(),
         load,
-    }
-}
-
-/// The median of sorted `v` (the mean of the middle two for an even count; NaN when empty).
-fn median(v: &[f64]) -> f64 {
-    match v.len() {
-        0 => f64::NAN,
-        n if n % 2 == 1 => v[n / 2],
-        n => 0.5 * (v[n / 2 - 1] + v[n / 2]),
     }
 }
 

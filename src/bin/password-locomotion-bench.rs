@@ -28,7 +28,7 @@ use clap::Parser;
 use pylic::plan::{Observer, PlanStop, Update};
 use pylic::solve::Budget;
 use pylic_cases::cem_mpc::CemSettings;
-use pylic_cases::cli::{load_average, read_json_lines, thread_pool};
+use pylic_cases::cli::{load_average, median, read_json_lines, thread_pool};
 use pylic_cases::output::append_json_line;
 use pylic_cases::password_locomotion::{
     ChooseSettings, GrowOptions, PasswordDomain, PasswordEvent, PlanSettings, SolveSettings, mpc,
@@ -362,15 +362,6 @@ fn planner_line(cli: &Cli, n: usize, budget: Budget, load: Option<f64>) -> Resul
         threads: result.threads,
         load,
     })
-}
-
-/// The median of sorted `v` (the mean of the middle two for an even count; NaN when empty).
-fn median(v: &[f64]) -> f64 {
-    match v.len() {
-        0 => f64::NAN,
-        n if n % 2 == 1 => v[n / 2],
-        n => 0.5 * (v[n / 2 - 1] + v[n / 2]),
-    }
 }
 
 /// Digits joined by dashes, e.g. `2-0`.
