@@ -184,7 +184,8 @@ impl VisitMut for ParenthesizeClosureChains {
     }
 }
 
-fn blocklike(e: &syn::Expr) -> bool {
+/// Expressions that, at the start of a statement, are parsed as a statement of their own.
+pub(crate) fn blocklike(e: &syn::Expr) -> bool {
     matches!(
         e,
         syn::Expr::Block(_)
@@ -200,7 +201,7 @@ fn blocklike(e: &syn::Expr) -> bool {
 }
 
 /// The leftmost operand of a postfix or binary chain (`a` in `a.b().c? + d`), if `e` is one.
-fn chain_start(e: &mut syn::Expr) -> Option<&mut syn::Expr> {
+pub(crate) fn chain_start(e: &mut syn::Expr) -> Option<&mut syn::Expr> {
     let next = match e {
         syn::Expr::MethodCall(m) => &mut m.receiver,
         syn::Expr::Field(f) => &mut f.base,

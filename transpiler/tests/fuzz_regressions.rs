@@ -121,3 +121,21 @@ fn other_verbatim_forms_and_odd_macro_rules() {
         }
     }
 }
+
+/// `transpile_text`, crash-762c3218 (2026-12-15): a closure whose body is a binary expression
+/// starting with a block, `|mask, octant| { if .. { .. } .. } > set_mask(1, 2usize)`. FUNCDEF
+/// put its prelude in front by parsing `{ prelude; body }`, where the body's block became a
+/// statement of its own and `> set_mask(..)` did not parse, so `parse_quote!` panicked. The
+/// block is now built as a tree, with the block-like start in parentheses.
+#[test]
+fn closure_tail_starting_with_block() {
+    check(
+        "closure_tail_starting_with_block_artifact",
+        include_str!("fuzz_regressions/closure_tail_starting_with_block.rs.txt"),
+    );
+    check(
+        "closure_tail_starting_with_block",
+        "fn f(n: u32) -> bool { let g = |a: u32| { if a < n { 1 } else { 2 } } > n; g(3) }\n\
+         fn h(v: Option<u8>) -> u8 { let k = || match v { Some(x) => x, None => 0 }.max(1); k() }\n",
+    );
+}

@@ -214,8 +214,30 @@ fn with_prelude(body: &mut Expr, prelude: Vec<Stmt>) {
             b.block.stmts.splice(0..0, prelude);
         }
         body => {
-            let inner = std::mem::replace(body, syn::parse_quote!(()));
-            *body = syn::parse_quote!({ #(#prelude)* #inner });
+            let mut inner = std::mem::replace(body, Expr::PLACEHOLDER);
+            // As the tail of a block, `{ .. } > x` or `match e { .. }.f()` would start with a
+            // statement of its own (found by fuzzing): parenthesize the block-like start.
+            if !crate::printing::blocklike(&inner)
+                && let Some(start) = crate::printing::chain_start(&mut inner)
+                && crate::printing::blocklike(start)
+            {
+                let first = std::mem::replace(start, Expr::PLACEHOLDER);
+                *start = Expr::Paren(syn::ExprParen {
+                    attrs: Vec::new(),
+                    paren_token: Default::default(),
+                    expr: Box::new(first),
+                });
+            }
+            let mut stmts = prelude;
+            stmts.push(Stmt::Expr(inner, None));
+            *body = Expr::Block(syn::ExprBlock {
+                attrs: Vec::new(),
+                label: None,
+                block: syn::Block {
+                    brace_token: Default::default(),
+                    stmts,
+                },
+            });
         }
     }
 }
