@@ -50,6 +50,24 @@ pub fn plan_summary<E>(title: &str, result: &PlanResult<E>) -> String {
     )
 }
 
+/// The methods named by a bench binary's `--methods`, each once, in the order first named;
+/// an unknown name is an error that lists the `known` ones.
+pub fn methods(named: &[String], known: &[&'static str]) -> Result<Vec<&'static str>, String> {
+    let mut out: Vec<&'static str> = Vec::new();
+    for m in named {
+        let Some(k) = known.iter().find(|k| **k == m.trim()) else {
+            return Err(format!(
+                "unknown method {m:?}; methods are {}",
+                known.join(", ")
+            ));
+        };
+        if !out.contains(k) {
+            out.push(k);
+        }
+    }
+    Ok(out)
+}
+
 /// The median of sorted `v` (the mean of the middle two for an even count; NaN when empty):
 /// the bench binaries' summaries.
 pub fn median(v: &[f64]) -> f64 {
@@ -86,6 +104,19 @@ mod tests {
         std::fs::write(&path, "1\n\n2\n").unwrap();
         assert_eq!(read_json_lines::<u32>(&path).unwrap(), vec![1, 2]);
         std::fs::remove_file(&path).unwrap();
+    }
+
+    #[test]
+    fn methods_are_known_unique_and_in_order() {
+        let named = |v: &[&str]| v.iter().map(|s| s.to_string()).collect::<Vec<_>>();
+        let known = ["pylic", "cem"];
+        assert_eq!(
+            methods(&named(&["cem", " pylic", "cem"]), &known).unwrap(),
+            vec!["cem", "pylic"]
+        );
+        let e = methods(&named(&["sac"]), &known).unwrap_err();
+        assert!(e.contains("\"sac\"") && e.contains("pylic, cem"), "{e}");
+        assert!(methods(&[], &known).unwrap().is_empty());
     }
 
     #[test]

@@ -25,7 +25,7 @@ use marble_maze_traced::{BENCHMARK_SEEDS, Maze};
 use pylic::plan::PlanStop;
 use pylic::solve::Budget;
 use pylic_cases::cem_mpc::CemSettings;
-use pylic_cases::cli::{load_average, median, read_json_lines, thread_pool};
+use pylic_cases::cli::{load_average, median, methods, read_json_lines, thread_pool};
 use pylic_cases::marble_maze::{Goal, PlanConfig, Run, mpc, plan, svg};
 use pylic_cases::output::append_json_line;
 use pylic_cases::progress::PlanProgress;
@@ -150,18 +150,7 @@ fn run(cli: &Cli) -> Result<(), String> {
     } else {
         cli.seeds.clone()
     };
-    let mut methods: Vec<&str> = Vec::new();
-    for m in &cli.methods {
-        let Some(known) = METHODS.iter().find(|k| **k == m.trim()) else {
-            return Err(format!(
-                "unknown method {m:?}; methods are {}",
-                METHODS.join(", ")
-            ));
-        };
-        if !methods.contains(known) {
-            methods.push(known);
-        }
-    }
+    let methods = methods(&cli.methods, &METHODS)?;
     if methods.is_empty() {
         return Err("--methods names no method".into());
     }

@@ -20,7 +20,7 @@ use clap::Parser;
 use pylic::plan::{Observer, PlanStop, Update};
 use pylic::solve::Budget;
 use pylic_cases::cem_mpc::CemSettings;
-use pylic_cases::cli::{load_average, median, read_json_lines, thread_pool};
+use pylic_cases::cli::{load_average, median, methods, read_json_lines, thread_pool};
 use pylic_cases::marble_run::baseline::{BaselineSettings, plain_cmaes};
 use pylic_cases::marble_run::mpc;
 use pylic_cases::marble_run::{DEFAULT_SLACK, MarbleRun, PlanSettings, RunEvent, plan};
@@ -151,18 +151,7 @@ fn run(cli: &Cli) -> Result<(), String> {
         ));
     }
     let slack = (!cli.no_deadline).then_some(cli.slack);
-    let mut methods: Vec<&str> = Vec::new();
-    for m in &cli.methods {
-        let Some(known) = METHODS.iter().find(|k| **k == m.trim()) else {
-            return Err(format!(
-                "unknown method {m:?}; methods are {}",
-                METHODS.join(", ")
-            ));
-        };
-        if !methods.contains(known) {
-            methods.push(known);
-        }
-    }
+    let mut methods = methods(&cli.methods, &METHODS)?;
     if cli.baseline && !methods.contains(&"cmaes") {
         methods.push("cmaes");
     }

@@ -28,7 +28,7 @@ use clap::Parser;
 use pylic::plan::{Observer, PlanStop, Update};
 use pylic::solve::Budget;
 use pylic_cases::cem_mpc::CemSettings;
-use pylic_cases::cli::{load_average, median, read_json_lines, thread_pool};
+use pylic_cases::cli::{load_average, median, methods, read_json_lines, thread_pool};
 use pylic_cases::output::append_json_line;
 use pylic_cases::password_locomotion::{
     ChooseSettings, GrowOptions, PasswordDomain, PasswordEvent, PlanSettings, SolveSettings, mpc,
@@ -174,18 +174,7 @@ fn run(cli: &Cli) -> Result<(), String> {
     if let Some(bad) = tasks.iter().find(|n| !(1..=count).contains(n)) {
         return Err(format!("no task {bad}; tasks are 1 to {count}"));
     }
-    let mut methods: Vec<&str> = Vec::new();
-    for m in &cli.methods {
-        let Some(known) = METHODS.iter().find(|k| **k == m.trim()) else {
-            return Err(format!(
-                "unknown method {m:?}; methods are {}",
-                METHODS.join(", ")
-            ));
-        };
-        if !methods.contains(known) {
-            methods.push(known);
-        }
-    }
+    let methods = methods(&cli.methods, &METHODS)?;
     if methods.is_empty() {
         return Err("--methods names no method".into());
     }
