@@ -20,8 +20,8 @@
 //! | rule | construct | what the copy does |
 //! |------|-----------|--------------------|
 //! | FUNCDEF | `fn`, methods, trait default methods, nested `fn`, closures, async blocks | reads `::pylic::tracing()` once into `__pylic_tracing` (the "local handle to the tape"; the tape itself is per thread, so signatures stay as they are); a body with `?` gets a `__pylic_frame`; `const fn` is copied untouched |
-//! | FORLOOP | `for pat in e { body }` | a guard at the top of every iteration records `ForIterStartNode` with the pattern's bindings and `ForIterEndNode` when the iteration ends, also by `continue`, `break`, `return` or `?` |
-//! | IFTHEN | `if`, `else if`, `while` | `let __pylic_c = if __pylic_tracing { record(RBST(c)) } else { c }; if __pylic_c {..}`: one `IfNode` per evaluation, the branch taken on the original boolean |
+//! | FORLOOP | `for pat in e { body }` | a guard at the top of every iteration records `ForIterStartNode` with the pattern's bindings and `ForIterEndNode` when the iteration ends, also by `continue`, `break`, `return` or `?`; the outermost loop of a function is versioned, `if !__pylic_tracing { the source's loop } else { instrumented }` (not when it holds items, statement macros or closures) |
+//! | IFTHEN | `if`, `else if`, `while` | `let __pylic_c = if !__pylic_tracing { c } else { record(RBST(c)) }; if __pylic_c {..}`: one `IfNode` per evaluation, the branch taken on the original boolean |
 //! | IFTHEN | `if let`, let-chains | the condition is kept; the `IfNode` is recorded inside the branches with robustness `+1` (matched) or `-1` |
 //! | RETURN | `return e`, tail expression of a `fn` with a return type, `?` | `ReturnNode` with the returned value (captured by the declared type; by type name for `impl Trait` and untyped closures); a `?` that exits records through the frame |
 //! | — | `match`, match guards, `loop`, `while let`, macro bodies, closure tails, constant contexts | copied through untouched (counted in [`PassThrough`]) |
