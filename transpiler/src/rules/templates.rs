@@ -18,10 +18,14 @@ struct Templates {
 
 thread_local! {
     // syn trees are not `Send`, so each thread has its own (their spans are all `call_site`).
-    static TEMPLATES: Templates = Templates {
-        flag_local: syn::parse_quote!(let __pylic_tracing = ::pylic::tracing();),
+    static TEMPLATES: Templates = {
+        // the names the rules refer to elsewhere (`funcdef::FLAG_VAR`, `funcdef::FRAME_VAR`)
+        let flag = proc_macro2::Ident::new(super::funcdef::FLAG_VAR, proc_macro2::Span::call_site());
+        let frame = proc_macro2::Ident::new(super::funcdef::FRAME_VAR, proc_macro2::Span::call_site());
+        Templates {
+        flag_local: syn::parse_quote!(let #flag = ::pylic::tracing();),
         frame_local: syn::parse_quote!(
-            let __pylic_frame = ::pylic::instrument::Frame::new(__pylic_tracing);
+            let #frame = ::pylic::instrument::Frame::new(#flag);
         ),
         typed_local: syn::parse_quote!(let __pylic_v: () = __pylic_hole;),
         returned: syn::parse_quote!(::pylic::returned!();),
@@ -29,6 +33,7 @@ thread_local! {
         allow_copied: syn::parse_quote!(
             #[allow(clippy::collapsible_if, clippy::collapsible_else_if)]
         ),
+        }
     };
 }
 
