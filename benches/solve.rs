@@ -3,9 +3,10 @@
 //! hits all variants alike):
 //!
 //! 1. **Gradient cost** (marble maze): one robustness gradient of a Listing 2 event with every
-//!    thrust free (400 coordinates, chunked forward mode with the planner's chunk size), against
-//!    one plain simulation and one traced `f64` robustness evaluation; on rayon pools of 1 and 2
-//!    threads.
+//!    thrust free (400 coordinates) by reverse mode (ours, and echidna's for the comparison that
+//!    chose ours) and by chunked forward mode with the planner's former chunk size (on rayon
+//!    pools of 1 and 2 threads), against one plain simulation and one traced `f64` robustness
+//!    evaluation; then forward against reverse mode for a few free coordinates.
 //! 2. **Parallel scaling** (marble run, CMA-ES): one population of candidates evaluated on pools
 //!    of 1 and 2 threads, and a fixed number of whole CMA-ES generations (sampling and updates
 //!    included).
@@ -15,7 +16,9 @@
 
 use marble_maze_traced::Maze;
 use pylic::plan::{Domain, EventObjective};
-use pylic::solve::{Budget, Cmaes, CmaesOptions, Free, gradient};
+use pylic::solve::{
+    Budget, Cmaes, CmaesOptions, Differentiable, FORWARD_MAX_FREE, Free, gradient, gradient_reverse,
+};
 use pylic_cases::marble_maze::solver::CHUNK;
 use pylic_cases::marble_maze::{Hit, MazeDomain, MazeEvent};
 use pylic_cases::marble_run::{MarbleRun, RunEvent};
@@ -53,9 +56,27 @@ fn gradient_table(quick: bool) {
     let th = theta(plain_maze.theta_len(), 3);
     let free: Vec<usize> = (0..th.len()).collect();
     let (one, two) = (pool(1), pool(2));
+    let echidna_gradient = || {
+        echidna::grad(
+            |x: &[echidna::Reverse<f64>]| objective.eval::<echidna::Reverse<f64>>(x),
+            &th,
+        )
+    };
+    let rev = gradient_reverse(&objective, &th, &free).expect("reverse gradient");
     let g1 = one.install(|| gradient::<CHUNK, _>(&objective, &th, &free).expect("gradient"));
     let g2 = two.install(|| gradient::<CHUNK, _>(&objective, &th, &free).expect("gradient"));
     assert_eq!(g1, g2, "the gradient does not depend on the thread count");
+    let ech = echidna_gradient();
+    let close = |a: &[f64], b: &[f64]| {
+        a.iter()
+            .zip(b)
+            .all(|(x, y)| (x - y).abs() <= 1e-9 * x.abs().max(y.abs()).max(1.0))
+    };
+    assert!(close(&rev.grad, &g1.grad), "reverse and forward mode agree");
+    assert!(
+        close(&rev.grad, &ech),
+        "our reverse mode and echidna's agree"
+    );
     let t = compare(
         if quick { 5 } else { 15 },
         1,
@@ -71,6 +92,15 @@ fn gradient_table(quick: bool) {
                 }
             },
             &mut || {
+                for _ in 0..10 {
+                    one.install(|| black_box(gradient_reverse(&objective, black_box(&th), &free)))
+                        .ok();
+                }
+            },
+            &mut || {
+                one.install(|| black_box(echidna_gradient()));
+            },
+            &mut || {
                 one.install(|| black_box(gradient::<CHUNK, _>(&objective, black_box(&th), &free)))
                     .ok();
             },
@@ -83,7 +113,8 @@ fn gradient_table(quick: bool) {
     let plain = t[0] / 100;
     let traced = t[1] / 10;
     println!(
-        "Gradient of `hit obstacle 4 in steps 0..=99` on the default maze, {} free thrusts, chunk {CHUNK} ({} passes):\n",
+        "Gradient of `hit obstacle 4 in steps 0..=99` on the default maze, {} free thrusts \
+         (reverse mode: one pass; forward mode: chunk {CHUNK}, {} passes):\n",
         free.len(),
         g1.calls
     );
@@ -98,12 +129,57 @@ fn gradient_table(quick: bool) {
     };
     row("plain simulation (f64)", plain);
     row("robustness: traced simulation + predicate (f64)", traced);
-    row("gradient, 1 thread", t[2]);
-    row("gradient, 2 threads", t[3]);
-    println!(
-        "\nGradient speed-up from 1 to 2 threads: {:.2}x\n",
-        t[2].as_secs_f64() / t[3].as_secs_f64()
+    row(
+        "gradient, reverse mode (`pylic::reverse::Rev`), 1 thread",
+        t[2] / 10,
     );
+    row(
+        "gradient, reverse mode (echidna 0.15 `Reverse<f64>`), 1 thread",
+        t[3],
+    );
+    row("gradient, forward mode (num-dual), 1 thread", t[4]);
+    row("gradient, forward mode (num-dual), 2 threads", t[5]);
+    println!();
+    small_free_table(quick, &objective, &th);
+}
+
+/// Forward against reverse mode when few coordinates are free (the window of one thrust pair
+/// and a few more): where `Ad::Auto` switches ([`FORWARD_MAX_FREE`]).
+fn small_free_table(quick: bool, objective: &EventObjective<'_, MazeDomain>, th: &[f64]) {
+    println!("Few free coordinates (the last thrusts of the window), 1 thread:\n");
+    println!(
+        "| free | forward, one pass of DualSVec64<free> (µs) | reverse (µs) | forward / reverse |"
+    );
+    println!("|---:|---:|---:|---:|");
+    let sizes: [usize; 4] = [1, 2, 4, 8];
+    for d in sizes {
+        let free: Vec<usize> = (190 - d..190).collect();
+        let forward = |free: &[usize]| match d {
+            1 => gradient::<1, _>(objective, th, free),
+            2 => gradient::<2, _>(objective, th, free),
+            4 => gradient::<4, _>(objective, th, free),
+            _ => gradient::<8, _>(objective, th, free),
+        };
+        let t = compare(
+            if quick { 5 } else { 15 },
+            5,
+            &mut [
+                &mut || {
+                    black_box(forward(&free)).ok();
+                },
+                &mut || {
+                    black_box(gradient_reverse(objective, th, &free)).ok();
+                },
+            ],
+        );
+        println!(
+            "| {d} | {:.0} | {:.0} | {:.2} |",
+            t[0].as_secs_f64() * 1e6,
+            t[1].as_secs_f64() * 1e6,
+            t[0].as_secs_f64() / t[1].as_secs_f64()
+        );
+    }
+    println!("\n`Ad::Auto` uses forward mode for at most {FORWARD_MAX_FREE} free coordinates.\n");
 }
 
 fn scaling_table(quick: bool) {

@@ -1,6 +1,9 @@
 //! Runs the marble maze many times, plain or instrumented, on `f64` or on the dual numbers of
 //! gradient SOLVE (for profilers and quick timings):
-//! `cargo run --release --example profile_maze -- [plain|untraced|traced|dual-plain|dual-traced] [runs]`.
+//! `cargo run --release --example profile_maze -- [plain|untraced|traced|filtered|dual-plain|dual-traced|rev-plain|rev-gradient] [runs]`
+//! (`filtered`: traced with the record filter of the bench event `hit obstacle 4 in steps
+//! 0..=99`; `rev-plain`: the plain simulator's gradient by reverse mode; `rev-gradient`: that
+//! event's robustness gradient, 400 thrusts free, as gradient SOLVE computes it).
 
 use num_dual::DualSVec64;
 use std::time::Instant;
@@ -25,6 +28,23 @@ fn main() {
             if k < 50 { d.derivative(k) } else { d }
         })
         .collect();
+    let domain = pylic_cases::marble_maze::MazeDomain::new(traced.clone());
+    let event = pylic_cases::marble_maze::MazeEvent::Hit {
+        hit: pylic_cases::marble_maze::Hit {
+            obstacle: 4,
+            from: 0,
+            to: 99,
+        },
+        keep: None,
+    };
+    let objective = pylic::plan::EventObjective {
+        domain: &domain,
+        event: &event,
+    };
+    let all: Vec<usize> = (0..theta.len()).collect();
+    let predicate = event.predicate::<f64>(domain.goal_spec());
+    let mut filtered = pylic::Tracer::<f64>::new()
+        .with_filter(pylic::RecordFilter::of([&predicate]).expect("no user functions"));
     let mut tracer = pylic::Tracer::<f64>::new();
     let mut dual_tracer = pylic::Tracer::<Dual>::new();
     let mut acc = 0.0;
@@ -37,6 +57,20 @@ fn main() {
                     .run(|| marble_maze_traced::simulate::<f64>(&traced, &theta))
                     .pos
                     .x
+            }
+            "filtered" => {
+                filtered
+                    .run(|| marble_maze_traced::simulate::<f64>(&traced, &theta))
+                    .pos
+                    .x
+            }
+            "rev-plain" => {
+                pylic::reverse::gradient(&theta, &all, |x| marble_maze::simulate(&maze, x).pos.x).0
+            }
+            "rev-gradient" => {
+                pylic::solve::gradient_reverse(&objective, &theta, &all)
+                    .expect("gradient")
+                    .rho
             }
             "dual-plain" => marble_maze::simulate::<Dual>(&maze, &dual).pos.x.re,
             "dual-traced" => {
@@ -52,6 +86,7 @@ fn main() {
     let per_run = start.elapsed().as_secs_f64() / runs as f64;
     let bytes = match mode.as_str() {
         "traced" => tracer.trace().memory_bytes(),
+        "filtered" => filtered.trace().memory_bytes(),
         "dual-traced" => dual_tracer.trace().memory_bytes(),
         _ => 0,
     };

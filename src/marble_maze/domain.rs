@@ -9,7 +9,7 @@ use super::run::Run;
 use marble_maze_traced::{Maze, simulate};
 use pylic::plan::{DifferentiableDomain, Domain, NodeId, Tree};
 use pylic::solve::Free;
-use pylic::{Scalar, Tracer};
+use pylic::{RecordFilter, Scalar, Tracer};
 use serde::{Deserialize, Serialize};
 use std::any::{Any, TypeId};
 use std::cell::RefCell;
@@ -238,11 +238,16 @@ impl Domain for MazeDomain {
 
 impl DifferentiableDomain for MazeDomain {
     /// Traces the instrumented `simulate` with a tape of `S` and evaluates the event's
-    /// predicate on the trace: with dual numbers, the robustness carries its gradient with
-    /// respect to the thrusts.
+    /// predicate on the trace: with an AD scalar, the robustness carries its gradient with
+    /// respect to the thrusts. The tape records only what the predicate can read (its
+    /// [`RecordFilter`]): the collision checks of the event's obstacles in its windows and
+    /// the iterations enclosing them, a few hundred records instead of about 17,000, with the
+    /// same robustness.
     fn robustness_generic<S: Scalar + Copy>(&self, event: &MazeEvent, theta: &[S]) -> S {
         let predicate = event.predicate::<S>(&self.goal);
+        let filter = RecordFilter::of([&predicate]);
         with_tracer::<S, _>(|tracer| {
+            tracer.set_filter(filter);
             tracer.run(|| simulate(&self.maze, theta));
             predicate.robustness(tracer.trace())
         })

@@ -1,20 +1,22 @@
 //! SOLVE for the marble maze: gradient ascent on the event's robustness (Algorithm 2), with
-//! gradients through the instrumented simulator by chunked forward-mode AD; hits in stages of
-//! growing windows, new thrusts from a steering guess, a step limit per event kind.
+//! gradients through the instrumented simulator by reverse-mode AD (the solver's choice, see
+//! `pylic::solve::Ad`); hits in stages of growing windows, new thrusts from a steering guess, a
+//! step limit per event kind.
 
 use super::domain::MazeDomain;
 use super::event::{Hit, MazeEvent};
 use super::steer::Steer;
 use pylic::plan::NodeSolver;
 use pylic::solve::{
-    Bounds, Budget, Free, GradientAscent, GradientOptions, SolveError, SolveReport, Step,
+    Ad, Bounds, Budget, Free, GradientAscent, GradientOptions, SolveError, SolveReport, Step,
     StopReason,
 };
 use serde::{Deserialize, Serialize};
 use std::time::Instant;
 
-/// Forward-mode directions per simulator pass: 25 steps of thrusts. Measured against 12 to 70
-/// on this problem's gradients (70 to 250 free thrusts, two threads), 50 was the fastest.
+/// Forward-mode directions per simulator pass when forward mode is forced
+/// ([`SolveOptions::ad`]): 25 steps of thrusts. Measured against 12 to 70 on this problem's
+/// gradients (70 to 250 free thrusts, two threads), 50 was the fastest forward chunk.
 pub const CHUNK: usize = 50;
 
 /// Settings of the gradient SOLVE.
@@ -41,6 +43,11 @@ pub struct SolveOptions {
     /// whenever it is positive, as in the paper, but a deeper one is a real bounce, not a
     /// graze: it needs a normal speed of at least `hit_margin / dt`).
     pub hit_margin: f64,
+    /// How gradients are computed: `auto` (the solver's choice: reverse mode, or forward mode
+    /// for at most `pylic::solve::FORWARD_MAX_FREE` free thrusts), or `forward`/`reverse` to
+    /// force one for comparisons.
+    #[serde(default)]
+    pub ad: Ad,
 }
 
 impl Default for SolveOptions {
@@ -53,6 +60,7 @@ impl Default for SolveOptions {
             goal_steps: 80,
             patience: 8,
             hit_margin: 0.03,
+            ad: Ad::Auto,
         }
     }
 }
@@ -107,6 +115,7 @@ impl MazeSolver {
                 max_steps,
                 margin,
                 patience: options.patience,
+                ad: options.ad,
                 ..GradientOptions::default()
             })
             .with_bounds(bounds)

@@ -23,7 +23,7 @@ pub mod robustness;
 pub use capture::{Capture, Probe};
 pub use robustness::{BOOL_MAGNITUDE, Cmp, Cond, TIE_MARGIN};
 
-use crate::trace::tape::{Captured, Plain, with_tape};
+use crate::trace::tape::{Captured, Mark, Plain, with_tape};
 use std::cell::Cell;
 
 /// Marks the path it is called on as rarely taken: the recording branches of instrumented
@@ -48,7 +48,7 @@ pub fn traced<R>(f: impl FnOnce() -> R) -> R {
 /// is evaluated, so that a condition that moves a variable cannot invalidate the capture.
 #[derive(Clone, Copy, Debug)]
 pub struct Site {
-    vars: (u32, u32),
+    mark: Mark,
     active: bool,
 }
 
@@ -56,7 +56,7 @@ impl Site {
     /// The site of instrumented code running with no tape active: records nothing.
     #[doc(hidden)]
     pub const INACTIVE: Site = Site {
-        vars: (0, 0),
+        mark: Mark::EMPTY,
         active: false,
     };
 
@@ -66,7 +66,7 @@ impl Site {
     #[inline(never)]
     pub fn capture(vars: &[(&'static str, Capture<'_>)]) -> Site {
         match with_tape(|t| t.open_site(vars)) {
-            Some(vars) => Site { vars, active: true },
+            Some(mark) => Site { mark, active: true },
             None => Site::INACTIVE,
         }
     }
@@ -82,7 +82,7 @@ impl Site {
     #[inline]
     pub fn record_if(self, id: &'static str, cond: Cond) -> bool {
         if self.active {
-            with_tape(|t| t.record_if(id, self.vars, cond.held()));
+            with_tape(|t| t.record_if(id, self.mark, cond.held()));
         }
         cond.taken()
     }
@@ -92,7 +92,7 @@ impl Site {
     #[inline(never)]
     pub fn record_return(self, id: &'static str, value: Capture<'_>) {
         if self.active {
-            with_tape(|t| t.record_return(id, self.vars, &value.0));
+            with_tape(|t| t.record_return(id, Some(self.mark), &value.0));
         }
     }
 
@@ -100,7 +100,7 @@ impl Site {
     #[doc(hidden)]
     #[inline(never)]
     pub fn record_return_now(id: &'static str, value: Capture<'_>) {
-        with_tape(|t| t.record_return(id, (0, 0), &value.0));
+        with_tape(|t| t.record_return(id, None, &value.0));
     }
 }
 
@@ -131,7 +131,7 @@ impl Iteration {
 
     #[inline(never)]
     fn begin_recorded(id: &'static str, site: Site) -> Iteration {
-        match with_tape(|t| t.begin_iteration(id, site.vars)) {
+        match with_tape(|t| t.begin_iteration(id, site.mark)) {
             Some(start) => Iteration {
                 id,
                 start,
@@ -232,7 +232,7 @@ impl Drop for Frame {
             && !std::thread::panicking()
             && let Some(id) = self.armed.get()
         {
-            with_tape(|t| t.record_return(id, (0, 0), &Captured::Plain(Plain::Opaque("?"))));
+            with_tape(|t| t.record_return(id, None, &Captured::Plain(Plain::Opaque("?"))));
         }
     }
 }
@@ -244,7 +244,7 @@ impl Drop for Frame {
 pub fn returned<T>(id: &'static str, site: Site, value: T) -> T {
     if site.active {
         let name = std::any::type_name::<T>();
-        with_tape(|t| t.record_return(id, site.vars, &Captured::Plain(Plain::Opaque(name))));
+        with_tape(|t| t.record_return(id, Some(site.mark), &Captured::Plain(Plain::Opaque(name))));
     }
     value
 }

@@ -134,7 +134,7 @@ mod ast;
 mod builder;
 mod eval;
 mod functions;
-mod node_test;
+pub(crate) mod node_test;
 mod parse;
 mod print;
 mod schema;

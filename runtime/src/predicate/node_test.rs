@@ -61,7 +61,7 @@ impl<'f, S> Atom<'f, S> {
 }
 
 /// The comparison with its operands swapped: `c < x` is `x > c`.
-fn mirror(op: NodeComparison) -> NodeComparison {
+pub(crate) fn mirror(op: NodeComparison) -> NodeComparison {
     match op {
         NodeComparison::Lt => NodeComparison::Gt,
         NodeComparison::Le => NodeComparison::Ge,
@@ -72,14 +72,14 @@ fn mirror(op: NodeComparison) -> NodeComparison {
 }
 
 /// The conjuncts of a filter's top-level `&&` chain, in order.
-pub(super) struct Conjuncts<'f, S> {
+pub(crate) struct Conjuncts<'f, S> {
     items: [Atom<'f, S>; FLAT],
     len: usize,
 }
 
 impl<'f, S: Scalar> Conjuncts<'f, S> {
     /// Flattens `f`'s top-level `&&` chain (or keeps `f` whole when it is longer than `FLAT`).
-    pub(super) fn of(f: &'f Filter<S>) -> Self {
+    pub(crate) fn of(f: &'f Filter<S>) -> Self {
         let mut c = Conjuncts {
             items: [Atom::General(f); FLAT],
             len: 0,
@@ -105,7 +105,7 @@ impl<'f, S: Scalar> Conjuncts<'f, S> {
 
     /// Whether the filter accepts node `i` of `view`, which is `n`.
     #[inline(always)]
-    pub(super) fn accepts<'v>(
+    pub(crate) fn accepts<'v>(
         &mut self,
         view: TraceView<'v, S>,
         i: usize,
@@ -207,7 +207,7 @@ impl<'f, 'v, S: Scalar> NodeUnderTest<'f, 'v, S> {
 /// point at the same strings), then the first byte, which tells most different names of the
 /// same length apart without a `memcmp` call.
 #[inline(always)]
-pub(super) fn same_name(a: &str, b: &str) -> bool {
+pub(crate) fn same_name(a: &str, b: &str) -> bool {
     let (a, b) = (a.as_bytes(), b.as_bytes());
     a.len() == b.len()
         && (a.as_ptr() == b.as_ptr() || (a.first() == b.first() && (a.len() == 1 || a == b)))
@@ -218,7 +218,7 @@ pub(super) fn same_name(a: &str, b: &str) -> bool {
 /// [`same_name`], reading the tape's records directly (this is the innermost loop of filter
 /// evaluation).
 #[inline]
-pub(super) fn lookup<'t, S: Scalar>(
+pub(crate) fn lookup<'t, S: Scalar>(
     trace: &'t Trace<S>,
     index: usize,
     x: &str,

@@ -1,5 +1,9 @@
-//! Gradients of a [`Differentiable`] robustness by chunked forward-mode automatic
-//! differentiation with num-dual.
+//! Gradients of a [`Differentiable`] robustness: by reverse mode ([`gradient_reverse`], one
+//! recorded run with [`Rev`](crate::reverse::Rev) whatever the number of free coordinates), by
+//! chunked forward mode with num-dual ([`gradient`]), and the choice between them
+//! ([`Ad::choose`], what gradient ascent uses).
+//!
+//! # Forward mode
 //!
 //! One pass runs the function on `DualSVec64<N>` numbers seeded with `N` unit directions, giving
 //! `N` partial derivatives at once; a gradient over `d` free coordinates takes `ceil(d / N)`
@@ -33,11 +37,69 @@
 
 use super::Differentiable;
 use super::objective::{Failure, guarded};
+use crate::reverse::{self, Rev};
 use num_dual::DualSVec64;
 use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
 
-/// The chunk size [`GradientAscent`](super::GradientAscent) uses unless told otherwise.
+/// The chunk size [`GradientAscent`](super::GradientAscent) uses for forward mode unless told
+/// otherwise.
 pub const DEFAULT_CHUNK: usize = 8;
+
+/// Most free coordinates for which [`Ad::Auto`] picks forward mode (one pass of
+/// `DualSVec64<FORWARD_MAX_FREE>`); reverse mode above. Measured on the marble maze
+/// (`cargo bench --bench solve -- gradient`, BENCHMARKS.md): forward mode wins only when the
+/// free set is this small.
+pub const FORWARD_MAX_FREE: usize = 2;
+
+/// How gradients are computed.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Ad {
+    /// The solver's choice by the size of the free set (the default): forward mode for at most
+    /// [`FORWARD_MAX_FREE`] coordinates, reverse mode otherwise.
+    #[default]
+    Auto,
+    /// Chunked forward mode with the solver's chunk `N` (for comparisons).
+    Forward,
+    /// Reverse mode (for comparisons).
+    Reverse,
+}
+
+impl Ad {
+    /// The mode used for `free` free coordinates: `Forward` or `Reverse`, never `Auto`.
+    pub fn choose(self, free: usize) -> Ad {
+        match self {
+            Ad::Auto if free <= FORWARD_MAX_FREE => Ad::Forward,
+            Ad::Auto => Ad::Reverse,
+            other => other,
+        }
+    }
+
+    /// Simulator calls one gradient over `free` coordinates costs with forward chunk `n`.
+    pub fn calls(self, free: usize, n: usize) -> u64 {
+        match (self, self.choose(free)) {
+            (_, Ad::Reverse) | (Ad::Auto, _) => 1,
+            _ => passes(free, n),
+        }
+    }
+
+    /// The gradient of `f` at `theta` over `free` in this mode, with forward chunk `N` when
+    /// forward mode is forced (`Auto` uses one pass of `DualSVec64<FORWARD_MAX_FREE>` when it
+    /// picks forward mode).
+    pub fn gradient<const N: usize, D: Differentiable + ?Sized>(
+        self,
+        f: &D,
+        theta: &[f64],
+        free: &[usize],
+    ) -> Result<Gradient, Failure> {
+        match (self, self.choose(free.len())) {
+            (_, Ad::Reverse) => gradient_reverse(f, theta, free),
+            (Ad::Auto, _) => gradient::<FORWARD_MAX_FREE, D>(f, theta, free),
+            _ => gradient::<N, D>(f, theta, free),
+        }
+    }
+}
 
 /// A robustness value and its gradient with respect to the free coordinates.
 #[derive(Clone, Debug, PartialEq)]
@@ -49,7 +111,7 @@ pub struct Gradient {
     pub grad: Vec<f64>,
     /// How many partials were not finite (and were zeroed).
     pub nonfinite: usize,
-    /// Simulator calls spent: `max(1, ceil(free / N))`.
+    /// Simulator calls spent: 1 in reverse mode, `max(1, ceil(free / N))` in forward mode.
     pub calls: u64,
 }
 
@@ -60,7 +122,37 @@ impl Gradient {
     }
 }
 
-/// Simulator calls that one gradient over `free` coordinates takes with chunk `n`.
+/// The robustness of `f` at `theta` and its partial derivatives with respect to the coordinates
+/// `free`, by reverse mode: one run of `f` on [`Rev`] numbers recording onto this thread's AD
+/// tape, then one backward sweep. Costs one simulator call whatever the number of free
+/// coordinates, and runs on the calling thread.
+///
+/// A panic (the recording is closed on the way out) or a robustness that is not finite makes
+/// the evaluation fail with that [`Failure`]; non-finite partials are zeroed and counted.
+pub fn gradient_reverse<D: Differentiable + ?Sized>(
+    f: &D,
+    theta: &[f64],
+    free: &[usize],
+) -> Result<Gradient, Failure> {
+    let free: Vec<usize> = free.iter().copied().filter(|&i| i < theta.len()).collect();
+    let (rho, mut grad, _) = guarded(|| reverse::gradient(theta, &free, |x| f.eval::<Rev>(x)))?;
+    let rho = Failure::check(rho)?;
+    let mut nonfinite = 0;
+    for g in &mut grad {
+        if !g.is_finite() {
+            *g = 0.0;
+            nonfinite += 1;
+        }
+    }
+    Ok(Gradient {
+        rho,
+        grad,
+        nonfinite,
+        calls: 1,
+    })
+}
+
+/// Simulator calls that one forward-mode gradient over `free` coordinates takes with chunk `n`.
 pub fn passes(free: usize, n: usize) -> u64 {
     free.div_ceil(n.max(1)).max(1) as u64
 }

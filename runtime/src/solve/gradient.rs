@@ -1,5 +1,7 @@
 //! SOLVE by gradient ascent on the robustness (Algorithm 2), differentiating through the
-//! simulator with forward-mode automatic differentiation (see [`gradient`](super::gradient)).
+//! simulator with automatic differentiation: reverse mode, or forward mode for very few free
+//! coordinates, chosen by the solver ([`Ad`]; see [`gradient_reverse`](super::gradient_reverse)
+//! and [`gradient`](super::gradient)).
 //!
 //! From the start theta (projected into the bounds), repeat: evaluate `ρ` and `∇ρ` over the free
 //! coordinates; stop if `ρ > margin`; otherwise step and project onto the bounds (clip).
@@ -9,7 +11,8 @@
 //! - **Convergence** ([`Criterion`]): the largest partial below `tol_grad` (a plateau, typical of
 //!   discontinuous simulators: the search cannot leave it); no improvement of the best `ρ` by
 //!   `tol_improve` for `patience` steps; or a projected step smaller than `tol_step`.
-//! - **Budget**: checked before every gradient (which costs `ceil(free / N)` calls), so the call
+//! - **Budget**: checked before every gradient (one call in reverse mode, `ceil(free / N)` in
+//!   forward mode with chunk `N`), so the call
 //!   limit is never exceeded; also `max_steps`.
 //! - **Failures**: when an iterate fails to evaluate (panic, NaN, `±inf`), the solver steps back
 //!   to the last good iterate and halves the learning rate (the step is then shorter); when the
@@ -19,7 +22,7 @@
 //! - **Determinism**: no randomness; passes are independent and collected in order, so results do
 //!   not depend on the thread count (only a wall-time budget makes a run depend on the clock).
 
-use super::autodiff::{DEFAULT_CHUNK, gradient, passes};
+use super::autodiff::{Ad, DEFAULT_CHUNK};
 use super::budget::{Budget, Meter};
 use super::objective::{Differentiable, FailureCounts};
 use super::report::{Criterion, SolveReport, StopReason};
@@ -86,6 +89,9 @@ pub struct GradientOptions {
     /// Converged when the largest change of a coordinate in one step is below this
     /// (default 1e-12).
     pub tol_step: f64,
+    /// How gradients are computed: [`Ad::Auto`] (the default) lets the solver choose by the
+    /// size of the free set; the others force a mode, for comparisons.
+    pub ad: Ad,
 }
 
 impl Default for GradientOptions {
@@ -99,12 +105,13 @@ impl Default for GradientOptions {
             patience: 100,
             tol_improve: 1e-9,
             tol_step: 1e-12,
+            ad: Ad::Auto,
         }
     }
 }
 
-/// SOLVE by gradient ascent with forward-mode gradients in chunks of `N` directions (see the
-/// module documentation). `GradientAscent::new` uses [`DEFAULT_CHUNK`];
+/// SOLVE by gradient ascent (see the module documentation); `N` is the chunk of forward mode
+/// when [`GradientOptions::ad`] forces it. `GradientAscent::new` uses [`DEFAULT_CHUNK`];
 /// `GradientAscent::<16>::with_chunk` another chunk.
 #[derive(Clone, Debug, Default)]
 pub struct GradientAscent<const N: usize = DEFAULT_CHUNK> {
@@ -189,7 +196,7 @@ impl<const N: usize> GradientAscent<N> {
         }
         let p = prepare(start, self.bounds.as_ref(), free)?;
         let mut meter = Meter::start(o.budget.min(limit));
-        let cost = passes(p.free.len(), N);
+        let cost = o.ad.calls(p.free.len(), N);
         let mut failures = FailureCounts::default();
         let mut theta = p.theta0.clone();
         let mut good: Option<Vec<f64>> = None; // last iterate that evaluated
@@ -210,7 +217,7 @@ impl<const N: usize> GradientAscent<N> {
             }
             meter.spend(cost);
             evaluations += 1;
-            let g = match gradient::<N, D>(f, &theta, &p.free) {
+            let g = match o.ad.gradient::<N, D>(f, &theta, &p.free) {
                 Ok(g) => g,
                 Err(e) => {
                     failures.add(e);

@@ -7,8 +7,9 @@
 //!
 //! - [`Cmaes`]: CMA-ES through the `cmaes` crate, for black-box simulators ([`Objective`]);
 //! - [`GradientAscent`]: Algorithm 2 with Adam or plain steps, for simulators written generically
-//!   over their scalar ([`Differentiable`]), with gradients by chunked forward-mode automatic
-//!   differentiation ([`gradient`]).
+//!   over their scalar ([`Differentiable`]), with gradients by reverse-mode automatic
+//!   differentiation ([`gradient_reverse`]), or chunked forward mode ([`gradient`]) for very few
+//!   free coordinates.
 //!
 //! Both respect box [`Bounds`], may optimise only some coordinates ([`Free`]), spend a
 //! [`Budget`] of calls and wall time, and treat an evaluation that panics or is not finite as a
@@ -37,7 +38,9 @@ mod report;
 mod seed;
 mod start;
 
-pub use autodiff::{DEFAULT_CHUNK, Gradient, gradient, passes};
+pub use autodiff::{
+    Ad, DEFAULT_CHUNK, FORWARD_MAX_FREE, Gradient, gradient, gradient_reverse, passes,
+};
 pub use bounds::Bounds;
 pub use budget::{Budget, Exhausted, Meter};
 pub use cmaes::{Cmaes, CmaesOptions, FAILURE_PENALTY, Restarts};

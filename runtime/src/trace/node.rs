@@ -44,10 +44,18 @@ pub enum NodeKind {
 /// [`Trace::reals`], so that a record is a few words whatever the scalar type.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub(crate) enum Stored {
-    If { robustness: u32 },
-    ForIterStart,
+    If {
+        robustness: u32,
+    },
+    /// `reals`: the length of the arena of scalars before the iteration's site captured its
+    /// variables (what a record filter rolls back to).
+    ForIterStart {
+        reals: u32,
+    },
     ForIterEnd,
-    Return { value: Slot },
+    Return {
+        value: Slot,
+    },
 }
 
 /// One record on the tape.
@@ -192,7 +200,7 @@ impl<'t, S: Scalar> NodeRef<'t, S> {
     pub fn kind(&self) -> NodeKind {
         match self.node().record {
             Stored::If { .. } => NodeKind::If,
-            Stored::ForIterStart => NodeKind::ForIterStart,
+            Stored::ForIterStart { .. } => NodeKind::ForIterStart,
             Stored::ForIterEnd => NodeKind::ForIterEnd,
             Stored::Return { .. } => NodeKind::Return,
         }
@@ -205,7 +213,7 @@ impl<'t, S: Scalar> NodeRef<'t, S> {
             Stored::If { robustness } => Record::If {
                 robustness: self.trace.reals[robustness as usize].clone(),
             },
-            Stored::ForIterStart => Record::ForIterStart,
+            Stored::ForIterStart { .. } => Record::ForIterStart,
             Stored::ForIterEnd => Record::ForIterEnd,
             Stored::Return { value } => Record::Return {
                 value: value.get(&self.trace.reals).to_value(),

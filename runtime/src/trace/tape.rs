@@ -11,8 +11,17 @@
 //! (through [`std::panic::resume_unwind`], so the panic hook prints nothing). A solver recognises
 //! it after `catch_unwind` with [`LimitExceeded::from_panic`], or lets [`Tracer::run_limited`] do
 //! the catching. Only instrumented constructs record, so a loop with no `if`, `while`, `for` or
-//! `return` inside it (nor in what it calls) cannot be stopped this way.
+//! `return` inside it (nor in what it calls) cannot be stopped this way. The limit counts every
+//! record made, also those a record filter drops.
+//!
+//! # Record filter
+//! [`Tracer::with_filter`] makes the tape keep only the records a set of predicates can read
+//! ([`RecordFilter`]): each record is made as usual, tested, and removed again (with the
+//! variables and scalars its site added) when the filter rejects it; a loop iteration in which
+//! nothing was kept is removed whole when it ends. Kept records keep their enclosing
+//! iterations, so their prog_state is the same as on the whole trace.
 
+use super::filter::RecordFilter;
 use super::node::{NO_SCOPE, Node, Stored};
 use super::{Slot, Trace};
 use crate::Scalar;
@@ -34,6 +43,31 @@ pub(crate) struct Tape<S> {
     scope: u32,
     /// Most records one run may make (see [`Tracer::with_limit`]).
     limit: Option<usize>,
+    /// Records made in this run, kept or not (what the step limit counts).
+    records: usize,
+    /// What to keep (see [`Tracer::with_filter`]); `None` keeps every record.
+    filter: Option<RecordFilter<S>>,
+}
+
+/// The lengths of a trace's arenas when a site was opened, and the site's captured variables:
+/// what a record made from the site rolls back to when the record filter drops it.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) struct Mark {
+    /// The site's own variables, a range of the trace's variables.
+    pub(crate) vars: (u32, u32),
+    /// Length of the arena of scalars before the site's variables were captured.
+    pub(crate) reals: u32,
+    /// Number of nodes when the site was opened.
+    pub(crate) nodes: u32,
+}
+
+impl Mark {
+    /// The mark of a site of no tape.
+    pub(crate) const EMPTY: Mark = Mark {
+        vars: (0, 0),
+        reals: 0,
+        nodes: 0,
+    };
 }
 
 /// The payload a run is stopped with when its trace would exceed the tracer's step limit
@@ -122,14 +156,15 @@ pub(crate) enum Captured<'a> {
 
 /// The tape behind a type-erased pointer: instrumented code does not know the scalar type.
 pub(crate) trait ErasedTape {
-    /// Pushes the variables of a new site; returns their range.
-    fn open_site(&mut self, vars: &[(&'static str, Capture<'_>)]) -> (u32, u32);
+    /// Pushes the variables of a new site; returns their range and the arenas' lengths before.
+    fn open_site(&mut self, vars: &[(&'static str, Capture<'_>)]) -> Mark;
     /// Pushes a real atom robustness value (`x` is of the instrumented code's real type `T`;
     /// kept as is when `T` is the tape's scalar, else lifted from `re`). Returns its slot.
     fn push_atom(&mut self, x: ErasedReal<'_>, re: f64) -> u32;
-    fn record_if(&mut self, id: &'static str, vars: (u32, u32), rob: Held);
-    fn record_return(&mut self, id: &'static str, vars: (u32, u32), value: &Captured<'_>);
-    fn begin_iteration(&mut self, id: &'static str, vars: (u32, u32)) -> u32;
+    fn record_if(&mut self, id: &'static str, site: Mark, rob: Held);
+    /// `site` is `None` for a return without captured variables.
+    fn record_return(&mut self, id: &'static str, site: Option<Mark>, value: &Captured<'_>);
+    fn begin_iteration(&mut self, id: &'static str, site: Mark) -> u32;
     fn end_iteration(&mut self, id: &'static str, start: u32);
 }
 
@@ -139,7 +174,45 @@ impl<S: Scalar> Tape<S> {
             trace,
             scope: NO_SCOPE,
             limit: None,
+            records: 0,
+            filter: None,
         }
+    }
+
+    /// The arenas' lengths now, with no variables: the mark of a record without a site.
+    fn here(&self) -> Mark {
+        let vars = self.trace.vars.len() as u32;
+        Mark {
+            vars: (vars, vars),
+            reals: self.trace.reals.len() as u32,
+            nodes: self.trace.nodes.len() as u32,
+        }
+    }
+
+    /// Applies the record filter to the node just pushed, made from a site with mark `site`:
+    /// keeps it, or removes it together with what its site added to the arenas (when nothing
+    /// was kept after the site was opened; otherwise only the node goes).
+    #[inline]
+    fn settle(&mut self, site: Mark) {
+        let Some(filter) = &self.filter else {
+            return;
+        };
+        let index = self.trace.nodes.len() - 1;
+        if filter.keeps(&self.trace, index) {
+            return;
+        }
+        if index == site.nodes as usize {
+            self.rollback(site);
+        } else {
+            self.trace.nodes.pop();
+        }
+    }
+
+    /// Truncates the trace to the lengths of `mark`.
+    fn rollback(&mut self, mark: Mark) {
+        self.trace.nodes.truncate(mark.nodes as usize);
+        self.trace.vars.truncate(mark.vars.0 as usize);
+        self.trace.reals.truncate(mark.reals as usize);
     }
 
     /// Puts a captured real into the trace's arena: cloned straight into place when it is of the
@@ -161,15 +234,41 @@ impl<S: Scalar> Tape<S> {
         (self.trace.reals.len() - 1) as u32
     }
 
-    fn push_node(&mut self, id: &'static str, record: Stored, vars: (u32, u32)) -> u32 {
-        let index = self.trace.nodes.len() as u32;
+    /// Counts a record against the step limit, unwinding when it is exceeded.
+    #[inline]
+    fn count_record(&mut self) {
+        self.records += 1;
         if let Some(limit) = self.limit
-            && self.trace.nodes.len() >= limit
+            && self.records > limit
             && !std::thread::panicking()
         {
             // Unwinds out of the run; `Activation` restores the previous tape on the way.
             std::panic::resume_unwind(Box::new(LimitExceeded { limit }));
         }
+    }
+
+    /// With a record filter, true when a record `id` made from `site` cannot be kept: the
+    /// record is counted and what its site added is removed, so the caller records nothing.
+    #[inline]
+    fn rejects_id(&mut self, id: &'static str, site: Option<Mark>) -> bool {
+        let Some(filter) = &self.filter else {
+            return false;
+        };
+        if filter.may_keep_id(id) {
+            return false;
+        }
+        self.count_record();
+        if let Some(site) = site
+            && self.trace.nodes.len() == site.nodes as usize
+        {
+            self.rollback(site);
+        }
+        true
+    }
+
+    fn push_node(&mut self, id: &'static str, record: Stored, vars: (u32, u32)) -> u32 {
+        let index = self.trace.nodes.len() as u32;
+        self.count_record();
         self.trace.nodes.push(Node {
             id,
             record,
@@ -205,21 +304,30 @@ impl<S: Scalar> Tape<S> {
 }
 
 impl<S: Scalar> ErasedTape for Tape<S> {
-    fn open_site(&mut self, vars: &[(&'static str, Capture<'_>)]) -> (u32, u32) {
+    fn open_site(&mut self, vars: &[(&'static str, Capture<'_>)]) -> Mark {
+        let nodes = self.trace.nodes.len() as u32;
+        let reals = self.trace.reals.len() as u32;
         let start = self.trace.vars.len() as u32;
         for (name, c) in vars {
             let slot = self.slot(&c.0);
             self.trace.vars.push((name, slot));
         }
         let end = self.trace.vars.len() as u32;
-        (start, end)
+        Mark {
+            vars: (start, end),
+            reals,
+            nodes,
+        }
     }
 
     fn push_atom(&mut self, x: ErasedReal<'_>, re: f64) -> u32 {
         self.push_lifted(x, re)
     }
 
-    fn record_if(&mut self, id: &'static str, vars: (u32, u32), rob: Held) {
+    fn record_if(&mut self, id: &'static str, site: Mark, rob: Held) {
+        if self.rejects_id(id, Some(site)) {
+            return;
+        }
         let reals = &self.trace.reals;
         let robustness = match rob {
             Held::Slot { slot, negated } if (slot as usize) < reals.len() => {
@@ -233,19 +341,25 @@ impl<S: Scalar> ErasedTape for Tape<S> {
             Held::Slot { .. } => self.push_real(S::constant(f64::NAN)),
             Held::Const(c) => self.push_real(S::constant(c)),
         };
-        let vars = self.checked(vars);
+        let vars = self.checked(site.vars);
         self.push_node(id, Stored::If { robustness }, vars);
+        self.settle(site);
     }
 
-    fn record_return(&mut self, id: &'static str, vars: (u32, u32), value: &Captured<'_>) {
+    fn record_return(&mut self, id: &'static str, site: Option<Mark>, value: &Captured<'_>) {
+        if self.rejects_id(id, site) {
+            return;
+        }
+        let site = site.unwrap_or_else(|| self.here());
         let value = self.slot(value);
-        let vars = self.checked(vars);
+        let vars = self.checked(site.vars);
         self.push_node(id, Stored::Return { value }, vars);
+        self.settle(site);
     }
 
-    fn begin_iteration(&mut self, id: &'static str, vars: (u32, u32)) -> u32 {
-        let vars = self.checked(vars);
-        let index = self.push_node(id, Stored::ForIterStart, vars);
+    fn begin_iteration(&mut self, id: &'static str, site: Mark) -> u32 {
+        let vars = self.checked(site.vars);
+        let index = self.push_node(id, Stored::ForIterStart { reals: site.reals }, vars);
         self.scope = index;
         index
     }
@@ -257,12 +371,33 @@ impl<S: Scalar> ErasedTape for Tape<S> {
         };
         // The same literal is almost always the same address: skip the byte comparison then.
         let same_id = std::ptr::eq(node.id, id) || node.id == id;
-        if !same_id || node.record != Stored::ForIterStart {
+        let Stored::ForIterStart { reals } = node.record else {
+            return;
+        };
+        if !same_id {
             return;
         }
         let (vars, parent) = ((node.vars.start, node.vars.end), node.scope);
         self.scope = parent;
+        if let Some(filter) = &self.filter {
+            // An iteration that holds no kept record is needed by nothing: drop it whole.
+            if self.trace.nodes.len() == start as usize + 1
+                && !filter.keeps(&self.trace, start as usize)
+            {
+                self.rollback(Mark {
+                    vars,
+                    reals,
+                    nodes: start,
+                });
+                return;
+            }
+        }
         self.push_node(id, Stored::ForIterEnd, vars);
+        if let Some(filter) = &self.filter
+            && !filter.keeps(&self.trace, self.trace.nodes.len() - 1)
+        {
+            self.trace.nodes.pop();
+        }
     }
 }
 
@@ -365,6 +500,31 @@ impl<S: Scalar> Tracer<S> {
         self.tape.limit
     }
 
+    /// This tracer with a record filter: the following runs record only the records `filter`
+    /// keeps (those its predicates can read) and the loop iterations enclosing them, so that
+    /// those predicates have exactly the robustness they have on the whole trace (see
+    /// [`RecordFilter`]).
+    pub fn with_filter(mut self, filter: RecordFilter<S>) -> Self {
+        self.tape.filter = Some(filter);
+        self
+    }
+
+    /// Sets (`Some`) or removes (`None`, the default: every record of Grammar 1) the record
+    /// filter for the following runs.
+    pub fn set_filter(&mut self, filter: Option<RecordFilter<S>>) {
+        self.tape.filter = filter;
+    }
+
+    /// The record filter, if any.
+    pub fn filter(&self) -> Option<&RecordFilter<S>> {
+        self.tape.filter.as_ref()
+    }
+
+    /// Records the last run made, kept or not (with no filter, the trace's length).
+    pub fn records(&self) -> usize {
+        self.tape.records
+    }
+
     /// Like [`Tracer::run`], but a run stopped by the step limit gives `Err(LimitExceeded)`
     /// instead of unwinding; every other panic propagates as it was. The trace keeps the records
     /// made before the limit.
@@ -387,6 +547,7 @@ impl<S: Scalar> Tracer<S> {
     pub fn run<R>(&mut self, f: impl FnOnce() -> R) -> R {
         self.tape.trace.clear();
         self.tape.scope = NO_SCOPE;
+        self.tape.records = 0;
         let _active = Activation::new(&mut self.tape);
         f()
     }

@@ -1,0 +1,216 @@
+//! The record filter: which records of a trace a set of predicates can read, so that a tracer
+//! records only those ([`Tracer::with_filter`](super::Tracer::with_filter)).
+//!
+//! A predicate reads a trace only through its trace expressions, and every trace expression
+//! starts at `input` and applies filters to it. For each trace expression the predicates use,
+//! the nodes of `input` that can matter are those that every built-in filter of its chain
+//! accepts (built-in filters test one node by its ID, kind and prog_state, so applying them in
+//! turn is their conjunction); `if_or` reads only the IfNodes among them. A record that no such
+//! test accepts is invisible to the predicates: every filter of theirs rejects it, wherever it
+//! is in the trace. Kept records keep the loop iterations enclosing them (the tape sees to
+//! that), so each one's prog_state, and therefore each filter's verdict and each robustness
+//! value, is the same as on the whole trace: the robustness of the predicates on a filtered
+//! trace equals, bit for bit, their robustness on the whole one.
+//!
+//! User functions and user filters can look at the whole trace (`TraceView::trace`), so a
+//! predicate that uses one needs every record: [`RecordFilter::of`] then gives `None`.
+
+use super::{NodeRef, Trace};
+use crate::predicate::node_test::{Conjuncts, lookup, mirror, same_name};
+use crate::predicate::{
+    Filter, Name, NodeComparison, NodeValue, Predicate, Real, TraceExpr, TraceView,
+};
+use crate::{NodeKind, Scalar};
+
+/// The records a set of predicates can read: a record is kept when one of the tests accepts it
+/// (a disjunction of built-in node filters).
+#[derive(Clone, Debug, PartialEq)]
+pub struct RecordFilter<S> {
+    tests: Vec<Filter<S>>,
+    /// The ID each test's top-level `&&` chain requires, if any (a fast reject).
+    ids: Vec<Option<Name>>,
+    /// Each test as a flat list of simple conjuncts, when it is one (Listing 2's shape: the
+    /// record-time test then builds nothing).
+    flat: Vec<Option<Vec<Simple>>>,
+}
+
+/// A conjunct of the common shapes, owned, tested without building anything.
+#[derive(Clone, Debug, PartialEq)]
+enum Simple {
+    Id(Name),
+    VarConst(NodeComparison, Name, f64),
+    Kind(NodeKind),
+    Const(bool),
+}
+
+/// `f`'s top-level `&&` chain as simple conjuncts, if every conjunct is one.
+fn flatten<S>(f: &Filter<S>, out: &mut Vec<Simple>) -> bool {
+    match f {
+        Filter::And(g, h) => flatten(g, out) && flatten(h, out),
+        Filter::Id(id) => {
+            out.push(Simple::Id(id.clone()));
+            true
+        }
+        Filter::Kind(k) => {
+            out.push(Simple::Kind(*k));
+            true
+        }
+        Filter::Const(b) => {
+            out.push(Simple::Const(*b));
+            true
+        }
+        Filter::Compare(op, NodeValue::Var(x), NodeValue::Const(c)) => {
+            out.push(Simple::VarConst(*op, x.clone(), *c));
+            true
+        }
+        Filter::Compare(op, NodeValue::Const(c), NodeValue::Var(x)) => {
+            out.push(Simple::VarConst(mirror(*op), x.clone(), *c));
+            true
+        }
+        _ => false,
+    }
+}
+
+/// Tests node `index` of `trace` against simple conjuncts (as `Conjuncts::accepts` does).
+fn accepts_flat<S: Scalar>(atoms: &[Simple], trace: &Trace<S>, index: usize) -> bool {
+    let node = trace.node(index);
+    atoms.iter().all(|a| match a {
+        Simple::Id(id) => same_name(node.id(), id),
+        Simple::Kind(k) => node.kind() == *k,
+        Simple::Const(b) => *b,
+        Simple::VarConst(op, x, c) => lookup(trace, index, x)
+            .and_then(|v| v.as_f64())
+            .is_some_and(|v| op.holds(v, *c)),
+    })
+}
+
+impl<S: Scalar> RecordFilter<S> {
+    /// The filter of `predicates`, or `None` when one of them may read every record (it uses a
+    /// user function or a user filter).
+    pub fn of<'a>(predicates: impl IntoIterator<Item = &'a Predicate<S>>) -> Option<Self>
+    where
+        S: 'a,
+    {
+        let mut tests = Vec::new();
+        for p in predicates {
+            if !predicate_uses(p, &mut tests) {
+                return None;
+            }
+        }
+        tests.dedup();
+        let ids = tests.iter().map(required_id).collect();
+        let flat = tests
+            .iter()
+            .map(|t| {
+                let mut atoms = Vec::new();
+                flatten(t, &mut atoms).then_some(atoms)
+            })
+            .collect();
+        Some(RecordFilter { tests, ids, flat })
+    }
+
+    /// The tests, one per trace expression the predicates use (a record is kept when one
+    /// accepts it).
+    pub fn tests(&self) -> &[Filter<S>] {
+        &self.tests
+    }
+
+    /// False when no record with this ID can be kept (a test with no required ID may keep any).
+    #[inline]
+    pub(crate) fn may_keep_id(&self, id: &str) -> bool {
+        self.ids
+            .iter()
+            .any(|r| r.as_ref().is_none_or(|r| same_name(id, r)))
+    }
+
+    /// Whether record `index` of `trace` (whose enclosing iterations are in `trace`) is kept.
+    #[inline]
+    pub(crate) fn keeps(&self, trace: &Trace<S>, index: usize) -> bool {
+        let node: NodeRef<'_, S> = trace.node(index);
+        let id = node.id();
+        (0..self.tests.len()).any(|k| {
+            self.ids[k].as_ref().is_none_or(|r| same_name(id, r))
+                && match &self.flat[k] {
+                    Some(atoms) => accepts_flat(atoms, trace, index),
+                    None => {
+                        Conjuncts::of(&self.tests[k]).accepts(TraceView::all(trace), index, node)
+                    }
+                }
+        })
+    }
+}
+
+/// Adds to `out` the tests of the trace expressions `p` uses; false when `p` may read every
+/// record.
+fn predicate_uses<S: Scalar>(p: &Predicate<S>, out: &mut Vec<Filter<S>>) -> bool {
+    match p {
+        Predicate::Not(q) => predicate_uses(q, out),
+        Predicate::And(a, b) | Predicate::Or(a, b) => {
+            predicate_uses(a, out) && predicate_uses(b, out)
+        }
+        Predicate::Compare(_, x, y) => real_uses(x, out) && real_uses(y, out),
+        Predicate::IfOr(e) => match chain(e) {
+            Some(f) => {
+                out.push(and(f, Filter::Kind(NodeKind::If)));
+                true
+            }
+            None => false,
+        },
+    }
+}
+
+fn real_uses<S: Scalar>(r: &Real<S>, out: &mut Vec<Filter<S>>) -> bool {
+    match r {
+        Real::Const(_) => true,
+        Real::Neg(x) => real_uses(x, out),
+        Real::Arith(_, x, y) => real_uses(x, out) && real_uses(y, out),
+        Real::Aggregate(_, e) => match chain(e) {
+            Some(f) => {
+                out.push(f);
+                true
+            }
+            None => false,
+        },
+        Real::User(..) => false,
+    }
+}
+
+/// The conjunction of the filters of a trace expression's chain, or `None` when one of them is
+/// (or holds) a user filter.
+fn chain<S: Scalar>(e: &TraceExpr<S>) -> Option<Filter<S>> {
+    match e {
+        TraceExpr::Input => Some(Filter::Const(true)),
+        TraceExpr::Filter(inner, f) => {
+            if has_user(f) {
+                return None;
+            }
+            Some(and(chain(inner)?, f.clone()))
+        }
+    }
+}
+
+fn has_user<S>(f: &Filter<S>) -> bool {
+    match f {
+        Filter::User(_) => true,
+        Filter::Not(g) => has_user(g),
+        Filter::And(g, h) | Filter::Or(g, h) => has_user(g) || has_user(h),
+        _ => false,
+    }
+}
+
+/// `f && g`, without a leading `true`.
+fn and<S>(f: Filter<S>, g: Filter<S>) -> Filter<S> {
+    match f {
+        Filter::Const(true) => g,
+        f => Filter::And(Box::new(f), Box::new(g)),
+    }
+}
+
+/// The ID that `f`'s top-level `&&` chain requires, if any.
+fn required_id<S>(f: &Filter<S>) -> Option<Name> {
+    match f {
+        Filter::Id(id) => Some(id.clone()),
+        Filter::And(g, h) => required_id(g).or_else(|| required_id(h)),
+        _ => None,
+    }
+}
