@@ -3,8 +3,9 @@
 
 use nalgebra::RealField;
 use pylic::solve::{
-    AsObjective, Bounds, Budget, Cmaes, CmaesOptions, Criterion, Differentiable, Exhausted, Free,
-    GradientAscent, GradientOptions, Restarts, SolveError, SolveReport, Step, StopReason, gradient,
+    Ad, AsObjective, Bounds, Budget, Cmaes, CmaesOptions, Criterion, Differentiable, Exhausted,
+    FORWARD_MAX_FREE, Failure, Free, GradientAscent, GradientOptions, Restarts, SolveError,
+    SolveReport, Step, StopReason, gradient, gradient_reverse,
 };
 use pylic::{Scalar, trace};
 use std::sync::Once;
@@ -350,13 +351,72 @@ fn gradient_ascent_solves_with_adam_and_plain_steps() {
         let r = g.solve(&f, &[0.0; 6]).unwrap();
         assert_eq!(r.stop, StopReason::Success, "{step:?}: {r:?}");
         assert!(bounds.contains(&r.best_theta));
-        assert_eq!(r.calls, r.evaluations); // 6 free coordinates, chunk 8: one pass each
+        assert_eq!(r.calls, r.evaluations); // 6 free coordinates: one reverse-mode pass each
     }
-    // chunk 2: three passes per gradient
-    let g = GradientAscent::<2>::with_chunk(GradientOptions::default()).with_bounds(bounds);
+    // forward mode forced, chunk 2: three passes per gradient, and the same path
+    let auto = GradientAscent::new(GradientOptions::default()).with_bounds(bounds.clone());
+    let g = GradientAscent::<2>::with_chunk(GradientOptions {
+        ad: Ad::Forward,
+        ..GradientOptions::default()
+    })
+    .with_bounds(bounds);
     let r = g.solve(&f, &[0.0; 6]).unwrap();
     assert!(r.solved());
     assert_eq!(r.calls, 3 * r.evaluations);
+    let a = auto.solve(&f, &[0.0; 6]).unwrap();
+    assert_eq!(a.evaluations, r.evaluations);
+    for (x, y) in a.best_theta.iter().zip(&r.best_theta) {
+        assert!((x - y).abs() < 1e-12, "{x} vs {y}");
+    }
+}
+
+#[test]
+fn the_solver_chooses_forward_mode_only_for_tiny_free_sets() {
+    assert_eq!(Ad::Auto.choose(1), Ad::Forward);
+    assert_eq!(Ad::Auto.choose(FORWARD_MAX_FREE), Ad::Forward);
+    assert_eq!(Ad::Auto.choose(FORWARD_MAX_FREE + 1), Ad::Reverse);
+    assert_eq!(Ad::Forward.choose(400), Ad::Forward);
+    // both modes give the same gradient on every free set
+    let f = Treacherous { target: 1.5 };
+    let theta = [0.1, -0.2, 0.3, 0.05, -0.4, 0.25];
+    for free in [vec![2], vec![0, 5], vec![1, 2, 3], (0..6).collect()] {
+        let fwd = gradient::<8, _>(&f, &theta, &free).unwrap();
+        let rev = gradient_reverse(&f, &theta, &free).unwrap();
+        assert_eq!(fwd.rho, rev.rho);
+        for (x, y) in fwd.grad.iter().zip(&rev.grad) {
+            assert!((x - y).abs() <= 1e-12 * x.abs().max(1.0), "{free:?}: {x} vs {y}");
+        }
+        assert_eq!(rev.calls, 1);
+        let auto = Ad::Auto.gradient::<8, _>(&f, &theta, &free).unwrap();
+        assert_eq!(auto.grad.len(), free.len());
+    }
+}
+
+/// Panics and non-finite values inside a reverse-mode recording are counted failures, and the
+/// recording is closed afterwards.
+#[test]
+fn reverse_mode_failures_are_counted_and_close_the_recording() {
+    struct Bad(u8);
+    impl Differentiable for Bad {
+        fn eval<S: Scalar + Copy>(&self, theta: &[S]) -> S {
+            match self.0 {
+                0 => panic!("simulator exploded"),
+                1 => theta[0] / c(0.0) * c(0.0),
+                _ => theta[0] / c(0.0),
+            }
+        }
+    }
+    let theta = [1.0, 2.0, 3.0];
+    let all = [0, 1, 2];
+    assert_eq!(gradient_reverse(&Bad(0), &theta, &all), Err(Failure::Panic));
+    assert!(!pylic::reverse::recording());
+    assert_eq!(gradient_reverse(&Bad(1), &theta, &all), Err(Failure::Nan));
+    assert_eq!(gradient_reverse(&Bad(2), &theta, &all), Err(Failure::PosInf));
+    assert!(!pylic::reverse::recording());
+    let g = GradientAscent::new(GradientOptions::default());
+    let r = g.solve(&Bad(0), &theta).unwrap();
+    assert_eq!(r.stop, StopReason::NoValidPoint);
+    assert_eq!(r.failures.panics, 1);
 }
 
 /// Piecewise: a plateau (zero gradient) left of 0, a slope right of it.
