@@ -40,6 +40,22 @@ fn main() {
     tracer.run(|| marble_maze_traced::simulate::<f64>(&traced_maze, &th));
     let records = tracer.trace().len();
     let bytes = tracer.trace().memory_bytes();
+    // The record filter of the gradient bench's event (Listing 2, `hit obstacle 4 in steps
+    // 0..=99`), as the maze's SOLVE traces: only what that predicate can read.
+    let event = pylic_cases::marble_maze::MazeEvent::Hit {
+        hit: pylic_cases::marble_maze::Hit {
+            obstacle: 4,
+            from: 0,
+            to: 99,
+        },
+        keep: None,
+    };
+    let goal = pylic_cases::marble_maze::Goal::Reached;
+    let predicate = event.predicate::<f64>(&goal);
+    let mut filtered = pylic::Tracer::<f64>::new()
+        .with_filter(pylic::RecordFilter::of([&predicate]).expect("no user functions"));
+    filtered.run(|| marble_maze_traced::simulate::<f64>(&traced_maze, &th));
+    let (f_records, f_bytes) = (filtered.trace().len(), filtered.trace().memory_bytes());
     let t = compare(
         reps,
         if quick { 20 } else { 200 },
@@ -61,6 +77,11 @@ fn main() {
                     marble_maze_traced::simulate::<f64>(black_box(&traced_maze), black_box(&th))
                 }));
             },
+            &mut || {
+                black_box(filtered.run(|| {
+                    marble_maze_traced::simulate::<f64>(black_box(&traced_maze), black_box(&th))
+                }));
+            },
         ],
     );
     row(
@@ -69,6 +90,13 @@ fn main() {
         maze.horizon,
         records,
         bytes,
+    );
+    row(
+        "marble maze, tape with the record filter of `hit obstacle 4 in steps 0..=99`",
+        &[t[0], t[1], t[3]],
+        maze.horizon,
+        f_records,
+        f_bytes,
     );
 
     let task = marble_run::task(4);
@@ -158,5 +186,51 @@ fn main() {
         tracer.trace().len() as f64 / maze.horizon as f64,
         tracer.trace().memory_bytes() as f64 / maze.horizon as f64,
         tracer.trace().memory_bytes() as f64 / 1e6,
+    );
+
+    // The tape of gradient SOLVE now: reverse mode, every run inside a recording with all 400
+    // thrusts free (what one gradient's forward run costs), with the record filter.
+    use pylic::reverse::{self, Rev};
+    let all: Vec<usize> = (0..th.len()).collect();
+    let p_rev = event.predicate::<Rev>(&goal);
+    let mut rev_tracer = pylic::Tracer::<Rev>::new()
+        .with_filter(pylic::RecordFilter::of([&p_rev]).expect("no user functions"));
+    let (mut rev_records, mut rev_bytes) = (0, 0);
+    reverse::gradient(&th, &all, |x| {
+        let s = rev_tracer.run(|| marble_maze_traced::simulate::<Rev>(&traced_maze, x));
+        rev_records = rev_tracer.trace().len();
+        rev_bytes = rev_tracer.trace().memory_bytes();
+        s.pos.x
+    });
+    let t = compare(
+        reps,
+        if quick { 2 } else { 20 },
+        &mut [
+            &mut || {
+                black_box(reverse::gradient(black_box(&th), &all, |x| {
+                    marble_maze::simulate::<Rev>(black_box(&maze), x).pos.x
+                }));
+            },
+            &mut || {
+                black_box(reverse::gradient(black_box(&th), &all, |x| {
+                    marble_maze_traced::simulate::<Rev>(black_box(&traced_maze), x).pos.x
+                }));
+            },
+            &mut || {
+                black_box(reverse::gradient(black_box(&th), &all, |x| {
+                    rev_tracer
+                        .run(|| marble_maze_traced::simulate::<Rev>(black_box(&traced_maze), x))
+                        .pos
+                        .x
+                }));
+            },
+        ],
+    );
+    row(
+        "marble maze on `Rev` (reverse mode, run + backward sweep, 400 free), filtered tape",
+        &t,
+        maze.horizon,
+        rev_records,
+        rev_bytes,
     );
 }
