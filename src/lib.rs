@@ -11,4 +11,5 @@ pub mod marble_run;
 pub mod output;
 pub mod password_locomotion;
 pub mod progress;
+pub mod sweep;
 pub mod timing;

@@ -1,66 +1,47 @@
-//! `marble-run-bench`: the planner on the seven marble-run tasks, one fixed budget each, and
-//! optionally the paper's baselines with the same budget and threads: plain CMA-ES on the whole
-//! theta, restarted until the budget runs out (`--baseline`, method `cmaes`), and the CEM-MPC
-//! over the platform placements (method `cem`).
+//! `marble-run-bench`: the planner on the seven marble-run tasks, and optionally the paper's
+//! baselines with the same budget, threads and seeds: plain CMA-ES on the whole theta,
+//! restarted until the budget runs out (`--baseline`, method `cmaes`), and the CEM-MPC over the
+//! platform placements (method `cem`).
 //!
 //! ```text
 //! cargo run --release --bin marble-run-bench -- --budget 60 --seed 1 --baseline --out results/marble_run_bench.jsonl
 //! cargo run --release --bin marble-run-bench -- --budget 60 --methods pylic,cmaes,cem --out results/marble_run_cem.jsonl
 //! ```
 //!
-//! Writes one JSON line per task and method as soon as it is done (a killed run keeps what it
-//! finished; `--resume` skips what is already in the file), with the final progress (boxes hit
-//! over boxes) and the progress over time (`progress_series`, `[[seconds, progress], ...]`),
-//! then prints a table: per task and method whether it was solved, the time to solve,
-//! simulator calls and the boxes hit; then per method the solved count and the median and
-//! maximum time and calls to solve. Every method's call is one `simulate` run. The machine's
-//! load average is recorded with every line: other work on the machine slows the runs down.
+//! The rows (task x planner seed x budget x method) run through the shared sweep harness
+//! (`pylic_cases::sweep`: `--list`, `--shard K/N`, resuming, one file per shard, `--table`):
+//! one JSON line per row as soon as it is done, with the final progress (boxes hit over boxes),
+//! the progress over time (`progress_series`, `[[seconds, progress], ...]`), wall and CPU time,
+//! the load at the start and end of the row and the host. Then a table: per row whether it was
+//! solved, the time to solve, simulator calls and the boxes hit; and the harness's summary per
+//! method. Every method's call is one `simulate` run. Simulated steps: the CEM-MPC counts them;
+//! the planner and plain CMA-ES do not yet (a call is at most the task's `max_steps`, fewer when
+//! the marble leaves the board).
 
 use clap::Parser;
 use pylic::plan::{Observer, PlanStop, Update};
-use pylic::solve::Budget;
 use pylic_cases::cem_mpc::CemSettings;
-use pylic_cases::cli::{load_average, median, methods, read_json_lines, thread_pool};
 use pylic_cases::marble_run::baseline::{BaselineSettings, plain_cmaes};
 use pylic_cases::marble_run::mpc;
 use pylic_cases::marble_run::{DEFAULT_SLACK, MarbleRun, PlanSettings, RunEvent, plan};
-use pylic_cases::output::append_json_line;
 use pylic_cases::progress::PlanProgress;
+use pylic_cases::sweep::{self, BenchLine, Method, Outcome, Record, Row, Sweep, SweepArgs};
 use serde::{Deserialize, Serialize};
-use std::path::PathBuf;
+use serde_json::json;
 use std::process::ExitCode;
-use std::time::Duration;
 
-/// Run the marble-run planner (and optionally plain CMA-ES) on the tasks and print a table.
+/// Run the marble-run planner (and optionally its baselines) on the tasks and print a table.
 #[derive(Parser, Debug)]
 #[command(name = "marble-run-bench", version, about, long_about = None)]
 struct Cli {
-    /// Wall-time budget per task and method, in seconds.
-    #[arg(long, default_value_t = 60.0)]
-    budget: f64,
     /// Tasks to run (comma-separated, 1 to 7; default: all).
     #[arg(long, value_delimiter = ',')]
     tasks: Vec<usize>,
-    /// Planner seed (and the baseline's).
-    #[arg(long, default_value_t = 0)]
-    seed: u64,
-    /// Worker threads (default: one per core).
-    #[arg(long)]
-    threads: Option<usize>,
-    /// JSON lines file, one line per task and method.
-    #[arg(long, default_value = "results/marble_run_bench.jsonl")]
-    out: PathBuf,
-    /// Skip the tasks and methods already in `--out` (and put them in the table).
-    #[arg(long)]
-    resume: bool,
     /// Also run the baseline: plain CMA-ES on the whole theta with random restarts (the same
-    /// as adding `cmaes` to `--methods`).
+    /// as adding `cmaes` to `--methods`). Methods: `pylic` (the tree planner), `cmaes` (plain
+    /// CMA-ES) and `cem` (the CEM-MPC baseline).
     #[arg(long)]
     baseline: bool,
-    /// Methods to run, comma-separated: `pylic` (the tree planner), `cmaes` (plain CMA-ES) and
-    /// `cem` (the CEM-MPC baseline).
-    #[arg(long, value_delimiter = ',', default_value = "pylic")]
-    methods: Vec<String>,
     /// Override the CEM-MPC's settings with a JSON object merged into its defaults, e.g.
     /// '{"population": 128, "iterations": 8}'.
     #[arg(long)]
@@ -71,19 +52,13 @@ struct Cli {
     /// No deadlines: GROW's events are the paper's plain "hit box j".
     #[arg(long)]
     no_deadline: bool,
-    /// No progress bar.
-    #[arg(long, short)]
-    quiet: bool,
+    #[command(flatten)]
+    sweep: SweepArgs,
 }
 
-/// One task's outcome for one method: a line of the JSON lines file.
+/// One task's outcome for one method: the method's part of a results line.
 #[derive(Clone, Debug, Serialize, Deserialize)]
 struct Line {
-    /// `pylic` (the tree planner), `cmaes` (plain CMA-ES on the whole theta) or `cem` (the
-    /// CEM-MPC).
-    method: String,
-    /// Task number.
-    task: usize,
     /// Task name.
     name: String,
     /// Boxes in the task.
@@ -108,15 +83,26 @@ struct Line {
     nodes: usize,
     /// GROW's deadline slack (pylic; `None`: no deadlines).
     slack: Option<f64>,
-    /// Per-task budget, seconds.
-    budget_s: f64,
-    /// Seed.
-    seed: u64,
-    /// Worker threads.
-    threads: usize,
-    /// The 1-minute load average when the run started.
-    load: Option<f64>,
 }
+
+impl BenchLine for Line {
+    fn solved(&self) -> bool {
+        self.solved
+    }
+    fn elapsed_s(&self) -> f64 {
+        self.elapsed_s
+    }
+    fn calls(&self) -> u64 {
+        self.calls
+    }
+    fn progress(&self) -> f64 {
+        self.progress
+            .unwrap_or(self.best_hits as f64 / self.boxes.max(1) as f64)
+    }
+}
+
+/// The methods this binary knows.
+const METHODS: [&str; 3] = ["pylic", "cmaes", "cem"];
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
@@ -130,75 +116,66 @@ fn main() -> ExitCode {
 }
 
 fn run(cli: &Cli) -> Result<(), String> {
-    if !(cli.budget.is_finite() && cli.budget > 0.0) {
-        return Err(format!("--budget must be positive, got {}", cli.budget));
-    }
     if !(cli.slack.is_finite() && cli.slack > 0.0) {
         return Err(format!("--slack must be positive, got {}", cli.slack));
     }
+    let count = marble_run::TASK_COUNT;
     let tasks: Vec<usize> = if cli.tasks.is_empty() {
-        (1..=marble_run::TASK_COUNT).collect()
+        (1..=count).collect()
     } else {
         cli.tasks.clone()
     };
-    if let Some(bad) = tasks
-        .iter()
-        .find(|n| !(1..=marble_run::TASK_COUNT).contains(n))
-    {
-        return Err(format!(
-            "no task {bad}; tasks are 1 to {}",
-            marble_run::TASK_COUNT
-        ));
+    if let Some(bad) = tasks.iter().find(|n| !(1..=count).contains(n)) {
+        return Err(format!("no task {bad}; tasks are 1 to {count}"));
     }
     let slack = (!cli.no_deadline).then_some(cli.slack);
-    let mut methods = methods(&cli.methods, &METHODS)?;
-    if cli.baseline && !methods.contains(&"cmaes") {
-        methods.push("cmaes");
+    let mut names = sweep::chosen_methods(&cli.sweep, &METHODS)?;
+    if cli.baseline && !names.contains(&"cmaes") {
+        names.push("cmaes");
     }
-    if methods.is_empty() {
-        return Err("--methods names no method".into());
-    }
-    let methods = &methods[..];
     check_cem_config(cli)?;
-    let mut lines = read_previous(cli, &tasks, methods)?;
-    let pool = thread_pool(cli.threads)?;
-    let budget = Budget::time(Duration::from_secs_f64(cli.budget));
-    for &n in &tasks {
-        for &method in methods {
-            if lines.iter().any(|l| l.task == n && l.method == method) {
-                continue;
-            }
-            let load = load_average();
-            let line = match method {
-                "pylic" => pool.install(|| planner_line(cli, n, slack, budget, load))?,
-                "cem" => pool.install(|| cem_line(cli, n, budget, load))?,
-                _ => pool.install(|| baseline_line(cli, n, budget, load)),
-            };
-            append_json_line(&cli.out, &line)
-                .map_err(|e| format!("writing {}: {e}", cli.out.display()))?;
-            eprintln!(
-                "task {n} {method}: {} in {:.2} s, {} calls, {}/{} boxes (load {:.1})",
-                if line.solved { "solved" } else { "NOT solved" },
-                line.elapsed_s,
-                line.calls,
-                line.best_hits,
-                line.boxes,
-                load.unwrap_or(f64::NAN)
-            );
-            lines.push(line);
-        }
-    }
-    lines.sort_by_key(|l| l.task);
-    print_table(&lines, methods, cli.budget);
-    Ok(())
+    let methods = names
+        .iter()
+        .map(|&name| method(cli, name, slack))
+        .collect::<Result<Vec<_>, String>>()?;
+    let sweep = Sweep {
+        name: "marble-run-bench",
+        default_out: "results/marble_run_bench.jsonl",
+        tasks: tasks.iter().map(|&n| n as u64).collect(),
+        methods,
+    };
+    sweep::run(&cli.sweep, sweep, &print_table)
 }
 
-/// The methods this binary knows.
-const METHODS: [&str; 3] = ["pylic", "cmaes", "cem"];
+/// The plug-in of method `name`.
+fn method<'a>(
+    cli: &'a Cli,
+    name: &'static str,
+    slack: Option<f64>,
+) -> Result<Method<'a, Line>, String> {
+    Ok(match name {
+        "pylic" => Method {
+            name,
+            settings: json!({"plan": PlanSettings::default(), "slack": slack}),
+            run: Box::new(move |row: &Row, quiet| planner_line(row, slack, quiet)),
+        },
+        "cem" => Method {
+            name,
+            settings: json!({"cem_config": cli.cem_config}),
+            run: Box::new(move |row: &Row, _| cem_line(cli, row)),
+        },
+        _ => Method {
+            name,
+            settings: json!({"sigma0": BaselineSettings::default().sigma0}),
+            run: Box::new(|row: &Row, _| Ok(baseline_line(row))),
+        },
+    })
+}
 
-/// The CEM-MPC settings for `task`: its defaults with `--seed` and `--cem-config` applied.
-fn cem_settings(cli: &Cli, task: &marble_run::Task) -> Result<CemSettings, String> {
-    let settings = mpc::default_settings(task, cli.seed);
+/// The CEM-MPC settings for `task`: its defaults with the row's seed and `--cem-config`
+/// applied.
+fn cem_settings(cli: &Cli, task: &marble_run::Task, seed: u64) -> Result<CemSettings, String> {
+    let settings = mpc::default_settings(task, seed);
     match &cli.cem_config {
         Some(text) => settings.patched(text),
         None => Ok(settings),
@@ -208,16 +185,17 @@ fn cem_settings(cli: &Cli, task: &marble_run::Task) -> Result<CemSettings, Strin
 /// Checks `--cem-config` before anything runs (on every task, whose horizons differ).
 fn check_cem_config(cli: &Cli) -> Result<(), String> {
     for n in 1..=marble_run::TASK_COUNT {
-        cem_settings(cli, &marble_run::task(n))?;
+        cem_settings(cli, &marble_run::task(n), 0)?;
     }
     Ok(())
 }
 
-/// The CEM-MPC over the platform placements of task `n`.
-fn cem_line(cli: &Cli, n: usize, budget: Budget, load: Option<f64>) -> Result<Line, String> {
+/// The CEM-MPC over the platform placements of the row's task.
+fn cem_line(cli: &Cli, row: &Row) -> Result<Outcome<Line>, String> {
+    let n = row.task as usize;
     let task = marble_run::task(n);
-    let settings = cem_settings(cli, &task)?;
-    let r = mpc::solve(&task, &settings, &budget).map_err(|e| e.to_string())?;
+    let settings = cem_settings(cli, &task, row.seed)?;
+    let r = mpc::solve(&task, &settings, &row.budget.budget()).map_err(|e| e.to_string())?;
     let boxes = task.boxes.len();
     let env = mpc::RunEnv::new(task.clone()).map_err(|e| e.to_string())?;
     if r.solved && !marble_run::simulate(&task, &env.theta(&r.actions, &[])).solved() {
@@ -225,186 +203,125 @@ fn cem_line(cli: &Cli, n: usize, budget: Budget, load: Option<f64>) -> Result<Li
             "task {n}: the CEM-MPC's platforms do not hit every box when replayed"
         ));
     }
-    Ok(Line {
-        method: "cem".into(),
-        task: n,
-        name: task.name.clone(),
-        boxes,
-        solved: r.solved,
-        stop: format!("{:?}", r.stop),
-        elapsed_s: r.elapsed_s,
-        calls: r.calls,
-        best_hits: (r.progress * boxes as f64).round() as usize,
-        progress: Some(r.progress),
-        progress_series: r
-            .progress_series
-            .iter()
-            .map(|s| (s.elapsed_s, s.progress))
-            .collect(),
-        nodes: r.episodes as usize,
-        slack: None,
-        budget_s: cli.budget,
-        seed: cli.seed,
+    Ok(Outcome {
+        line: Line {
+            name: task.name.clone(),
+            boxes,
+            solved: r.solved,
+            stop: format!("{:?}", r.stop),
+            elapsed_s: r.elapsed_s,
+            calls: r.calls,
+            best_hits: (r.progress * boxes as f64).round() as usize,
+            progress: Some(r.progress),
+            progress_series: r
+                .progress_series
+                .iter()
+                .map(|s| (s.elapsed_s, s.progress))
+                .collect(),
+            nodes: r.episodes as usize,
+            slack: None,
+        },
+        sim_steps: Some(r.steps),
         threads: rayon::current_num_threads(),
-        load,
     })
 }
 
-/// With `--resume`, the lines of `--out` for these tasks and methods.
-fn read_previous(cli: &Cli, tasks: &[usize], methods: &[&str]) -> Result<Vec<Line>, String> {
-    let mut lines: Vec<Line> = Vec::new();
-    if !(cli.resume && cli.out.exists()) {
-        return Ok(lines);
-    }
-    for line in read_json_lines::<Line>(&cli.out)? {
-        let wanted = tasks.contains(&line.task) && methods.contains(&line.method.as_str());
-        let seen = lines
-            .iter()
-            .any(|x| x.task == line.task && x.method == line.method);
-        if wanted && !seen {
-            lines.push(line);
-        }
-    }
-    Ok(lines)
-}
-
-/// The tree planner on task `n`.
-fn planner_line(
-    cli: &Cli,
-    n: usize,
-    slack: Option<f64>,
-    budget: Budget,
-    load: Option<f64>,
-) -> Result<Line, String> {
-    let domain = MarbleRun::new(n).with_slack(slack);
+/// The tree planner on the row's task.
+fn planner_line(row: &Row, slack: Option<f64>, quiet: bool) -> Result<Outcome<Line>, String> {
+    let domain = MarbleRun::new(row.task as usize).with_slack(slack);
     let settings = PlanSettings {
-        seed: cli.seed,
-        budget,
+        seed: row.seed,
+        budget: row.budget.budget(),
         ..PlanSettings::default()
     };
-    let mut bar = PlanProgress::new(cli.budget, cli.quiet);
+    let mut bar = PlanProgress::new(row.budget.seconds, quiet);
     let result = plan(&domain, &settings, |u: &Update<'_, RunEvent>| {
         bar.observe(u)
     })
     .map_err(|e| e.to_string())?;
     bar.finish();
     let boxes = domain.task().boxes.len();
-    Ok(Line {
-        method: "pylic".into(),
-        task: n,
-        name: domain.task().name.clone(),
-        boxes,
-        solved: result.solved(),
-        stop: match &result.stop {
-            PlanStop::Budget(e) => format!("budget ({e:?})"),
-            other => format!("{other:?}"),
+    Ok(Outcome {
+        line: Line {
+            name: domain.task().name.clone(),
+            boxes,
+            solved: result.solved(),
+            stop: match &result.stop {
+                PlanStop::Budget(e) => format!("budget ({e:?})"),
+                other => format!("{other:?}"),
+            },
+            elapsed_s: result.elapsed_s,
+            calls: result.calls,
+            best_hits: domain.hit_count(result.theta()),
+            progress: Some(result.best_progress()),
+            progress_series: result
+                .progress
+                .iter()
+                .map(|s| (s.elapsed_s, s.progress))
+                .collect(),
+            nodes: result.tree.len(),
+            slack,
         },
-        elapsed_s: result.elapsed_s,
-        calls: result.calls,
-        best_hits: domain.hit_count(result.theta()),
-        progress: Some(result.best_progress()),
-        progress_series: result
-            .progress
-            .iter()
-            .map(|s| (s.elapsed_s, s.progress))
-            .collect(),
-        nodes: result.tree.len(),
-        slack,
-        budget_s: cli.budget,
-        seed: cli.seed,
+        sim_steps: None,
         threads: result.threads,
-        load,
     })
 }
 
-/// Plain CMA-ES on the whole theta of task `n`.
-fn baseline_line(cli: &Cli, n: usize, budget: Budget, load: Option<f64>) -> Line {
-    let task = marble_run::task(n);
+/// Plain CMA-ES on the whole theta of the row's task.
+fn baseline_line(row: &Row) -> Outcome<Line> {
+    let task = marble_run::task(row.task as usize);
     let settings = BaselineSettings {
-        seed: cli.seed,
+        seed: row.seed,
         ..BaselineSettings::default()
     };
-    let r = plain_cmaes(&task, budget, &settings);
-    Line {
-        method: "cmaes".into(),
-        task: n,
-        name: task.name.clone(),
-        boxes: task.boxes.len(),
-        solved: r.solved,
-        stop: if r.solved { "Solved" } else { "budget" }.into(),
-        elapsed_s: r.elapsed_s,
-        calls: r.calls,
-        best_hits: r.best_hits,
-        progress: Some(r.best_hits as f64 / task.boxes.len().max(1) as f64),
-        progress_series: r.progress_series.clone(),
-        nodes: r.runs as usize,
-        slack: None,
-        budget_s: cli.budget,
-        seed: cli.seed,
+    let r = plain_cmaes(&task, row.budget.budget(), &settings);
+    Outcome {
+        line: Line {
+            name: task.name.clone(),
+            boxes: task.boxes.len(),
+            solved: r.solved,
+            stop: if r.solved { "Solved" } else { "budget" }.into(),
+            elapsed_s: r.elapsed_s,
+            calls: r.calls,
+            best_hits: r.best_hits,
+            progress: Some(r.best_hits as f64 / task.boxes.len().max(1) as f64),
+            progress_series: r.progress_series.clone(),
+            nodes: r.runs as usize,
+            slack: None,
+        },
+        sim_steps: None,
         threads: rayon::current_num_threads(),
-        load,
     }
 }
 
-fn print_table(lines: &[Line], methods: &[&str], budget: f64) {
-    let mut header = String::from("| task | name | boxes |");
-    let mut rule = String::from("|-----:|:-----|------:|");
-    for m in methods {
-        header.push_str(&format!(
-            " {m}: solved | time to solve (s) | simulator calls | boxes hit |"
-        ));
-        rule.push_str(":------:|------------------:|----------------:|----------:|");
-    }
-    println!("{header}\n{rule}");
-    let mut tasks: Vec<usize> = lines.iter().map(|l| l.task).collect();
-    tasks.dedup();
-    for n in tasks {
-        let Some(first) = lines.iter().find(|l| l.task == n) else {
-            continue;
-        };
-        let mut row = format!("| {n} | {} | {} |", first.name, first.boxes);
-        for m in methods {
-            match lines.iter().find(|l| l.task == n && l.method == *m) {
-                Some(l) => row.push_str(&format!(
-                    " {} | {} | {} | {}/{} |",
-                    if l.solved { "yes" } else { "no" },
-                    if l.solved {
-                        format!("{:.2}", l.elapsed_s)
-                    } else {
-                        format!("> {budget:.0}")
-                    },
-                    l.calls,
-                    l.best_hits,
-                    l.boxes
-                )),
-                None => row.push_str(" - | - | - | - |"),
-            }
-        }
-        println!("{row}");
-    }
-    println!();
-    for m in methods {
-        let of: Vec<&Line> = lines.iter().filter(|l| l.method == *m).collect();
-        let mut times: Vec<f64> = of
-            .iter()
-            .filter(|l| l.solved)
-            .map(|l| l.elapsed_s)
-            .collect();
-        times.sort_by(f64::total_cmp);
-        let mut calls: Vec<f64> = of
-            .iter()
-            .filter(|l| l.solved)
-            .map(|l| l.calls as f64)
-            .collect();
-        calls.sort_by(f64::total_cmp);
+fn print_table(records: &[Record<Line>]) {
+    println!(
+        "| task | name | boxes | method | seed | solved | time to solve (s) | simulator calls | boxes hit | wall (s) | cpu (s) | simulated steps |"
+    );
+    println!(
+        "|-----:|:-----|------:|:-------|-----:|:------:|------------------:|----------------:|----------:|---------:|--------:|----------------:|"
+    );
+    for r in records {
+        let l = &r.line;
         println!(
-            "{m}: solved {}/{} within {budget:.0} s each; to solve: time median {:.2} s, max {:.2} s; simulator calls median {:.0}, max {:.0}",
-            times.len(),
-            of.len(),
-            median(&times),
-            times.last().copied().unwrap_or(f64::NAN),
-            median(&calls),
-            calls.last().copied().unwrap_or(f64::NAN),
+            "| {} | {} | {} | {} | {} | {} | {} | {} | {}/{} | {:.2} | {:.2} | {} |",
+            r.task,
+            l.name,
+            l.boxes,
+            r.method,
+            r.seed,
+            if l.solved { "yes" } else { "no" },
+            if l.solved {
+                format!("{:.2}", l.elapsed_s)
+            } else {
+                format!("> {:.0}", r.budget_s)
+            },
+            l.calls,
+            l.best_hits,
+            l.boxes,
+            r.wall_s,
+            r.cpu_s,
+            r.sim_steps.map_or("-".into(), |s| s.to_string()),
         );
     }
 }
