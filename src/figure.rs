@@ -22,6 +22,10 @@ pub struct RunRecord {
     /// The task (benchmark maze or marble-run task) number.
     #[serde(alias = "maze")]
     pub task: u64,
+    /// The planner (or baseline) seed, where the record says (sweep-harness files); with
+    /// several seeds each task counts once per seed.
+    #[serde(default)]
+    pub seed: Option<u64>,
     /// Whether the task was solved within the budget.
     pub solved: bool,
     /// Wall-clock seconds until it was solved, or until the run stopped.
@@ -338,6 +342,7 @@ mod tests {
             best_hits: None,
             boxes: None,
             progress_series: series.to_vec(),
+            seed: None,
         }
     }
 

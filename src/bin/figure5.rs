@@ -21,7 +21,8 @@ use std::process::ExitCode;
 struct Cli {
     /// A case study as `NAME=FILE[,FILE...]`: its panel title and the JSON lines files of its
     /// methods (records of one method on one task may come from any of the files; a later
-    /// record of the same method and task replaces an earlier one). `FILE#OLD=NEW[;..]` renames
+    /// record of the same method, task and seed replaces an earlier one; a merged sweep file,
+    /// `sweep merge`, holds one record per task, method, seed and budget). `FILE#OLD=NEW[;..]` renames
     /// that file's methods. Repeat for more rows.
     #[arg(long = "case", required = true)]
     cases: Vec<String>,
@@ -51,7 +52,9 @@ fn case(spec: &str) -> Result<CaseStudy, String> {
             if let Some((_, new)) = renames.iter().find(|(old, _)| *old == r.method) {
                 r.method = new.to_string();
             }
-            runs.retain(|o| (o.method.as_str(), o.task) != (r.method.as_str(), r.task));
+            runs.retain(|o| {
+                (o.method.as_str(), o.task, o.seed) != (r.method.as_str(), r.task, r.seed)
+            });
             runs.push(r);
         }
     }

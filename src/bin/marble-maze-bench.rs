@@ -1,68 +1,46 @@
 //! `marble-maze-bench`: the planner on the 25 benchmark mazes, one fixed budget each, and
-//! optionally the paper's CEM-MPC baseline (`--methods pylic,cem`) with the same budget and
-//! threads.
+//! optionally the paper's CEM-MPC baseline (`--methods pylic,cem`) with the same budget,
+//! threads and seeds.
 //!
 //! ```text
 //! cargo run --release --bin marble-maze-bench -- --budget 60 --out results/marble_maze_bench.jsonl
 //! cargo run --release --bin marble-maze-bench -- --budget 30 --methods pylic,cem --out results/marble_maze_cem.jsonl
 //! ```
 //!
-//! Writes one JSON line per maze and method as soon as it is done (a killed run keeps what it
-//! finished; `--resume` skips the mazes and methods already in the file), with the best
-//! progress over time (`progress_series`, `[[seconds, progress], ...]`), then prints a table:
-//! per maze whether it was solved, the time to solve, simulator calls, nodes, contacts and the
-//! step the goal was reached at (and, for the CEM-MPC, whether it solved, its time, calls and
-//! whole runs' worth of simulated steps); then per method the solved count and the median and
-//! maximum time to solve. The machine's load average is recorded with every line: other work
-//! on the machine slows the planner down.
+//! The rows (maze x planner seed x budget x method) run through the shared sweep harness
+//! (`pylic_cases::sweep`: `--list`, `--shard K/N`, resuming, one file per shard, `--table`):
+//! one JSON line per row as soon as it is done (the maze seed is its `task`), with the best
+//! progress over time (`progress_series`, `[[seconds, progress], ...]`), wall and CPU time, the
+//! load at the start and end of the row and the host. Then a table: per row whether it was
+//! solved, the time to solve, simulator calls, nodes, contacts and the step the goal was
+//! reached at (and, for the CEM-MPC, whole runs' worth of simulated steps); and the harness's
+//! summary per method.
 //!
 //! A CEM-MPC call is one candidate's segment of at most `H = 40` steps, not a whole run of 200
 //! steps; `sim_steps / 200` (the table's "runs' worth") is the figure that compares with the
-//! planner's calls.
+//! planner's calls. The CEM-MPC counts its simulated steps; the planner does not yet (its
+//! calls include gradient passes over many lanes, and GROW's and steering's simulations are
+//! not counted), so its `sim_steps` is empty.
 
 use clap::Parser;
 use marble_maze_traced::{BENCHMARK_SEEDS, Maze};
 use pylic::plan::PlanStop;
-use pylic::solve::Budget;
 use pylic_cases::cem_mpc::CemSettings;
-use pylic_cases::cli::{load_average, median, methods, read_json_lines, thread_pool};
 use pylic_cases::marble_maze::{Goal, PlanConfig, Run, mpc, plan, svg};
-use pylic_cases::output::append_json_line;
 use pylic_cases::progress::PlanProgress;
+use pylic_cases::sweep::{self, BenchLine, Method, Outcome, Record, Row, Sweep, SweepArgs};
 use serde::{Deserialize, Serialize};
-use std::path::PathBuf;
+use serde_json::json;
 use std::process::ExitCode;
-use std::time::Duration;
 
 /// Run the marble-maze planner on the benchmark mazes and print a table.
 #[derive(Parser, Debug)]
 #[command(name = "marble-maze-bench", version)]
 struct Cli {
-    /// Wall-time budget per maze, in seconds.
-    #[arg(long, default_value_t = 60.0)]
-    budget: f64,
-    /// Mazes to run (comma-separated seeds; default: the 25 benchmark seeds).
+    /// Mazes to run (comma-separated maze seeds; default: the 25 benchmark seeds). Methods:
+    /// `pylic` (the tree planner) and `cem` (the CEM-MPC baseline).
     #[arg(long, value_delimiter = ',')]
     seeds: Vec<u64>,
-    /// Planner seed.
-    #[arg(long, default_value_t = 0)]
-    seed: u64,
-    /// Worker threads (default: one per core).
-    #[arg(long)]
-    threads: Option<usize>,
-    /// JSON lines file, one line per maze.
-    #[arg(long, default_value = "results/marble_maze_bench.jsonl")]
-    out: PathBuf,
-    /// Skip the mazes already in `--out` (and put them in the table).
-    #[arg(long)]
-    resume: bool,
-    /// No progress bar.
-    #[arg(long, short)]
-    quiet: bool,
-    /// Methods to run, comma-separated: `pylic` (the tree planner) and `cem` (the CEM-MPC
-    /// baseline).
-    #[arg(long, value_delimiter = ',', default_value = "pylic")]
-    methods: Vec<String>,
     /// Override the CEM-MPC's settings with a JSON object merged into its defaults, e.g.
     /// '{"horizon": 60, "population": 128}'.
     #[arg(long)]
@@ -76,17 +54,13 @@ struct Cli {
     /// (for tuning), e.g. '{"grow": {"pace": 2.2}}'.
     #[arg(long)]
     config: Option<String>,
+    #[command(flatten)]
+    sweep: SweepArgs,
 }
 
-/// One maze's outcome: a line of the JSON lines file.
+/// One maze's outcome for one method: the method's part of a results line.
 #[derive(Clone, Debug, Serialize, Deserialize)]
 struct Line {
-    /// `pylic` (the tree planner) or `cem` (the CEM-MPC baseline); lines written before there
-    /// were methods are the planner's.
-    #[serde(default = "planner")]
-    method: String,
-    /// Maze seed.
-    maze: u64,
     /// Whether the goal was reached within the budget.
     solved: bool,
     /// Why the planner stopped.
@@ -97,9 +71,6 @@ struct Line {
     /// `ceil(d / 50)`; CEM-MPC: candidate segments of at most `H` steps plus executed
     /// decisions).
     calls: u64,
-    /// Simulated steps (CEM-MPC only; divided by the horizon, whole runs' worth).
-    #[serde(default)]
-    sim_steps: Option<u64>,
     /// Nodes in the search tree (CEM-MPC: episodes).
     nodes: usize,
     /// SOLVE calls, successes and failures (CEM-MPC: decisions executed).
@@ -115,16 +86,21 @@ struct Line {
     /// Best progress over time, `[seconds, progress]` at the start and at every improvement.
     #[serde(default)]
     progress_series: Vec<(f64, f64)>,
-    /// Per-maze budget, seconds.
-    budget_s: f64,
-    /// Worker threads.
-    threads: usize,
-    /// The 1-minute load average when the maze started.
-    load: Option<f64>,
 }
 
-fn planner() -> String {
-    "pylic".into()
+impl BenchLine for Line {
+    fn solved(&self) -> bool {
+        self.solved
+    }
+    fn elapsed_s(&self) -> f64 {
+        self.elapsed_s
+    }
+    fn calls(&self) -> u64 {
+        self.calls
+    }
+    fn progress(&self) -> f64 {
+        self.progress
+    }
 }
 
 /// The methods this binary knows.
@@ -142,19 +118,11 @@ fn main() -> ExitCode {
 }
 
 fn run(cli: &Cli) -> Result<(), String> {
-    if !(cli.budget.is_finite() && cli.budget > 0.0) {
-        return Err(format!("--budget must be positive, got {}", cli.budget));
-    }
-    let seeds: Vec<u64> = if cli.seeds.is_empty() {
+    let mazes: Vec<u64> = if cli.seeds.is_empty() {
         BENCHMARK_SEEDS.to_vec()
     } else {
         cli.seeds.clone()
     };
-    let methods = methods(&cli.methods, &METHODS)?;
-    if methods.is_empty() {
-        return Err("--methods names no method".into());
-    }
-    let cem = cem_settings(cli)?;
     let reward = match cli.cem_reward.as_str() {
         "route" => mpc::MazeReward::Route,
         "waypoints" => mpc::MazeReward::Waypoints,
@@ -164,75 +132,51 @@ fn run(cli: &Cli) -> Result<(), String> {
             ));
         }
     };
-    let mut lines: Vec<Line> = Vec::new();
-    if cli.resume && cli.out.exists() {
-        for line in read_json_lines::<Line>(&cli.out)? {
-            let wanted = seeds.contains(&line.maze) && methods.contains(&line.method.as_str());
-            let seen = lines
-                .iter()
-                .any(|x| x.maze == line.maze && x.method == line.method);
-            if wanted && !seen {
-                lines.push(line);
-            }
-        }
-    }
-    let pool = thread_pool(cli.threads)?;
-    let mut config = PlanConfig {
-        budget_s: cli.budget,
-        seed: cli.seed,
-        ..PlanConfig::default()
+    cem_settings(cli, 0)?;
+    let config = match &cli.config {
+        Some(text) => PlanConfig::default().patched(text)?,
+        None => PlanConfig::default(),
     };
-    if let Some(text) = &cli.config {
-        config = config.patched(text)?;
-    }
-    for &seed in &seeds {
-        for &method in &methods {
-            if lines.iter().any(|l| l.maze == seed && l.method == method) {
-                continue;
-            }
-            let load = load_average();
-            let line = match method {
-                "cem" => pool.install(|| cem_line(cli, seed, reward, &cem, load))?,
-                _ => planner_line(cli, &pool, &config, seed, load)?,
-            };
-            append_json_line(&cli.out, &line)
-                .map_err(|e| format!("writing {}: {e}", cli.out.display()))?;
-            eprintln!(
-                "maze {seed:2} {method}: {} in {:.1} s, {} calls, progress {:.0}% (load {:.1})",
-                if line.solved { "solved" } else { "NOT solved" },
-                line.elapsed_s,
-                line.calls,
-                100.0 * line.progress,
-                load.unwrap_or(f64::NAN)
-            );
-            lines.push(line);
-        }
-    }
-    lines.sort_by_key(|l| l.maze);
-    print_table(&lines, &methods, cli.budget);
-    Ok(())
+    let methods = sweep::chosen_methods(&cli.sweep, &METHODS)?
+        .into_iter()
+        .map(|name| match name {
+            "cem" => Method {
+                name,
+                settings: json!({"cem": cem_settings(cli, 0).ok(), "reward": cli.cem_reward}),
+                run: Box::new(move |row: &Row, _| cem_line(cli, row, reward)),
+            },
+            _ => Method {
+                name,
+                settings: json!({"plan": config}),
+                run: Box::new(|row: &Row, quiet| planner_line(&config, row, quiet)),
+            },
+        })
+        .collect();
+    let sweep = Sweep {
+        name: "marble-maze-bench",
+        default_out: "results/marble_maze_bench.jsonl",
+        tasks: mazes,
+        methods,
+    };
+    sweep::run(&cli.sweep, sweep, &print_table)
 }
 
-/// The CEM-MPC settings: the maze defaults with `--seed` and `--cem-config` applied.
-fn cem_settings(cli: &Cli) -> Result<CemSettings, String> {
-    let settings = mpc::default_settings(cli.seed);
+/// The CEM-MPC settings: the maze defaults with `seed` and `--cem-config` applied.
+fn cem_settings(cli: &Cli, seed: u64) -> Result<CemSettings, String> {
+    let settings = mpc::default_settings(seed);
     match &cli.cem_config {
         Some(text) => settings.patched(text),
         None => Ok(settings),
     }
 }
 
-/// The CEM-MPC baseline on maze `seed`, on the plain simulator.
-fn cem_line(
-    cli: &Cli,
-    seed: u64,
-    reward: mpc::MazeReward,
-    settings: &CemSettings,
-    load: Option<f64>,
-) -> Result<Line, String> {
+/// The CEM-MPC baseline on the row's maze, on the plain simulator.
+fn cem_line(cli: &Cli, row: &Row, reward: mpc::MazeReward) -> Result<Outcome<Line>, String> {
+    let seed = row.task;
+    let settings = cem_settings(cli, row.seed)?;
     let plain = marble_maze::Maze::generate(seed);
-    let budget = Budget::time(Duration::from_secs_f64(cli.budget));
-    let r = mpc::solve_with(&plain, reward, settings, &budget).map_err(|e| e.to_string())?;
+    let r = mpc::solve_with(&plain, reward, &settings, &row.budget.budget())
+        .map_err(|e| e.to_string())?;
     let maze = Maze::generate(seed);
     let mut theta = r.actions.clone();
     theta.resize(maze.theta_len(), 0.0);
@@ -242,106 +186,101 @@ fn cem_line(
             "maze {seed}: the CEM-MPC's solution does not reach the goal when replayed"
         ));
     }
-    Ok(Line {
-        method: "cem".into(),
-        maze: seed,
-        solved: r.solved,
-        stop: format!("{:?}", r.stop),
-        elapsed_s: r.elapsed_s,
-        calls: r.calls,
+    Ok(Outcome {
+        line: Line {
+            solved: r.solved,
+            stop: format!("{:?}", r.stop),
+            elapsed_s: r.elapsed_s,
+            calls: r.calls,
+            nodes: r.episodes as usize,
+            solves: r.decisions as usize,
+            events: 0,
+            contacts: svg::contacts(&sim).len(),
+            goal_step: if r.solved { sim.goal_at } else { None },
+            progress: r.progress,
+            progress_series: r
+                .progress_series
+                .iter()
+                .map(|s| (s.elapsed_s, s.progress))
+                .collect(),
+        },
         sim_steps: Some(r.steps),
-        nodes: r.episodes as usize,
-        solves: r.decisions as usize,
-        events: 0,
-        contacts: svg::contacts(&sim).len(),
-        goal_step: if r.solved { sim.goal_at } else { None },
-        progress: r.progress,
-        progress_series: r
-            .progress_series
-            .iter()
-            .map(|s| (s.elapsed_s, s.progress))
-            .collect(),
-        budget_s: cli.budget,
         threads: rayon::current_num_threads(),
-        load,
     })
 }
 
-/// The tree planner on maze `seed`.
-fn planner_line(
-    cli: &Cli,
-    pool: &rayon::ThreadPool,
-    config: &PlanConfig,
-    seed: u64,
-    load: Option<f64>,
-) -> Result<Line, String> {
-    let maze = Maze::generate(seed);
-    let mut bar = PlanProgress::new(cli.budget, cli.quiet);
-    let result = pool
-        .install(|| {
-            plan(
-                &maze,
-                Goal::Reached,
-                config,
-                |u: &pylic::plan::Update<'_, _>| pylic::plan::Observer::observe(&mut bar, u),
-            )
-        })
-        .map_err(|e| e.to_string())?;
+/// The tree planner on the row's maze.
+fn planner_line(config: &PlanConfig, row: &Row, quiet: bool) -> Result<Outcome<Line>, String> {
+    let maze = Maze::generate(row.task);
+    let config = PlanConfig {
+        budget_s: row.budget.seconds,
+        max_calls: row.budget.calls.or(config.max_calls),
+        seed: row.seed,
+        ..config.clone()
+    };
+    let mut bar = PlanProgress::new(row.budget.seconds, quiet);
+    let result = plan(
+        &maze,
+        Goal::Reached,
+        &config,
+        |u: &pylic::plan::Update<'_, _>| pylic::plan::Observer::observe(&mut bar, u),
+    )
+    .map_err(|e| e.to_string())?;
     bar.finish();
     let sim = Run::of(&maze, result.theta());
     let events = match &result.solution {
         Some(s) => s.events.len(),
         None => result.best.events.len(),
     };
-    Ok(Line {
-        method: "pylic".into(),
-        maze: seed,
-        solved: result.solved(),
-        stop: match &result.stop {
-            PlanStop::Budget(e) => format!("budget ({e:?})"),
-            other => format!("{other:?}"),
+    Ok(Outcome {
+        line: Line {
+            solved: result.solved(),
+            stop: match &result.stop {
+                PlanStop::Budget(e) => format!("budget ({e:?})"),
+                other => format!("{other:?}"),
+            },
+            elapsed_s: result.elapsed_s,
+            calls: result.calls,
+            nodes: result.tree.len(),
+            solves: result.dataset.len(),
+            events,
+            contacts: svg::contacts(&sim).len(),
+            goal_step: if result.solved() { sim.goal_at } else { None },
+            progress: result.best_progress(),
+            progress_series: result
+                .progress
+                .iter()
+                .map(|s| (s.elapsed_s, s.progress))
+                .collect(),
         },
-        elapsed_s: result.elapsed_s,
-        calls: result.calls,
         sim_steps: None,
-        nodes: result.tree.len(),
-        solves: result.dataset.len(),
-        events,
-        contacts: svg::contacts(&sim).len(),
-        goal_step: if result.solved() { sim.goal_at } else { None },
-        progress: result.best_progress(),
-        progress_series: result
-            .progress
-            .iter()
-            .map(|s| (s.elapsed_s, s.progress))
-            .collect(),
-        budget_s: cli.budget,
         threads: result.threads,
-        load,
     })
 }
 
-fn print_table(lines: &[Line], methods: &[&str], budget: f64) {
+fn print_table(records: &[Record<Line>]) {
     println!(
-        "| maze | method | solved | time to solve (s) | simulator calls | runs' worth | nodes | contacts | goal at step | progress | load |"
+        "| maze | method | seed | solved | time to solve (s) | simulator calls | runs' worth | nodes | contacts | goal at step | progress | wall (s) | cpu (s) | load |"
     );
     println!(
-        "|-----:|:-------|:------:|------------------:|----------------:|------------:|------:|---------:|-------------:|---------:|-----:|"
+        "|-----:|:-------|-----:|:------:|------------------:|----------------:|------------:|------:|---------:|-------------:|---------:|---------:|--------:|-----:|"
     );
     let horizon = Maze::generate(1).horizon as f64;
-    for l in lines {
+    for r in records {
+        let l = &r.line;
         println!(
-            "| {:4} | {:6} | {:^6} | {:>17} | {:15} | {:>11} | {:5} | {:8} | {:>12} | {:7.0}% | {:4.1} |",
-            l.maze,
-            l.method,
+            "| {:4} | {:6} | {} | {:^6} | {:>17} | {:15} | {:>11} | {:5} | {:8} | {:>12} | {:7.0}% | {:.1} | {:.1} | {:4.1} |",
+            r.task,
+            r.method,
+            r.seed,
             if l.solved { "yes" } else { "no" },
             if l.solved {
                 format!("{:.1}", l.elapsed_s)
             } else {
-                format!("> {budget:.0}")
+                format!("> {:.0}", r.budget_s)
             },
             l.calls,
-            l.sim_steps.map_or(l.calls.to_string(), |s| format!(
+            r.sim_steps.map_or(l.calls.to_string(), |s| format!(
                 "{:.0}",
                 s as f64 / horizon
             )),
@@ -349,33 +288,9 @@ fn print_table(lines: &[Line], methods: &[&str], budget: f64) {
             l.contacts,
             l.goal_step.map_or("-".into(), |t| t.to_string()),
             100.0 * l.progress,
-            l.load.unwrap_or(f64::NAN)
-        );
-    }
-    println!();
-    for m in methods {
-        let of: Vec<&Line> = lines.iter().filter(|l| l.method == *m).collect();
-        let solved: Vec<&&Line> = of.iter().filter(|l| l.solved).collect();
-        let sorted = |f: &dyn Fn(&Line) -> f64| {
-            let mut v: Vec<f64> = solved.iter().map(|l| f(l)).collect();
-            v.sort_by(f64::total_cmp);
-            v
-        };
-        let times = sorted(&|l| l.elapsed_s);
-        let calls = sorted(&|l| l.calls as f64);
-        let worth = sorted(&|l| l.sim_steps.map_or(l.calls as f64, |s| s as f64 / horizon));
-        let mut progress: Vec<f64> = of.iter().map(|l| l.progress).collect();
-        progress.sort_by(f64::total_cmp);
-        println!(
-            "{m}: solved {}/{} within {budget:.0} s each; to solve: time median {:.1} s, max {:.1} s; simulator calls median {:.0}, max {:.0}; runs' worth median {:.0}; final progress median {:.0}%",
-            times.len(),
-            of.len(),
-            median(&times),
-            times.last().copied().unwrap_or(f64::NAN),
-            median(&calls),
-            calls.last().copied().unwrap_or(f64::NAN),
-            median(&worth),
-            100.0 * median(&progress),
+            r.wall_s,
+            r.cpu_s,
+            r.load_start.unwrap_or(f64::NAN)
         );
     }
 }

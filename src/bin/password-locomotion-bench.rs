@@ -7,14 +7,15 @@
 //! cargo run --release --bin password-locomotion-bench -- --methods cem --budget 30 --threads 2 --out results/password_locomotion_cem.jsonl
 //! ```
 //!
-//! Writes one JSON line per task as soon as it is done (a killed run keeps what it finished;
-//! `--resume` skips the tasks already in the file), with the final progress (correct password
-//! prefix over `len + 1`, 1 at the target) and the progress over time (`progress_series`,
-//! `[[seconds, progress], ...]`), then prints a table (per task: solved, time to solve,
-//! simulator calls, nodes, the presses of the result) and a summary line (solved count, median
-//! and maximum time and calls to solve) per method. A planner call is one `simulate` run. The
-//! machine's load average is recorded with every line: other work on the machine slows the runs
-//! down.
+//! The rows (task x planner seed x budget x method) run through the shared sweep harness
+//! (`pylic_cases::sweep`: `--list`, `--shard K/N`, resuming, one file per shard, `--table`):
+//! one JSON line per row as soon as it is done, with the final progress (correct password
+//! prefix over `len + 1`, 1 at the target), the progress over time (`progress_series`,
+//! `[[seconds, progress], ...]`), wall and CPU time, the load at the start and end of the row
+//! and the host. Then a table (per row: solved, time to solve, simulator calls, nodes, the
+//! presses of the result) and the harness's summary per method. A planner call is one
+//! `simulate` run. Simulated steps: the CEM-MPC counts its physics steps; the planner does not
+//! yet, so its `sim_steps` is empty.
 //!
 //! The CEM-MPC (`pylic_cases::password_locomotion::mpc`) is given the password as waypoints
 //! (its buttons in order, then the target); `--cem-reward waypoints` (the default, the
@@ -26,36 +27,25 @@
 
 use clap::Parser;
 use pylic::plan::{Observer, PlanStop, Update};
-use pylic::solve::Budget;
 use pylic_cases::cem_mpc::CemSettings;
-use pylic_cases::cli::{load_average, median, methods, read_json_lines, thread_pool};
-use pylic_cases::output::append_json_line;
 use pylic_cases::password_locomotion::{
     ChooseSettings, GrowOptions, PasswordDomain, PasswordEvent, PlanSettings, SolveSettings, mpc,
     plan,
 };
 use pylic_cases::progress::PlanProgress;
+use pylic_cases::sweep::{self, BenchLine, Method, Outcome, Record, Row, Sweep, SweepArgs};
 use serde::{Deserialize, Serialize};
-use std::path::PathBuf;
+use serde_json::json;
 use std::process::ExitCode;
-use std::time::Duration;
 
 /// Run the password-locomotion planner on the tasks and print a table.
 #[derive(Parser, Debug)]
 #[command(name = "password-locomotion-bench", version, about, long_about = None)]
 struct Cli {
-    /// Wall-time budget per task, in seconds.
-    #[arg(long, default_value_t = 60.0)]
-    budget: f64,
-    /// Tasks to run (comma-separated, 1 to 15; default: all).
+    /// Tasks to run (comma-separated, 1 to 15; default: all). Methods: `pylic` (the tree
+    /// planner) and `cem` (the CEM-MPC baseline, given the password).
     #[arg(long, value_delimiter = ',')]
     tasks: Vec<usize>,
-    /// Planner seed.
-    #[arg(long, default_value_t = 0)]
-    seed: u64,
-    /// Worker threads (default: one per core).
-    #[arg(long)]
-    threads: Option<usize>,
     /// Simulator calls one SOLVE call may spend (default: the planner's).
     #[arg(long)]
     solve_calls: Option<u64>,
@@ -65,19 +55,6 @@ struct Cli {
     /// Most SOLVE calls per node (1: the paper's depth-first CHOOSE, which never retries).
     #[arg(long, default_value_t = ChooseSettings::default().max_attempts)]
     max_attempts: usize,
-    /// JSON lines file, one line per task.
-    #[arg(long, default_value = "results/password_locomotion_bench.jsonl")]
-    out: PathBuf,
-    /// Skip the tasks already in `--out` (and put them in the table).
-    #[arg(long)]
-    resume: bool,
-    /// No progress bar.
-    #[arg(long, short)]
-    quiet: bool,
-    /// Methods to run, comma-separated: `pylic` (the tree planner) and `cem` (the CEM-MPC
-    /// baseline, given the password).
-    #[arg(long, value_delimiter = ',', default_value = "pylic")]
-    methods: Vec<String>,
     /// Override the CEM-MPC's settings with a JSON object merged into its defaults, e.g.
     /// '{"horizon": 8, "population": 96}'.
     #[arg(long)]
@@ -88,18 +65,16 @@ struct Cli {
     /// waypoints at every step, a stronger baseline than the paper's).
     #[arg(long, default_value = "waypoints")]
     cem_reward: String,
+    #[command(flatten)]
+    sweep: SweepArgs,
 }
 
 /// The methods this binary knows.
 const METHODS: [&str; 2] = ["pylic", "cem"];
 
-/// One task's outcome: a line of the JSON lines file.
+/// One task's outcome for one method: the method's part of a results line.
 #[derive(Clone, Debug, Serialize, Deserialize)]
 struct Line {
-    /// `pylic` (the tree planner) or `cem` (the CEM-MPC baseline).
-    method: String,
-    /// Task number.
-    task: usize,
     /// Task name.
     name: String,
     /// The password.
@@ -134,14 +109,21 @@ struct Line {
     goal_when_closed: bool,
     /// Buttons pressed under the result's theta, in order.
     presses: Vec<usize>,
-    /// Per-task budget, seconds.
-    budget_s: f64,
-    /// Seed.
-    seed: u64,
-    /// Worker threads.
-    threads: usize,
-    /// The 1-minute load average when the run started.
-    load: Option<f64>,
+}
+
+impl BenchLine for Line {
+    fn solved(&self) -> bool {
+        self.solved
+    }
+    fn elapsed_s(&self) -> f64 {
+        self.elapsed_s
+    }
+    fn calls(&self) -> u64 {
+        self.calls
+    }
+    fn progress(&self) -> f64 {
+        self.progress
+    }
 }
 
 fn main() -> ExitCode {
@@ -157,9 +139,6 @@ fn main() -> ExitCode {
 
 fn run(cli: &Cli) -> Result<(), String> {
     let count = password_locomotion_traced::TASK_COUNT;
-    if !(cli.budget.is_finite() && cli.budget > 0.0) {
-        return Err(format!("--budget must be positive, got {}", cli.budget));
-    }
     if cli.max_attempts == 0 {
         return Err("--max-attempts must be at least 1".into());
     }
@@ -174,11 +153,7 @@ fn run(cli: &Cli) -> Result<(), String> {
     if let Some(bad) = tasks.iter().find(|n| !(1..=count).contains(n)) {
         return Err(format!("no task {bad}; tasks are 1 to {count}"));
     }
-    let methods = methods(&cli.methods, &METHODS)?;
-    if methods.is_empty() {
-        return Err("--methods names no method".into());
-    }
-    let cem = cem_settings(cli)?;
+    cem_settings(cli, 0)?;
     let reward = match cli.cem_reward.as_str() {
         "waypoints" => mpc::PwReward::Waypoints,
         "dense" => mpc::PwReward::Dense,
@@ -188,60 +163,49 @@ fn run(cli: &Cli) -> Result<(), String> {
             ));
         }
     };
-    let mut lines = read_previous(cli, &tasks, &methods)?;
-    let pool = thread_pool(cli.threads)?;
-    let budget = Budget::time(Duration::from_secs_f64(cli.budget));
-    for &n in &tasks {
-        for &method in &methods {
-            if lines.iter().any(|l| l.task == n && l.method == method) {
-                continue;
-            }
-            let load = load_average();
-            let line = match method {
-                "cem" => pool.install(|| cem_line(cli, n, reward, &cem, budget, load))?,
-                _ => pool.install(|| planner_line(cli, n, budget, load))?,
-            };
-            append_json_line(&cli.out, &line)
-                .map_err(|e| format!("writing {}: {e}", cli.out.display()))?;
-            eprintln!(
-                "task {n} ({}) {method}: {} in {:.2} s, {} calls, progress {:.2} (load {:.1})",
-                line.name,
-                if line.solved { "solved" } else { "NOT solved" },
-                line.elapsed_s,
-                line.calls,
-                line.progress,
-                load.unwrap_or(f64::NAN)
-            );
-            lines.push(line);
-        }
-    }
-    lines.sort_by_key(|l| l.task);
-    print_table(&lines, &methods, cli.budget);
-    Ok(())
+    let methods = sweep::chosen_methods(&cli.sweep, &METHODS)?
+        .into_iter()
+        .map(|name| match name {
+            "cem" => Method {
+                name,
+                settings: json!({"cem": cem_settings(cli, 0).ok(), "reward": cli.cem_reward}),
+                run: Box::new(move |row: &Row, _| cem_line(cli, row, reward)),
+            },
+            _ => Method {
+                name,
+                settings: json!({"plan": plan_settings(cli, 0, pylic::solve::Budget::UNLIMITED),
+                                 "goal_when_closed": cli.goal_when_closed}),
+                run: Box::new(move |row: &Row, quiet| planner_line(cli, row, quiet)),
+            },
+        })
+        .collect();
+    let sweep = Sweep {
+        name: "password-locomotion-bench",
+        default_out: "results/password_locomotion_bench.jsonl",
+        tasks: tasks.iter().map(|&n| n as u64).collect(),
+        methods,
+    };
+    sweep::run(&cli.sweep, sweep, &print_table)
 }
 
-/// The CEM-MPC settings: the password-locomotion defaults with `--seed` and `--cem-config`
+/// The CEM-MPC settings: the password-locomotion defaults with `seed` and `--cem-config`
 /// applied.
-fn cem_settings(cli: &Cli) -> Result<CemSettings, String> {
-    let settings = mpc::default_settings(cli.seed);
+fn cem_settings(cli: &Cli, seed: u64) -> Result<CemSettings, String> {
+    let settings = mpc::default_settings(seed);
     match &cli.cem_config {
         Some(text) => settings.patched(text),
         None => Ok(settings),
     }
 }
 
-/// The CEM-MPC baseline on task `n`, on the plain simulator; its solution is checked by
+/// The CEM-MPC baseline on the row's task, on the plain simulator; its solution is checked by
 /// replaying it on the instrumented one.
-fn cem_line(
-    cli: &Cli,
-    n: usize,
-    reward: mpc::PwReward,
-    settings: &CemSettings,
-    budget: Budget,
-    load: Option<f64>,
-) -> Result<Line, String> {
+fn cem_line(cli: &Cli, row: &Row, reward: mpc::PwReward) -> Result<Outcome<Line>, String> {
+    let n = row.task as usize;
+    let settings = cem_settings(cli, row.seed)?;
     let plain = password_locomotion::task(n);
-    let r = mpc::solve(&plain, reward, settings, &budget).map_err(|e| e.to_string())?;
+    let r =
+        mpc::solve(&plain, reward, &settings, &row.budget.budget()).map_err(|e| e.to_string())?;
     let domain = PasswordDomain::new(n);
     let theta = mpc::theta(&plain, &r.mpc.actions);
     let outcome = domain.observe(&theta).outcome;
@@ -250,106 +214,89 @@ fn cem_line(
             "task {n}: the CEM-MPC's solution does not reach the target when replayed"
         ));
     }
-    Ok(Line {
-        method: "cem".into(),
-        task: n,
-        name: plain.name.clone(),
-        password: plain.password.clone(),
-        solved: r.mpc.solved,
-        stop: format!("{:?}", r.mpc.stop),
-        elapsed_s: r.mpc.elapsed_s,
-        calls: r.mpc.calls,
-        runs_worth: Some(r.physics_steps as f64 / plain.horizon as f64),
-        cem_reward: Some(cli.cem_reward.clone()),
-        progress: r.mpc.progress,
-        progress_series: r
-            .mpc
-            .progress_series
-            .iter()
-            .map(|s| (s.elapsed_s, s.progress))
-            .collect(),
-        nodes: r.mpc.episodes as usize,
-        failed: r.mpc.failures as usize,
-        goal_when_closed: false,
-        presses: outcome.press_order(),
-        budget_s: cli.budget,
-        seed: cli.seed,
+    Ok(Outcome {
+        line: Line {
+            name: plain.name.clone(),
+            password: plain.password.clone(),
+            solved: r.mpc.solved,
+            stop: format!("{:?}", r.mpc.stop),
+            elapsed_s: r.mpc.elapsed_s,
+            calls: r.mpc.calls,
+            runs_worth: Some(r.physics_steps as f64 / plain.horizon as f64),
+            cem_reward: Some(cli.cem_reward.clone()),
+            progress: r.mpc.progress,
+            progress_series: r
+                .mpc
+                .progress_series
+                .iter()
+                .map(|s| (s.elapsed_s, s.progress))
+                .collect(),
+            nodes: r.mpc.episodes as usize,
+            failed: r.mpc.failures as usize,
+            goal_when_closed: false,
+            presses: outcome.press_order(),
+        },
+        sim_steps: Some(r.physics_steps),
         threads: rayon::current_num_threads(),
-        load,
     })
 }
 
-/// With `--resume`, the lines of `--out` for these tasks and methods.
-fn read_previous(cli: &Cli, tasks: &[usize], methods: &[&str]) -> Result<Vec<Line>, String> {
-    let mut lines: Vec<Line> = Vec::new();
-    if !(cli.resume && cli.out.exists()) {
-        return Ok(lines);
-    }
-    for line in read_json_lines::<Line>(&cli.out)? {
-        let wanted = methods.contains(&line.method.as_str()) && tasks.contains(&line.task);
-        let seen = lines
-            .iter()
-            .any(|x| x.task == line.task && x.method == line.method);
-        if wanted && !seen {
-            lines.push(line);
-        }
-    }
-    Ok(lines)
-}
-
-/// The tree planner on task `n`.
-fn planner_line(cli: &Cli, n: usize, budget: Budget, load: Option<f64>) -> Result<Line, String> {
-    let domain = PasswordDomain::new(n).with_options(GrowOptions {
-        goal_when_closed: cli.goal_when_closed,
-        ..GrowOptions::default()
-    });
+/// The planner's settings for `seed` and `budget`.
+fn plan_settings(cli: &Cli, seed: u64, budget: pylic::solve::Budget) -> PlanSettings {
     let mut solve = SolveSettings::default();
     if let Some(c) = cli.solve_calls {
         solve.calls = c;
     }
-    let settings = PlanSettings {
-        seed: cli.seed,
+    PlanSettings {
+        seed,
         budget,
         solve,
         choose: ChooseSettings {
             max_attempts: cli.max_attempts,
         },
-    };
-    let mut bar = PlanProgress::new(cli.budget, cli.quiet);
+    }
+}
+
+/// The tree planner on the row's task.
+fn planner_line(cli: &Cli, row: &Row, quiet: bool) -> Result<Outcome<Line>, String> {
+    let domain = PasswordDomain::new(row.task as usize).with_options(GrowOptions {
+        goal_when_closed: cli.goal_when_closed,
+        ..GrowOptions::default()
+    });
+    let settings = plan_settings(cli, row.seed, row.budget.budget());
+    let mut bar = PlanProgress::new(row.budget.seconds, quiet);
     let result = plan(&domain, &settings, |u: &Update<'_, PasswordEvent>| {
         bar.observe(u)
     })
     .map_err(|e| e.to_string())?;
     bar.finish();
     let (_, _, failed) = result.tree.census();
-    Ok(Line {
-        method: "pylic".into(),
-        task: n,
-        name: domain.task().name.clone(),
-        password: domain.task().password.clone(),
-        solved: result.solved(),
-        stop: match &result.stop {
-            PlanStop::Budget(e) => format!("budget ({e:?})"),
-            other => format!("{other:?}"),
+    Ok(Outcome {
+        line: Line {
+            name: domain.task().name.clone(),
+            password: domain.task().password.clone(),
+            solved: result.solved(),
+            stop: match &result.stop {
+                PlanStop::Budget(e) => format!("budget ({e:?})"),
+                other => format!("{other:?}"),
+            },
+            elapsed_s: result.elapsed_s,
+            calls: result.calls,
+            runs_worth: None,
+            cem_reward: None,
+            progress: result.best_progress(),
+            progress_series: result
+                .progress
+                .iter()
+                .map(|s| (s.elapsed_s, s.progress))
+                .collect(),
+            nodes: result.tree.len(),
+            failed,
+            goal_when_closed: cli.goal_when_closed,
+            presses: domain.observe(result.theta()).outcome.press_order(),
         },
-        elapsed_s: result.elapsed_s,
-        calls: result.calls,
-        runs_worth: None,
-        cem_reward: None,
-        progress: result.best_progress(),
-        progress_series: result
-            .progress
-            .iter()
-            .map(|s| (s.elapsed_s, s.progress))
-            .collect(),
-        nodes: result.tree.len(),
-        failed,
-        goal_when_closed: cli.goal_when_closed,
-        presses: domain.observe(result.theta()).outcome.press_order(),
-        budget_s: cli.budget,
-        seed: cli.seed,
+        sim_steps: None,
         threads: result.threads,
-        load,
     })
 }
 
@@ -359,24 +306,26 @@ fn dashed(v: &[usize]) -> String {
     s.join("-")
 }
 
-fn print_table(lines: &[Line], methods: &[&str], budget: f64) {
+fn print_table(records: &[Record<Line>]) {
     println!(
-        "| task | password | method | solved | time to solve (s) | simulator calls | runs' worth | nodes | failed | presses | progress |"
+        "| task | password | method | seed | solved | time to solve (s) | simulator calls | runs' worth | nodes | failed | presses | progress | wall (s) | cpu (s) |"
     );
     println!(
-        "|-----:|:---------|:-------|:------:|------------------:|----------------:|------------:|------:|-------:|:--------|---------:|"
+        "|-----:|:---------|:-------|-----:|:------:|------------------:|----------------:|------------:|------:|-------:|:--------|---------:|---------:|--------:|"
     );
-    for l in lines {
+    for r in records {
+        let l = &r.line;
         println!(
-            "| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {:.2} |",
-            l.task,
+            "| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {:.2} | {:.2} | {:.2} |",
+            r.task,
             dashed(&l.password),
-            l.method,
+            r.method,
+            r.seed,
             if l.solved { "yes" } else { "no" },
             if l.solved {
                 format!("{:.2}", l.elapsed_s)
             } else {
-                format!("> {budget:.0}")
+                format!("> {:.0}", r.budget_s)
             },
             l.calls,
             l.runs_worth
@@ -384,33 +333,9 @@ fn print_table(lines: &[Line], methods: &[&str], budget: f64) {
             l.nodes,
             l.failed,
             dashed(&l.presses),
-            l.progress
-        );
-    }
-    println!();
-    for m in methods {
-        let of: Vec<&Line> = lines.iter().filter(|l| l.method == *m).collect();
-        let solved: Vec<&&Line> = of.iter().filter(|l| l.solved).collect();
-        let sorted = |f: &dyn Fn(&Line) -> f64| {
-            let mut v: Vec<f64> = solved.iter().map(|l| f(l)).collect();
-            v.sort_by(f64::total_cmp);
-            v
-        };
-        let times = sorted(&|l| l.elapsed_s);
-        let calls = sorted(&|l| l.calls as f64);
-        let worth = sorted(&|l| l.runs_worth.unwrap_or(l.calls as f64));
-        let mut progress: Vec<f64> = of.iter().map(|l| l.progress).collect();
-        progress.sort_by(f64::total_cmp);
-        println!(
-            "{m}: solved {}/{} within {budget:.0} s each; to solve: time median {:.2} s, max {:.2} s; simulator calls median {:.0}, max {:.0}; runs' worth median {:.0}; final progress median {:.2}",
-            solved.len(),
-            of.len(),
-            median(&times),
-            times.last().copied().unwrap_or(f64::NAN),
-            median(&calls),
-            calls.last().copied().unwrap_or(f64::NAN),
-            median(&worth),
-            median(&progress),
+            l.progress,
+            r.wall_s,
+            r.cpu_s,
         );
     }
 }
