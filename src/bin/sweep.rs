@@ -55,7 +55,7 @@ fn run(cli: Cli) -> Result<ExitCode, String> {
     match cli.command {
         Command::Merge { rows, out, inputs } => {
             let rows = rows.as_deref().map(read_row_list).transpose()?;
-            if inputs.iter().any(|i| *i == out) {
+            if inputs.contains(&out) {
                 return Err(format!("--out {} is also an input", out.display()));
             }
             let report = merge(&inputs, rows.as_deref(), &out)?;
@@ -109,10 +109,8 @@ fn run(cli: Cli) -> Result<ExitCode, String> {
                 }
                 all.extend(loads);
             }
-            if files.len() > 1 {
-                if let Some((a, b)) = load_range(all.into_iter()) {
-                    println!("all: load average {a:.2} to {b:.2}");
-                }
+            if let (true, Some((a, b))) = (files.len() > 1, load_range(all.into_iter())) {
+                println!("all: load average {a:.2} to {b:.2}");
             }
             Ok(ExitCode::SUCCESS)
         }
