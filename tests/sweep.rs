@@ -241,5 +241,19 @@ fn a_sharded_sweep_needs_a_file_per_shard_and_a_good_path() {
         .output()
         .unwrap();
     assert!(String::from_utf8_lossy(&out.stderr).contains("not below the count"));
+    // a results file from before the harness is not appended to
+    let old = d.join("old.jsonl");
+    std::fs::write(
+        &old,
+        "{\"maze\": 1, \"solved\": true, \"elapsed_s\": 1.0}\n",
+    )
+    .unwrap();
+    let out = bench(&["--out", old.to_str().unwrap()]).output().unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        !out.status.success() && stderr.contains("before the sweep harness"),
+        "{stderr}"
+    );
+    assert_eq!(std::fs::read_to_string(&old).unwrap().lines().count(), 1);
     let _ = std::fs::remove_dir_all(d.parent().unwrap());
 }

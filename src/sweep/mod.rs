@@ -244,11 +244,16 @@ fn read_done<L: DeserializeOwned>(
     let wanted: HashMap<RowKey, ()> = rows.iter().map(|r| (r.key(), ())).collect();
     let mut done = HashMap::new();
     let mut other = 0usize;
+    let mut legacy = 0usize;
     for (number, value) in lines.values {
         let key = match row::RowKey::of_line(&value) {
             Ok(k) if wanted.contains_key(&k) => k,
-            _ => {
+            Ok(_) => {
                 other += 1;
+                continue;
+            }
+            Err(_) => {
+                legacy += 1;
                 continue;
             }
         };
@@ -260,11 +265,20 @@ fn read_done<L: DeserializeOwned>(
         })?;
         done.entry(key).or_insert(record);
     }
-    if other > 0 {
-        eprintln!(
-            "{}: {other} lines are not rows of this sweep (other settings or shards, or written \
-             before the sweep harness); they stay in the file",
+    if legacy > 0 && repair {
+        return Err(format!(
+            "{} holds {legacy} lines written before the sweep harness (no row key); new rows \
+             are not appended to it: give another --out, or --overwrite to replace it \
+             (figure5 reads the old file as it is)",
             path.display()
+        ));
+    }
+    if other + legacy > 0 {
+        eprintln!(
+            "{}: {} lines are not rows of this sweep (other settings or shards, or written \
+             before the sweep harness); they stay in the file",
+            path.display(),
+            other + legacy
         );
     }
     Ok(done)
