@@ -24,11 +24,10 @@
 
 use clap::Parser;
 use marble_maze_traced::{BENCHMARK_SEEDS, Maze};
-use pylic::plan::PlanStop;
 use pylic_cases::cem_mpc::CemSettings;
 use pylic_cases::marble_maze::{Goal, PlanConfig, Run, mpc, plan, svg};
 use pylic_cases::progress::PlanProgress;
-use pylic_cases::sweep::{self, BenchLine, Method, Outcome, Record, Row, Sweep, SweepArgs};
+use pylic_cases::sweep::{self, BenchLine, Found, Method, Outcome, Record, Row, Sweep, SweepArgs};
 use serde::{Deserialize, Serialize};
 use serde_json::json;
 use std::process::ExitCode;
@@ -61,16 +60,11 @@ struct Cli {
 /// One maze's outcome for one method: the method's part of a results line.
 #[derive(Clone, Debug, Serialize, Deserialize)]
 struct Line {
-    /// Whether the goal was reached within the budget.
-    solved: bool,
-    /// Why the planner stopped.
-    stop: String,
-    /// Seconds the planner ran.
-    elapsed_s: f64,
-    /// Simulator calls (planner: whole runs, a gradient over `d` free thrusts costs
-    /// `ceil(d / 50)`; CEM-MPC: candidate segments of at most `H` steps plus executed
-    /// decisions).
-    calls: u64,
+    /// Solved (the goal reached within the budget), stop, time, calls (planner: whole runs, a
+    /// gradient over `d` free thrusts costs `ceil(d / 50)`; CEM-MPC: candidate segments of at
+    /// most `H` steps plus executed decisions), progress (fraction of the route) and its series.
+    #[serde(flatten)]
+    found: Found,
     /// Nodes in the search tree (CEM-MPC: episodes).
     nodes: usize,
     /// SOLVE calls, successes and failures (CEM-MPC: decisions executed).
@@ -81,25 +75,11 @@ struct Line {
     contacts: usize,
     /// Step at which the goal is reached, in the solution.
     goal_step: Option<usize>,
-    /// Best progress (fraction of the route).
-    progress: f64,
-    /// Best progress over time, `[seconds, progress]` at the start and at every improvement.
-    #[serde(default)]
-    progress_series: Vec<(f64, f64)>,
 }
 
 impl BenchLine for Line {
-    fn solved(&self) -> bool {
-        self.solved
-    }
-    fn elapsed_s(&self) -> f64 {
-        self.elapsed_s
-    }
-    fn calls(&self) -> u64 {
-        self.calls
-    }
-    fn progress(&self) -> f64 {
-        self.progress
+    fn found(&self) -> &Found {
+        &self.found
     }
 }
 
@@ -188,21 +168,12 @@ fn cem_line(cli: &Cli, row: &Row, reward: mpc::MazeReward) -> Result<Outcome<Lin
     }
     Ok(Outcome {
         line: Line {
-            solved: r.solved,
-            stop: format!("{:?}", r.stop),
-            elapsed_s: r.elapsed_s,
-            calls: r.calls,
+            found: Found::of_mpc(&r),
             nodes: r.episodes as usize,
             solves: r.decisions as usize,
             events: 0,
             contacts: svg::contacts(&sim).len(),
             goal_step: if r.solved { sim.goal_at } else { None },
-            progress: r.progress,
-            progress_series: r
-                .progress_series
-                .iter()
-                .map(|s| (s.elapsed_s, s.progress))
-                .collect(),
         },
         sim_steps: Some(r.steps),
         threads: rayon::current_num_threads(),
@@ -234,24 +205,12 @@ fn planner_line(config: &PlanConfig, row: &Row, quiet: bool) -> Result<Outcome<L
     };
     Ok(Outcome {
         line: Line {
-            solved: result.solved(),
-            stop: match &result.stop {
-                PlanStop::Budget(e) => format!("budget ({e:?})"),
-                other => format!("{other:?}"),
-            },
-            elapsed_s: result.elapsed_s,
-            calls: result.calls,
+            found: Found::of_plan(&result),
             nodes: result.tree.len(),
             solves: result.dataset.len(),
             events,
             contacts: svg::contacts(&sim).len(),
             goal_step: if result.solved() { sim.goal_at } else { None },
-            progress: result.best_progress(),
-            progress_series: result
-                .progress
-                .iter()
-                .map(|s| (s.elapsed_s, s.progress))
-                .collect(),
         },
         sim_steps: None,
         threads: result.threads,
@@ -259,35 +218,40 @@ fn planner_line(config: &PlanConfig, row: &Row, quiet: bool) -> Result<Outcome<L
 }
 
 fn print_table(records: &[Record<Line>]) {
-    println!(
-        "| maze | method | seed | solved | time to solve (s) | simulator calls | runs' worth | nodes | contacts | goal at step | progress | wall (s) | cpu (s) | load |"
-    );
-    println!(
-        "|-----:|:-------|-----:|:------:|------------------:|----------------:|------------:|------:|---------:|-------------:|---------:|---------:|--------:|-----:|"
-    );
+    sweep::summary::print_header(&[
+        ("maze", '>'),
+        ("method", '<'),
+        ("seed", '>'),
+        ("solved", '^'),
+        ("time to solve (s)", '>'),
+        ("simulator calls", '>'),
+        ("runs' worth", '>'),
+        ("nodes", '>'),
+        ("contacts", '>'),
+        ("goal at step", '>'),
+        ("progress", '>'),
+        ("wall (s)", '>'),
+        ("cpu (s)", '>'),
+        ("load", '>'),
+    ]);
     let horizon = Maze::generate(1).horizon as f64;
     for r in records {
         let l = &r.line;
+        let (solved, time) = l.found.cells(r.budget_s, 1);
         println!(
-            "| {:4} | {:6} | {} | {:^6} | {:>17} | {:15} | {:>11} | {:5} | {:8} | {:>12} | {:7.0}% | {:.1} | {:.1} | {:4.1} |",
+            "| {:4} | {:6} | {} | {solved:^6} | {time:>17} | {:15} | {:>11} | {:5} | {:8} | {:>12} | {:7.0}% | {:.1} | {:.1} | {:4.1} |",
             r.task,
             r.method,
             r.seed,
-            if l.solved { "yes" } else { "no" },
-            if l.solved {
-                format!("{:.1}", l.elapsed_s)
-            } else {
-                format!("> {:.0}", r.budget_s)
-            },
-            l.calls,
-            r.sim_steps.map_or(l.calls.to_string(), |s| format!(
+            l.found.calls,
+            r.sim_steps.map_or(l.found.calls.to_string(), |s| format!(
                 "{:.0}",
                 s as f64 / horizon
             )),
             l.nodes,
             l.contacts,
             l.goal_step.map_or("-".into(), |t| t.to_string()),
-            100.0 * l.progress,
+            100.0 * l.found.progress,
             r.wall_s,
             r.cpu_s,
             r.load_start.unwrap_or(f64::NAN)

@@ -19,13 +19,13 @@
 //! the marble leaves the board).
 
 use clap::Parser;
-use pylic::plan::{Observer, PlanStop, Update};
+use pylic::plan::{Observer, Update};
 use pylic_cases::cem_mpc::CemSettings;
 use pylic_cases::marble_run::baseline::{BaselineSettings, plain_cmaes};
 use pylic_cases::marble_run::mpc;
 use pylic_cases::marble_run::{DEFAULT_SLACK, MarbleRun, PlanSettings, RunEvent, plan};
 use pylic_cases::progress::PlanProgress;
-use pylic_cases::sweep::{self, BenchLine, Method, Outcome, Record, Row, Sweep, SweepArgs};
+use pylic_cases::sweep::{self, BenchLine, Found, Method, Outcome, Record, Row, Sweep, SweepArgs};
 use serde::{Deserialize, Serialize};
 use serde_json::json;
 use std::process::ExitCode;
@@ -63,22 +63,12 @@ struct Line {
     name: String,
     /// Boxes in the task.
     boxes: usize,
-    /// Whether every box was hit within the budget.
-    solved: bool,
-    /// Why the run stopped.
-    stop: String,
-    /// Seconds the run took (until solved, or the whole budget).
-    elapsed_s: f64,
-    /// Simulator calls (until solved, or in the whole run).
-    calls: u64,
+    /// Solved (every box hit within the budget), stop, time, calls, progress (boxes hit over
+    /// boxes) and its series.
+    #[serde(flatten)]
+    found: Found,
     /// Boxes hit by the best theta found.
     best_hits: usize,
-    /// Best progress: boxes hit over boxes.
-    #[serde(default)]
-    progress: Option<f64>,
-    /// Best progress over time, `[seconds, progress]` at the start and at every improvement.
-    #[serde(default)]
-    progress_series: Vec<(f64, f64)>,
     /// Search-tree nodes (pylic), CMA-ES runs (cmaes) or episodes (cem).
     nodes: usize,
     /// GROW's deadline slack (pylic; `None`: no deadlines).
@@ -86,18 +76,8 @@ struct Line {
 }
 
 impl BenchLine for Line {
-    fn solved(&self) -> bool {
-        self.solved
-    }
-    fn elapsed_s(&self) -> f64 {
-        self.elapsed_s
-    }
-    fn calls(&self) -> u64 {
-        self.calls
-    }
-    fn progress(&self) -> f64 {
-        self.progress
-            .unwrap_or(self.best_hits as f64 / self.boxes.max(1) as f64)
+    fn found(&self) -> &Found {
+        &self.found
     }
 }
 
@@ -207,17 +187,8 @@ fn cem_line(cli: &Cli, row: &Row) -> Result<Outcome<Line>, String> {
         line: Line {
             name: task.name.clone(),
             boxes,
-            solved: r.solved,
-            stop: format!("{:?}", r.stop),
-            elapsed_s: r.elapsed_s,
-            calls: r.calls,
+            found: Found::of_mpc(&r),
             best_hits: (r.progress * boxes as f64).round() as usize,
-            progress: Some(r.progress),
-            progress_series: r
-                .progress_series
-                .iter()
-                .map(|s| (s.elapsed_s, s.progress))
-                .collect(),
             nodes: r.episodes as usize,
             slack: None,
         },
@@ -245,20 +216,8 @@ fn planner_line(row: &Row, slack: Option<f64>, quiet: bool) -> Result<Outcome<Li
         line: Line {
             name: domain.task().name.clone(),
             boxes,
-            solved: result.solved(),
-            stop: match &result.stop {
-                PlanStop::Budget(e) => format!("budget ({e:?})"),
-                other => format!("{other:?}"),
-            },
-            elapsed_s: result.elapsed_s,
-            calls: result.calls,
+            found: Found::of_plan(&result),
             best_hits: domain.hit_count(result.theta()),
-            progress: Some(result.best_progress()),
-            progress_series: result
-                .progress
-                .iter()
-                .map(|s| (s.elapsed_s, s.progress))
-                .collect(),
             nodes: result.tree.len(),
             slack,
         },
@@ -279,13 +238,15 @@ fn baseline_line(row: &Row) -> Outcome<Line> {
         line: Line {
             name: task.name.clone(),
             boxes: task.boxes.len(),
-            solved: r.solved,
-            stop: if r.solved { "Solved" } else { "budget" }.into(),
-            elapsed_s: r.elapsed_s,
-            calls: r.calls,
+            found: Found {
+                solved: r.solved,
+                stop: if r.solved { "Solved" } else { "budget" }.into(),
+                elapsed_s: r.elapsed_s,
+                calls: r.calls,
+                progress: r.best_hits as f64 / task.boxes.len().max(1) as f64,
+                progress_series: r.progress_series.clone(),
+            },
             best_hits: r.best_hits,
-            progress: Some(r.best_hits as f64 / task.boxes.len().max(1) as f64),
-            progress_series: r.progress_series.clone(),
             nodes: r.runs as usize,
             slack: None,
         },
@@ -295,28 +256,31 @@ fn baseline_line(row: &Row) -> Outcome<Line> {
 }
 
 fn print_table(records: &[Record<Line>]) {
-    println!(
-        "| task | name | boxes | method | seed | solved | time to solve (s) | simulator calls | boxes hit | wall (s) | cpu (s) | simulated steps |"
-    );
-    println!(
-        "|-----:|:-----|------:|:-------|-----:|:------:|------------------:|----------------:|----------:|---------:|--------:|----------------:|"
-    );
+    sweep::summary::print_header(&[
+        ("task", '>'),
+        ("name", '<'),
+        ("boxes", '>'),
+        ("method", '<'),
+        ("seed", '>'),
+        ("solved", '^'),
+        ("time to solve (s)", '>'),
+        ("simulator calls", '>'),
+        ("boxes hit", '>'),
+        ("wall (s)", '>'),
+        ("cpu (s)", '>'),
+        ("simulated steps", '>'),
+    ]);
     for r in records {
         let l = &r.line;
+        let (solved, time) = l.found.cells(r.budget_s, 2);
         println!(
-            "| {} | {} | {} | {} | {} | {} | {} | {} | {}/{} | {:.2} | {:.2} | {} |",
+            "| {} | {} | {} | {} | {} | {solved} | {time} | {} | {}/{} | {:.2} | {:.2} | {} |",
             r.task,
             l.name,
             l.boxes,
             r.method,
             r.seed,
-            if l.solved { "yes" } else { "no" },
-            if l.solved {
-                format!("{:.2}", l.elapsed_s)
-            } else {
-                format!("> {:.0}", r.budget_s)
-            },
-            l.calls,
+            l.found.calls,
             l.best_hits,
             l.boxes,
             r.wall_s,

@@ -26,14 +26,14 @@
 //! steps simulated over the 720 of a run) is the figure that compares with the planner's calls.
 
 use clap::Parser;
-use pylic::plan::{Observer, PlanStop, Update};
+use pylic::plan::{Observer, Update};
 use pylic_cases::cem_mpc::CemSettings;
 use pylic_cases::password_locomotion::{
     ChooseSettings, GrowOptions, PasswordDomain, PasswordEvent, PlanSettings, SolveSettings, mpc,
     plan,
 };
 use pylic_cases::progress::PlanProgress;
-use pylic_cases::sweep::{self, BenchLine, Method, Outcome, Record, Row, Sweep, SweepArgs};
+use pylic_cases::sweep::{self, BenchLine, Found, Method, Outcome, Record, Row, Sweep, SweepArgs};
 use serde::{Deserialize, Serialize};
 use serde_json::json;
 use std::process::ExitCode;
@@ -79,15 +79,11 @@ struct Line {
     name: String,
     /// The password.
     password: Vec<usize>,
-    /// Whether the target was reached within the budget.
-    solved: bool,
-    /// Why the run stopped.
-    stop: String,
-    /// Seconds the run took (until solved, or the whole budget).
-    elapsed_s: f64,
-    /// Simulator calls (until solved, or in the whole run; CEM-MPC: candidates evaluated and
-    /// decisions executed, each a partial run from the start).
-    calls: u64,
+    /// Solved (the target reached within the budget), stop, time, calls (CEM-MPC: candidates
+    /// evaluated and decisions executed, each a partial run from the start), progress (correct
+    /// password prefix over `len + 1`, 1 at the target) and its series.
+    #[serde(flatten)]
+    found: Found,
     /// Whole simulator runs' worth of physics steps (CEM-MPC only: every re-simulated prefix
     /// included, over the 720 steps of a run).
     #[serde(default)]
@@ -95,11 +91,6 @@ struct Line {
     /// The CEM-MPC's reward (`waypoints` or `dense`; CEM-MPC only).
     #[serde(default)]
     cem_reward: Option<String>,
-    /// Best progress: correct password prefix over `len + 1`, 1 at the target.
-    progress: f64,
-    /// Best progress over time, `[seconds, progress]` at the start, at every improvement and
-    /// at the end.
-    progress_series: Vec<(f64, f64)>,
     /// Search-tree nodes (CEM-MPC: episodes).
     nodes: usize,
     /// Failed SOLVE calls (CEM-MPC: candidates whose evaluation failed).
@@ -112,17 +103,8 @@ struct Line {
 }
 
 impl BenchLine for Line {
-    fn solved(&self) -> bool {
-        self.solved
-    }
-    fn elapsed_s(&self) -> f64 {
-        self.elapsed_s
-    }
-    fn calls(&self) -> u64 {
-        self.calls
-    }
-    fn progress(&self) -> f64 {
-        self.progress
+    fn found(&self) -> &Found {
+        &self.found
     }
 }
 
@@ -218,19 +200,9 @@ fn cem_line(cli: &Cli, row: &Row, reward: mpc::PwReward) -> Result<Outcome<Line>
         line: Line {
             name: plain.name.clone(),
             password: plain.password.clone(),
-            solved: r.mpc.solved,
-            stop: format!("{:?}", r.mpc.stop),
-            elapsed_s: r.mpc.elapsed_s,
-            calls: r.mpc.calls,
+            found: Found::of_mpc(&r.mpc),
             runs_worth: Some(r.physics_steps as f64 / plain.horizon as f64),
             cem_reward: Some(cli.cem_reward.clone()),
-            progress: r.mpc.progress,
-            progress_series: r
-                .mpc
-                .progress_series
-                .iter()
-                .map(|s| (s.elapsed_s, s.progress))
-                .collect(),
             nodes: r.mpc.episodes as usize,
             failed: r.mpc.failures as usize,
             goal_when_closed: false,
@@ -275,21 +247,9 @@ fn planner_line(cli: &Cli, row: &Row, quiet: bool) -> Result<Outcome<Line>, Stri
         line: Line {
             name: domain.task().name.clone(),
             password: domain.task().password.clone(),
-            solved: result.solved(),
-            stop: match &result.stop {
-                PlanStop::Budget(e) => format!("budget ({e:?})"),
-                other => format!("{other:?}"),
-            },
-            elapsed_s: result.elapsed_s,
-            calls: result.calls,
+            found: Found::of_plan(&result),
             runs_worth: None,
             cem_reward: None,
-            progress: result.best_progress(),
-            progress_series: result
-                .progress
-                .iter()
-                .map(|s| (s.elapsed_s, s.progress))
-                .collect(),
             nodes: result.tree.len(),
             failed,
             goal_when_closed: cli.goal_when_closed,
@@ -307,33 +267,38 @@ fn dashed(v: &[usize]) -> String {
 }
 
 fn print_table(records: &[Record<Line>]) {
-    println!(
-        "| task | password | method | seed | solved | time to solve (s) | simulator calls | runs' worth | nodes | failed | presses | progress | wall (s) | cpu (s) |"
-    );
-    println!(
-        "|-----:|:---------|:-------|-----:|:------:|------------------:|----------------:|------------:|------:|-------:|:--------|---------:|---------:|--------:|"
-    );
+    sweep::summary::print_header(&[
+        ("task", '>'),
+        ("password", '<'),
+        ("method", '<'),
+        ("seed", '>'),
+        ("solved", '^'),
+        ("time to solve (s)", '>'),
+        ("simulator calls", '>'),
+        ("runs' worth", '>'),
+        ("nodes", '>'),
+        ("failed", '>'),
+        ("presses", '<'),
+        ("progress", '>'),
+        ("wall (s)", '>'),
+        ("cpu (s)", '>'),
+    ]);
     for r in records {
         let l = &r.line;
+        let (solved, time) = l.found.cells(r.budget_s, 2);
         println!(
-            "| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {:.2} | {:.2} | {:.2} |",
+            "| {} | {} | {} | {} | {solved} | {time} | {} | {} | {} | {} | {} | {:.2} | {:.2} | {:.2} |",
             r.task,
             dashed(&l.password),
             r.method,
             r.seed,
-            if l.solved { "yes" } else { "no" },
-            if l.solved {
-                format!("{:.2}", l.elapsed_s)
-            } else {
-                format!("> {:.0}", r.budget_s)
-            },
-            l.calls,
+            l.found.calls,
             l.runs_worth
-                .map_or(l.calls.to_string(), |w| format!("{w:.0}")),
+                .map_or(l.found.calls.to_string(), |w| format!("{w:.0}")),
             l.nodes,
             l.failed,
             dashed(&l.presses),
-            l.progress,
+            l.found.progress,
             r.wall_s,
             r.cpu_s,
         );

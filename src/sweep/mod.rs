@@ -13,6 +13,7 @@
 
 pub mod args;
 pub mod file;
+pub mod found;
 pub mod merge;
 pub mod record;
 pub mod row;
@@ -21,6 +22,7 @@ pub mod summary;
 pub mod usage;
 
 pub use args::SweepArgs;
+pub use found::Found;
 pub use record::{BenchLine, Outcome, Record};
 pub use row::{Row, RowBudget, RowKey};
 pub use shard::Shard;

@@ -18,14 +18,8 @@ pub struct Outcome<L> {
 /// What the harness reads from a method's record: for the per-row message and the per-method
 /// summary.
 pub trait BenchLine {
-    /// Whether the task was solved within the budget.
-    fn solved(&self) -> bool;
-    /// Seconds the method ran (until solved, or the whole budget).
-    fn elapsed_s(&self) -> f64;
-    /// Simulator calls the method spent.
-    fn calls(&self) -> u64;
-    /// Best progress in `[0, 1]`.
-    fn progress(&self) -> f64;
+    /// The part every method reports.
+    fn found(&self) -> &super::found::Found;
 }
 
 /// One line of a results file.

@@ -11,17 +11,17 @@ pub fn row_message<L: BenchLine>(r: &Record<L>) -> String {
         r.task,
         r.method,
         r.seed,
-        if r.line.solved() {
+        if r.line.found().solved {
             "solved"
         } else {
             "NOT solved"
         },
-        r.line.elapsed_s(),
+        r.line.found().elapsed_s,
         r.wall_s,
         r.cpu_s,
-        r.line.calls(),
+        r.line.found().calls,
         r.sim_steps.map_or("uncounted".into(), |s| s.to_string()),
-        100.0 * r.line.progress(),
+        100.0 * r.line.found().progress,
         fmt_load(r.load_start),
         fmt_load(r.load_end),
     )
@@ -51,9 +51,9 @@ pub fn print_summary<L: BenchLine>(records: &[Record<L>]) {
             .iter()
             .filter(|r| r.method == method && r.budget == budget)
             .collect();
-        let solved: Vec<&&Record<L>> = of.iter().filter(|r| r.line.solved()).collect();
-        let times = sorted(solved.iter().map(|r| r.line.elapsed_s()).collect());
-        let calls = sorted(solved.iter().map(|r| r.line.calls() as f64).collect());
+        let solved: Vec<&&Record<L>> = of.iter().filter(|r| r.line.found().solved).collect();
+        let times = sorted(solved.iter().map(|r| r.line.found().elapsed_s).collect());
+        let calls = sorted(solved.iter().map(|r| r.line.found().calls as f64).collect());
         let wall = sorted(of.iter().map(|r| r.wall_s).collect());
         let cpu = sorted(of.iter().map(|r| r.cpu_s).collect());
         let steps: Vec<f64> = of
@@ -63,7 +63,7 @@ pub fn print_summary<L: BenchLine>(records: &[Record<L>]) {
             .collect();
         let counted = steps.len();
         let steps = sorted(steps);
-        let progress = sorted(of.iter().map(|r| r.line.progress()).collect());
+        let progress = sorted(of.iter().map(|r| r.line.found().progress).collect());
         let loads = load_range(of.iter().flat_map(|r| [r.load_start, r.load_end]).flatten());
         println!(
             "{method} ({budget}): solved {}/{} (task x seed); to solve: time median {:.2} s, max {:.2} s, simulator calls median {:.0}, max {:.0}; per row: wall median {:.2} s, cpu median {:.2} s, simulated steps median {} ({counted} of {} rows count them); final progress median {:.2}; load {}",
@@ -85,6 +85,25 @@ pub fn print_summary<L: BenchLine>(records: &[Record<L>]) {
             loads.map_or("unknown".into(), |(a, b)| format!("{a:.2} to {b:.2}")),
         );
     }
+}
+
+/// Prints a Markdown table's header and rule for `columns`, each a name and its alignment
+/// (`'<'` left, `'>'` right, `'^'` centred).
+pub fn print_header(columns: &[(&str, char)]) {
+    let names: Vec<&str> = columns.iter().map(|c| c.0).collect();
+    let rule: Vec<String> = columns
+        .iter()
+        .map(|&(name, align)| {
+            let dashes = "-".repeat(name.len().max(3) - 1);
+            match align {
+                '<' => format!(":{dashes}"),
+                '^' => format!(":{}:", &dashes[1..]),
+                _ => format!("{dashes}:"),
+            }
+        })
+        .collect();
+    println!("| {} |", names.join(" | "));
+    println!("|{}|", rule.join("|"));
 }
 
 /// The smallest and largest of `loads` (`None` for none).
