@@ -364,6 +364,15 @@ mod tests {
         )
         .unwrap();
         assert_eq!(old.final_progress(), 5.0 / 6.0);
+        let sweep: RunRecord = serde_json::from_str(
+            r#"{"task":4,"method":"cem","seed":2,"budget":"60s","config":"ab","solved":true,"stop":"Solved","elapsed_s":1.5,"calls":9,"progress":1.0,"budget_s":60.0,"wall_s":1.6,"cpu_s":3.0,"host":"h","shard":"1/3"}"#,
+        )
+        .unwrap();
+        assert_eq!(
+            (sweep.task, sweep.seed, sweep.progress),
+            (4, Some(2), Some(1.0))
+        );
+        assert_eq!((maze.seed, run.seed), (None, None));
         assert_eq!(
             (old.progress_at(59.0), old.progress_at(60.0)),
             (0.0, 5.0 / 6.0)
