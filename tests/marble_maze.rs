@@ -7,7 +7,7 @@ use marble_maze_traced as traced;
 use pylic::plan::{Domain, EventObjective, NodeId, PlanStop, Silent, Tree};
 use pylic::solve::{Bounds, Free, GradientAscent, GradientOptions};
 use pylic_cases::marble_maze::{
-    Goal, Hit, MazeDomain, MazeEvent, PlanConfig, Route, Run, plan, start_theta, svg,
+    Goal, GrowOptions, Hit, MazeDomain, MazeEvent, PlanConfig, Route, Run, plan, start_theta, svg,
 };
 use std::process::Command;
 
@@ -240,20 +240,89 @@ fn route_progress_runs_from_start_to_goal_along_the_waypoints() {
 }
 
 #[test]
-fn grow_offers_ranked_hits_and_the_goal_and_free_keeps_earlier_events() {
+fn the_default_grow_is_the_papers_every_obstacle_in_order_and_the_goal() {
     let maze = traced::Maze::generate(1);
     let domain = MazeDomain::new(maze.clone());
+    assert_eq!(domain.options(), &GrowOptions::default());
+    assert!(!PlanConfig::default().uses_route());
+    let theta = start_theta(&maze, 0, 0.05);
+    let tree: Tree<MazeEvent> = Tree::new(theta.clone());
+    let children = domain.grow(&tree, NodeId::ROOT, &theta);
+    // The goal first, then one hit per obstacle, in index order: nothing ranked, nothing cut.
+    assert_eq!(children[0], MazeEvent::Goal { keep: None });
+    let hits: Vec<usize> = children[1..]
+        .iter()
+        .map(|e| e.hit().expect("a hit").obstacle)
+        .collect();
+    assert_eq!(hits, (0..maze.obstacles.len()).collect::<Vec<_>>());
+
+    // Without `revisit` (the paper's rule to the letter), a node whose theta hit some walls
+    // before its event offers none of them again; with it, only the one just hit is left out.
+    let wavy = wavy_theta(maze.theta_len(), 0.0);
+    let run = Run::of(&maze, &wavy);
+    let (t, last) = *run.hits.last().expect("the wavy thrusts hit walls");
+    let event = MazeEvent::Hit {
+        hit: Hit {
+            obstacle: last,
+            from: 0,
+            to: t,
+        },
+        keep: None,
+    };
+    let mut tree: Tree<MazeEvent> = Tree::new(wavy.clone());
+    let node = tree.add_child(NodeId::ROOT, event, wavy.clone()).unwrap();
+    let offered = |revisit: bool| -> Vec<usize> {
+        let options = GrowOptions {
+            revisit,
+            ..GrowOptions::default()
+        };
+        let d = MazeDomain::with(maze.clone(), Goal::Reached, options);
+        d.grow(&tree, node, &wavy)
+            .iter()
+            .filter_map(|e| e.hit().map(|h| h.obstacle))
+            .collect()
+    };
+    // The node's event happens at the first contact with `last` in its window.
+    let step = run.first_hit(last, 0, t).unwrap();
+    let hit_before: Vec<usize> = run
+        .hits
+        .iter()
+        .filter(|h| h.0 <= step)
+        .map(|h| h.1)
+        .collect();
+    let strict = offered(false);
+    assert!(strict.iter().all(|j| !hit_before.contains(j)), "{strict:?}");
+    assert_eq!(
+        strict.len() + {
+            let mut u = hit_before.clone();
+            u.sort_unstable();
+            u.dedup();
+            u.len()
+        },
+        maze.obstacles.len()
+    );
+    let again = offered(true);
+    assert!(!again.contains(&last));
+    assert_eq!(again.len(), maze.obstacles.len() - 1);
+}
+
+#[test]
+fn grow_offers_ranked_hits_and_the_goal_and_free_keeps_earlier_events() {
+    let maze = traced::Maze::generate(1);
+    let domain = MazeDomain::with(maze.clone(), Goal::Reached, GrowOptions::guided());
+    assert!(PlanConfig::guided().uses_route());
     let theta = start_theta(&maze, 0, 0.05);
     let tree: Tree<MazeEvent> = Tree::new(theta.clone());
     let children = domain.grow(&tree, NodeId::ROOT, &theta);
     assert!(children.contains(&MazeEvent::Goal { keep: None }));
     let hits: Vec<Hit> = children.iter().filter_map(|e| e.hit().copied()).collect();
-    assert!(!hits.is_empty());
+    assert_eq!(hits.len(), 4, "cut to the best 4");
     assert!(hits.iter().all(|h| h.from == 0 && h.to >= h.from));
     assert!(children.iter().all(|e| e.keep().is_none()));
     // Maze 1's route goes up three cells first: the wall at its top end (obstacle 4) is the
-    // first wall to bounce off.
+    // first wall to bounce off; the goal, far along the route, comes last.
     assert_eq!(hits[0].obstacle, 4);
+    assert_eq!(children.last(), Some(&MazeEvent::Goal { keep: None }));
 
     // A child of a hit keeps it, and SOLVE may change the thrusts from the kept hit's window.
     let mut tree = tree;
@@ -288,33 +357,56 @@ fn the_planner_solves_a_small_maze() {
         maze.straight_line_blocked(),
         "the goal must not be in sight"
     );
-    let config = PlanConfig {
-        budget_s: 120.0,
-        max_calls: Some(3_000),
-        ..PlanConfig::default()
-    };
-    let result = plan(&maze, Goal::Reached, &config, Silent).unwrap();
-    assert_eq!(result.stop, PlanStop::Solved, "{:?}", result.tree.census());
-    let solution = result.solution.as_ref().unwrap();
-    // The solution reaches the goal in the plain simulator, and every hit on its path happens.
-    let plain = small_plain_maze();
-    let run = marble_maze::trajectory(&plain, &solution.theta);
-    assert!(run.goal_reached_at.is_some());
-    assert!(solution.theta.iter().all(|x| x.abs() <= 1.0));
-    for e in &solution.events {
-        if let Some(h) = e.hit() {
-            assert!(
-                run.collisions
-                    .iter()
-                    .any(|&(t, i)| i == h.obstacle && (h.from..=h.to).contains(&t)),
-                "{e} does not happen in the solution"
-            );
+    for method in ["pylic", "pylic-guided"] {
+        let config = PlanConfig {
+            budget_s: 120.0,
+            max_calls: Some(3_000),
+            ..PlanConfig::method(method).unwrap()
+        };
+        let result = plan(&maze, Goal::Reached, &config, Silent).unwrap();
+        assert_eq!(
+            result.stop,
+            PlanStop::Solved,
+            "{method}: {:?}",
+            result.tree.census()
+        );
+        let solution = result.solution.as_ref().unwrap();
+        // The solution reaches the goal in the plain simulator, and every hit on its path
+        // happens.
+        let plain = small_plain_maze();
+        let run = marble_maze::trajectory(&plain, &solution.theta);
+        assert!(run.goal_reached_at.is_some(), "{method}");
+        assert!(solution.theta.iter().all(|x| x.abs() <= 1.0));
+        for e in &solution.events {
+            if let Some(h) = e.hit() {
+                assert!(
+                    run.collisions
+                        .iter()
+                        .any(|&(t, i)| i == h.obstacle && (h.from..=h.to).contains(&t)),
+                    "{method}: {e} does not happen in the solution"
+                );
+            }
         }
+        assert_eq!(result.best_progress(), 1.0);
+        // The same run again gives the same result (the call budget involves no clock).
+        let again = plan(&maze, Goal::Reached, &config, Silent).unwrap();
+        assert_eq!(again.without_timings(), result.clone().without_timings());
     }
-    assert_eq!(result.best_progress(), 1.0);
-    // The same run again gives the same result (the call budget involves no clock).
-    let again = plan(&maze, Goal::Reached, &config, Silent).unwrap();
-    assert_eq!(again.without_timings(), result.clone().without_timings());
+}
+
+#[test]
+fn planner_methods_are_named_and_an_unknown_one_is_an_error() {
+    assert_eq!(PlanConfig::method("pylic").unwrap(), PlanConfig::default());
+    assert_eq!(
+        PlanConfig::method("pylic-guided").unwrap(),
+        PlanConfig::guided()
+    );
+    assert_ne!(PlanConfig::default(), PlanConfig::guided());
+    let e = PlanConfig::method("guided").unwrap_err();
+    assert!(
+        e.contains("\"guided\"") && e.contains("pylic, pylic-guided"),
+        "{e}"
+    );
 }
 
 #[test]

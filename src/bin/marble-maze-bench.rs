@@ -1,11 +1,17 @@
-//! `marble-maze-bench`: the planner on the 25 benchmark mazes, one fixed budget each, and
-//! optionally the paper's CEM-MPC baseline (`--methods pylic,cem`) with the same budget and
-//! threads.
+//! `marble-maze-bench`: the planner on the 25 benchmark mazes (or the 25 held-out ones,
+//! `--set heldout`), one fixed budget each, and optionally the guided planner and the paper's
+//! CEM-MPC baseline (`--methods pylic,pylic-guided,cem,cem-dense`) with the same budget, threads
+//! and seed.
 //!
 //! ```text
 //! cargo run --release --bin marble-maze-bench -- --budget 60 --out results/marble_maze_bench.jsonl
-//! cargo run --release --bin marble-maze-bench -- --budget 30 --methods pylic,cem --out results/marble_maze_cem.jsonl
+//! cargo run --release --bin marble-maze-bench -- --set heldout --methods pylic,pylic-guided,cem --out results/marble_maze_heldout.jsonl
 //! ```
+//!
+//! Methods: `pylic` is the paper's Pylic (no route knowledge); `pylic-guided` knows the
+//! corridor route (see `PlanConfig::guided`); `cem` is the CEM-MPC with the paper's sparse
+//! waypoint reward, `cem-dense` with a dense route reward (both are given the route's
+//! waypoints, as the paper's baselines are).
 //!
 //! Writes one JSON line per maze and method as soon as it is done (a killed run keeps what it
 //! finished; `--resume` skips the mazes and methods already in the file), with the best
@@ -21,7 +27,7 @@
 //! planner's calls.
 
 use clap::Parser;
-use marble_maze_traced::{BENCHMARK_SEEDS, Maze};
+use marble_maze_traced::{BENCHMARK_SEEDS, HELDOUT_SEEDS, Maze};
 use pylic::plan::PlanStop;
 use pylic::solve::Budget;
 use pylic_cases::cem_mpc::CemSettings;
@@ -41,7 +47,11 @@ struct Cli {
     /// Wall-time budget per maze, in seconds.
     #[arg(long, default_value_t = 60.0)]
     budget: f64,
-    /// Mazes to run (comma-separated seeds; default: the 25 benchmark seeds).
+    /// Maze set: `benchmark` (seeds 1 to 25; settings may be tuned on 1 to 8 only) or
+    /// `heldout` (seeds 101 to 125, never tuned on).
+    #[arg(long, default_value = "benchmark")]
+    set: String,
+    /// Mazes to run (comma-separated seeds; default: the whole `--set`).
     #[arg(long, value_delimiter = ',')]
     seeds: Vec<u64>,
     /// Planner seed.
@@ -59,21 +69,20 @@ struct Cli {
     /// No progress bar.
     #[arg(long, short)]
     quiet: bool,
-    /// Methods to run, comma-separated: `pylic` (the tree planner) and `cem` (the CEM-MPC
-    /// baseline).
+    /// Methods to run, comma-separated: `pylic` (the paper's tree planner, no route
+    /// knowledge), `pylic-guided` (the planner with the corridor route: children ranked along
+    /// it and cut to 4, the goal first only near the route's end, pace and backtrack pruning,
+    /// new thrusts from a route-steering controller), `cem` (the CEM-MPC with the paper's
+    /// sparse waypoint reward, after Sartoretti et al.) and `cem-dense` (the CEM-MPC with dense
+    /// progress along the route at every step, a stronger baseline than the paper's).
     #[arg(long, value_delimiter = ',', default_value = "pylic")]
     methods: Vec<String>,
     /// Override the CEM-MPC's settings with a JSON object merged into its defaults, e.g.
     /// '{"horizon": 60, "population": 128}'.
     #[arg(long)]
     cem_config: Option<String>,
-    /// The CEM-MPC's reward: `waypoints` (the paper's, after Sartoretti et al.: a reward for
-    /// each route cell first reached, and the goal bonus; the default) or `route` (dense
-    /// progress along the route at every step, a stronger baseline than the paper's).
-    #[arg(long, default_value = "waypoints")]
-    cem_reward: String,
-    /// Override GROW/SOLVE settings with a JSON object merged into the default `PlanConfig`
-    /// (for tuning), e.g. '{"grow": {"pace": 2.2}}'.
+    /// Override GROW/SOLVE settings with a JSON object merged into each planner method's
+    /// `PlanConfig` (for tuning, on mazes 1 to 8 only), e.g. '{"grow": {"revisit": false}}'.
     #[arg(long)]
     config: Option<String>,
 }
@@ -81,10 +90,14 @@ struct Cli {
 /// One maze's outcome: a line of the JSON lines file.
 #[derive(Clone, Debug, Serialize, Deserialize)]
 struct Line {
-    /// `pylic` (the tree planner) or `cem` (the CEM-MPC baseline); lines written before there
-    /// were methods are the planner's.
+    /// `pylic`, `pylic-guided`, `cem` or `cem-dense`; lines written before there were methods
+    /// are the planner's.
     #[serde(default = "planner")]
     method: String,
+    /// The maze set, `benchmark` or `heldout` (`None` in lines written before there were
+    /// sets, and for `--seeds` outside both).
+    #[serde(default)]
+    set: Option<String>,
     /// Maze seed.
     maze: u64,
     /// Whether the goal was reached within the budget.
@@ -128,7 +141,26 @@ fn planner() -> String {
 }
 
 /// The methods this binary knows.
-const METHODS: [&str; 2] = ["pylic", "cem"];
+const METHODS: [&str; 4] = ["pylic", "pylic-guided", "cem", "cem-dense"];
+
+/// The seeds of maze set `name`.
+fn maze_set(name: &str) -> Result<&'static [u64], String> {
+    match name {
+        "benchmark" => Ok(&BENCHMARK_SEEDS),
+        "heldout" => Ok(&HELDOUT_SEEDS),
+        other => Err(format!(
+            "unknown --set {other:?}; sets are benchmark, heldout"
+        )),
+    }
+}
+
+/// The set `seed` belongs to, if any.
+fn set_of(seed: u64) -> Option<String> {
+    ["benchmark", "heldout"]
+        .into_iter()
+        .find(|s| maze_set(s).is_ok_and(|v| v.contains(&seed)))
+        .map(String::from)
+}
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
@@ -145,8 +177,9 @@ fn run(cli: &Cli) -> Result<(), String> {
     if !(cli.budget.is_finite() && cli.budget > 0.0) {
         return Err(format!("--budget must be positive, got {}", cli.budget));
     }
+    let set = maze_set(&cli.set)?;
     let seeds: Vec<u64> = if cli.seeds.is_empty() {
-        BENCHMARK_SEEDS.to_vec()
+        set.to_vec()
     } else {
         cli.seeds.clone()
     };
@@ -155,15 +188,6 @@ fn run(cli: &Cli) -> Result<(), String> {
         return Err("--methods names no method".into());
     }
     let cem = cem_settings(cli)?;
-    let reward = match cli.cem_reward.as_str() {
-        "route" => mpc::MazeReward::Route,
-        "waypoints" => mpc::MazeReward::Waypoints,
-        other => {
-            return Err(format!(
-                "unknown --cem-reward {other:?}; rewards are route, waypoints"
-            ));
-        }
-    };
     let mut lines: Vec<Line> = Vec::new();
     if cli.resume && cli.out.exists() {
         for line in read_json_lines::<Line>(&cli.out)? {
@@ -177,23 +201,26 @@ fn run(cli: &Cli) -> Result<(), String> {
         }
     }
     let pool = thread_pool(cli.threads)?;
-    let mut config = PlanConfig {
-        budget_s: cli.budget,
-        seed: cli.seed,
-        ..PlanConfig::default()
+    let config = |method: &str| -> Result<PlanConfig, String> {
+        let mut config = PlanConfig {
+            budget_s: cli.budget,
+            seed: cli.seed,
+            ..PlanConfig::method(method)?
+        };
+        if let Some(text) = &cli.config {
+            config = config.patched(text)?;
+        }
+        Ok(config)
     };
-    if let Some(text) = &cli.config {
-        config = config.patched(text)?;
-    }
     for &seed in &seeds {
         for &method in &methods {
             if lines.iter().any(|l| l.maze == seed && l.method == method) {
                 continue;
             }
             let load = load_average();
-            let line = match method {
-                "cem" => pool.install(|| cem_line(cli, seed, reward, &cem, load))?,
-                _ => planner_line(cli, &pool, &config, seed, load)?,
+            let line = match mpc::MazeReward::of_method(method) {
+                Some(reward) => pool.install(|| cem_line(cli, seed, reward, &cem, load))?,
+                None => planner_line(cli, &pool, method, &config(method)?, seed, load)?,
             };
             append_json_line(&cli.out, &line)
                 .map_err(|e| format!("writing {}: {e}", cli.out.display()))?;
@@ -243,7 +270,8 @@ fn cem_line(
         ));
     }
     Ok(Line {
-        method: "cem".into(),
+        method: reward.method().into(),
+        set: set_of(seed),
         maze: seed,
         solved: r.solved,
         stop: format!("{:?}", r.stop),
@@ -267,10 +295,11 @@ fn cem_line(
     })
 }
 
-/// The tree planner on maze `seed`.
+/// The tree planner (`method`, configured by `config`) on maze `seed`.
 fn planner_line(
     cli: &Cli,
     pool: &rayon::ThreadPool,
+    method: &str,
     config: &PlanConfig,
     seed: u64,
     load: Option<f64>,
@@ -294,7 +323,8 @@ fn planner_line(
         None => result.best.events.len(),
     };
     Ok(Line {
-        method: "pylic".into(),
+        method: method.into(),
+        set: set_of(seed),
         maze: seed,
         solved: result.solved(),
         stop: match &result.stop {
@@ -331,7 +361,7 @@ fn print_table(lines: &[Line], methods: &[&str], budget: f64) {
     let horizon = Maze::generate(1).horizon as f64;
     for l in lines {
         println!(
-            "| {:4} | {:6} | {:^6} | {:>17} | {:15} | {:>11} | {:5} | {:8} | {:>12} | {:7.0}% | {:4.1} |",
+            "| {:4} | {:12} | {:^6} | {:>17} | {:15} | {:>11} | {:5} | {:8} | {:>12} | {:7.0}% | {:4.1} |",
             l.maze,
             l.method,
             if l.solved { "yes" } else { "no" },

@@ -4,7 +4,11 @@
 //! cargo run --release --bin marble-maze                       # the default maze
 //! cargo run --release --bin marble-maze -- --maze 7 --svg maze7.svg --json maze7.json
 //! cargo run --release --bin marble-maze -- --goal 'if_or(filter(input, id == "goal_reached" && t <= 150))'
+//! cargo run --release --bin marble-maze -- --method pylic-guided --maze 7
 //! ```
+//!
+//! The default method is the paper's Pylic (no route knowledge); `pylic-guided` knows the
+//! corridor route (see `PlanConfig::guided`).
 //!
 //! Exit status: 0 when the goal was reached; 2 when the time budget ran out first; 3 when the
 //! search tree was exhausted without reaching the goal; 1 on errors (bad arguments, an invalid
@@ -35,6 +39,14 @@ struct Cli {
     /// Maze seed (the benchmark mazes are seeds 1 to 25; seed 1 is the default maze).
     #[arg(long, default_value_t = DEFAULT_SEED)]
     maze: u64,
+    /// Planner method: `pylic` (the paper's Pylic: GROW offers a hit for every obstacle not hit
+    /// yet, in index order, after the goal; depth-first CHOOSE; gradient SOLVE from the
+    /// parent's theta; no route knowledge) or `pylic-guided` (knows the corridor route, the
+    /// baselines' waypoints: children ranked along it and cut to 4, the goal first only near
+    /// the route's end, nodes behind a pace or sent back pruned, new thrusts started from a
+    /// route-steering controller). Both offer a wall again after another one (`revisit`).
+    #[arg(long, default_value = "pylic")]
+    method: String,
     /// Planner seed: the start theta's small random thrusts.
     #[arg(long, default_value_t = 0)]
     seed: u64,
@@ -57,8 +69,8 @@ struct Cli {
     /// Length in steps of the window after the last event in which the next wall must be hit.
     #[arg(long)]
     window: Option<usize>,
-    /// Override planner settings with a JSON object merged into the defaults (see `PlanConfig`
-    /// in the docs), e.g. '{"grow": {"max_children": 8}, "solve": {"tail": "Keep"}}'.
+    /// Override planner settings with a JSON object merged into the method's (see `PlanConfig`
+    /// in the docs), e.g. '{"grow": {"revisit": false}, "solve": {"tail": "Zero"}}'.
     #[arg(long)]
     config: Option<String>,
     /// No progress bar and no summary (errors are still printed).
@@ -70,6 +82,7 @@ struct Cli {
 #[derive(Serialize)]
 struct Report<'a> {
     maze: u64,
+    method: &'a str,
     goal: String,
     config: &'a PlanConfig,
     result: &'a PlanResult<MazeEvent>,
@@ -101,7 +114,7 @@ fn run(cli: &Cli) -> Result<ExitCode, String> {
     let mut config = PlanConfig {
         budget_s: cli.budget,
         seed: cli.seed,
-        ..PlanConfig::default()
+        ..PlanConfig::method(&cli.method)?
     };
     if let Some(patch) = &cli.config {
         config = config.patched(patch)?;
@@ -129,6 +142,7 @@ fn run(cli: &Cli) -> Result<ExitCode, String> {
     if let Some(path) = &cli.json {
         let report = Report {
             maze: cli.maze,
+            method: &cli.method,
             goal: goal.text(),
             config: &config,
             result: &result,

@@ -15,46 +15,99 @@ use std::any::{Any, TypeId};
 use std::cell::RefCell;
 use std::collections::HashMap;
 
-/// The tunable domain knowledge of GROW.
+/// Where GROW puts the goal among a node's children (depth-first CHOOSE tries them in order).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub enum GoalOrder {
+    /// Before every hit: each solved node first tries to reach the goal from where it is.
+    First,
+    /// After every hit.
+    Last,
+    /// First when the goal cell is at most this many route cells ahead of the marble, and last
+    /// otherwise (route knowledge: `pylic-guided` only).
+    Near(usize),
+}
+
+/// GROW's settings.
+///
+/// The default is the paper's GROW (Section 4.1): one "hit obstacle `j`" child for each
+/// obstacle, in index order, plus "reach the goal", no cut, no pruning, nothing known of the
+/// corridor route. [`GrowOptions::guided`] adds route knowledge (the waypoints the baselines
+/// get), for the named variant `pylic-guided`.
+///
+/// Settings may be tuned on benchmark mazes 1 to 8 only; mazes 9 to 25 and the held-out set
+/// (`marble_maze::HELDOUT_SEEDS`) are for reporting.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct GrowOptions {
     /// Length, in steps, of the window after the parent's event in which an obstacle must be
     /// hit (Listing 2's `0 <= t <= 60` is a window of 61 steps).
     pub window: usize,
-    /// The goal child comes first when the goal cell is at most this many route cells ahead of
-    /// the marble, and last otherwise.
-    pub goal_near: usize,
+    /// Where the goal child goes among the children.
+    pub goal_order: GoalOrder,
     /// Prune hopeless nodes: no children when the route still to go is longer than `pace`
     /// times the time left (units of length per second). `None`: never prune. (A benchmark
     /// route is 18 long with 12 s to go: 1.5 on average; the simulator's own route search finds
-    /// runs that average about 2.)
+    /// runs that average about 2.) Route knowledge.
     pub pace: Option<f64>,
     /// Offer every obstacle but the one just hit, instead of only those not hit yet (the
     /// paper's rule). Walls are merged into long runs that line the route in several places,
-    /// so a route may need one of them twice.
+    /// so a route may need one of them twice: a departure the simulator's merged walls force.
     pub revisit: bool,
-    /// Offer only the best-ranked obstacles (and the goal); `None`: all of them.
+    /// Rank the hit children along the corridor route ([`Ranker`]) instead of offering them in
+    /// obstacle index order. Route knowledge.
+    #[serde(default)]
+    pub rank: bool,
+    /// Offer only the first this many obstacles (after ranking, if any) and the goal; `None`:
+    /// all of them.
     pub max_children: Option<usize>,
     /// A child keeps its parent's hit within the parent's window cut to this many steps after
     /// the parent's contact (SOLVE may move that contact a little later, not much).
     pub keep_slack: usize,
     /// Prune events that send the marble back: no children when the marble, at the node's
     /// contact, is more than this many cells behind the furthest point along the route it had
-    /// reached. `None`: never prune.
+    /// reached. `None`: never prune. Route knowledge.
     pub backtrack: Option<f64>,
 }
 
 impl Default for GrowOptions {
+    /// The paper's GROW (see [`GrowOptions`]), with [`GrowOptions::revisit`] on.
     fn default() -> Self {
         GrowOptions {
             window: 100,
-            goal_near: 3,
+            goal_order: GoalOrder::First,
+            pace: None,
+            revisit: true,
+            rank: false,
+            max_children: None,
+            keep_slack: 10,
+            backtrack: None,
+        }
+    }
+}
+
+impl GrowOptions {
+    /// GROW with route knowledge (`pylic-guided`): children ranked along the route and cut to
+    /// the best 4, the goal first only when it is 3 route cells ahead or fewer, nodes behind a
+    /// pace of 2.2 or more than a cell behind their best route point pruned. Tuned on benchmark
+    /// mazes 1 to 8.
+    pub fn guided() -> Self {
+        GrowOptions {
+            window: 100,
+            goal_order: GoalOrder::Near(3),
             pace: Some(2.2),
             revisit: true,
+            rank: true,
             max_children: Some(4),
             keep_slack: 10,
             backtrack: Some(1.0),
         }
+    }
+
+    /// Whether any setting uses the corridor route (the baselines' waypoints).
+    pub fn uses_route(&self) -> bool {
+        self.rank
+            || self.pace.is_some()
+            || self.backtrack.is_some()
+            || matches!(self.goal_order, GoalOrder::Near(_))
     }
 }
 
@@ -135,11 +188,12 @@ impl Domain for MazeDomain {
 
     /// The paper's GROW: trace the node's theta, see which obstacles were hit up to its event,
     /// and offer "hit obstacle j in the window after this event" (keeping this node's hit) for
-    /// every obstacle but the one just hit (the paper's rule, only those not hit yet, with
-    /// [`GrowOptions::revisit`] off), plus "reach the goal"; ranked along the route
-    /// ([`Ranker`]) and cut to [`GrowOptions::max_children`]. No children when the event leaves
-    /// no step, or when the node is behind schedule ([`GrowOptions::pace`]) or sent the marble
-    /// back ([`GrowOptions::backtrack`]).
+    /// every obstacle not hit yet (with [`GrowOptions::revisit`], every obstacle but the one
+    /// just hit), plus "reach the goal" where [`GrowOptions::goal_order`] puts it. No children
+    /// when the event leaves no step. With route knowledge ([`GrowOptions::guided`]): ranked
+    /// along the route ([`Ranker`]), cut to [`GrowOptions::max_children`], and no children when
+    /// the node is behind schedule ([`GrowOptions::pace`]) or sent the marble back
+    /// ([`GrowOptions::backtrack`]).
     fn grow(&self, tree: &Tree<MazeEvent>, node: NodeId, theta: &[f64]) -> Vec<MazeEvent> {
         let run = self.run(theta);
         let event = tree.get(node).and_then(|n| n.event.as_ref());
@@ -185,10 +239,13 @@ impl Domain for MazeDomain {
             .collect();
         let to = (from + self.options.window.max(1) - 1).min(horizon - 1);
         let k = self.route.index_at(p);
-        let path = &run.positions[(from + 1).min(horizon)..=(to + 1).min(horizon)];
-        let mut ranked = self
-            .ranker
-            .rank(&self.maze, &self.route, candidates, k, path);
+        let mut ranked = if self.options.rank {
+            let path = &run.positions[(from + 1).min(horizon)..=(to + 1).min(horizon)];
+            self.ranker
+                .rank(&self.maze, &self.route, candidates, k, path)
+        } else {
+            candidates
+        };
         if let Some(m) = self.options.max_children {
             ranked.truncate(m);
         }
@@ -198,7 +255,12 @@ impl Domain for MazeDomain {
         });
         let goal = MazeEvent::Goal { keep };
         let cells = self.route.cells().len();
-        if cells - 1 - k.min(cells - 1) <= self.options.goal_near {
+        let first = match self.options.goal_order {
+            GoalOrder::First => true,
+            GoalOrder::Last => false,
+            GoalOrder::Near(n) => cells - 1 - k.min(cells - 1) <= n,
+        };
+        if first {
             std::iter::once(goal).chain(hits).collect()
         } else {
             hits.chain(std::iter::once(goal)).collect()

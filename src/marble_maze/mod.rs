@@ -47,10 +47,10 @@ pub mod solver;
 pub mod steer;
 pub mod svg;
 
-pub use domain::{GrowOptions, MazeDomain};
+pub use domain::{GoalOrder, GrowOptions, MazeDomain};
 pub use event::{Hit, MazeEvent};
 pub use goal::{Goal, GoalError};
-pub use plan::{PlanConfig, plan, start_theta};
+pub use plan::{METHODS, PlanConfig, plan, start_theta};
 pub use route::Route;
 pub use run::Run;
 pub use solver::{MazeSolver, SolveOptions, Tail};

@@ -6,14 +6,15 @@
 //! - **Step**: one step of Listing 1's loop with the plain simulator's functions, in the order
 //!   of `marble_maze::simulate` (clip, free flight, every obstacle's contact in index order,
 //!   the goal check), so 200 steps give exactly `simulate`'s final state (pinned by a test).
-//! - **Reward** (per step, Sartoretti et al. style with the waypoints given densely): the gain
-//!   in the route fraction ([`Route::fraction`], arc length along the waypoint polyline over its
-//!   length), plus [`MazeEnv::waypoint_weight`] times the *new* ground covered (the gain over
-//!   the best fraction reached so far: reaching the next stretch of the route is rewarded once),
-//!   plus [`MazeEnv::goal_bonus`] at the step the goal radius is first reached. A candidate's
-//!   cost is the negative sum over its steps. [`MazeReward::Waypoints`] is the sparse variant:
+//! - **Reward**: [`MazeReward::Waypoints`], the paper's (Sartoretti et al., method `cem`):
 //!   `1 / (route cells - 1)` for each route cell (waypoint) reached beyond the furthest one so
-//!   far, plus the goal bonus.
+//!   far, plus [`MazeEnv::goal_bonus`] at the step the goal radius is first reached; the
+//!   default. [`MazeReward::Route`] is the dense variant (method `cem-dense`), a stronger
+//!   baseline than the paper's: per step, the gain in the route fraction ([`Route::fraction`],
+//!   arc length along the waypoint polyline over its length), plus
+//!   [`MazeEnv::waypoint_weight`] times the *new* ground covered (the gain over the best
+//!   fraction reached so far), plus the goal bonus. A candidate's cost is the negative sum over
+//!   its steps.
 //! - **Progress**: the planner's metric, the largest route fraction of the positions so far
 //!   (`MazeDomain::progress` on the committed run), 1 once the goal is reached.
 //!
@@ -76,12 +77,30 @@ pub struct MazeState {
 /// The reward the CEM-MPC maximises on the maze.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
 pub enum MazeReward {
-    /// Dense: the gain in route fraction, new ground covered (weighted) and the goal bonus.
-    #[default]
-    Route,
-    /// Sparse (Sartoretti et al.): a reward per waypoint (route cell) first reached, and the
+    /// Dense (`cem-dense`): the gain in route fraction, new ground covered (weighted) and the
     /// goal bonus.
+    Route,
+    /// Sparse, the paper's (Sartoretti et al.; `cem`, the default): a reward per waypoint
+    /// (route cell) first reached, and the goal bonus.
+    #[default]
     Waypoints,
+}
+
+impl MazeReward {
+    /// The bench's method name of the CEM-MPC with this reward: `cem` or `cem-dense`.
+    pub fn method(self) -> &'static str {
+        match self {
+            MazeReward::Waypoints => "cem",
+            MazeReward::Route => "cem-dense",
+        }
+    }
+
+    /// The reward of CEM-MPC method `name` ([`MazeReward::method`]), if it is one.
+    pub fn of_method(name: &str) -> Option<MazeReward> {
+        [MazeReward::Waypoints, MazeReward::Route]
+            .into_iter()
+            .find(|r| r.method() == name)
+    }
 }
 
 /// The marble maze as an [`Env`] for the CEM-MPC.
@@ -98,7 +117,8 @@ pub struct MazeEnv {
 }
 
 impl MazeEnv {
-    /// The environment of `maze`, with the default reward weights (new ground 1, goal 1).
+    /// The environment of `maze`, with the paper's reward ([`MazeReward::Waypoints`]) and the
+    /// default weights (new ground 1, goal 1).
     pub fn new(maze: Maze) -> Result<Self, CemError> {
         if maze.horizon == 0 {
             return Err(CemError(
@@ -120,7 +140,7 @@ impl MazeEnv {
             route,
             waypoint_weight: 1.0,
             goal_bonus: 1.0,
-            reward: MazeReward::Route,
+            reward: MazeReward::default(),
         })
     }
 
@@ -226,10 +246,10 @@ pub fn default_settings(seed: u64) -> CemSettings {
     }
 }
 
-/// Runs the CEM-MPC on `maze` within `budget` (on the current rayon pool); the result's
-/// `actions` are the thrusts of the best episode (`2 * steps` numbers).
+/// Runs the CEM-MPC with the paper's reward on `maze` within `budget` (on the current rayon
+/// pool); the result's `actions` are the thrusts of the best episode (`2 * steps` numbers).
 pub fn solve(maze: &Maze, settings: &CemSettings, budget: &Budget) -> Result<MpcResult, CemError> {
-    solve_with(maze, MazeReward::Route, settings, budget)
+    solve_with(maze, MazeReward::default(), settings, budget)
 }
 
 /// [`solve`] with a choice of reward.
@@ -298,6 +318,17 @@ mod tests {
             theta.resize(maze.theta_len(), 0.0);
             assert!(simulate(&maze, &theta).reached, "{reward:?}");
         }
+    }
+
+    #[test]
+    fn the_papers_sparse_reward_is_the_default_and_methods_name_the_rewards() {
+        let env = MazeEnv::new(Maze::generate(1)).unwrap();
+        assert_eq!(env.reward, MazeReward::Waypoints);
+        assert_eq!(MazeReward::default().method(), "cem");
+        for r in [MazeReward::Waypoints, MazeReward::Route] {
+            assert_eq!(MazeReward::of_method(r.method()), Some(r));
+        }
+        assert_eq!(MazeReward::of_method("cem-route"), None);
     }
 
     #[test]

@@ -11,6 +11,13 @@ use serde::{Deserialize, Serialize};
 use std::time::Duration;
 
 /// Everything that determines a planner run on a maze (with the maze and the thread count).
+///
+/// The default is Pylic as the paper describes it (Section 4.1; method `pylic`): the paper's
+/// GROW ([`GrowOptions::default`]), depth-first CHOOSE, gradient SOLVE from the parent's theta
+/// ([`SolveOptions::default`]); nothing known of the corridor route. [`PlanConfig::guided`] is
+/// the named variant with route knowledge (`pylic-guided`). Settings may be tuned on benchmark
+/// mazes 1 to 8 only; the other benchmark mazes and the held-out set
+/// (`marble_maze::HELDOUT_SEEDS`) are for reporting.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct PlanConfig {
     /// Wall-time budget in seconds.
@@ -43,7 +50,46 @@ impl Default for PlanConfig {
     }
 }
 
+/// The planner methods of the maze bench and binary: `(name, what it knows beyond the paper)`.
+pub const METHODS: [(&str, &str); 2] = [
+    ("pylic", "the paper's Pylic: no route knowledge"),
+    (
+        "pylic-guided",
+        "the corridor route (the baselines' waypoints): children ranked along it and cut to 4, \
+         the goal first only near the route's end, pace and backtrack pruning, new thrusts \
+         from a route-steering controller",
+    ),
+];
+
 impl PlanConfig {
+    /// The `pylic-guided` variant: the default with route knowledge in GROW
+    /// ([`GrowOptions::guided`]) and SOLVE ([`SolveOptions::guided`]). Tuned on benchmark mazes
+    /// 1 to 8.
+    pub fn guided() -> Self {
+        PlanConfig {
+            grow: GrowOptions::guided(),
+            solve: SolveOptions::guided(),
+            ..PlanConfig::default()
+        }
+    }
+
+    /// The configuration of planner method `name` ([`METHODS`]): `pylic` or `pylic-guided`.
+    pub fn method(name: &str) -> Result<Self, String> {
+        match name {
+            "pylic" => Ok(PlanConfig::default()),
+            "pylic-guided" => Ok(PlanConfig::guided()),
+            other => Err(format!(
+                "unknown planner method {other:?}; methods are {}",
+                METHODS.map(|(m, _)| m).join(", ")
+            )),
+        }
+    }
+
+    /// Whether this configuration uses the corridor route anywhere (GROW or SOLVE).
+    pub fn uses_route(&self) -> bool {
+        self.grow.uses_route() || matches!(self.solve.tail, super::solver::Tail::Steer(_))
+    }
+
     /// This configuration with the fields of the JSON object `patch` replacing its own (nested
     /// objects merge), e.g. `{"grow": {"window": 80}, "solve": {"lr": 0.1}}`: for tuning from a
     /// command line.

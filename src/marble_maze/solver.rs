@@ -18,6 +18,11 @@ use std::time::Instant;
 pub const CHUNK: usize = 50;
 
 /// Settings of the gradient SOLVE.
+///
+/// The default is the paper's SOLVE: gradient ascent from the parent's theta as it is
+/// ([`Tail::Keep`]). [`SolveOptions::guided`] starts a new window's thrusts from a
+/// route-following controller instead (`pylic-guided`). Settings may be tuned on benchmark
+/// mazes 1 to 8 only.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct SolveOptions {
     /// Adam's learning rate (thrusts are in `[-1, 1]`).
@@ -49,7 +54,7 @@ impl Default for SolveOptions {
             lr: 0.05,
             hit_steps: 20,
             stages: vec![15, 30, 60],
-            tail: Tail::Steer(Steer::default()),
+            tail: Tail::Keep,
             goal_steps: 80,
             patience: 8,
             hit_margin: 0.03,
@@ -57,13 +62,24 @@ impl Default for SolveOptions {
     }
 }
 
+impl SolveOptions {
+    /// SOLVE with route knowledge (`pylic-guided`): the default's settings, with each new
+    /// window's thrusts started from the route-steering guess ([`Tail::Steer`]).
+    pub fn guided() -> Self {
+        SolveOptions {
+            tail: Tail::Steer(Steer::default()),
+            ..SolveOptions::default()
+        }
+    }
+}
+
 /// The initial guess for the thrusts of a hit's window (the parent's solution left them
 /// pushing the marble at the wall it just hit).
 ///
-/// The paper's SOLVE starts from the parent's theta as it is ([`Tail::Keep`]). Starting the new
-/// thrusts from a guess that steers along the route ([`Tail::Steer`], the default) is domain
-/// knowledge of ours: on benchmark mazes 1 to 8 with 60 s each, `Keep` solved 4 and `Steer` 7
-/// (with the other settings of the time). The steering alone, over the whole horizon, reaches
+/// The paper's SOLVE starts from the parent's theta as it is ([`Tail::Keep`], the default).
+/// Starting the new thrusts from a guess that steers along the route ([`Tail::Steer`],
+/// `pylic-guided`) is route knowledge of ours: on benchmark mazes 1 to 8 with 60 s each, `Keep`
+/// solved 4 and `Steer` 7 (with the other guided settings of the time). The steering alone, over the whole horizon, reaches
 /// the goal of 1 of the 25 benchmark mazes.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub enum Tail {

@@ -25,7 +25,8 @@
 //! - [`physics`]: [`State`], [`clip`], [`step_nocoll`], [`get_distance`], [`step_coll`],
 //!   [`goal_distance`].
 //! - [`geometry`]: [`Obstacle`] boxes and the disc-to-box signed distance.
-//! - [`maze`]: [`Maze`], [`MazeConfig`], the generator and [`BENCHMARK_SEEDS`].
+//! - [`maze`]: [`Maze`], [`MazeConfig`], the generator, [`BENCHMARK_SEEDS`] and
+//!   [`HELDOUT_SEEDS`].
 //! - [`grid`]: cells and passages, depth-first carving, corridor paths.
 //! - [`rng`]: [`SplitMix64`], so that a seed gives the same maze forever.
 //!
@@ -89,7 +90,7 @@ pub mod rng;
 pub mod sim;
 pub use geometry::Obstacle;
 pub use grid::{Cell, Grid};
-pub use maze::{BENCHMARK_SEEDS, DEFAULT_SEED, Maze, MazeConfig};
+pub use maze::{BENCHMARK_SEEDS, DEFAULT_SEED, HELDOUT_SEEDS, Maze, MazeConfig};
 pub use physics::{State, clip, get_distance, goal_distance, step_coll, step_nocoll};
 pub use rng::SplitMix64;
 pub use sim::{Trajectory, simulate, trajectory};

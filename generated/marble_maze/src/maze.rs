@@ -105,6 +105,14 @@ pub const BENCHMARK_SEEDS: [u64; 25] = [
     1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15, 16, 17, 18, 19, 20, 21, 22, 23,
     24, 25,
 ];
+/// Seeds of the 25 held-out mazes: generated and chosen the same way as [`BENCHMARK_SEEDS`]
+/// (the first 25 seeds `s = 101, 102, ...` with properties (a) to (c)), and never used to tune
+/// anything; planner settings may be tuned on benchmark mazes 1 to 8 only. As it happens,
+/// seeds 101 to 125 all qualify. The tests in `tests/maze.rs` re-check each property.
+pub const HELDOUT_SEEDS: [u64; 25] = [
+    101, 102, 103, 104, 105, 106, 107, 108, 109, 110, 111, 112, 113, 114, 115, 116, 117,
+    118, 119, 120, 121, 122, 123, 124, 125,
+];
 /// Seed of [`Maze::default_case`].
 pub const DEFAULT_SEED: u64 = BENCHMARK_SEEDS[0];
 impl Maze {
@@ -113,7 +121,7 @@ impl Maze {
         let __pylic_tracing = ::pylic::tracing();
         let __pylic_v: Self = Self::generate_with(seed, &MazeConfig::default());
         ::pylic::returned!(
-            __pylic_tracing, "maze::Maze::generate::tail@113:9", __pylic_v
+            __pylic_tracing, "maze::Maze::generate::tail@122:9", __pylic_v
         );
         __pylic_v
     }
@@ -131,7 +139,7 @@ impl Maze {
         let goal_cell = pick_goal(&grid, start_cell, config.goal_moves);
         let __pylic_v: Self = Self::from_grid(seed, grid, start_cell, goal_cell, config);
         ::pylic::returned!(
-            __pylic_tracing, "maze::Maze::generate_with::tail@127:9", __pylic_v
+            __pylic_tracing, "maze::Maze::generate_with::tail@136:9", __pylic_v
         );
         __pylic_v
     }
@@ -162,7 +170,7 @@ impl Maze {
         } else {
             for cell in [start_cell, goal_cell] {
                 let __pylic_iter = ::pylic::instrument::Iteration::begin(
-                    "maze::Maze::from_grid::for@145:9",
+                    "maze::Maze::from_grid::for@154:9",
                     ::pylic::site![__pylic_tracing; cell],
                 );
                 assert!(
@@ -197,7 +205,7 @@ impl Maze {
             radius: config.radius,
         };
         ::pylic::returned!(
-            __pylic_tracing, "maze::Maze::from_grid::tail@160:9", __pylic_v
+            __pylic_tracing, "maze::Maze::from_grid::tail@169:9", __pylic_v
         );
         __pylic_v
     }
@@ -206,7 +214,7 @@ impl Maze {
         let __pylic_tracing = ::pylic::tracing();
         let __pylic_v: Self = Self::generate(DEFAULT_SEED);
         ::pylic::returned!(
-            __pylic_tracing, "maze::Maze::default_case::tail@182:9", __pylic_v
+            __pylic_tracing, "maze::Maze::default_case::tail@191:9", __pylic_v
         );
         __pylic_v
     }
@@ -215,7 +223,7 @@ impl Maze {
         let __pylic_tracing = ::pylic::tracing();
         let __pylic_v: usize = 2 * self.horizon;
         ::pylic::returned!(
-            __pylic_tracing, "maze::Maze::theta_len::tail@187:9", __pylic_v
+            __pylic_tracing, "maze::Maze::theta_len::tail@196:9", __pylic_v
         );
         __pylic_v
     }
@@ -227,7 +235,7 @@ impl Maze {
             (cell[1] as f64 + 0.5) * self.cell_size,
         ];
         ::pylic::returned!(
-            __pylic_tracing, "maze::Maze::cell_center::tail@192:9", __pylic_v
+            __pylic_tracing, "maze::Maze::cell_center::tail@201:9", __pylic_v
         );
         __pylic_v
     }
@@ -240,7 +248,7 @@ impl Maze {
             && r < self.grid.rows as f64;
         let __pylic_v: Option<Cell> = inside.then_some([c as usize, r as usize]);
         ::pylic::returned!(
-            __pylic_tracing, "maze::Maze::cell_of::tail@203:9", __pylic_v
+            __pylic_tracing, "maze::Maze::cell_of::tail@212:9", __pylic_v
         );
         __pylic_v
     }
@@ -255,7 +263,7 @@ impl Maze {
                 self.grid.rows as f64 * self.cell_size,
             ],
         );
-        ::pylic::returned!(__pylic_tracing, "maze::Maze::bounds::tail@209:9", __pylic_v);
+        ::pylic::returned!(__pylic_tracing, "maze::Maze::bounds::tail@218:9", __pylic_v);
         __pylic_v
     }
     /// The corridor path from start to goal as cells (both ends included).
@@ -266,7 +274,7 @@ impl Maze {
             .path(self.start_cell, self.goal_cell)
             .expect("a generated maze is connected");
         ::pylic::returned!(
-            __pylic_tracing, "maze::Maze::cell_path::tail@220:9", __pylic_v
+            __pylic_tracing, "maze::Maze::cell_path::tail@229:9", __pylic_v
         );
         __pylic_v
     }
@@ -280,7 +288,7 @@ impl Maze {
             .map(|c| self.cell_center(c))
             .collect();
         ::pylic::returned!(
-            __pylic_tracing, "maze::Maze::waypoints::tail@228:9", __pylic_v
+            __pylic_tracing, "maze::Maze::waypoints::tail@237:9", __pylic_v
         );
         __pylic_v
     }
@@ -289,7 +297,7 @@ impl Maze {
         let __pylic_tracing = ::pylic::tracing();
         let __pylic_v: f64 = (self.cell_path().len() - 1) as f64 * self.cell_size;
         ::pylic::returned!(
-            __pylic_tracing, "maze::Maze::path_length::tail@236:9", __pylic_v
+            __pylic_tracing, "maze::Maze::path_length::tail@245:9", __pylic_v
         );
         __pylic_v
     }
@@ -301,7 +309,7 @@ impl Maze {
             .iter()
             .any(|o| o.intersects_segment(self.start, self.goal));
         ::pylic::returned!(
-            __pylic_tracing, "maze::Maze::straight_line_blocked::tail@241:9", __pylic_v
+            __pylic_tracing, "maze::Maze::straight_line_blocked::tail@250:9", __pylic_v
         );
         __pylic_v
     }
@@ -337,7 +345,7 @@ pub fn pick_goal(grid: &Grid, start: Cell, moves: usize) -> Cell {
     } else {
         for (k, d) in dist.iter().enumerate() {
             let __pylic_iter = ::pylic::instrument::Iteration::begin(
-                "maze::pick_goal::for@265:5",
+                "maze::pick_goal::for@274:5",
                 ::pylic::site![__pylic_tracing; k, d],
             );
             let cell = grid.cell(k);
@@ -347,7 +355,7 @@ pub fn pick_goal(grid: &Grid, start: Cell, moves: usize) -> Cell {
                 ::pylic::instrument::traced(|| {
                     ::pylic::site![d, target, best, start, cell]
                         .record_if(
-                            "maze::pick_goal::if@267:9",
+                            "maze::pick_goal::if@276:9",
                             {
                                 let __pylic_a = ::pylic::eq!(* d, Some(target));
                                 if __pylic_a.taken() {
@@ -373,7 +381,7 @@ pub fn pick_goal(grid: &Grid, start: Cell, moves: usize) -> Cell {
         }
     }
     let __pylic_v: Cell = best;
-    ::pylic::returned!(__pylic_tracing, "maze::pick_goal::tail@271:5", __pylic_v);
+    ::pylic::returned!(__pylic_tracing, "maze::pick_goal::tail@280:5", __pylic_v);
     __pylic_v
 }
 /// Converts the closed passages and the outer boundary into boxes, one per maximal straight
@@ -387,7 +395,7 @@ pub fn wall_boxes(grid: &Grid, cell: f64, thickness: f64) -> Vec<Obstacle> {
     let mut boxes = Vec::new();
     for j in 0..=grid.rows {
         let __pylic_iter = ::pylic::instrument::Iteration::begin(
-            "maze::wall_boxes::for@281:5",
+            "maze::wall_boxes::for@290:5",
             ::pylic::site![__pylic_tracing; j],
         );
         let closed = |c: usize| {
@@ -406,7 +414,7 @@ pub fn wall_boxes(grid: &Grid, cell: f64, thickness: f64) -> Vec<Obstacle> {
         } else {
             for (a, b) in runs(grid.cols, closed) {
                 let __pylic_iter = ::pylic::instrument::Iteration::begin(
-                    "maze::wall_boxes::for@283:9",
+                    "maze::wall_boxes::for@292:9",
                     ::pylic::site![__pylic_tracing; a, b],
                 );
                 boxes
@@ -421,7 +429,7 @@ pub fn wall_boxes(grid: &Grid, cell: f64, thickness: f64) -> Vec<Obstacle> {
     }
     for i in 0..=grid.cols {
         let __pylic_iter = ::pylic::instrument::Iteration::begin(
-            "maze::wall_boxes::for@290:5",
+            "maze::wall_boxes::for@299:5",
             ::pylic::site![__pylic_tracing; i],
         );
         let closed = |r: usize| {
@@ -440,7 +448,7 @@ pub fn wall_boxes(grid: &Grid, cell: f64, thickness: f64) -> Vec<Obstacle> {
         } else {
             for (a, b) in runs(grid.rows, closed) {
                 let __pylic_iter = ::pylic::instrument::Iteration::begin(
-                    "maze::wall_boxes::for@292:9",
+                    "maze::wall_boxes::for@301:9",
                     ::pylic::site![__pylic_tracing; a, b],
                 );
                 boxes
@@ -454,7 +462,7 @@ pub fn wall_boxes(grid: &Grid, cell: f64, thickness: f64) -> Vec<Obstacle> {
         }
     }
     let __pylic_v: Vec<Obstacle> = boxes;
-    ::pylic::returned!(__pylic_tracing, "maze::wall_boxes::tail@299:5", __pylic_v);
+    ::pylic::returned!(__pylic_tracing, "maze::wall_boxes::tail@308:5", __pylic_v);
     __pylic_v
 }
 /// Maximal runs `(first, last)` of consecutive indices in `0..n` for which `present` holds.
@@ -478,7 +486,7 @@ fn runs(n: usize, present: impl Fn(usize) -> bool) -> Vec<(usize, usize)> {
     } else {
         for k in 0..n {
             let __pylic_iter = ::pylic::instrument::Iteration::begin(
-                "maze::runs::for@306:5",
+                "maze::runs::for@315:5",
                 ::pylic::site![__pylic_tracing; k],
             );
             match (present(k), first) {
@@ -494,14 +502,14 @@ fn runs(n: usize, present: impl Fn(usize) -> bool) -> Vec<(usize, usize)> {
     let __pylic_site = ::pylic::site![__pylic_tracing; first];
     if let Some(a) = first {
         let _ = __pylic_site
-            .record_if("maze::runs::if_let@316:5", ::pylic::Cond::from_bool(true));
+            .record_if("maze::runs::if_let@325:5", ::pylic::Cond::from_bool(true));
         out.push((a, n - 1));
     } else {
         let _ = __pylic_site
-            .record_if("maze::runs::if_let@316:5", ::pylic::Cond::from_bool(false));
+            .record_if("maze::runs::if_let@325:5", ::pylic::Cond::from_bool(false));
     }
     let __pylic_v: Vec<(usize, usize)> = out;
-    ::pylic::returned!(__pylic_tracing, "maze::runs::tail@319:5", __pylic_v);
+    ::pylic::returned!(__pylic_tracing, "maze::runs::tail@328:5", __pylic_v);
     __pylic_v
 }
 #[cfg(test)]

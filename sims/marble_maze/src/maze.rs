@@ -104,6 +104,15 @@ pub const BENCHMARK_SEEDS: [u64; 25] = [
     1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15, 16, 17, 18, 19, 20, 21, 22, 23, 24, 25,
 ];
 
+/// Seeds of the 25 held-out mazes: generated and chosen the same way as [`BENCHMARK_SEEDS`]
+/// (the first 25 seeds `s = 101, 102, ...` with properties (a) to (c)), and never used to tune
+/// anything; planner settings may be tuned on benchmark mazes 1 to 8 only. As it happens,
+/// seeds 101 to 125 all qualify. The tests in `tests/maze.rs` re-check each property.
+pub const HELDOUT_SEEDS: [u64; 25] = [
+    101, 102, 103, 104, 105, 106, 107, 108, 109, 110, 111, 112, 113, 114, 115, 116, 117, 118, 119,
+    120, 121, 122, 123, 124, 125,
+];
+
 /// Seed of [`Maze::default_case`].
 pub const DEFAULT_SEED: u64 = BENCHMARK_SEEDS[0];
 

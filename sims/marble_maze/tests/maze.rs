@@ -1,6 +1,6 @@
 //! Properties of the generated mazes and of the benchmark set.
 
-use marble_maze::{BENCHMARK_SEEDS, Maze, MazeConfig, trajectory};
+use marble_maze::{BENCHMARK_SEEDS, HELDOUT_SEEDS, Maze, MazeConfig, trajectory};
 
 #[test]
 fn generation_is_deterministic() {
@@ -12,7 +12,7 @@ fn generation_is_deterministic() {
 
 #[test]
 fn generated_mazes_are_connected_perfect_mazes() {
-    for seed in (0..200).chain(BENCHMARK_SEEDS) {
+    for seed in (0..200).chain(BENCHMARK_SEEDS).chain(HELDOUT_SEEDS) {
         let maze = Maze::generate(seed);
         let grid = &maze.grid;
         assert_eq!(
@@ -26,7 +26,7 @@ fn generated_mazes_are_connected_perfect_mazes() {
 
 #[test]
 fn wall_boxes_match_the_grid() {
-    for seed in BENCHMARK_SEEDS {
+    for seed in BENCHMARK_SEEDS.into_iter().chain(HELDOUT_SEEDS) {
         let maze = Maze::generate(seed);
         let grid = &maze.grid;
         let blocked = |p: [f64; 2]| maze.obstacles.iter().any(|o| o.contains(p));
@@ -58,7 +58,7 @@ fn wall_boxes_match_the_grid() {
 
 #[test]
 fn benchmark_goals_are_at_the_same_corridor_distance() {
-    for seed in BENCHMARK_SEEDS {
+    for seed in BENCHMARK_SEEDS.into_iter().chain(HELDOUT_SEEDS) {
         let maze = Maze::generate(seed);
         let path = maze.cell_path();
         let moves = MazeConfig::default().goal_moves;
@@ -71,7 +71,7 @@ fn benchmark_goals_are_at_the_same_corridor_distance() {
 
 #[test]
 fn benchmark_goals_are_not_in_line_of_sight() {
-    for seed in BENCHMARK_SEEDS {
+    for seed in BENCHMARK_SEEDS.into_iter().chain(HELDOUT_SEEDS) {
         let maze = Maze::generate(seed);
         let (a, b) = (maze.start, maze.goal);
         let hit = maze.obstacles.iter().any(|o| o.intersects_segment(a, b));
@@ -85,7 +85,7 @@ fn benchmark_goals_are_not_in_line_of_sight() {
 
 #[test]
 fn thrusting_straight_at_the_goal_fails_on_every_benchmark_maze() {
-    for seed in BENCHMARK_SEEDS {
+    for seed in BENCHMARK_SEEDS.into_iter().chain(HELDOUT_SEEDS) {
         let maze = Maze::generate(seed);
         let d = [maze.goal[0] - maze.start[0], maze.goal[1] - maze.start[1]];
         let n = d[0].hypot(d[1]);
@@ -102,4 +102,29 @@ fn default_case_is_a_benchmark_maze() {
     let maze = Maze::default_case();
     assert!(BENCHMARK_SEEDS.contains(&maze.seed));
     assert_eq!(maze, Maze::generate(maze.seed));
+}
+
+/// Whether `seed`'s maze has the properties (a) to (c) of [`BENCHMARK_SEEDS`]: a wall across
+/// the straight segment from start to goal, not solved by thrusting straight at the goal, the
+/// goal at exactly `goal_moves` moves.
+fn qualifies(seed: u64) -> bool {
+    let maze = Maze::generate(seed);
+    let (a, b) = (maze.start, maze.goal);
+    let blocked = maze.obstacles.iter().any(|o| o.intersects_segment(a, b));
+    let d = [b[0] - a[0], b[1] - a[1]];
+    let n = d[0].hypot(d[1]);
+    let straight_fails = [0.25, 0.5, 1.0, 10.0].iter().all(|gain| {
+        let theta: Vec<f64> = (0..maze.theta_len()).map(|k| gain * d[k % 2] / n).collect();
+        trajectory(&maze, &theta).goal_reached_at.is_none()
+    });
+    let moves = maze.cell_path().len() == MazeConfig::default().goal_moves + 1;
+    blocked && straight_fails && moves
+}
+
+#[test]
+fn benchmark_and_heldout_sets_are_the_first_qualifying_seeds_from_1_and_101() {
+    let first = |from: u64| -> Vec<u64> { (from..).filter(|&s| qualifies(s)).take(25).collect() };
+    assert_eq!(first(1), BENCHMARK_SEEDS.to_vec());
+    assert_eq!(first(101), HELDOUT_SEEDS.to_vec());
+    assert!(BENCHMARK_SEEDS.iter().all(|s| !HELDOUT_SEEDS.contains(s)));
 }
