@@ -10,7 +10,8 @@ use pylic::solve::{Budget, Free};
 use pylic::trace;
 use pylic_cases::marble_run::baseline::surrogate;
 use pylic_cases::marble_run::{
-    BOX_HIT_ID, MarbleRun, PlanSettings, RunEvent, hit_predicate, hits_in_trace, plan, svg,
+    BOX_HIT_ID, GUIDED_SLACK, MarbleRun, PlanSettings, RunEvent, hit_predicate, hits_in_trace,
+    plan, svg,
 };
 use std::time::Duration;
 
@@ -120,8 +121,9 @@ proptest! {
 #[test]
 fn grow_offers_the_first_row_with_a_box_not_hit() {
     // Task 5 rows: [0, 1], [2, 3]. From the start nothing is hit: the first row, by step
-    // 1.5 * 480 / 4 = 180 (or any step without deadlines).
-    let domain = MarbleRun::new(5);
+    // 1.5 * 480 / 4 = 180 with the guided variant's deadlines, or any step (the paper's GROW,
+    // the default).
+    let domain = MarbleRun::new(5).with_slack(Some(GUIDED_SLACK));
     let tree = Tree::new(domain.start());
     let start = domain.start();
     let by = Some(180);
@@ -129,7 +131,8 @@ fn grow_offers_the_first_row_with_a_box_not_hit() {
         domain.grow(&tree, NodeId::ROOT, &start),
         vec![RunEvent::HitBox { b: 0, by }, RunEvent::HitBox { b: 1, by }]
     );
-    let plain = MarbleRun::new(5).with_slack(None);
+    let plain = MarbleRun::new(5);
+    assert_eq!(plain.slack(), None);
     assert_eq!(
         plain.grow(&tree, NodeId::ROOT, &start),
         vec![
@@ -291,6 +294,10 @@ fn the_cli_rejects_bad_input_with_status_1() {
     assert!(message.contains("unknown node ID"), "{message}");
     let bad_task = marble_run_cli(&["--task", "8"]);
     assert_eq!(bad_task.status.code(), Some(1));
+    let bad_method = marble_run_cli(&["--task", "1", "--method", "guided"]);
+    assert_eq!(bad_method.status.code(), Some(1));
+    let message = String::from_utf8_lossy(&bad_method.stderr);
+    assert!(message.contains("pylic, pylic-guided"), "{message}");
     let short_theta = marble_run_cli(&["--task", "1", "--theta", "1,2,3"]);
     assert_eq!(short_theta.status.code(), Some(1));
     // A scripted solution replays with status 0; a miss with 3.

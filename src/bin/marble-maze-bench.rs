@@ -72,7 +72,7 @@ struct Cli {
     /// Methods to run, comma-separated: `pylic` (the paper's tree planner, no route
     /// knowledge), `pylic-guided` (the planner with the corridor route: children ranked along
     /// it and cut to 4, the goal first only near the route's end, pace and backtrack pruning,
-    /// new thrusts from a route-steering controller), `cem` (the CEM-MPC with the paper's
+    /// new thrusts from a route-steering controller, walls offered again), `cem` (the CEM-MPC with the paper's
     /// sparse waypoint reward, after Sartoretti et al.) and `cem-dense` (the CEM-MPC with dense
     /// progress along the route at every step, a stronger baseline than the paper's).
     #[arg(long, value_delimiter = ',', default_value = "pylic")]
@@ -82,7 +82,7 @@ struct Cli {
     #[arg(long)]
     cem_config: Option<String>,
     /// Override GROW/SOLVE settings with a JSON object merged into each planner method's
-    /// `PlanConfig` (for tuning, on mazes 1 to 8 only), e.g. '{"grow": {"revisit": false}}'.
+    /// `PlanConfig` (for tuning, on mazes 1 to 8 only), e.g. '{"grow": {"revisit": true}}'.
     #[arg(long)]
     config: Option<String>,
 }

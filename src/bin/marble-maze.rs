@@ -44,7 +44,7 @@ struct Cli {
     /// parent's theta; no route knowledge) or `pylic-guided` (knows the corridor route, the
     /// baselines' waypoints: children ranked along it and cut to 4, the goal first only near
     /// the route's end, nodes behind a pace or sent back pruned, new thrusts started from a
-    /// route-steering controller). Both offer a wall again after another one (`revisit`).
+    /// route-steering controller, walls offered again after another one).
     #[arg(long, default_value = "pylic")]
     method: String,
     /// Planner seed: the start theta's small random thrusts.
@@ -70,7 +70,7 @@ struct Cli {
     #[arg(long)]
     window: Option<usize>,
     /// Override planner settings with a JSON object merged into the method's (see `PlanConfig`
-    /// in the docs), e.g. '{"grow": {"revisit": false}, "solve": {"tail": "Zero"}}'.
+    /// in the docs), e.g. '{"grow": {"revisit": true}, "solve": {"tail": "Zero"}}'.
     #[arg(long)]
     config: Option<String>,
     /// No progress bar and no summary (errors are still printed).

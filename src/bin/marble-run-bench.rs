@@ -23,7 +23,7 @@ use pylic_cases::cem_mpc::CemSettings;
 use pylic_cases::cli::{load_average, median, methods, read_json_lines, thread_pool};
 use pylic_cases::marble_run::baseline::{BaselineSettings, plain_cmaes};
 use pylic_cases::marble_run::mpc;
-use pylic_cases::marble_run::{DEFAULT_SLACK, MarbleRun, PlanSettings, RunEvent, plan};
+use pylic_cases::marble_run::{GUIDED_SLACK, MarbleRun, PlanSettings, RunEvent, plan};
 use pylic_cases::output::append_json_line;
 use pylic_cases::progress::PlanProgress;
 use serde::{Deserialize, Serialize};
@@ -57,20 +57,21 @@ struct Cli {
     /// as adding `cmaes` to `--methods`).
     #[arg(long)]
     baseline: bool,
-    /// Methods to run, comma-separated: `pylic` (the tree planner), `cmaes` (plain CMA-ES) and
-    /// `cem` (the CEM-MPC baseline).
+    /// Methods to run, comma-separated: `pylic` (the paper's tree planner), `pylic-guided` (the
+    /// planner with deadlines on GROW's events, see `--slack`), `cmaes` (plain CMA-ES on the
+    /// whole theta, restarted from a new random theta whenever it converges without solving,
+    /// as the paper's) and `cem` (the CEM-MPC baseline). All get the same budget, threads and
+    /// seed.
     #[arg(long, value_delimiter = ',', default_value = "pylic")]
     methods: Vec<String>,
     /// Override the CEM-MPC's settings with a JSON object merged into its defaults, e.g.
     /// '{"population": 128, "iterations": 8}'.
     #[arg(long)]
     cem_config: Option<String>,
-    /// GROW's deadline slack (see `marble-run --help`).
-    #[arg(long, default_value_t = DEFAULT_SLACK)]
+    /// `pylic-guided`'s deadline slack: the next box must be hit within this many times its
+    /// even share of the steps left (see `marble-run --help`).
+    #[arg(long, default_value_t = GUIDED_SLACK)]
     slack: f64,
-    /// No deadlines: GROW's events are the paper's plain "hit box j".
-    #[arg(long)]
-    no_deadline: bool,
     /// No progress bar.
     #[arg(long, short)]
     quiet: bool,
@@ -79,8 +80,8 @@ struct Cli {
 /// One task's outcome for one method: a line of the JSON lines file.
 #[derive(Clone, Debug, Serialize, Deserialize)]
 struct Line {
-    /// `pylic` (the tree planner), `cmaes` (plain CMA-ES on the whole theta) or `cem` (the
-    /// CEM-MPC).
+    /// `pylic` (the tree planner), `pylic-guided` (with deadlines), `cmaes` (plain CMA-ES on
+    /// the whole theta) or `cem` (the CEM-MPC).
     method: String,
     /// Task number.
     task: usize,
@@ -150,7 +151,6 @@ fn run(cli: &Cli) -> Result<(), String> {
             marble_run::TASK_COUNT
         ));
     }
-    let slack = (!cli.no_deadline).then_some(cli.slack);
     let mut methods = methods(&cli.methods, &METHODS)?;
     if cli.baseline && !methods.contains(&"cmaes") {
         methods.push("cmaes");
@@ -170,7 +170,10 @@ fn run(cli: &Cli) -> Result<(), String> {
             }
             let load = load_average();
             let line = match method {
-                "pylic" => pool.install(|| planner_line(cli, n, slack, budget, load))?,
+                "pylic" => pool.install(|| planner_line(cli, n, method, None, budget, load))?,
+                "pylic-guided" => {
+                    pool.install(|| planner_line(cli, n, method, Some(cli.slack), budget, load))?
+                }
                 "cem" => pool.install(|| cem_line(cli, n, budget, load))?,
                 _ => pool.install(|| baseline_line(cli, n, budget, load)),
             };
@@ -194,7 +197,7 @@ fn run(cli: &Cli) -> Result<(), String> {
 }
 
 /// The methods this binary knows.
-const METHODS: [&str; 3] = ["pylic", "cmaes", "cem"];
+const METHODS: [&str; 4] = ["pylic", "pylic-guided", "cmaes", "cem"];
 
 /// The CEM-MPC settings for `task`: its defaults with `--seed` and `--cem-config` applied.
 fn cem_settings(cli: &Cli, task: &marble_run::Task) -> Result<CemSettings, String> {
@@ -268,10 +271,11 @@ fn read_previous(cli: &Cli, tasks: &[usize], methods: &[&str]) -> Result<Vec<Lin
     Ok(lines)
 }
 
-/// The tree planner on task `n`.
+/// The tree planner (`method`, with GROW's deadline `slack`) on task `n`.
 fn planner_line(
     cli: &Cli,
     n: usize,
+    method: &str,
     slack: Option<f64>,
     budget: Budget,
     load: Option<f64>,
@@ -290,7 +294,7 @@ fn planner_line(
     bar.finish();
     let boxes = domain.task().boxes.len();
     Ok(Line {
-        method: "pylic".into(),
+        method: method.into(),
         task: n,
         name: domain.task().name.clone(),
         boxes,

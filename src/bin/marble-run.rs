@@ -68,13 +68,14 @@ struct Cli {
     /// one platform per box plus one) and report and draw them.
     #[arg(long, value_delimiter = ',', allow_hyphen_values = true)]
     theta: Option<Vec<f64>>,
-    /// GROW's deadline slack: the next box must be hit within this many times its even share
-    /// of the steps left.
-    #[arg(long, default_value_t = pylic_cases::marble_run::DEFAULT_SLACK)]
+    /// Planner method: `pylic` (the paper's GROW: plain "hit box j" events) or `pylic-guided`
+    /// (each event gets a deadline: the next box must be hit within `--slack` times its even
+    /// share of the steps left).
+    #[arg(long, default_value = "pylic")]
+    method: String,
+    /// `pylic-guided`'s deadline slack.
+    #[arg(long, default_value_t = pylic_cases::marble_run::GUIDED_SLACK)]
     slack: f64,
-    /// No deadlines: GROW's events are the paper's plain "hit box j".
-    #[arg(long)]
-    no_deadline: bool,
     /// No progress bar and no summary (errors are still printed).
     #[arg(long, short)]
     quiet: bool,
@@ -118,7 +119,15 @@ fn run(cli: &Cli) -> Result<ExitCode, String> {
     if !(cli.slack.is_finite() && cli.slack > 0.0) {
         return Err(format!("--slack must be positive, got {}", cli.slack));
     }
-    let slack = (!cli.no_deadline).then_some(cli.slack);
+    let slack = match cli.method.as_str() {
+        "pylic" => None,
+        "pylic-guided" => Some(cli.slack),
+        other => {
+            return Err(format!(
+                "unknown --method {other:?}; methods are pylic, pylic-guided"
+            ));
+        }
+    };
     let mut domain = MarbleRun::new(cli.task).with_slack(slack);
     if let Some(text) = &cli.goal {
         let goal = Predicate::parse(text, &Functions::new()).map_err(|e| format!("--goal: {e}"))?;

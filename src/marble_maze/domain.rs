@@ -49,8 +49,11 @@ pub struct GrowOptions {
     /// runs that average about 2.) Route knowledge.
     pub pace: Option<f64>,
     /// Offer every obstacle but the one just hit, instead of only those not hit yet (the
-    /// paper's rule). Walls are merged into long runs that line the route in several places,
-    /// so a route may need one of them twice: a departure the simulator's merged walls force.
+    /// paper's rule, the default). Walls are merged into long runs that line the route in
+    /// several places, so a route may need one of them twice; but without route ranking,
+    /// depth-first CHOOSE then sinks into bounces between the two walls of the start corner
+    /// (obstacles 0 and 1, 15 events deep on mazes 3, 4, 5 and 7 of 1 to 8 in 20 s), so only
+    /// `pylic-guided` revisits.
     pub revisit: bool,
     /// Rank the hit children along the corridor route ([`Ranker`]) instead of offering them in
     /// obstacle index order. Route knowledge.
@@ -69,13 +72,13 @@ pub struct GrowOptions {
 }
 
 impl Default for GrowOptions {
-    /// The paper's GROW (see [`GrowOptions`]), with [`GrowOptions::revisit`] on.
+    /// The paper's GROW (see [`GrowOptions`]).
     fn default() -> Self {
         GrowOptions {
             window: 100,
             goal_order: GoalOrder::First,
             pace: None,
-            revisit: true,
+            revisit: false,
             rank: false,
             max_children: None,
             keep_slack: 10,
@@ -87,8 +90,8 @@ impl Default for GrowOptions {
 impl GrowOptions {
     /// GROW with route knowledge (`pylic-guided`): children ranked along the route and cut to
     /// the best 4, the goal first only when it is 3 route cells ahead or fewer, nodes behind a
-    /// pace of 2.2 or more than a cell behind their best route point pruned. Tuned on benchmark
-    /// mazes 1 to 8.
+    /// pace of 2.2 or more than a cell behind their best route point pruned, and walls offered
+    /// again after another one ([`GrowOptions::revisit`]). Tuned on benchmark mazes 1 to 8.
     pub fn guided() -> Self {
         GrowOptions {
             window: 100,

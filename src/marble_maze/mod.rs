@@ -19,18 +19,26 @@
 //!   traced with a tape of the solver's scalar; with dual numbers, gradient SOLVE
 //!   differentiates through the simulator.
 //! - **GROW** ([`MazeDomain`]'s `grow`): trace the solved node's theta, see which obstacles
-//!   were hit up to its event, and offer "hit `j`" for the obstacles not just hit plus "reach
-//!   the goal", ranked along the maze's corridor route ([`rank::Ranker`]): walls the marble
-//!   must bounce off to turn first, by where along the route the contact would be; the goal
-//!   first once it is a few cells ahead. Nodes that are behind schedule or that sent the
-//!   marble back get no children.
+//!   were hit up to its event, and offer "reach the goal" and "hit `j`" for every obstacle not
+//!   hit yet, in index order (the paper's GROW, [`GrowOptions::default`]).
 //! - **CHOOSE**: the first unexplored node in depth-first order (`DepthFirst`).
 //! - **SOLVE** ([`MazeSolver`]): Adam gradient ascent on the robustness (Algorithm 2) over the
 //!   thrusts from the kept hit's window on (`Domain::free`), so every earlier event is kept
-//!   exactly; a hit is solved in stages of growing windows, which finds early contacts, and
-//!   its new thrusts start from a route-steering guess ([`steer::Steer`]).
+//!   exactly, starting from the parent's theta ([`Tail::Keep`]); a hit is solved in stages of
+//!   growing windows, which finds early contacts.
 //! - **Progress**: the fraction of the route (arc length along the waypoint polyline,
-//!   [`Route`]) that the committed part of the run, up to the node's event, has covered.
+//!   [`Route`]) that the committed part of the run, up to the node's event, has covered: a
+//!   measurement (the paper's "fraction of the task solved"), not something the planner uses.
+//!
+//! That is the default, method `pylic`. The named variant `pylic-guided`
+//! ([`PlanConfig::guided`]) also knows the corridor route, the waypoints the baselines get:
+//! GROW ranks the walls along it ([`rank::Ranker`]: walls the marble must bounce off to turn
+//! first, by where along the route the contact would be) and keeps the best 4, puts the goal
+//! first only once it is a few cells ahead, offers a wall again after another one, and gives
+//! no children to nodes behind schedule or that sent the marble back; SOLVE starts a new
+//! window's thrusts from a route-steering guess ([`steer::Steer`]). Settings may be tuned on
+//! benchmark mazes 1 to 8 only; the held-out mazes (`marble_maze::HELDOUT_SEEDS`) are never
+//! tuned on.
 //!
 //! [`plan()`] runs it; [`svg`] draws a run; [`mpc`] is the CEM-MPC baseline on the plain
 //! simulator.

@@ -57,7 +57,7 @@ pub const METHODS: [(&str, &str); 2] = [
         "pylic-guided",
         "the corridor route (the baselines' waypoints): children ranked along it and cut to 4, \
          the goal first only near the route's end, pace and backtrack pruning, new thrusts \
-         from a route-steering controller",
+         from a route-steering controller; walls offered again after another one (revisit)",
     ),
 ];
 

@@ -1,6 +1,11 @@
 //! The paper's baseline for the marble run: CMA-ES on the whole theta at once, maximising the
 //! number of boxes hit (with a smooth tie-break), restarted from a new random theta whenever a
 //! run converges without solving the task, until the budget runs out.
+//!
+//! That is the paper's rule (Section 4.3: "If pure CMA-ES converged prematurely without solving
+//! a task, we restart the optimization process until the timeout"): a plain restart with the
+//! same population and step size, not IPOP or BIPOP, which the paper does not name. The
+//! bench gives it the planner's budget, threads and seed.
 
 use marble_run::{Task, simulate};
 use pylic::solve::{

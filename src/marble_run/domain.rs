@@ -71,8 +71,9 @@ pub fn hits_in_trace(trace: &Trace<f64>) -> Vec<(usize, usize)> {
 /// - **Events**: [`RunEvent::HitBox`] (`if_or(filter(input, id == "box_hit" && b == j))`) and
 ///   [`RunEvent::Goal`] (every box hit, unless another goal is given).
 /// - **GROW** traces the node's theta, finds the first row (top first) with a box the marble
-///   did not hit, and returns one `HitBox` event for each such box of that row. With a
-///   [`slack`](MarbleRun::with_slack) each event gets a deadline: the steps left after the
+///   did not hit, and returns one `HitBox` event for each such box of that row (the paper's
+///   GROW, the default). With a [`slack`](MarbleRun::with_slack) (the `pylic-guided` variant,
+///   [`GUIDED_SLACK`]) each event gets a deadline: the steps left after the
 ///   last hit, shared evenly among the boxes left and multiplied by the slack, so that a
 ///   slow hit does not leave too little time for the rest.
 /// - **Free coordinates**: the platform the next hit will place, `k` = the number of boxes hit
@@ -86,9 +87,10 @@ pub struct MarbleRun {
     slack: Option<f64>,
 }
 
-/// The default [`MarbleRun::with_slack`]: the next hit may take 1.5 times its even share of
-/// the steps left.
-pub const DEFAULT_SLACK: f64 = 1.5;
+/// The deadline slack of the `pylic-guided` variant ([`MarbleRun::with_slack`]): the next hit
+/// may take 1.5 times its even share of the steps left. The paper's GROW has no deadlines (the
+/// default, `None`). Tuned by hand on the seven tasks (the only ones there are).
+pub const GUIDED_SLACK: f64 = 1.5;
 
 impl MarbleRun {
     /// The domain of built-in task `n` (`1..=marble_run::TASK_COUNT`) with the default goal.
@@ -100,8 +102,8 @@ impl MarbleRun {
         MarbleRun::for_task(task(n))
     }
 
-    /// The domain of `task` with the default goal (every box hit) and deadlines with
-    /// [`DEFAULT_SLACK`].
+    /// The domain of `task` with the default goal (every box hit) and the paper's GROW (no
+    /// deadlines).
     ///
     /// # Panics
     ///
@@ -110,7 +112,7 @@ impl MarbleRun {
         MarbleRun {
             goal: all_boxes_predicate(task.boxes.len()),
             task,
-            slack: Some(DEFAULT_SLACK),
+            slack: None,
         }
     }
 

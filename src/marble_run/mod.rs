@@ -8,7 +8,8 @@
 //!   test of the simulator ([`hit_predicate`]). The goal is their conjunction over all boxes
 //!   ([`all_boxes_predicate`]).
 //! - **GROW** traces the node's theta, finds the first row with a box that was not hit, and
-//!   returns one event per such box of that row ([`MarbleRun`]).
+//!   returns one event per such box of that row ([`MarbleRun`]); the `pylic-guided` variant
+//!   gives each a deadline ([`GUIDED_SLACK`]), which the paper's GROW does not have.
 //! - **CHOOSE** is the paper's score: boxes hit so far in the node divided by the times it was
 //!   selected, highest first ([`pylic::plan::Score`] with [`MarbleRun::hits_so_far`]).
 //! - **SOLVE** is CMA-ES on the one platform the next hit places, inside the scene
@@ -26,7 +27,7 @@ mod planner;
 mod solver;
 pub mod svg;
 
-pub use domain::{DEFAULT_SLACK, MarbleRun, Observation, hits_in_trace};
+pub use domain::{GUIDED_SLACK, MarbleRun, Observation, hits_in_trace};
 pub use event::{BOX_HIT_ID, RunEvent, all_boxes_predicate, hit_predicate};
 pub use planner::{PlanSettings, plan};
 pub use solver::{RunSolver, SolveSettings};
