@@ -402,6 +402,16 @@ fn planner_methods_are_named_and_an_unknown_one_is_an_error() {
         PlanConfig::guided()
     );
     assert_ne!(PlanConfig::default(), PlanConfig::guided());
+    // A patch sets what it names and rejects what the configuration does not have.
+    let patched = PlanConfig::default()
+        .patched(r#"{"grow": {"revisit": true}, "solve": {"lr": 0.1}}"#)
+        .unwrap();
+    assert!(patched.grow.revisit && patched.solve.lr == 0.1);
+    assert_eq!(patched.grow.window, PlanConfig::default().grow.window);
+    let e = PlanConfig::default()
+        .patched(r#"{"grow": {"goal_near": 3}}"#)
+        .unwrap_err();
+    assert!(e.contains("goal_near"), "{e}");
     let e = PlanConfig::method("guided").unwrap_err();
     assert!(
         e.contains("\"guided\"") && e.contains("pylic, pylic-guided"),

@@ -37,6 +37,7 @@ pub enum GoalOrder {
 /// Settings may be tuned on benchmark mazes 1 to 8 only; mazes 9 to 25 and the held-out set
 /// (`marble_maze::HELDOUT_SEEDS`) are for reporting.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct GrowOptions {
     /// Length, in steps, of the window after the parent's event in which an obstacle must be
     /// hit (Listing 2's `0 <= t <= 60` is a window of 61 steps).

@@ -19,6 +19,7 @@ use std::time::Duration;
 /// mazes 1 to 8 only; the other benchmark mazes and the held-out set
 /// (`marble_maze::HELDOUT_SEEDS`) are for reporting.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct PlanConfig {
     /// Wall-time budget in seconds.
     pub budget_s: f64,

@@ -24,6 +24,7 @@ pub const CHUNK: usize = 50;
 /// route-following controller instead (`pylic-guided`). Settings may be tuned on benchmark
 /// mazes 1 to 8 only.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct SolveOptions {
     /// Adam's learning rate (thrusts are in `[-1, 1]`).
     pub lr: f64,
