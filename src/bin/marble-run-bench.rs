@@ -1,11 +1,12 @@
 //! `marble-run-bench`: the planner on the seven marble-run tasks, one fixed budget each, and
-//! optionally the paper's baselines with the same budget and threads: plain CMA-ES on the whole
-//! theta, restarted until the budget runs out (`--baseline`, method `cmaes`), and the CEM-MPC
-//! over the platform placements (method `cem`).
+//! optionally its guided variant (method `pylic-guided`: deadlines on GROW's events) and the
+//! paper's baselines with the same budget, threads and seed: plain CMA-ES on the whole theta,
+//! restarted until the budget runs out (`--baseline`, method `cmaes`), and the CEM-MPC over
+//! the platform placements (method `cem`).
 //!
 //! ```text
 //! cargo run --release --bin marble-run-bench -- --budget 60 --seed 1 --baseline --out results/marble_run_bench.jsonl
-//! cargo run --release --bin marble-run-bench -- --budget 60 --methods pylic,cmaes,cem --out results/marble_run_cem.jsonl
+//! cargo run --release --bin marble-run-bench -- --budget 60 --methods pylic,pylic-guided,cmaes,cem --out results/marble_run_cem.jsonl
 //! ```
 //!
 //! Writes one JSON line per task and method as soon as it is done (a killed run keeps what it

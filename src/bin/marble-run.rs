@@ -2,6 +2,7 @@
 //!
 //! ```text
 //! cargo run --release --bin marble-run -- --task 5
+//! cargo run --release --bin marble-run -- --task 7 --method pylic-guided --svg run7.svg
 //! cargo run --release --bin marble-run -- --task 7 --budget 120 --svg run7.svg --json run7.json
 //! cargo run --release --bin marble-run -- --task 4 --goal 'if_or(filter(input, id == "box_hit" && b == 2))'
 //! ```
@@ -9,6 +10,9 @@
 //! Exit status: 0 when the goal was reached; 2 when the budget ran out first; 3 when the search
 //! stopped otherwise without reaching the goal (or the `--theta` given does not reach it); 1 on
 //! errors (bad arguments, an invalid goal predicate, an unwritable output file).
+//!
+//! The default method is the paper's Pylic (GROW's plain "hit box j" events); `pylic-guided`
+//! gives each event a deadline (`--slack`).
 //!
 //! The run is reproducible: the same `--seed` gives the same search as long as the budget does
 //! not cut it short (a wall-time budget stops wherever the clock says; `--max-calls` does not
@@ -86,6 +90,9 @@ struct Cli {
 struct Report<'a> {
     task: usize,
     name: &'a str,
+    method: &'a str,
+    /// GROW's deadline slack (`None`: the paper's GROW).
+    slack: Option<f64>,
     goal: String,
     settings: &'a PlanSettings,
     result: &'a PlanResult<RunEvent>,
@@ -163,6 +170,8 @@ fn run(cli: &Cli) -> Result<ExitCode, String> {
         let report = Report {
             task: cli.task,
             name: &name,
+            method: &cli.method,
+            slack: domain.slack(),
             goal: domain.goal_predicate().to_string(),
             settings: &settings,
             result: &result,
