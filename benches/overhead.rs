@@ -213,7 +213,9 @@ fn main() {
             },
             &mut || {
                 black_box(reverse::gradient(black_box(&th), &all, |x| {
-                    marble_maze_traced::simulate::<Rev>(black_box(&traced_maze), x).pos.x
+                    marble_maze_traced::simulate::<Rev>(black_box(&traced_maze), x)
+                        .pos
+                        .x
                 }));
             },
             &mut || {

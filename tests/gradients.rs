@@ -20,12 +20,24 @@ fn reverse_mode_matches_forward_mode_and_finite_differences_on_windows() {
     let domain = MazeDomain::new(Maze::default_case());
     let events = [
         MazeEvent::Hit {
-            hit: Hit { obstacle: 4, from: 0, to: 99 },
+            hit: Hit {
+                obstacle: 4,
+                from: 0,
+                to: 99,
+            },
             keep: None,
         },
         MazeEvent::Hit {
-            hit: Hit { obstacle: 7, from: 40, to: 140 },
-            keep: Some(Hit { obstacle: 4, from: 0, to: 60 }),
+            hit: Hit {
+                obstacle: 7,
+                from: 40,
+                to: 140,
+            },
+            keep: Some(Hit {
+                obstacle: 4,
+                from: 0,
+                to: 60,
+            }),
         },
         MazeEvent::Goal { keep: None },
     ];
@@ -33,7 +45,10 @@ fn reverse_mode_matches_forward_mode_and_finite_differences_on_windows() {
     let mut agree_fd = 0usize;
     let mut total = 0usize;
     for (k, event) in events.iter().enumerate() {
-        let objective = EventObjective { domain: &domain, event };
+        let objective = EventObjective {
+            domain: &domain,
+            event,
+        };
         let theta = wavy(400, k as f64);
         for w in &windows {
             let free: Vec<usize> = w.clone().collect();
@@ -42,7 +57,10 @@ fn reverse_mode_matches_forward_mode_and_finite_differences_on_windows() {
             assert_eq!(rev.rho, fwd.rho);
             assert_eq!(rev.grad.len(), free.len());
             for (a, b) in rev.grad.iter().zip(&fwd.grad) {
-                assert!((a - b).abs() <= 1e-9 * a.abs().max(b.abs()).max(1.0), "{a} vs {b}");
+                assert!(
+                    (a - b).abs() <= 1e-9 * a.abs().max(b.abs()).max(1.0),
+                    "{a} vs {b}"
+                );
             }
             // Central differences, on a few coordinates of the window (the simulator is only
             // piecewise smooth: a contact that switches inside the stencil breaks the

@@ -384,7 +384,10 @@ fn the_solver_chooses_forward_mode_only_for_tiny_free_sets() {
         let rev = gradient_reverse(&f, &theta, &free).unwrap();
         assert_eq!(fwd.rho, rev.rho);
         for (x, y) in fwd.grad.iter().zip(&rev.grad) {
-            assert!((x - y).abs() <= 1e-12 * x.abs().max(1.0), "{free:?}: {x} vs {y}");
+            assert!(
+                (x - y).abs() <= 1e-12 * x.abs().max(1.0),
+                "{free:?}: {x} vs {y}"
+            );
         }
         assert_eq!(rev.calls, 1);
         let auto = Ad::Auto.gradient::<8, _>(&f, &theta, &free).unwrap();
@@ -411,7 +414,10 @@ fn reverse_mode_failures_are_counted_and_close_the_recording() {
     assert_eq!(gradient_reverse(&Bad(0), &theta, &all), Err(Failure::Panic));
     assert!(!pylic::reverse::recording());
     assert_eq!(gradient_reverse(&Bad(1), &theta, &all), Err(Failure::Nan));
-    assert_eq!(gradient_reverse(&Bad(2), &theta, &all), Err(Failure::PosInf));
+    assert_eq!(
+        gradient_reverse(&Bad(2), &theta, &all),
+        Err(Failure::PosInf)
+    );
     assert!(!pylic::reverse::recording());
     let g = GradientAscent::new(GradientOptions::default());
     let r = g.solve(&Bad(0), &theta).unwrap();

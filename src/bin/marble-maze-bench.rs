@@ -1,11 +1,17 @@
-//! `marble-maze-bench`: the planner on the 25 benchmark mazes, one fixed budget each, and
-//! optionally the paper's CEM-MPC baseline (`--methods pylic,cem`) with the same budget,
-//! threads and seeds.
+//! `marble-maze-bench`: the planner on the 25 benchmark mazes (or the 25 held-out ones,
+//! `--set heldout`), one fixed budget each, and optionally the guided planner and the paper's
+//! CEM-MPC baseline (`--methods pylic,pylic-guided,cem,cem-dense`) with the same budget, threads
+//! and seeds.
 //!
 //! ```text
 //! cargo run --release --bin marble-maze-bench -- --budget 60 --out results/marble_maze_bench.jsonl
-//! cargo run --release --bin marble-maze-bench -- --budget 30 --methods pylic,cem --out results/marble_maze_cem.jsonl
+//! cargo run --release --bin marble-maze-bench -- --set heldout --methods pylic,pylic-guided,cem --out results/marble_maze_heldout.jsonl
 //! ```
+//!
+//! Methods: `pylic` is the paper's Pylic (no route knowledge); `pylic-guided` knows the
+//! corridor route (see `PlanConfig::guided`); `cem` is the CEM-MPC with the paper's sparse
+//! waypoint reward, `cem-dense` with a dense route reward (both are given the route's
+//! waypoints, as the paper's baselines are).
 //!
 //! The rows (maze x planner seed x budget x method) run through the shared sweep harness
 //! (`pylic_cases::sweep`: `--list`, `--shard K/N`, resuming, one file per shard, `--table`):
@@ -23,7 +29,7 @@
 //! not counted), so its `sim_steps` is empty.
 
 use clap::Parser;
-use marble_maze_traced::{BENCHMARK_SEEDS, Maze};
+use marble_maze_traced::{BENCHMARK_SEEDS, HELDOUT_SEEDS, Maze};
 use pylic_cases::cem_mpc::CemSettings;
 use pylic_cases::marble_maze::{Goal, PlanConfig, Run, mpc, plan, svg};
 use pylic_cases::progress::PlanProgress;
@@ -36,21 +42,25 @@ use std::process::ExitCode;
 #[derive(Parser, Debug)]
 #[command(name = "marble-maze-bench", version)]
 struct Cli {
-    /// Mazes to run (comma-separated maze seeds; default: the 25 benchmark seeds). Methods:
-    /// `pylic` (the tree planner) and `cem` (the CEM-MPC baseline).
+    /// Maze set: `benchmark` (seeds 1 to 25; settings may be tuned on 1 to 8 only) or
+    /// `heldout` (seeds 101 to 125, never tuned on).
+    #[arg(long, default_value = "benchmark")]
+    set: String,
+    /// Mazes to run (comma-separated maze seeds; default: the whole `--set`). Methods
+    /// (`--methods`): `pylic` (the paper's tree planner, no route knowledge), `pylic-guided`
+    /// (the planner with the corridor route: children ranked along it and cut to 4, the goal
+    /// first only near the route's end, pace and backtrack pruning, new thrusts from a
+    /// route-steering controller, walls offered again), `cem` (the CEM-MPC with the paper's
+    /// sparse waypoint reward, after Sartoretti et al.) and `cem-dense` (the CEM-MPC with dense
+    /// progress along the route at every step, a stronger baseline than the paper's).
     #[arg(long, value_delimiter = ',')]
     seeds: Vec<u64>,
     /// Override the CEM-MPC's settings with a JSON object merged into its defaults, e.g.
     /// '{"horizon": 60, "population": 128}'.
     #[arg(long)]
     cem_config: Option<String>,
-    /// The CEM-MPC's reward: `waypoints` (the paper's, after Sartoretti et al.: a reward for
-    /// each route cell first reached, and the goal bonus; the default) or `route` (dense
-    /// progress along the route at every step, a stronger baseline than the paper's).
-    #[arg(long, default_value = "waypoints")]
-    cem_reward: String,
-    /// Override GROW/SOLVE settings with a JSON object merged into the default `PlanConfig`
-    /// (for tuning), e.g. '{"grow": {"pace": 2.2}}'.
+    /// Override GROW/SOLVE settings with a JSON object merged into each planner method's
+    /// `PlanConfig` (for tuning, on mazes 1 to 8 only), e.g. '{"grow": {"revisit": true}}'.
     #[arg(long)]
     config: Option<String>,
     #[command(flatten)]
@@ -65,6 +75,9 @@ struct Line {
     /// most `H` steps plus executed decisions), progress (fraction of the route) and its series.
     #[serde(flatten)]
     found: Found,
+    /// The maze set, `benchmark` or `heldout` (`None` for `--seeds` outside both).
+    #[serde(default)]
+    set: Option<String>,
     /// Nodes in the search tree (CEM-MPC: episodes).
     nodes: usize,
     /// SOLVE calls, successes and failures (CEM-MPC: decisions executed).
@@ -84,7 +97,26 @@ impl BenchLine for Line {
 }
 
 /// The methods this binary knows.
-const METHODS: [&str; 2] = ["pylic", "cem"];
+const METHODS: [&str; 4] = ["pylic", "pylic-guided", "cem", "cem-dense"];
+
+/// The seeds of maze set `name`.
+fn maze_set(name: &str) -> Result<&'static [u64], String> {
+    match name {
+        "benchmark" => Ok(&BENCHMARK_SEEDS),
+        "heldout" => Ok(&HELDOUT_SEEDS),
+        other => Err(format!(
+            "unknown --set {other:?}; sets are benchmark, heldout"
+        )),
+    }
+}
+
+/// The set `seed` belongs to, if any.
+fn set_of(seed: u64) -> Option<String> {
+    ["benchmark", "heldout"]
+        .into_iter()
+        .find(|s| maze_set(s).is_ok_and(|v| v.contains(&seed)))
+        .map(String::from)
+}
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
@@ -98,40 +130,34 @@ fn main() -> ExitCode {
 }
 
 fn run(cli: &Cli) -> Result<(), String> {
+    let set = maze_set(&cli.set)?;
     let mazes: Vec<u64> = if cli.seeds.is_empty() {
-        BENCHMARK_SEEDS.to_vec()
+        set.to_vec()
     } else {
         cli.seeds.clone()
     };
-    let reward = match cli.cem_reward.as_str() {
-        "route" => mpc::MazeReward::Route,
-        "waypoints" => mpc::MazeReward::Waypoints,
-        other => {
-            return Err(format!(
-                "unknown --cem-reward {other:?}; rewards are route, waypoints"
-            ));
-        }
-    };
     cem_settings(cli, 0)?;
-    let config = match &cli.config {
-        Some(text) => PlanConfig::default().patched(text)?,
-        None => PlanConfig::default(),
-    };
-    let methods = sweep::chosen_methods(&cli.sweep, &METHODS)?
-        .into_iter()
-        .map(|name| match name {
-            "cem" => Method {
+    let mut methods = Vec::new();
+    for name in sweep::chosen_methods(&cli.sweep, &METHODS)? {
+        methods.push(match mpc::MazeReward::of_method(name) {
+            Some(reward) => Method {
                 name,
-                settings: json!({"cem": cem_settings(cli, 0).ok(), "reward": cli.cem_reward}),
+                settings: json!({"cem": cem_settings(cli, 0).ok(), "reward": reward.method()}),
                 run: Box::new(move |row: &Row, _| cem_line(cli, row, reward)),
             },
-            _ => Method {
-                name,
-                settings: json!({"plan": config}),
-                run: Box::new(|row: &Row, quiet| planner_line(&config, row, quiet)),
-            },
-        })
-        .collect();
+            None => {
+                let mut config = PlanConfig::method(name)?;
+                if let Some(text) = &cli.config {
+                    config = config.patched(text)?;
+                }
+                Method {
+                    name,
+                    settings: json!({"plan": config}),
+                    run: Box::new(move |row: &Row, quiet| planner_line(&config, row, quiet)),
+                }
+            }
+        });
+    }
     let sweep = Sweep {
         name: "marble-maze-bench",
         default_out: "results/marble_maze_bench.jsonl",
@@ -169,6 +195,7 @@ fn cem_line(cli: &Cli, row: &Row, reward: mpc::MazeReward) -> Result<Outcome<Lin
     Ok(Outcome {
         line: Line {
             found: Found::of_mpc(&r),
+            set: set_of(seed),
             nodes: r.episodes as usize,
             solves: r.decisions as usize,
             events: 0,
@@ -206,6 +233,7 @@ fn planner_line(config: &PlanConfig, row: &Row, quiet: bool) -> Result<Outcome<L
     Ok(Outcome {
         line: Line {
             found: Found::of_plan(&result),
+            set: set_of(row.task),
             nodes: result.tree.len(),
             solves: result.dataset.len(),
             events,
@@ -239,7 +267,7 @@ fn print_table(records: &[Record<Line>]) {
         let l = &r.line;
         let (solved, time) = l.found.cells(r.budget_s, 1);
         println!(
-            "| {:4} | {:6} | {} | {solved:^6} | {time:>17} | {:15} | {:>11} | {:5} | {:8} | {:>12} | {:7.0}% | {:.1} | {:.1} | {:4.1} |",
+            "| {:4} | {:12} | {} | {solved:^6} | {time:>17} | {:15} | {:>11} | {:5} | {:8} | {:>12} | {:7.0}% | {:.1} | {:.1} | {:4.1} |",
             r.task,
             r.method,
             r.seed,

@@ -1,11 +1,12 @@
-//! `marble-run-bench`: the planner on the seven marble-run tasks, and optionally the paper's
-//! baselines with the same budget, threads and seeds: plain CMA-ES on the whole theta,
-//! restarted until the budget runs out (`--baseline`, method `cmaes`), and the CEM-MPC over the
-//! platform placements (method `cem`).
+//! `marble-run-bench`: the planner on the seven marble-run tasks, and optionally its guided
+//! variant (method `pylic-guided`: deadlines on GROW's events) and the paper's baselines with
+//! the same budget, threads and seeds: plain CMA-ES on the whole theta, restarted until the
+//! budget runs out (`--baseline`, method `cmaes`), and the CEM-MPC over the platform placements
+//! (method `cem`).
 //!
 //! ```text
 //! cargo run --release --bin marble-run-bench -- --budget 60 --seed 1 --baseline --out results/marble_run_bench.jsonl
-//! cargo run --release --bin marble-run-bench -- --budget 60 --methods pylic,cmaes,cem --out results/marble_run_cem.jsonl
+//! cargo run --release --bin marble-run-bench -- --budget 60 --methods pylic,pylic-guided,cmaes,cem --out results/marble_run_cem.jsonl
 //! ```
 //!
 //! The rows (task x planner seed x budget x method) run through the shared sweep harness
@@ -23,7 +24,7 @@ use pylic::plan::{Observer, Update};
 use pylic_cases::cem_mpc::CemSettings;
 use pylic_cases::marble_run::baseline::{BaselineSettings, plain_cmaes};
 use pylic_cases::marble_run::mpc;
-use pylic_cases::marble_run::{DEFAULT_SLACK, MarbleRun, PlanSettings, RunEvent, plan};
+use pylic_cases::marble_run::{GUIDED_SLACK, MarbleRun, PlanSettings, RunEvent, plan};
 use pylic_cases::progress::PlanProgress;
 use pylic_cases::sweep::{self, BenchLine, Found, Method, Outcome, Record, Row, Sweep, SweepArgs};
 use serde::{Deserialize, Serialize};
@@ -38,20 +39,21 @@ struct Cli {
     #[arg(long, value_delimiter = ',')]
     tasks: Vec<usize>,
     /// Also run the baseline: plain CMA-ES on the whole theta with random restarts (the same
-    /// as adding `cmaes` to `--methods`). Methods: `pylic` (the tree planner), `cmaes` (plain
-    /// CMA-ES) and `cem` (the CEM-MPC baseline).
+    /// as adding `cmaes` to `--methods`). Methods: `pylic` (the paper's tree planner),
+    /// `pylic-guided` (the planner with deadlines on GROW's events, see `--slack`), `cmaes`
+    /// (plain CMA-ES on the whole theta, restarted from a new random theta whenever it
+    /// converges without solving, as the paper's) and `cem` (the CEM-MPC baseline). All get the
+    /// same budget, threads and seeds.
     #[arg(long)]
     baseline: bool,
     /// Override the CEM-MPC's settings with a JSON object merged into its defaults, e.g.
     /// '{"population": 128, "iterations": 8}'.
     #[arg(long)]
     cem_config: Option<String>,
-    /// GROW's deadline slack (see `marble-run --help`).
-    #[arg(long, default_value_t = DEFAULT_SLACK)]
+    /// `pylic-guided`'s deadline slack: the next box must be hit within this many times its
+    /// even share of the steps left (see `marble-run --help`).
+    #[arg(long, default_value_t = GUIDED_SLACK)]
     slack: f64,
-    /// No deadlines: GROW's events are the paper's plain "hit box j".
-    #[arg(long)]
-    no_deadline: bool,
     #[command(flatten)]
     sweep: SweepArgs,
 }
@@ -82,7 +84,7 @@ impl BenchLine for Line {
 }
 
 /// The methods this binary knows.
-const METHODS: [&str; 3] = ["pylic", "cmaes", "cem"];
+const METHODS: [&str; 4] = ["pylic", "pylic-guided", "cmaes", "cem"];
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
@@ -108,7 +110,6 @@ fn run(cli: &Cli) -> Result<(), String> {
     if let Some(bad) = tasks.iter().find(|n| !(1..=count).contains(n)) {
         return Err(format!("no task {bad}; tasks are 1 to {count}"));
     }
-    let slack = (!cli.no_deadline).then_some(cli.slack);
     let mut names = sweep::chosen_methods(&cli.sweep, &METHODS)?;
     if cli.baseline && !names.contains(&"cmaes") {
         names.push("cmaes");
@@ -116,7 +117,7 @@ fn run(cli: &Cli) -> Result<(), String> {
     check_cem_config(cli)?;
     let methods = names
         .iter()
-        .map(|&name| method(cli, name, slack))
+        .map(|&name| method(cli, name))
         .collect::<Result<Vec<_>, String>>()?;
     let sweep = Sweep {
         name: "marble-run-bench",
@@ -128,17 +129,17 @@ fn run(cli: &Cli) -> Result<(), String> {
 }
 
 /// The plug-in of method `name`.
-fn method<'a>(
-    cli: &'a Cli,
-    name: &'static str,
-    slack: Option<f64>,
-) -> Result<Method<'a, Line>, String> {
+fn method<'a>(cli: &'a Cli, name: &'static str) -> Result<Method<'a, Line>, String> {
     Ok(match name {
-        "pylic" => Method {
-            name,
-            settings: json!({"plan": PlanSettings::default(), "slack": slack}),
-            run: Box::new(move |row: &Row, quiet| planner_line(row, slack, quiet)),
-        },
+        "pylic" | "pylic-guided" => {
+            // the paper's GROW has no deadlines; the guided variant's events carry them
+            let slack = (name == "pylic-guided").then_some(cli.slack);
+            Method {
+                name,
+                settings: json!({"plan": PlanSettings::default(), "slack": slack}),
+                run: Box::new(move |row: &Row, quiet| planner_line(row, slack, quiet)),
+            }
+        }
         "cem" => Method {
             name,
             settings: json!({"cem_config": cli.cem_config}),

@@ -2,6 +2,7 @@
 //!
 //! ```text
 //! cargo run --release --bin marble-run -- --task 5
+//! cargo run --release --bin marble-run -- --task 7 --method pylic-guided --svg run7.svg
 //! cargo run --release --bin marble-run -- --task 7 --budget 120 --svg run7.svg --json run7.json
 //! cargo run --release --bin marble-run -- --task 4 --goal 'if_or(filter(input, id == "box_hit" && b == 2))'
 //! ```
@@ -9,6 +10,9 @@
 //! Exit status: 0 when the goal was reached; 2 when the budget ran out first; 3 when the search
 //! stopped otherwise without reaching the goal (or the `--theta` given does not reach it); 1 on
 //! errors (bad arguments, an invalid goal predicate, an unwritable output file).
+//!
+//! The default method is the paper's Pylic (GROW's plain "hit box j" events); `pylic-guided`
+//! gives each event a deadline (`--slack`).
 //!
 //! The run is reproducible: the same `--seed` gives the same search as long as the budget does
 //! not cut it short (a wall-time budget stops wherever the clock says; `--max-calls` does not
@@ -68,13 +72,14 @@ struct Cli {
     /// one platform per box plus one) and report and draw them.
     #[arg(long, value_delimiter = ',', allow_hyphen_values = true)]
     theta: Option<Vec<f64>>,
-    /// GROW's deadline slack: the next box must be hit within this many times its even share
-    /// of the steps left.
-    #[arg(long, default_value_t = pylic_cases::marble_run::DEFAULT_SLACK)]
+    /// Planner method: `pylic` (the paper's GROW: plain "hit box j" events) or `pylic-guided`
+    /// (each event gets a deadline: the next box must be hit within `--slack` times its even
+    /// share of the steps left).
+    #[arg(long, default_value = "pylic")]
+    method: String,
+    /// `pylic-guided`'s deadline slack.
+    #[arg(long, default_value_t = pylic_cases::marble_run::GUIDED_SLACK)]
     slack: f64,
-    /// No deadlines: GROW's events are the paper's plain "hit box j".
-    #[arg(long)]
-    no_deadline: bool,
     /// No progress bar and no summary (errors are still printed).
     #[arg(long, short)]
     quiet: bool,
@@ -85,6 +90,9 @@ struct Cli {
 struct Report<'a> {
     task: usize,
     name: &'a str,
+    method: &'a str,
+    /// GROW's deadline slack (`None`: the paper's GROW).
+    slack: Option<f64>,
     goal: String,
     settings: &'a PlanSettings,
     result: &'a PlanResult<RunEvent>,
@@ -118,7 +126,15 @@ fn run(cli: &Cli) -> Result<ExitCode, String> {
     if !(cli.slack.is_finite() && cli.slack > 0.0) {
         return Err(format!("--slack must be positive, got {}", cli.slack));
     }
-    let slack = (!cli.no_deadline).then_some(cli.slack);
+    let slack = match cli.method.as_str() {
+        "pylic" => None,
+        "pylic-guided" => Some(cli.slack),
+        other => {
+            return Err(format!(
+                "unknown --method {other:?}; methods are pylic, pylic-guided"
+            ));
+        }
+    };
     let mut domain = MarbleRun::new(cli.task).with_slack(slack);
     if let Some(text) = &cli.goal {
         let goal = Predicate::parse(text, &Functions::new()).map_err(|e| format!("--goal: {e}"))?;
@@ -154,6 +170,8 @@ fn run(cli: &Cli) -> Result<ExitCode, String> {
         let report = Report {
             task: cli.task,
             name: &name,
+            method: &cli.method,
+            slack: domain.slack(),
             goal: domain.goal_predicate().to_string(),
             settings: &settings,
             result: &result,
