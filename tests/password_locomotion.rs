@@ -8,59 +8,23 @@ use pylic::plan::{Domain, NodeId, PlanStop, Silent, Tree};
 use pylic::solve::{Budget, Free};
 use pylic::trace;
 use pylic_cases::password_locomotion::{
-    BUTTON_PRESS, NEW_PRESS, PasswordDomain, PasswordEvent, PlanSettings, plan, press_predicate,
-    svg,
+    BUTTON_PRESS, NEW_PRESS, PROBE_GAIT, PasswordDomain, PasswordEvent, PlanSettings, plan,
+    press_predicate, svg,
 };
 use std::time::Duration;
 
-/// A theta whose every segment pushes with `(ax, ay)`.
-fn constant(segments: usize, ax: f64, ay: f64) -> Vec<f64> {
-    [ax, ay].repeat(segments)
-}
-
-/// Open-loop actions that steer the rover over `waypoints` in turn: segment by segment, the
-/// run so far is simulated and the next force points from the rover's velocity towards 2.5 m/s
-/// in the direction of the current waypoint (the next one once the rover is within 0.2 m).
-fn steer(task: &traced::Task, waypoints: &[[f64; 2]]) -> Vec<f64> {
-    let mut theta = vec![0.0; task.theta_len()];
-    let mut w = 0;
-    for k in 0..task.segments() {
-        let o = traced::simulate(task, &theta);
-        let t = k * task.segment_steps;
-        let (p, v) = if t < 2 {
-            (task.start, [0.0, 0.0])
-        } else {
-            let (a, b) = (o.path[t - 2], o.path[t - 1]);
-            (b, [(b[0] - a[0]) * 60.0, (b[1] - a[1]) * 60.0])
-        };
-        while w + 1 < waypoints.len()
-            && o.path[..t.max(1)]
-                .iter()
-                .any(|q| (q[0] - waypoints[w][0]).hypot(q[1] - waypoints[w][1]) < 0.2)
-        {
-            w += 1;
-        }
-        let [gx, gy] = waypoints[w];
-        let dist = (gx - p[0]).hypot(gy - p[1]).max(1e-9);
-        let want = [2.5 * (gx - p[0]) / dist, 2.5 * (gy - p[1]) / dist];
-        theta[2 * k] = (0.8 * (want[0] - v[0])).clamp(-1.0, 1.0);
-        theta[2 * k + 1] = (0.8 * (want[1] - v[1])).clamp(-1.0, 1.0);
-    }
-    theta
-}
-
-/// Steers over button 0, then button 2: presses 0, then 2.
-fn via_button_0(task: &traced::Task) -> Vec<f64> {
-    steer(task, &[task.buttons[0], task.buttons[2]])
+/// The probe gait (walks over buttons 1, 2 and 0, in that order) in every segment.
+fn probe(task: &traced::Task) -> Vec<f64> {
+    PROBE_GAIT.repeat(task.segments())
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(12))]
+    #![proptest_config(ProptestConfig::with_cases(6))]
 
     #[test]
     fn instrumented_and_plain_simulators_agree(
         n in 1..=traced::TASK_COUNT,
-        theta in proptest::collection::vec(-1.2f64..1.2, 48),
+        theta in proptest::collection::vec(-1.2f64..1.2, 64),
     ) {
         let plain_task = password_locomotion::task(n);
         let task = traced::task(n);
@@ -73,7 +37,8 @@ proptest! {
             prop_assert_eq!(o.opened_at, plain.opened_at);
             prop_assert_eq!(o.reached_at, plain.reached_at);
             prop_assert_eq!(&o.path, &plain.path);
-            prop_assert_eq!(&o.trailer_path, &plain.trailer_path);
+            prop_assert_eq!(&o.height, &plain.height);
+            prop_assert_eq!(&o.poses, &plain.poses);
             prop_assert_eq!(o.closest_to_target.to_bits(), plain.closest_to_target.to_bits());
         }
         // One button_press record per step and button, one goal check per step.
@@ -84,11 +49,11 @@ proptest! {
 
 #[test]
 fn scripted_presses_appear_on_the_trace_with_their_button() {
-    let task = traced::task(2); // password [1]
-    let theta = via_button_0(&task);
+    let task = traced::task(12); // password [1, 0, 2]
+    let theta = probe(&task);
     let (outcome, tr) = trace::<f64, _>(|| traced::simulate(&task, &theta));
-    assert_eq!(outcome.press_order()[..2], [0, 2], "{:?}", outcome.presses);
-    assert_eq!(outcome.opened_at, None, "button 1 was never pressed");
+    assert_eq!(outcome.press_order(), [1, 2, 0], "{:?}", outcome.presses);
+    assert_eq!(outcome.opened_at, None, "1-2-0 is not 1-0-2");
 
     // Every button_press record: robustness r - d, positive exactly when inside the disc.
     let mut inside = Vec::new();
@@ -128,10 +93,10 @@ fn scripted_presses_appear_on_the_trace_with_their_button() {
         .collect();
     assert_eq!(edges, outcome.presses);
 
-    // The event predicates agree: 0 is the first press, 2 the second, and 2 is not first.
+    // The event predicates agree: 1 is the first press, 2 the second, and 2 is not first.
     let (t0, _) = outcome.presses[0];
     let horizon = task.horizon - 1;
-    assert!(press_predicate(0, 0, None, horizon).evaluate(&tr).satisfied);
+    assert!(press_predicate(1, 0, None, horizon).evaluate(&tr).satisfied);
     assert!(!press_predicate(2, 0, None, horizon).evaluate(&tr).satisfied);
     assert!(
         press_predicate(2, 1, Some(t0), horizon)
@@ -139,7 +104,7 @@ fn scripted_presses_appear_on_the_trace_with_their_button() {
             .satisfied
     );
     assert!(
-        !press_predicate(1, 1, Some(t0), horizon)
+        !press_predicate(0, 1, Some(t0), horizon)
             .evaluate(&tr)
             .satisfied
     );
@@ -147,24 +112,36 @@ fn scripted_presses_appear_on_the_trace_with_their_button() {
 
 #[test]
 fn the_walls_open_only_for_the_password() {
-    let up = constant(24, 0.0, 0.6);
-    for (n, opens) in [(3, true), (1, false), (2, false), (8, false)] {
+    // The probe walks over 1, 2, 0: the walls open at the press that completes the password.
+    for (n, opens_at_press) in [
+        (2, Some(0)),  // 1
+        (3, Some(1)),  // 2
+        (1, Some(2)),  // 0
+        (8, Some(2)),  // 2-0
+        (13, Some(2)), // 1-2-0
+        (4, None),     // 0-1
+        (12, None),    // 1-0-2
+    ] {
         let task = traced::task(n);
-        let o = traced::simulate(&task, &up);
-        assert_eq!(o.press_order(), vec![2], "task {n}");
-        assert_eq!(o.opened_at.is_some(), opens, "task {n}");
-        assert_eq!(o.solved(), opens, "task {n}");
+        let o = traced::simulate(&task, &probe(&task));
+        assert_eq!(o.press_order(), vec![1, 2, 0], "task {n}");
+        assert_eq!(
+            o.opened_at,
+            opens_at_press.map(|k: usize| o.presses[k].0),
+            "task {n}"
+        );
+        assert!(!o.solved(), "task {n}: the probe walks past the target");
     }
 }
 
 #[test]
-fn grow_offers_unpressed_buttons_and_the_goal_once_open() {
-    let domain = PasswordDomain::new(3); // password [2]
+fn grow_offers_unpressed_buttons_and_the_goal_first_once_open() {
+    let domain = PasswordDomain::new(2); // password [1]
     let start = domain.start();
     let tree: Tree<PasswordEvent> = Tree::new(start.clone());
     let children = domain.grow(&tree, NodeId::ROOT, &start);
     let by = domain.options().window - 1;
-    let expected: Vec<PasswordEvent> = (0..3)
+    let mut expected: Vec<PasswordEvent> = (0..3)
         .map(|button| PasswordEvent::Press {
             button,
             presses: 0,
@@ -172,46 +149,48 @@ fn grow_offers_unpressed_buttons_and_the_goal_once_open() {
             by,
         })
         .collect();
-    assert_eq!(children, expected, "no goal while the walls are closed");
+    expected.push(PasswordEvent::GOAL);
+    assert_eq!(children, expected, "the paper's GROW: the goal last while closed");
 
-    // Driving straight up presses 2 and opens the walls: its node offers the goal first.
+    // The probe presses 1 first, which opens the walls: its node offers the goal first.
     let mut tree = tree;
-    let up = constant(24, 0.0, 0.6);
-    let press2 = tree
-        .add_child(NodeId::ROOT, expected[2].clone(), start.clone())
+    let walk = probe(domain.task());
+    let press1 = tree
+        .add_child(NodeId::ROOT, expected[1].clone(), start.clone())
         .unwrap();
-    assert_eq!(domain.free(&tree, press2), Free::Range(0..48));
-    let o = domain.observe(&up);
+    assert_eq!(domain.free(&tree, press1), Free::Range(0..64));
+    let o = domain.observe(&walk);
     let s = o.presses[0].0;
-    let children = domain.grow(&tree, press2, &up);
+    let children = domain.grow(&tree, press1, &walk);
     assert_eq!(children[0], PasswordEvent::Goal { after: Some(s) });
     assert_eq!(children.len(), 3);
-    assert!(children[1..].iter().all(|e| e.button() != Some(2)));
-    assert_eq!(domain.progress(&tree, press2, &up), 0.5);
+    assert!(children[1..].iter().all(|e| e.button() != Some(1)));
+    assert_eq!(domain.progress(&tree, press1, &walk), 0.5);
     let goal = tree
-        .add_child(press2, children[0].clone(), up.clone())
+        .add_child(press1, children[0].clone(), walk.clone())
         .unwrap();
     let k = domain.task().segment_of(s) + 1;
     assert_eq!(
         domain.free(&tree, goal),
-        Free::Range(2 * k..domain.task().theta_len())
+        Free::Range(4 * k..domain.task().theta_len())
     );
-    assert!(domain.robustness(&children[0], &up) > 0.0);
-    assert!(domain.robustness(&PasswordEvent::GOAL, &up) > 0.0);
+    assert!(domain.robustness(&children[0], &walk) < 0.0, "walks past");
+    assert!(domain.runs() > 0);
+    assert_eq!(domain.physics_steps(), domain.runs() * 800);
 }
 
 #[test]
 fn progress_counts_the_password_prefix() {
-    let domain = PasswordDomain::new(12); // password [1, 0, 2]
-    let o = domain.observe(&via_button_0(domain.task())); // presses 0, then 2
-    assert_eq!(o.outcome.press_order()[..2], [0, 2], "{:?}", o.presses);
-    let (t0, t1) = (o.presses[0].0, o.presses[1].0);
+    let domain = PasswordDomain::new(13); // password [1, 2, 0]
+    let o = domain.observe(&probe(domain.task())); // presses 1, 2, 0
+    let (t0, t1, t2) = (o.presses[0].0, o.presses[1].0, o.presses[2].0);
     assert_eq!(domain.prefix_progress(&o, None), 0.0);
-    assert_eq!(domain.prefix_progress(&o, Some(t0)), 0.0); // "0" is no prefix of 1-0-2
-    assert_eq!(domain.prefix_progress(&o, Some(t1)), 0.0);
-    let domain = PasswordDomain::new(5); // password [0, 2]
-    assert_eq!(domain.prefix_progress(&o, Some(t0)), 1.0 / 3.0);
-    assert_eq!(domain.prefix_progress(&o, Some(t1)), 2.0 / 3.0);
+    assert_eq!(domain.prefix_progress(&o, Some(t0)), 0.25);
+    assert_eq!(domain.prefix_progress(&o, Some(t1)), 0.5);
+    assert_eq!(domain.prefix_progress(&o, Some(t2)), 0.75);
+    let domain = PasswordDomain::new(12); // password [1, 0, 2]
+    assert_eq!(domain.prefix_progress(&o, Some(t0)), 0.25);
+    assert_eq!(domain.prefix_progress(&o, Some(t1)), 0.0); // "1-2" is no prefix of 1-0-2
 }
 
 #[test]

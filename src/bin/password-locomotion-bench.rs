@@ -1,6 +1,7 @@
 //! `password-locomotion-bench`: the planner on the fifteen password-locomotion tasks (every
 //! password of distinct buttons, length 1 to 3), one fixed budget each, and optionally the
-//! paper's CEM-MPC baseline (`--methods pylic,cem`) with the same budget and threads.
+//! paper's CEM-MPC baseline (`--methods pylic,cem`) with the same budget and threads, on the
+//! 3-D legged robot of `sims/password_locomotion`.
 //!
 //! ```text
 //! cargo run --release --bin password-locomotion-bench -- --budget 60 --threads 2 --out results/password_locomotion_bench.jsonl
@@ -11,18 +12,25 @@
 //! `--resume` skips the tasks already in the file), with the final progress (correct password
 //! prefix over `len + 1`, 1 at the target) and the progress over time (`progress_series`,
 //! `[[seconds, progress], ...]`), then prints a table (per task: solved, time to solve,
-//! simulator calls, nodes, the presses of the result) and a summary line (solved count, median
+//! simulator calls, wall time, process CPU time, physics steps simulated, nodes, the presses of
+//! the result) and a summary line (solved count, median
 //! and maximum time and calls to solve) per method. A planner call is one `simulate` run. The
 //! machine's load average is recorded with every line: other work on the machine slows the runs
 //! down.
 //!
 //! The CEM-MPC (`pylic_cases::password_locomotion::mpc`) is given the password as waypoints
-//! (its buttons in order, then the target); `--cem-reward waypoints` (the default, the
-//! paper's) rewards each waypoint reached, `--cem-reward dense` adds minus the distance still
-//! to go along the waypoints at every step. A CEM-MPC call is one candidate evaluated: a
+//! (its buttons in order, then the target); `--cem-reward shaped` (the default, the paper's:
+//! rewarded as the robot moves towards and traverses the waypoints) rewards each waypoint
+//! reached plus minus the distance still to go along the waypoints at every step,
+//! `--cem-reward sparse` (a named variant) the waypoints alone. A CEM-MPC call is one
+//! candidate evaluated: a
 //! simulator run from the start (the committed segments re-simulated) to the end of the
 //! candidate's at most `H` segments, so it is a partial run; the table's "runs' worth" (physics
-//! steps simulated over the 720 of a run) is the figure that compares with the planner's calls.
+//! steps simulated over the 800 of a run) is the figure that compares with the planner's calls.
+//! "Physics steps" counts every step any simulator ran for the row: for the planner, every
+//! traced run (SOLVE, GROW, progress) times 800; for the CEM-MPC, every re-simulated prefix
+//! and candidate. CPU time is the process's user and system time over the row (all threads),
+//! from `/proc/self/stat`.
 
 use clap::Parser;
 use pylic::plan::{Observer, PlanStop, Update};
@@ -59,9 +67,10 @@ struct Cli {
     /// Simulator calls one SOLVE call may spend (default: the planner's).
     #[arg(long)]
     solve_calls: Option<u64>,
-    /// Offer the goal after every press (the paper's GROW), not only once the walls are open.
+    /// The named GROW variant goal-only-when-open: offer the goal only once the trace shows the
+    /// walls open (the paper's GROW, the default, offers it after every press).
     #[arg(long)]
-    goal_when_closed: bool,
+    goal_only_when_open: bool,
     /// Most SOLVE calls per node (1: the paper's depth-first CHOOSE, which never retries).
     #[arg(long, default_value_t = ChooseSettings::default().max_attempts)]
     max_attempts: usize,
@@ -82,11 +91,11 @@ struct Cli {
     /// '{"horizon": 8, "population": 96}'.
     #[arg(long)]
     cem_config: Option<String>,
-    /// The CEM-MPC's reward: `waypoints` (the paper's, after Sartoretti et al.: a reward for
-    /// each waypoint, the next password button and then the target, first reached; the
-    /// default) or `dense` (the waypoint rewards plus minus the distance still to go along the
-    /// waypoints at every step, a stronger baseline than the paper's).
-    #[arg(long, default_value = "waypoints")]
+    /// The CEM-MPC's reward: `shaped` (the paper's, the default: a reward for each waypoint,
+    /// the next password button and then the target, first reached, plus minus the distance
+    /// still to go along the waypoints at every step) or `sparse` (the named variant with the
+    /// waypoint rewards alone, after Sartoretti et al.).
+    #[arg(long, default_value = "shaped")]
     cem_reward: String,
 }
 
@@ -110,14 +119,20 @@ struct Line {
     stop: String,
     /// Seconds the run took (until solved, or the whole budget).
     elapsed_s: f64,
+    /// Process CPU seconds (user and system, all threads) over the row.
+    #[serde(default)]
+    cpu_s: Option<f64>,
+    /// Physics steps simulated for the row (every simulator run of the method).
+    #[serde(default)]
+    physics_steps: Option<u64>,
     /// Simulator calls (until solved, or in the whole run; CEM-MPC: candidates evaluated and
     /// decisions executed, each a partial run from the start).
     calls: u64,
     /// Whole simulator runs' worth of physics steps (CEM-MPC only: every re-simulated prefix
-    /// included, over the 720 steps of a run).
+    /// included, over the 800 steps of a run).
     #[serde(default)]
     runs_worth: Option<f64>,
-    /// The CEM-MPC's reward (`waypoints` or `dense`; CEM-MPC only).
+    /// The CEM-MPC's reward (`shaped` or `sparse`; CEM-MPC only).
     #[serde(default)]
     cem_reward: Option<String>,
     /// Best progress: correct password prefix over `len + 1`, 1 at the target.
@@ -180,11 +195,11 @@ fn run(cli: &Cli) -> Result<(), String> {
     }
     let cem = cem_settings(cli)?;
     let reward = match cli.cem_reward.as_str() {
-        "waypoints" => mpc::PwReward::Waypoints,
-        "dense" => mpc::PwReward::Dense,
+        "shaped" => mpc::PwReward::Shaped,
+        "sparse" => mpc::PwReward::Sparse,
         other => {
             return Err(format!(
-                "unknown --cem-reward {other:?}; rewards are waypoints, dense"
+                "unknown --cem-reward {other:?}; rewards are shaped, sparse"
             ));
         }
     };
@@ -197,18 +212,22 @@ fn run(cli: &Cli) -> Result<(), String> {
                 continue;
             }
             let load = load_average();
-            let line = match method {
+            let cpu = process_cpu_s();
+            let mut line = match method {
                 "cem" => pool.install(|| cem_line(cli, n, reward, &cem, budget, load))?,
                 _ => pool.install(|| planner_line(cli, n, budget, load))?,
             };
+            line.cpu_s = cpu.zip(process_cpu_s()).map(|(a, b)| b - a);
             append_json_line(&cli.out, &line)
                 .map_err(|e| format!("writing {}: {e}", cli.out.display()))?;
             eprintln!(
-                "task {n} ({}) {method}: {} in {:.2} s, {} calls, progress {:.2} (load {:.1})",
+                "task {n} ({}) {method}: {} in {:.2} s (CPU {:.2} s), {} calls, {} physics steps, progress {:.2} (load {:.1})",
                 line.name,
                 if line.solved { "solved" } else { "NOT solved" },
                 line.elapsed_s,
+                line.cpu_s.unwrap_or(f64::NAN),
                 line.calls,
+                line.physics_steps.unwrap_or(0),
                 line.progress,
                 load.unwrap_or(f64::NAN)
             );
@@ -258,6 +277,8 @@ fn cem_line(
         solved: r.mpc.solved,
         stop: format!("{:?}", r.mpc.stop),
         elapsed_s: r.mpc.elapsed_s,
+        cpu_s: None,
+        physics_steps: Some(r.physics_steps),
         calls: r.mpc.calls,
         runs_worth: Some(r.physics_steps as f64 / plain.horizon as f64),
         cem_reward: Some(cli.cem_reward.clone()),
@@ -300,7 +321,7 @@ fn read_previous(cli: &Cli, tasks: &[usize], methods: &[&str]) -> Result<Vec<Lin
 /// The tree planner on task `n`.
 fn planner_line(cli: &Cli, n: usize, budget: Budget, load: Option<f64>) -> Result<Line, String> {
     let domain = PasswordDomain::new(n).with_options(GrowOptions {
-        goal_when_closed: cli.goal_when_closed,
+        goal_when_closed: !cli.goal_only_when_open,
         ..GrowOptions::default()
     });
     let mut solve = SolveSettings::default();
@@ -333,6 +354,8 @@ fn planner_line(cli: &Cli, n: usize, budget: Budget, load: Option<f64>) -> Resul
             other => format!("{other:?}"),
         },
         elapsed_s: result.elapsed_s,
+        cpu_s: None,
+        physics_steps: Some(domain.physics_steps()),
         calls: result.calls,
         runs_worth: None,
         cem_reward: None,
@@ -344,13 +367,26 @@ fn planner_line(cli: &Cli, n: usize, budget: Budget, load: Option<f64>) -> Resul
             .collect(),
         nodes: result.tree.len(),
         failed,
-        goal_when_closed: cli.goal_when_closed,
+        goal_when_closed: !cli.goal_only_when_open,
         presses: domain.observe(result.theta()).outcome.press_order(),
         budget_s: cli.budget,
         seed: cli.seed,
         threads: result.threads,
         load,
     })
+}
+
+/// The process's CPU time so far (user and system, every thread), in seconds, from
+/// `/proc/self/stat` (fields 14 and 15, in Linux's fixed USER_HZ of 100 ticks a second);
+/// `None` where it cannot be read.
+fn process_cpu_s() -> Option<f64> {
+    let stat = std::fs::read_to_string("/proc/self/stat").ok()?;
+    // The command name (field 2) is in parentheses and may hold spaces: count after it.
+    let rest = &stat[stat.rfind(')')? + 2..];
+    let fields: Vec<&str> = rest.split_whitespace().collect();
+    let utime: f64 = fields.get(11)?.parse().ok()?;
+    let stime: f64 = fields.get(12)?.parse().ok()?;
+    Some((utime + stime) / 100.0)
 }
 
 /// Digits joined by dashes, e.g. `2-0`.
@@ -361,14 +397,14 @@ fn dashed(v: &[usize]) -> String {
 
 fn print_table(lines: &[Line], methods: &[&str], budget: f64) {
     println!(
-        "| task | password | method | solved | time to solve (s) | simulator calls | runs' worth | nodes | failed | presses | progress |"
+        "| task | password | method | solved | time to solve (s) | wall (s) | CPU (s) | simulator calls | runs' worth | physics steps | nodes | failed | presses | progress |"
     );
     println!(
-        "|-----:|:---------|:-------|:------:|------------------:|----------------:|------------:|------:|-------:|:--------|---------:|"
+        "|-----:|:---------|:-------|:------:|------------------:|---------:|--------:|----------------:|------------:|--------------:|------:|-------:|:--------|---------:|"
     );
     for l in lines {
         println!(
-            "| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {:.2} |",
+            "| {} | {} | {} | {} | {} | {:.2} | {} | {} | {} | {} | {} | {} | {} | {:.2} |",
             l.task,
             dashed(&l.password),
             l.method,
@@ -378,9 +414,12 @@ fn print_table(lines: &[Line], methods: &[&str], budget: f64) {
             } else {
                 format!("> {budget:.0}")
             },
+            l.elapsed_s,
+            l.cpu_s.map_or("-".to_string(), |c| format!("{c:.2}")),
             l.calls,
             l.runs_worth
                 .map_or(l.calls.to_string(), |w| format!("{w:.0}")),
+            l.physics_steps.map_or("-".to_string(), |s| s.to_string()),
             l.nodes,
             l.failed,
             dashed(&l.presses),

@@ -1,5 +1,5 @@
 //! `password-locomotion`: the Pylic planner on password locomotion (Section 4.2 of the paper,
-//! on a 2-D rapier2d rover instead of the paper's 3-D walker).
+//! on a 3-D four-legged robot in rapier3d, driven by joint torques).
 //!
 //! ```text
 //! cargo run --release --bin password-locomotion -- --task 8
@@ -29,8 +29,8 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 use std::time::Duration;
 
-/// Solve a password-locomotion task with the Pylic tree planner: push a rover over the buttons
-/// in some order until the walls around the target open, then into the target. The planner is
+/// Solve a password-locomotion task with the Pylic tree planner: walk a four-legged robot over
+/// the buttons in some order until the walls around the target open, then into the target. The planner is
 /// not told the password; each event is found by CMA-ES through the instrumented simulator.
 #[derive(Parser, Debug)]
 #[command(
@@ -62,9 +62,10 @@ struct Cli {
     /// GROW's window: steps after the parent's press in which the next press must happen.
     #[arg(long, default_value_t = GrowOptions::default().window)]
     window: usize,
-    /// Offer the goal after every press (the paper's GROW), not only once the walls are open.
+    /// The named GROW variant goal-only-when-open: offer the goal only once the trace shows the
+    /// walls open (the paper's GROW, the default, offers it after every press).
     #[arg(long)]
-    goal_when_closed: bool,
+    goal_only_when_open: bool,
     /// Most SOLVE calls per node: once no node is unexplored, failed ones are tried again up to
     /// this many times in all (1: the paper's depth-first CHOOSE, which never retries).
     #[arg(long, default_value_t = ChooseSettings::default().max_attempts)]
@@ -72,12 +73,12 @@ struct Cli {
     /// Write the planner result (tree, record D, progress over time, solution) as JSON here.
     #[arg(long)]
     json: Option<PathBuf>,
-    /// Draw the arena, the buttons (numbered), the walls, the target and the rover's path as
-    /// SVG here.
+    /// Draw the buttons (numbered), the walls, the target, the torso's path and the robot's
+    /// poses, seen from above, as SVG here.
     #[arg(long)]
     svg: Option<PathBuf>,
-    /// Do not plan: simulate these actions (comma-separated theta, 2 numbers in [-1, 1] per
-    /// segment, 48 in all) and report and draw them.
+    /// Do not plan: simulate these actions (comma-separated theta, 4 strides in [-1, 1] per
+    /// segment, one per leg, 64 in all) and report and draw them.
     #[arg(long, value_delimiter = ',', allow_hyphen_values = true)]
     theta: Option<Vec<f64>>,
     /// No progress bar and no summary (errors are still printed).
@@ -154,7 +155,7 @@ fn run(cli: &Cli) -> Result<ExitCode, String> {
     }
     let domain = PasswordDomain::for_task(task).with_options(GrowOptions {
         window: cli.window,
-        goal_when_closed: cli.goal_when_closed,
+        goal_when_closed: !cli.goal_only_when_open,
     });
     domain.validate().map_err(|e| e.to_string())?;
     let title = match number {
@@ -222,12 +223,7 @@ fn replay(
     title: &str,
 ) -> Result<ExitCode, String> {
     let len = domain.task().theta_len();
-    if theta.len() != len {
-        return Err(format!(
-            "--theta: needs {len} numbers (2 per segment), got {}",
-            theta.len()
-        ));
-    }
+    check_theta(theta, len)?;
     if let Some(path) = &cli.svg {
         let doc = svg::render(domain, theta, title)?;
         write_atomic(path, doc.as_bytes())
@@ -243,6 +239,29 @@ fn replay(
     } else {
         ExitCode::from(3)
     })
+}
+
+/// Checks a `--theta`: `len` numbers, every one finite and in `[-1, 1]`.
+fn check_theta(theta: &[f64], len: usize) -> Result<(), String> {
+    if theta.len() != len {
+        return Err(format!(
+            "--theta: needs {len} numbers (4 strides per segment), got {}",
+            theta.len()
+        ));
+    }
+    if let Some((k, x)) = theta
+        .iter()
+        .enumerate()
+        .find(|(_, x)| !(x.is_finite() && (-1.0..=1.0).contains(*x)))
+    {
+        return Err(format!(
+            "--theta: number {} (segment {}, leg {}) is {x}; every stride is a finite number in [-1, 1]",
+            k + 1,
+            k / 4,
+            k % 4
+        ));
+    }
+    Ok(())
 }
 
 fn summary(title: &str, domain: &PasswordDomain, result: &PlanResult<PasswordEvent>) {

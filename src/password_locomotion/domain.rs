@@ -3,7 +3,7 @@
 //! may change.
 
 use super::event::{BUTTON_PRESS, NEW_PRESS, PASSWORD_ENTERED, PasswordEvent};
-use password_locomotion_traced::{Outcome, Task, simulate, task};
+use password_locomotion_traced::{LEGS, Outcome, Task, simulate, task};
 use pylic::Trace;
 use pylic::plan::{Domain, NodeId, Tree};
 use pylic::predicate::{BindError, Evaluator, Schema};
@@ -11,32 +11,40 @@ use pylic::solve::{Bounds, Free};
 use pylic::trace::Tracer;
 use serde::{Deserialize, Serialize};
 use std::cell::RefCell;
+use std::sync::atomic::{AtomicU64, Ordering};
 
 thread_local! {
     /// One tracer and one predicate evaluator per thread, reused between runs.
     static TRACING: RefCell<(Tracer<f64>, Evaluator)> = RefCell::new((Tracer::new(), Evaluator::new()));
 }
 
+/// Strides (one per leg) of a constant gait that walks the robot over buttons 1, 2 and 0 of
+/// the built-in layout, in that order: [`PasswordDomain::schema`]'s probe.
+pub const PROBE_GAIT: [f64; 4] = [1.0, 0.0, -1.0, -1.0];
+
 /// The tunable domain knowledge of GROW.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct GrowOptions {
     /// Length, in steps, of the window after the parent's press in which the next button must
-    /// be pressed (Listing 2's `0 <= t <= 60` is a window of 61 steps). The default, 240 steps
-    /// (4 s), leaves time to turn round and cross between the two buttons furthest apart, and
-    /// keeps a slow press from eating the time the later events need.
+    /// be pressed (Listing 2's `0 <= t <= 60` is a window of 61 steps). The default, 300 steps
+    /// (6 s at 50 Hz), leaves the walking robot time to cross between the two buttons furthest
+    /// apart (3 m at about 0.8 m/s, with turns), and keeps a slow press from eating the time
+    /// the later events need.
     pub window: usize,
-    /// Offer the goal after every press, as the paper's GROW does. Off by default: the goal is
-    /// offered only once the trace shows the walls open (the `password_entered` branch taken by
-    /// the node's press), because the target is walled in until then (the paper's task
-    /// description), and a SOLVE of the goal against closed walls can only fail.
+    /// Offer the goal after every press, as the paper's GROW does ("a predicate that encodes
+    /// reaching the target position"): on by default. GROW puts the goal first among the
+    /// children when the trace shows the walls open by the node's press (the
+    /// `password_entered` branch taken), last otherwise. Off is the named variant
+    /// **goal-only-when-open**: the goal is offered only once the trace shows the walls open,
+    /// because a SOLVE of the goal against closed walls can only fail.
     pub goal_when_closed: bool,
 }
 
 impl Default for GrowOptions {
     fn default() -> Self {
         GrowOptions {
-            window: 240,
-            goal_when_closed: false,
+            window: 300,
+            goal_when_closed: true,
         }
     }
 }
@@ -50,15 +58,15 @@ pub struct Observation {
     /// `t` and `i`.
     pub presses: Vec<(usize, usize)>,
     /// `(step, button, presses before)` of every `button_press` IfNode that was taken (the
-    /// rover's centre inside a button's disc), in trace order.
+    /// torso's centre above a button's disc), in trace order.
     pub inside: Vec<(usize, usize, usize)>,
     /// The step of the taken `password_entered` IfNode: when the walls opened.
     pub opened_at: Option<usize>,
 }
 
 impl Observation {
-    /// The first step `t` in `(after, by]` at which the rover's centre was inside `button`'s
-    /// disc with `presses` presses before: where [`PasswordEvent::Press`] holds
+    /// The first step `t` in `(after, by]` at which the torso's centre was inside `button`'s
+    /// disc (seen from above) with `presses` presses before: where [`PasswordEvent::Press`] holds
     /// (`after = None`: from step 0).
     pub fn press_step(
         &self,
@@ -103,7 +111,7 @@ fn taken(trace: &Trace<f64>, id: &str) -> Vec<(usize, usize)> {
         .collect()
 }
 
-/// The password-locomotion domain of the paper's Section 4.2, on the 2-D rover.
+/// The password-locomotion domain of the paper's Section 4.2, on the 3-D legged robot.
 ///
 /// - **Events**: [`PasswordEvent::Press`] ("press button `j` after the parent's press, within
 ///   a window") and [`PasswordEvent::Goal`] ("reach the target").
@@ -111,8 +119,8 @@ fn taken(trace: &Trace<f64>, id: &str) -> Vec<(usize, usize)> {
 ///   the opening of the walls off the trace (the `new_press`, `button_press` and
 ///   `password_entered` records). It returns "press `j` next" for every button not pressed
 ///   yet, and the goal: first, once the trace shows the walls open by the node's press;
-///   otherwise not at all, unless [`GrowOptions::goal_when_closed`] (the paper's rule) puts it
-///   last. Because every press event asks for the *next* press, the presses on the trace are
+///   otherwise last (the paper's rule, [`GrowOptions::goal_when_closed`]; the variant
+///   goal-only-when-open leaves it out). Because every press event asks for the *next* press, the presses on the trace are
 ///   exactly the events on the node's path (no stray press in between). The planner is never
 ///   told the password: it sees only the simulator's trace.
 /// - **Free coordinates**: the action segments that start after the parent's press; earlier
@@ -125,6 +133,8 @@ fn taken(trace: &Trace<f64>, id: &str) -> Vec<(usize, usize)> {
 pub struct PasswordDomain {
     task: Task,
     options: GrowOptions,
+    /// Simulator runs made through this domain (SOLVE's, GROW's and progress's alike).
+    runs: AtomicU64,
 }
 
 impl PasswordDomain {
@@ -142,6 +152,7 @@ impl PasswordDomain {
         PasswordDomain {
             task,
             options: GrowOptions::default(),
+            runs: AtomicU64::new(0),
         }
     }
 
@@ -161,7 +172,20 @@ impl PasswordDomain {
         &self.options
     }
 
-    /// The planner's start theta: no force at all (the rover stays at its start).
+    /// Simulator runs made through this domain so far (every traced run: SOLVE's
+    /// robustness, GROW, progress, the schema's probe), each of `task.horizon` physics steps.
+    pub fn runs(&self) -> u64 {
+        self.runs.load(Ordering::Relaxed)
+    }
+
+    /// Physics steps simulated through this domain so far: [`PasswordDomain::runs`] times the
+    /// horizon.
+    pub fn physics_steps(&self) -> u64 {
+        self.runs() * self.task.horizon as u64
+    }
+
+    /// The planner's start theta: all strides 0, no torque at all (the robot stays at its
+    /// start).
     pub fn start(&self) -> Vec<f64> {
         vec![0.0; self.task.theta_len()]
     }
@@ -171,10 +195,10 @@ impl PasswordDomain {
         Bounds::uniform(self.task.theta_len(), -1.0, 1.0).expect("[-1, 1] is an interval")
     }
 
-    /// The IDs and variables of the simulator's traces, from a probe run of a theta that
-    /// drives over button 2 (so that every labelled `if` is recorded).
+    /// The IDs and variables of the simulator's traces, from a probe run of a gait that walks
+    /// over buttons 1, 2 and 0 (so that every labelled `if` is recorded).
     pub fn schema(&self) -> Schema {
-        let theta = [0.0, 0.6].repeat(self.task.segments());
+        let theta = PROBE_GAIT.repeat(self.task.segments());
         self.with_trace(&theta, |_, trace, _| Schema::from_trace(trace))
     }
 
@@ -206,6 +230,7 @@ impl PasswordDomain {
         theta: &[f64],
         f: impl FnOnce(&Outcome, &Trace<f64>, &mut Evaluator) -> R,
     ) -> R {
+        self.runs.fetch_add(1, Ordering::Relaxed);
         TRACING.with(|cell| {
             let mut guard = cell.borrow_mut();
             let (tracer, evaluator) = &mut *guard;
@@ -344,6 +369,6 @@ impl Domain for PasswordDomain {
         let k = self
             .first_free_segment(event.after())
             .min(self.task.segments());
-        Free::Range(2 * k..self.task.theta_len())
+        Free::Range(LEGS * k..self.task.theta_len())
     }
 }

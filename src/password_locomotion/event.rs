@@ -6,7 +6,7 @@
 //! window of [`GrowOptions::window`](super::GrowOptions) steps after it, and `m` is the number
 //! of presses up to `s` (`n`, captured by the check, counts the presses before it): the
 //! records of steps after `s` before any other button is pressed. Its robustness is the largest
-//! `r - d` over them: positive when the rover's centre gets inside button `j`'s disc before it
+//! `r - d` over them: positive when the torso's centre gets inside button `j`'s disc before it
 //! enters another one, otherwise minus the closest approach to it (beyond the radius). So a
 //! stray press on the way (which would change the keypad's sequence) does not count as
 //! success. "Reach the target" is the `goal_reached` check after the parent's press.
@@ -15,12 +15,12 @@ use pylic::predicate::{Predicate, filter, id, if_or, input, var};
 use serde::{Deserialize, Serialize};
 use std::fmt;
 
-/// ID of the labelled `if` that tests whether the rover's centre is within a button's disc
+/// ID of the labelled `if` that tests whether the torso's centre is within a button's disc
 /// (`if d < r { // ID: button_press`); its prog_state holds `d` and `r`, and through the loop
 /// scopes the step `t` and the button `i`.
 pub const BUTTON_PRESS: &str = "button_press";
 
-/// ID of the labelled `if` taken when the rover enters a button's disc it was not in at the
+/// ID of the labelled `if` taken when the robot's torso enters a button's disc it was not in at the
 /// step before (the edge of a press); through the loop scopes it sees `t` and `i`.
 pub const NEW_PRESS: &str = "new_press";
 
@@ -35,7 +35,7 @@ pub const GOAL_REACHED: &str = "goal_reached";
 /// it.
 #[derive(Clone, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
 pub enum PasswordEvent {
-    /// The rover's centre gets inside button `button`'s disc at a step `t` with
+    /// The torso's centre gets inside button `button`'s disc at a step `t` with
     /// `after < t <= by` (`after`: the parent's press; `None` for children of the root,
     /// meaning from step 0), before any other press: as press number `presses + 1`.
     Press {
@@ -48,7 +48,7 @@ pub enum PasswordEvent {
         /// The last step of the window (inclusive).
         by: usize,
     },
-    /// The rover's centre gets inside the target's disc after step `after` (`None`: at any
+    /// The torso's centre gets inside the target's disc after step `after` (`None`: at any
     /// step; the task's goal).
     Goal {
         /// The step of the parent's press (`None`: the start).

@@ -1,13 +1,15 @@
-//! Password locomotion (Section 4.2 of the paper) as a Pylic planning problem, on a 2-D
-//! rapier2d rover instead of the paper's 3-D Mujoco walker.
+//! Password locomotion (Section 4.2 of the paper) as a Pylic planning problem, on a 3-D
+//! four-legged robot in rapier3d (the paper's is a MuJoCo robot of rigid bodies and joints).
 //!
-//! The simulator is `sims/password_locomotion` (rapier2d, top down, no gravity), instrumented
-//! into `generated/password_locomotion`. A rover (a disc towing a trailer through a revolute
-//! joint) is pushed by a bounded planar force, piecewise constant over 24 segments of 0.5 s
-//! (`theta`: 48 numbers in `[-1, 1]`; 720 steps of 1/60 s); three buttons lie on the floor; the target is walled in
-//! until the last presses equal the password, which the planner is not given. **This replaces
-//! the paper's walker, whose actions are joint torques**: the planning problem (which buttons,
-//! in which order, then the target) is the paper's, the locomotion is much simpler.
+//! The simulator is `sims/password_locomotion`, instrumented into
+//! `generated/password_locomotion`. A torso and four two-link legs (eight revolute joints,
+//! driven by torques alone, under gravity, with ground friction) walk by a periodic trot
+//! whose stride per leg is constant over 16 segments of 1 s (`theta`: 64 numbers in
+//! `[-1, 1]`, four per segment; 800 steps of 1/50 s; see `password_locomotion::gait`); three
+//! buttons lie on the ground, pressed when the torso comes over them; the target is walled in
+//! until the last presses equal the password, which the planner is not given. The physics is
+//! a black box to the planner: it reads only the records of the high-level button and wall
+//! code.
 //!
 //! The domain knowledge, in the paper's terms:
 //!
@@ -16,13 +18,14 @@
 //!   t <= s + window && n == m))` with `s` the step of the parent's press and `m` the presses
 //!   so far ([`press_predicate`]), and "reach the target" ([`goal_predicate`]).
 //! - **GROW** traces the solved node's theta, reads the presses and the walls' opening off the
-//!   trace, and returns a press event for every button not pressed yet, plus the goal once the
-//!   walls are open ([`PasswordDomain`]).
+//!   trace, and returns a press event for every button not pressed yet, plus the goal (first
+//!   once the walls are open, last before) ([`PasswordDomain`]).
 //! - **CHOOSE** is depth-first first-unsolved ([`pylic::plan::DepthFirst`]); once no node is
-//!   unexplored, failed nodes are tried again with new seeds, up to three attempts each
-//!   ([`DepthFirstRetry`]), instead of stopping.
-//! - **SOLVE** is CMA-ES ([`pylic::solve::Cmaes`]) on the action segments after the parent's
-//!   press ([`solver`]).
+//!   unexplored, failed nodes (still unsolved) are tried again with new seeds, up to three
+//!   attempts each ([`DepthFirstRetry`]), instead of stopping; `max_attempts: 1` is plain
+//!   [`pylic::plan::DepthFirst`].
+//! - **SOLVE** is CMA-ES ([`pylic::solve::Cmaes`]) on the strides of the action segments
+//!   after the parent's press ([`solver`]).
 //! - **Progress** is the correct password prefix entered over `len + 1`, and 1 at the goal.
 //!
 //! [`plan`] puts them together; [`svg`] draws a run. [`mpc`] is the paper's CEM-MPC baseline
@@ -34,7 +37,7 @@ pub mod mpc;
 mod planner;
 pub mod svg;
 
-pub use domain::{GrowOptions, Observation, PasswordDomain};
+pub use domain::{GrowOptions, Observation, PROBE_GAIT, PasswordDomain};
 pub use event::{
     BUTTON_PRESS, GOAL_REACHED, NEW_PRESS, PASSWORD_ENTERED, PasswordEvent, goal_predicate,
     press_predicate,

@@ -22,7 +22,7 @@ pub struct SolveSettings {
     /// Simulator calls one SOLVE call may spend.
     pub calls: u64,
     /// CMA-ES's `tol_fun`: a run ends when the robustness values of recent generations lie
-    /// within this (metres); it ends hopeless runs (a rover pushing against a closed wall)
+    /// within this (metres); it ends hopeless runs (a robot walking against a closed wall)
     /// early.
     pub tol_fun: f64,
 }
@@ -84,7 +84,7 @@ pub fn solver(domain: &PasswordDomain, settings: &SolveSettings) -> Cmaes {
     .with_bounds(domain.bounds())
 }
 
-/// Runs the tree planner on `domain` from its start theta (no force), reporting to
+/// Runs the tree planner on `domain` from its start theta (no torque), reporting to
 /// `observer`: CHOOSE is depth-first first-unsolved ([`DepthFirstRetry`]: [`DepthFirst`], then
 /// failed nodes again), SOLVE is [`solver`].
 /// Runs on the current rayon pool (CMA-ES evaluates its population there).

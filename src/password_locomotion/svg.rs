@@ -1,21 +1,23 @@
-//! An SVG picture of one password-locomotion run: the arena, the walls around the target
-//! (solid while closed, faint once the password opened them), the buttons with their numbers
-//! (green once pressed), the target, the trailer's and the rover's paths, and the presses
-//! numbered in order.
+//! An SVG picture of one password-locomotion run, seen from above (a projection on the
+//! ground): the walls around the target (solid while closed, faint once the password opened
+//! them), the buttons with their numbers (green once pressed), the target, the torso's path,
+//! the robot's pose (its eight links, shading from light to dark with time) every
+//! [`password_locomotion_traced::POSE_EVERY`] steps, and the presses numbered in order.
 
 use super::domain::PasswordDomain;
 use plotters::prelude::*;
 
 /// Pixels per metre of the picture.
-const SCALE: f64 = 60.0;
-/// Margin around the arena, in pixels.
+const SCALE: f64 = 100.0;
+/// Margin around the picture, in pixels.
 const MARGIN: u32 = 10;
 
 /// Draws the run of `theta` in `domain` as an SVG document, with `title` at the top left.
 pub fn render(domain: &PasswordDomain, theta: &[f64], title: &str) -> Result<String, String> {
     let task = domain.task();
     let o = domain.observe(theta);
-    let [w, h] = task.arena;
+    let [x0, y0, x1, y1] = task.view;
+    let (w, h) = (x1 - x0, y1 - y0);
     let width = (w * SCALE) as u32 + 2 * MARGIN;
     let height = (h * SCALE) as u32 + 2 * MARGIN;
     let px = |metres: f64| (metres * SCALE).round() as i32;
@@ -26,10 +28,10 @@ pub fn render(domain: &PasswordDomain, theta: &[f64], title: &str) -> Result<Str
         root.fill(&WHITE).map_err(err)?;
         let chart = ChartBuilder::on(&root)
             .margin(MARGIN)
-            .build_cartesian_2d(0.0..w, 0.0..h)
+            .build_cartesian_2d(x0..x1, y0..y1)
             .map_err(err)?;
         let area = chart.plotting_area();
-        area.draw(&Rectangle::new([(0.0, 0.0), (w, h)], BLACK.stroke_width(3)))
+        area.draw(&Rectangle::new([(x0, y0), (x1, y1)], BLACK.stroke_width(1)))
             .map_err(err)?;
         let font = ("sans-serif", 15).into_font();
 
@@ -83,29 +85,30 @@ pub fn render(domain: &PasswordDomain, theta: &[f64], title: &str) -> Result<Str
             .map_err(err)?;
         }
 
-        // The paths: trailer (light) and rover (purple), from the start.
-        let trailer: Vec<(f64, f64)> = o
-            .outcome
-            .trailer_path
-            .iter()
-            .map(|&[x, y]| (x, y))
-            .collect();
-        area.draw(&PathElement::new(
-            trailer,
-            RGBColor(160, 160, 160).stroke_width(1),
-        ))
-        .map_err(err)?;
-        let rover: Vec<(f64, f64)> = std::iter::once(task.start)
+        // The robot's poses, light (early) to dark (late), then the torso's path.
+        let count = o.outcome.poses.len().max(1) as f64;
+        for (k, (_, links)) in o.outcome.poses.iter().enumerate() {
+            let shade = (200.0 - 160.0 * k as f64 / count) as u8;
+            let colour = RGBColor(shade, shade, shade);
+            for [a, b] in links {
+                area.draw(&PathElement::new(
+                    vec![(a[0], a[1]), (b[0], b[1])],
+                    colour.stroke_width(3),
+                ))
+                .map_err(err)?;
+            }
+        }
+        let torso: Vec<(f64, f64)> = std::iter::once(task.start)
             .chain(o.outcome.path.iter().copied())
             .map(|[x, y]| (x, y))
             .collect();
         area.draw(&PathElement::new(
-            rover,
+            torso,
             RGBColor(126, 34, 206).stroke_width(2),
         ))
         .map_err(err)?;
         let [sx, sy] = task.start;
-        area.draw(&Circle::new((sx, sy), px(0.25), BLACK.filled()))
+        area.draw(&Circle::new((sx, sy), 5, BLACK.filled()))
             .map_err(err)?;
         for (k, &(step, _)) in o.presses.iter().enumerate() {
             if let Some(&[x, y]) = o.outcome.path.get(step) {
@@ -136,7 +139,7 @@ pub fn render(domain: &PasswordDomain, theta: &[f64], title: &str) -> Result<Str
                 order.join("-")
             }
         );
-        area.draw(&Text::new(caption, (0.15, h - 0.15), font))
+        area.draw(&Text::new(caption, (x0 + 0.1, y1 - 0.1), font))
             .map_err(err)?;
         root.present().map_err(err)?;
     }

@@ -5,28 +5,36 @@
 pub const BUTTONS: usize = 3;
 /// Number of built-in tasks (3 + 6 + 6 passwords); [`task`] accepts `1..=TASK_COUNT`.
 pub const TASK_COUNT: usize = 15;
-/// Arena size (width, height), in metres; the arena is walled in.
-const ARENA: [f64; 2] = [10.0, 10.0];
-/// Where the rover starts, at rest.
-const START: [f64; 2] = [5.0, 1.0];
+/// The region drawn in pictures, `[x0, y0, x1, y1]`, in metres (the ground goes on beyond).
+const VIEW: [f64; 4] = [-3.0, -1.0, 3.0, 6.0];
+/// Where the robot's torso starts, at rest.
+const START: [f64; 2] = [0.0, 0.0];
 /// Button centres, indexed by button number.
-const BUTTON_CENTRES: [[f64; 2]; BUTTONS] = [[1.8, 3.2], [8.2, 3.2], [5.0, 5.0]];
+const BUTTON_CENTRES: [[f64; 2]; BUTTONS] = [[-1.5, 1.5], [1.5, 1.5], [0.0, 2.4]];
 /// Radius of a button's disc.
 const BUTTON_RADIUS: f64 = 0.4;
 /// Centre of the target.
-const TARGET: [f64; 2] = [5.0, 8.3];
+const TARGET: [f64; 2] = [0.0, 4.6];
 /// Radius of the target's disc.
 const TARGET_RADIUS: f64 = 0.4;
 /// Half size of the square the walls enclose around the target (to the walls' centre lines).
 const ENCLOSURE_HALF: f64 = 0.9;
 /// Half thickness of every wall.
 const WALL_HALF_THICKNESS: f64 = 0.1;
-/// Steps of an episode (12 s at 60 Hz).
-const HORIZON: usize = 720;
-/// Steps per action segment (0.5 s): 24 segments, `theta` of 48 numbers.
-const SEGMENT_STEPS: usize = 30;
-/// Largest force per axis on the rover, in newtons.
-const MAX_FORCE: f64 = 12.0;
+/// Steps of an episode (16 s at 50 Hz).
+const HORIZON: usize = 800;
+/// Steps per action segment (1 s): 16 segments, `theta` of 64 numbers.
+const SEGMENT_STEPS: usize = 50;
+/// Period of the gait, in seconds.
+const GAIT_PERIOD: f64 = 0.5;
+/// Share of the knee's action that pushes down whatever the phase (it carries the weight).
+const KNEE_BIAS: f64 = 0.35;
+/// How far the knee's pattern lags the hip's, in radians.
+const KNEE_LAG: f64 = 0.0;
+/// Largest hip torque, in N m.
+const HIP_TORQUE: f64 = 3.0;
+/// Largest knee torque, in N m.
+const KNEE_TORQUE: f64 = 5.0;
 /// A password-locomotion task: the layout, the password and the time budget.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Task {
@@ -35,9 +43,9 @@ pub struct Task {
     /// The password: button indices, in the order they must be pressed (the last
     /// `password.len()` presses must equal it).
     pub password: Vec<usize>,
-    /// Arena width and height; the arena spans `[0, w] × [0, h]`, y up.
-    pub arena: [f64; 2],
-    /// Where the rover starts, at rest.
+    /// The region pictures show, `[x0, y0, x1, y1]` (the ground goes on beyond it).
+    pub view: [f64; 4],
+    /// Where the robot's torso starts (its ground projection), at rest.
     pub start: [f64; 2],
     /// Button centres, indexed by button number.
     pub buttons: Vec<[f64; 2]>,
@@ -45,7 +53,7 @@ pub struct Task {
     pub button_radius: f64,
     /// Centre of the target.
     pub target: [f64; 2],
-    /// Radius of the target's disc: the task is solved when the rover's centre is inside.
+    /// Radius of the target's disc: the task is solved when the torso's centre is above it.
     pub target_radius: f64,
     /// Half size of the walled square around the target (wall centre lines).
     pub enclosure_half: f64,
@@ -53,10 +61,18 @@ pub struct Task {
     pub wall_half_thickness: f64,
     /// Number of physics steps of [`crate::TIMESTEP`] seconds in an episode.
     pub horizon: usize,
-    /// Steps per action segment: the force is constant over a segment.
+    /// Steps per action segment: the strides are constant over a segment.
     pub segment_steps: usize,
-    /// Force per axis at an action of 1, in newtons.
-    pub max_force: f64,
+    /// Period of the gait's pattern, in seconds.
+    pub gait_period: f64,
+    /// Share of the knee's action that pushes down whatever the phase (see [`crate::gait`]).
+    pub knee_bias: f64,
+    /// How far the knee's pattern lags the hip's, in radians (see [`crate::gait`]).
+    pub knee_lag: f64,
+    /// Hip torque at an action of 1, in N m.
+    pub hip_torque: f64,
+    /// Knee torque at an action of 1, in N m.
+    pub knee_torque: f64,
 }
 impl Task {
     /// The built-in layout with `password`, named after it.
@@ -72,7 +88,7 @@ impl Task {
             ::pylic::instrument::traced(|| {
                 ::pylic::site![password]
                     .record_if(
-                        "task::Task::with_password::if@71:9",
+                        "task::Task::with_password::if@87:9",
                         ::pylic::Cond::from_bool(password.is_empty()),
                     )
             })
@@ -83,7 +99,7 @@ impl Task {
                     "a password has at least one button".into(),
                 );
                 ::pylic::returned!(
-                    __pylic_tracing, "task::Task::with_password::return@72:13", __pylic_v
+                    __pylic_tracing, "task::Task::with_password::return@88:13", __pylic_v
                 );
                 __pylic_v
             };
@@ -92,7 +108,7 @@ impl Task {
         if let Some(b) = password.iter().find(|&&b| b >= BUTTONS) {
             let _ = __pylic_site
                 .record_if(
-                    "task::Task::with_password::if_let@74:9",
+                    "task::Task::with_password::if_let@90:9",
                     ::pylic::Cond::from_bool(true),
                 );
             return {
@@ -100,14 +116,14 @@ impl Task {
                     format!("no button {b}; buttons are 0 to {}", BUTTONS - 1),
                 );
                 ::pylic::returned!(
-                    __pylic_tracing, "task::Task::with_password::return@75:13", __pylic_v
+                    __pylic_tracing, "task::Task::with_password::return@91:13", __pylic_v
                 );
                 __pylic_v
             };
         } else {
             let _ = __pylic_site
                 .record_if(
-                    "task::Task::with_password::if_let@74:9",
+                    "task::Task::with_password::if_let@90:9",
                     ::pylic::Cond::from_bool(false),
                 );
         }
@@ -115,7 +131,7 @@ impl Task {
         let __pylic_v: Result<Task, String> = Ok(Task {
             name: format!("password {}", digits.join("-")),
             password: password.to_vec(),
-            arena: ARENA,
+            view: VIEW,
             start: START,
             buttons: BUTTON_CENTRES.to_vec(),
             button_radius: BUTTON_RADIUS,
@@ -125,10 +141,14 @@ impl Task {
             wall_half_thickness: WALL_HALF_THICKNESS,
             horizon: HORIZON,
             segment_steps: SEGMENT_STEPS,
-            max_force: MAX_FORCE,
+            gait_period: GAIT_PERIOD,
+            knee_bias: KNEE_BIAS,
+            knee_lag: KNEE_LAG,
+            hip_torque: HIP_TORQUE,
+            knee_torque: KNEE_TORQUE,
         });
         ::pylic::returned!(
-            __pylic_tracing, "task::Task::with_password::tail@78:9", __pylic_v
+            __pylic_tracing, "task::Task::with_password::tail@94:9", __pylic_v
         );
         __pylic_v
     }
@@ -137,25 +157,25 @@ impl Task {
         let __pylic_tracing = ::pylic::tracing();
         let __pylic_v: usize = self.horizon.div_ceil(self.segment_steps.max(1));
         ::pylic::returned!(
-            __pylic_tracing, "task::Task::segments::tail@97:9", __pylic_v
+            __pylic_tracing, "task::Task::segments::tail@117:9", __pylic_v
         );
         __pylic_v
     }
-    /// Length of `theta`: two numbers (force x, y in `[-1, 1]`) per segment.
+    /// Length of `theta`: one stride per leg (in `[-1, 1]`) per segment (see [`crate::gait`]).
     pub fn theta_len(&self) -> usize {
         let __pylic_tracing = ::pylic::tracing();
-        let __pylic_v: usize = 2 * self.segments();
+        let __pylic_v: usize = crate::LEGS * self.segments();
         ::pylic::returned!(
-            __pylic_tracing, "task::Task::theta_len::tail@102:9", __pylic_v
+            __pylic_tracing, "task::Task::theta_len::tail@122:9", __pylic_v
         );
         __pylic_v
     }
-    /// The segment whose force acts during step `t`.
+    /// The segment whose strides act during step `t`.
     pub fn segment_of(&self, t: usize) -> usize {
         let __pylic_tracing = ::pylic::tracing();
         let __pylic_v: usize = t / self.segment_steps.max(1);
         ::pylic::returned!(
-            __pylic_tracing, "task::Task::segment_of::tail@107:9", __pylic_v
+            __pylic_tracing, "task::Task::segment_of::tail@127:9", __pylic_v
         );
         __pylic_v
     }
@@ -167,12 +187,12 @@ pub fn all_passwords() -> Vec<Vec<usize>> {
     let mut out: Vec<Vec<usize>> = (0..BUTTONS).map(|a| vec![a]).collect();
     for a in 0..BUTTONS {
         let __pylic_iter = ::pylic::instrument::Iteration::begin(
-            "task::all_passwords::for@115:5",
+            "task::all_passwords::for@135:5",
             ::pylic::site![__pylic_tracing; a],
         );
         for b in (0..BUTTONS).filter(|&b| b != a) {
             let __pylic_iter = ::pylic::instrument::Iteration::begin(
-                "task::all_passwords::for@116:9",
+                "task::all_passwords::for@136:9",
                 ::pylic::site![__pylic_tracing; b],
             );
             out.push(vec![a, b]);
@@ -180,17 +200,17 @@ pub fn all_passwords() -> Vec<Vec<usize>> {
     }
     for a in 0..BUTTONS {
         let __pylic_iter = ::pylic::instrument::Iteration::begin(
-            "task::all_passwords::for@120:5",
+            "task::all_passwords::for@140:5",
             ::pylic::site![__pylic_tracing; a],
         );
         for b in (0..BUTTONS).filter(|&b| b != a) {
             let __pylic_iter = ::pylic::instrument::Iteration::begin(
-                "task::all_passwords::for@121:9",
+                "task::all_passwords::for@141:9",
                 ::pylic::site![__pylic_tracing; b],
             );
             for c in (0..BUTTONS).filter(|&c| c != a && c != b) {
                 let __pylic_iter = ::pylic::instrument::Iteration::begin(
-                    "task::all_passwords::for@122:13",
+                    "task::all_passwords::for@142:13",
                     ::pylic::site![__pylic_tracing; c],
                 );
                 out.push(vec![a, b, c]);
@@ -198,7 +218,7 @@ pub fn all_passwords() -> Vec<Vec<usize>> {
         }
     }
     let __pylic_v: Vec<Vec<usize>> = out;
-    ::pylic::returned!(__pylic_tracing, "task::all_passwords::tail@127:5", __pylic_v);
+    ::pylic::returned!(__pylic_tracing, "task::all_passwords::tail@147:5", __pylic_v);
     __pylic_v
 }
 /// The built-in task `n`, for `n` in `1..=TASK_COUNT`: the `n`-th password of
@@ -216,7 +236,7 @@ pub fn task(n: usize) -> Task {
     let password = &all_passwords()[n - 1];
     let __pylic_v: Task = Task::with_password(password)
         .expect("built-in passwords are valid");
-    ::pylic::returned!(__pylic_tracing, "task::task::tail@142:5", __pylic_v);
+    ::pylic::returned!(__pylic_tracing, "task::task::tail@162:5", __pylic_v);
     __pylic_v
 }
 #[cfg(test)]
@@ -239,7 +259,7 @@ mod tests {
         } else {
             for (k, p) in all.iter().enumerate() {
                 let __pylic_iter = ::pylic::instrument::Iteration::begin(
-                    "task::tests::fifteen_distinct_passwords::for@153:9",
+                    "task::tests::fifteen_distinct_passwords::for@173:9",
                     ::pylic::site![__pylic_tracing; k, p],
                 );
                 let mut q = p.clone();
@@ -251,7 +271,7 @@ mod tests {
         }
         assert_eq!(task(8).password, vec![2, 0]);
         assert_eq!(task(8).name, "password 2-0");
-        assert_eq!(task(1).theta_len(), 48);
+        assert_eq!(task(1).theta_len(), 64);
     }
     #[test]
     fn bad_passwords_are_errors() {

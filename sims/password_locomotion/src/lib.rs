@@ -1,22 +1,20 @@
-//! Password locomotion simulator (Section 4.2 of the Pylic paper), in 2-D on rapier2d.
+//! Password locomotion simulator (Section 4.2 of the Pylic paper), in 3-D on rapier3d.
 //!
-//! A top-down planar world (no gravity; linear and angular damping stand in for ground
-//! friction): a rover (a disc driven by a bounded force, towing a trailer disc through a
-//! revolute joint), three buttons on the floor, and a target enclosed by four walls. A button
-//! is pressed when the rover's centre enters its disc (edge-triggered). The buttons form a
-//! keypad: the walls around the target are removed as soon as the last `password.len()` presses
-//! equal the password. The task is to reach the target.
+//! A four-legged robot (a torso and four two-link legs, eight revolute joints driven by
+//! torques alone, under gravity, on a ground with friction; see [`World`]), three buttons on
+//! the ground, and a target enclosed by four walls. A button is pressed when the torso's
+//! centre comes over its disc (edge-triggered): the robot stands on it. The buttons form a
+//! keypad: the walls around the target are removed as soon as the last `password.len()`
+//! presses equal the password. The task is to reach the target.
 //!
-//! **This replaces the paper's walker.** The paper's robot is a 3-D Mujoco body of rigid links
-//! whose actions are joint torques. Here the action is a planar force on the rover, clipped to
-//! `[-1, 1]` per axis and scaled by [`Task::max_force`], piecewise constant over segments of
-//! [`Task::segment_steps`] steps: `theta[2k..2k + 2]` is the force of segment `k`, so `theta`
-//! holds `2 * task.segments()` numbers. The trailer keeps "rigid bodies connected through
-//! joints", but the controller pushes the rover directly instead of producing a gait.
+//! The action is joint torques, produced by a periodic gait whose stride per leg is constant
+//! over segments of [`Task::segment_steps`] steps ([`gait`]): `theta[4k + l]` is leg `l`'s
+//! stride in segment `k`, so `theta` holds `4 * task.segments()` numbers (64 for the built-in
+//! tasks).
 //!
 //! This crate knows nothing of tracing. The transpiler copies `src/` and instruments it; the
 //! planner reads the records of the `if`s labelled `button_press` (condition `d < r`: the
-//! rover's centre is within the button's radius), `new_press` (the edge of a press),
+//! torso's centre is within the button's radius), `new_press` (the edge of a press),
 //! `password_entered` (the walls open) and `goal_reached` (condition `g < target_radius`) in
 //! [`simulate`].
 //!
@@ -29,10 +27,11 @@
 
 #![warn(missing_docs)]
 
+pub mod gait;
 mod sim;
 mod task;
 mod world;
 
-pub use sim::{Outcome, keypad_matches, simulate};
+pub use sim::{Outcome, POSE_EVERY, keypad_matches, simulate};
 pub use task::{BUTTONS, TASK_COUNT, Task, all_passwords, task};
-pub use world::{TIMESTEP, World};
+pub use world::{JOINTS, LEGS, Link, TIMESTEP, World, start_height};

@@ -2,36 +2,45 @@
 //!
 //! The transpiler instruments this file. Its labelled `if`s:
 //!
-//! - `button_press`: `d < r`, the rover's centre is within button `i`'s disc at step `t`
+//! - `button_press`: `d < r`, the torso's centre is above button `i`'s disc at step `t`
 //!   (taken at every step it is; robustness `r - d`); it also records `n`, the number of
 //!   presses before this check, so that "the next press is button `j`" is a filter on it;
-//! - `new_press`: the rover was not on button `i` at the step before (the edge of a press);
+//! - `new_press`: the robot was not on button `i` at the step before (the edge of a press);
 //! - `password_entered`: the presses so far end with the password (the walls open);
-//! - `goal_reached`: `g < target_radius`, the rover's centre is in the target's disc.
+//! - `goal_reached`: `g < target_radius`, the torso's centre is above the target's disc.
+//!
+//! Distances are measured in the ground plane, between the torso's projection and a disc's
+//! centre: the robot stands on a button when its torso is over it.
 
+use crate::gait::joint_actions;
 use crate::task::Task;
-use crate::world::World;
+use crate::world::{Link, World};
+
+/// Steps between two of the robot's poses kept in [`Outcome::poses`] (2 s).
+pub const POSE_EVERY: usize = 100;
 
 /// What happened in one episode.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Outcome {
-    /// `(step, button)` for every press (the rover's centre entering a button's disc), in
-    /// order.
+    /// `(step, button)` for every press (the torso's centre entering a button's disc, seen
+    /// from above), in order.
     pub presses: Vec<(usize, usize)>,
     /// The step at which the password was entered and the walls were removed.
     pub opened_at: Option<usize>,
-    /// The first step at which the rover's centre was inside the target's disc.
+    /// The first step at which the torso's centre was above the target's disc.
     pub reached_at: Option<usize>,
-    /// Centre of the rover after every step.
+    /// The torso's centre projected on the ground after every step.
     pub path: Vec<[f64; 2]>,
-    /// Centre of the trailer after every step.
-    pub trailer_path: Vec<[f64; 2]>,
-    /// The smallest distance between the rover's centre and the target's centre.
+    /// The torso's height after every step.
+    pub height: Vec<f64>,
+    /// `(step, links)`: the robot's eight capsules after step 0 and every [`POSE_EVERY`] steps.
+    pub poses: Vec<(usize, Vec<Link>)>,
+    /// The smallest ground distance between the torso's centre and the target's centre.
     pub closest_to_target: f64,
 }
 
 impl Outcome {
-    /// Whether the rover reached the target (the task's goal).
+    /// Whether the robot reached the target (the task's goal).
     pub fn solved(&self) -> bool {
         self.reached_at.is_some()
     }
@@ -58,9 +67,9 @@ fn distance(a: [f64; 2], b: [f64; 2]) -> f64 {
 
 /// Runs one episode of `task` with the actions `theta` and reports what happened.
 ///
-/// At step `t` the force of segment `task.segment_of(t)`, `theta[2k..2k + 2]` (clipped to
-/// `[-1, 1]`, NaN as 0, scaled by `task.max_force`), pushes the rover; then the physics steps,
-/// the buttons are checked (a press when the rover's centre enters a disc it was not in), the
+/// At step `t` the joint torques of [`crate::gait::joint_actions`] (from the strides of segment
+/// `task.segment_of(t)`, `theta[4k..4k + 4]`) drive the robot's joints; then the physics
+/// steps, the buttons are checked (a press when the torso's centre enters a disc it was not in), the
 /// walls are removed at the press that completes the password, and the target is checked. The
 /// episode always lasts `task.horizon` steps. The same `task` and `theta` always give the same
 /// `Outcome`, bit for bit.
@@ -85,14 +94,18 @@ pub fn simulate(task: &Task, theta: &[f64]) -> Outcome {
     let mut reached_at = None;
     let mut closest_to_target = f64::INFINITY;
     let mut path = Vec::with_capacity(task.horizon);
-    let mut trailer_path = Vec::with_capacity(task.horizon);
+    let mut height = Vec::with_capacity(task.horizon);
+    let mut poses = Vec::new();
     for t in 0..task.horizon {
-        let k = task.segment_of(t);
-        world.set_action(theta[2 * k], theta[2 * k + 1]);
+        world.set_torques(&joint_actions(task, theta, t));
         world.step();
-        let p = world.rover_position();
+        let [x, y, z] = world.torso_position();
+        let p = [x, y];
         path.push(p);
-        trailer_path.push(world.trailer_position());
+        height.push(z);
+        if t % POSE_EVERY == 0 {
+            poses.push((t, world.links()));
+        }
         for i in 0..task.buttons.len() {
             let d = distance(p, task.buttons[i]);
             let n = presses.len();
@@ -122,17 +135,18 @@ pub fn simulate(task: &Task, theta: &[f64]) -> Outcome {
         opened_at,
         reached_at,
         path,
-        trailer_path,
+        height,
+        poses,
         closest_to_target,
     }
 }
 
-/// Panics with a clear message unless `theta` has two numbers per action segment.
+/// Panics with a clear message unless `theta` has one stride per leg and action segment.
 fn check_theta_len(task: &Task, theta: &[f64]) {
     assert_eq!(
         theta.len(),
         task.theta_len(),
-        "password_locomotion::simulate: theta needs 2 numbers per action segment"
+        "password_locomotion::simulate: theta needs 4 numbers (one stride per leg) per action segment"
     );
 }
 
@@ -141,9 +155,9 @@ mod tests {
     use super::*;
     use crate::task::{Task, task};
 
-    /// A theta whose every segment pushes with `(ax, ay)`.
-    fn constant(task: &Task, ax: f64, ay: f64) -> Vec<f64> {
-        [ax, ay].repeat(task.segments())
+    /// A theta whose every segment has the strides `a`.
+    fn constant(task: &Task, a: [f64; 4]) -> Vec<f64> {
+        a.repeat(task.segments())
     }
 
     #[test]
@@ -156,47 +170,21 @@ mod tests {
     }
 
     #[test]
-    fn driving_straight_up_presses_button_2_once() {
-        let t = task(3); // password [2]
-        let o = simulate(&t, &constant(&t, 0.0, 0.6));
-        assert_eq!(o.press_order(), vec![2]);
-        assert!(o.opened_at.is_some());
-        assert!(
-            o.solved(),
-            "the walls opened and the rover drove through the target"
-        );
-    }
-
-    #[test]
-    fn the_walls_block_the_target_before_the_password() {
-        let t = task(1); // password [0]: driving straight up presses 2 only
-        let o = simulate(&t, &constant(&t, 0.0, 0.6));
-        assert_eq!(o.press_order(), vec![2]);
-        assert_eq!(o.opened_at, None);
-        assert!(!o.solved());
-        // Stopped by the lower wall: its inner face is 0.8 below the target's centre.
-        let wall_face = t.target[1] - t.enclosure_half - t.wall_half_thickness;
-        assert!(
-            o.path.iter().all(|p| p[1] < wall_face),
-            "{:?}",
-            o.path.last()
-        );
-        assert!(o.closest_to_target > t.enclosure_half);
-    }
-
-    #[test]
-    fn entering_the_password_first_opens_the_walls() {
-        // Password [0]: drive to button 0, then up-right to the target.
+    fn a_trot_walks_the_torso_metres_while_no_torque_stays_put() {
         let t = task(1);
-        let mut theta = vec![0.0; t.theta_len()];
-        for k in 0..t.segments() {
-            let (ax, ay) = if k < 3 { (-0.8, 0.55) } else { (0.35, 0.55) };
-            theta[2 * k] = ax;
-            theta[2 * k + 1] = ay;
-        }
-        let o = simulate(&t, &theta);
-        assert_eq!(o.presses.first().map(|p| p.1), Some(0), "{:?}", o.presses);
-        assert!(o.opened_at.is_some());
+        let still = simulate(&t, &vec![0.0; t.theta_len()]);
+        let walk = simulate(&t, &constant(&t, [1.0, -1.0, -1.0, 1.0]));
+        let moved = |o: &Outcome| {
+            let p = o.path.last().unwrap();
+            (p[0] - t.start[0]).hypot(p[1] - t.start[1])
+        };
+        assert!(moved(&still) < 0.3, "{:?}", still.path.last());
+        assert!(moved(&walk) > 3.0, "{:?}", walk.path.last());
+        // It walks: the torso stays up off the ground all along.
+        assert!(walk.height.iter().all(|&z| z > 0.3 && z < 0.8));
+        assert!(still.height.last().unwrap() < &0.3, "sags onto its belly");
+        assert_eq!(walk.poses.len(), t.horizon.div_ceil(POSE_EVERY));
+        assert_eq!(walk.poses[0].1.len(), crate::JOINTS);
     }
 
     #[test]
@@ -206,5 +194,12 @@ mod tests {
             .map(|i| ((i * 7919) % 17) as f64 / 8.0 - 1.0)
             .collect();
         assert_eq!(simulate(&t, &theta), simulate(&t, &theta));
+    }
+
+    #[test]
+    #[should_panic(expected = "one stride per leg")]
+    fn a_theta_of_the_wrong_length_is_refused() {
+        let t = task(1);
+        simulate(&t, &[0.0; 3]);
     }
 }

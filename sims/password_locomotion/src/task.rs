@@ -7,28 +7,36 @@ pub const BUTTONS: usize = 3;
 /// Number of built-in tasks (3 + 6 + 6 passwords); [`task`] accepts `1..=TASK_COUNT`.
 pub const TASK_COUNT: usize = 15;
 
-/// Arena size (width, height), in metres; the arena is walled in.
-const ARENA: [f64; 2] = [10.0, 10.0];
-/// Where the rover starts, at rest.
-const START: [f64; 2] = [5.0, 1.0];
+/// The region drawn in pictures, `[x0, y0, x1, y1]`, in metres (the ground goes on beyond).
+const VIEW: [f64; 4] = [-3.0, -1.0, 3.0, 6.0];
+/// Where the robot's torso starts, at rest.
+const START: [f64; 2] = [0.0, 0.0];
 /// Button centres, indexed by button number.
-const BUTTON_CENTRES: [[f64; 2]; BUTTONS] = [[1.8, 3.2], [8.2, 3.2], [5.0, 5.0]];
+const BUTTON_CENTRES: [[f64; 2]; BUTTONS] = [[-1.5, 1.5], [1.5, 1.5], [0.0, 2.4]];
 /// Radius of a button's disc.
 const BUTTON_RADIUS: f64 = 0.4;
 /// Centre of the target.
-const TARGET: [f64; 2] = [5.0, 8.3];
+const TARGET: [f64; 2] = [0.0, 4.6];
 /// Radius of the target's disc.
 const TARGET_RADIUS: f64 = 0.4;
 /// Half size of the square the walls enclose around the target (to the walls' centre lines).
 const ENCLOSURE_HALF: f64 = 0.9;
 /// Half thickness of every wall.
 const WALL_HALF_THICKNESS: f64 = 0.1;
-/// Steps of an episode (12 s at 60 Hz).
-const HORIZON: usize = 720;
-/// Steps per action segment (0.5 s): 24 segments, `theta` of 48 numbers.
-const SEGMENT_STEPS: usize = 30;
-/// Largest force per axis on the rover, in newtons.
-const MAX_FORCE: f64 = 12.0;
+/// Steps of an episode (16 s at 50 Hz).
+const HORIZON: usize = 800;
+/// Steps per action segment (1 s): 16 segments, `theta` of 64 numbers.
+const SEGMENT_STEPS: usize = 50;
+/// Period of the gait, in seconds.
+const GAIT_PERIOD: f64 = 0.5;
+/// Share of the knee's action that pushes down whatever the phase (it carries the weight).
+const KNEE_BIAS: f64 = 0.35;
+/// How far the knee's pattern lags the hip's, in radians.
+const KNEE_LAG: f64 = 0.0;
+/// Largest hip torque, in N m.
+const HIP_TORQUE: f64 = 3.0;
+/// Largest knee torque, in N m.
+const KNEE_TORQUE: f64 = 5.0;
 
 /// A password-locomotion task: the layout, the password and the time budget.
 #[derive(Clone, Debug, PartialEq)]
@@ -38,9 +46,9 @@ pub struct Task {
     /// The password: button indices, in the order they must be pressed (the last
     /// `password.len()` presses must equal it).
     pub password: Vec<usize>,
-    /// Arena width and height; the arena spans `[0, w] × [0, h]`, y up.
-    pub arena: [f64; 2],
-    /// Where the rover starts, at rest.
+    /// The region pictures show, `[x0, y0, x1, y1]` (the ground goes on beyond it).
+    pub view: [f64; 4],
+    /// Where the robot's torso starts (its ground projection), at rest.
     pub start: [f64; 2],
     /// Button centres, indexed by button number.
     pub buttons: Vec<[f64; 2]>,
@@ -48,7 +56,7 @@ pub struct Task {
     pub button_radius: f64,
     /// Centre of the target.
     pub target: [f64; 2],
-    /// Radius of the target's disc: the task is solved when the rover's centre is inside.
+    /// Radius of the target's disc: the task is solved when the torso's centre is above it.
     pub target_radius: f64,
     /// Half size of the walled square around the target (wall centre lines).
     pub enclosure_half: f64,
@@ -56,10 +64,18 @@ pub struct Task {
     pub wall_half_thickness: f64,
     /// Number of physics steps of [`crate::TIMESTEP`] seconds in an episode.
     pub horizon: usize,
-    /// Steps per action segment: the force is constant over a segment.
+    /// Steps per action segment: the strides are constant over a segment.
     pub segment_steps: usize,
-    /// Force per axis at an action of 1, in newtons.
-    pub max_force: f64,
+    /// Period of the gait's pattern, in seconds.
+    pub gait_period: f64,
+    /// Share of the knee's action that pushes down whatever the phase (see [`crate::gait`]).
+    pub knee_bias: f64,
+    /// How far the knee's pattern lags the hip's, in radians (see [`crate::gait`]).
+    pub knee_lag: f64,
+    /// Hip torque at an action of 1, in N m.
+    pub hip_torque: f64,
+    /// Knee torque at an action of 1, in N m.
+    pub knee_torque: f64,
 }
 
 impl Task {
@@ -78,7 +94,7 @@ impl Task {
         Ok(Task {
             name: format!("password {}", digits.join("-")),
             password: password.to_vec(),
-            arena: ARENA,
+            view: VIEW,
             start: START,
             buttons: BUTTON_CENTRES.to_vec(),
             button_radius: BUTTON_RADIUS,
@@ -88,7 +104,11 @@ impl Task {
             wall_half_thickness: WALL_HALF_THICKNESS,
             horizon: HORIZON,
             segment_steps: SEGMENT_STEPS,
-            max_force: MAX_FORCE,
+            gait_period: GAIT_PERIOD,
+            knee_bias: KNEE_BIAS,
+            knee_lag: KNEE_LAG,
+            hip_torque: HIP_TORQUE,
+            knee_torque: KNEE_TORQUE,
         })
     }
 
@@ -97,12 +117,12 @@ impl Task {
         self.horizon.div_ceil(self.segment_steps.max(1))
     }
 
-    /// Length of `theta`: two numbers (force x, y in `[-1, 1]`) per segment.
+    /// Length of `theta`: one stride per leg (in `[-1, 1]`) per segment (see [`crate::gait`]).
     pub fn theta_len(&self) -> usize {
-        2 * self.segments()
+        crate::LEGS * self.segments()
     }
 
-    /// The segment whose force acts during step `t`.
+    /// The segment whose strides act during step `t`.
     pub fn segment_of(&self, t: usize) -> usize {
         t / self.segment_steps.max(1)
     }
@@ -159,7 +179,7 @@ mod tests {
         }
         assert_eq!(task(8).password, vec![2, 0]);
         assert_eq!(task(8).name, "password 2-0");
-        assert_eq!(task(1).theta_len(), 48);
+        assert_eq!(task(1).theta_len(), 64);
     }
 
     #[test]

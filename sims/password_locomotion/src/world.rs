@@ -1,95 +1,187 @@
-//! The rapier2d scene of one episode: the rover and its trailer, the arena's walls and the
-//! walls around the target.
+//! The rapier3d scene of one episode: the four-legged robot, the ground and the walls around
+//! the target.
 //!
 //! Everything here is a black box to the planner; the high-level control flow that it reads
 //! lives in [`crate::simulate`].
+//!
+//! # The robot
+//! z is up; the ground is the plane `z = 0`. The torso is a ball; four legs leave it along the
+//! diagonals `d_l = (cos a_l, sin a_l, 0)` with `a_l = 45° + 90° l` (leg 0 front right, then
+//! counter-clockwise). Each leg has two links, as MuJoCo's ant: a thigh (a horizontal capsule
+//! along `d_l`) on a **hip** joint about the vertical axis, and a shin (a capsule pointing
+//! outwards and down to the foot) on a **knee** joint about the horizontal axis `z × d_l`
+//! (positive pushes the foot down and in, negative lifts it). Eight revolute joints, each with limits, each driven by a
+//! torque alone: [`World::set_torques`] applies `+tau` about the joint's axis to the child link
+//! and `-tau` to the parent, so no force or torque acts on the robot from outside but gravity
+//! and the ground's contacts (friction included). A viscous damping torque
+//! `-JOINT_DAMPING * (relative angular velocity)` acts in every joint, in the same pairs.
+//! Links of the robot do not collide with each other, only with the ground and the walls.
 
-use rapier2d::prelude::*;
+use rapier3d::prelude::*;
 
 use crate::task::Task;
 
-/// Length of one physics step, in seconds (60 Hz).
-pub const TIMESTEP: f64 = 1.0 / 60.0;
+/// Length of one physics step, in seconds (50 Hz).
+pub const TIMESTEP: f64 = 1.0 / 50.0;
 
-/// Radius and mass of the rover's disc.
-const ROVER_RADIUS: f32 = 0.25;
-const ROVER_MASS: f32 = 1.0;
-/// Radius and mass of the trailer's disc, and the length of the tow bar (rover centre to
-/// trailer centre) that the revolute joint holds.
-const TRAILER_RADIUS: f32 = 0.15;
-const TRAILER_MASS: f32 = 0.3;
-const TOW_BAR: f32 = 0.45;
-/// Linear and angular damping of both bodies (ground friction, top down): with the largest
-/// force on one axis the rover alone tends to `max_force / (mass * damping)` = 6 m/s, and with
-/// its trailer to 12 N / (1.3 kg * 2 /s) ≈ 4.6 m/s.
-const LINEAR_DAMPING: f32 = 2.0;
-const ANGULAR_DAMPING: f32 = 2.0;
-/// Friction and restitution of every collider.
-const FRICTION: f32 = 0.3;
-const RESTITUTION: f32 = 0.2;
+/// Solver iterations per step (rapier's default is 4).
+const SOLVER_ITERATIONS: usize = 2;
 
-/// One episode's physics: a rapier world with the rover, its trailer and fixed walls.
+/// Number of legs.
+pub const LEGS: usize = 4;
+
+/// Number of actuated joints: a hip and a knee per leg. Joint `2 l` is leg `l`'s hip, joint
+/// `2 l + 1` its knee.
+pub const JOINTS: usize = 2 * LEGS;
+
+/// Radius and mass of the torso's ball.
+const TORSO_RADIUS: f32 = 0.25;
+const TORSO_MASS: f32 = 1.0;
+/// Length (hip to knee, horizontal), radius and mass of a thigh.
+const THIGH_LENGTH: f32 = 0.3;
+const LIMB_RADIUS: f32 = 0.05;
+const THIGH_MASS: f32 = 0.1;
+/// The shin, from the knee to the foot: `SHIN_OUT` outwards and `SHIN_DOWN` down.
+const SHIN_OUT: f32 = 0.25;
+const SHIN_DOWN: f32 = 0.4;
+const SHIN_MASS: f32 = 0.15;
+/// Joint limits, in radians from the initial pose: hips swing `±HIP_RANGE`, knees bend from
+/// `KNEE_RANGE[0]` (foot lifted) to `KNEE_RANGE[1]` (foot pushed down).
+const HIP_RANGE: f32 = 0.6;
+const KNEE_RANGE: [f32; 2] = [-0.7, 0.35];
+/// Viscous damping in every joint, in N m s / rad.
+const JOINT_DAMPING: f32 = 0.05;
+/// Friction coefficient of every collider.
+const FRICTION: f32 = 1.0;
+/// Height of the walls around the target.
+const WALL_HEIGHT: f32 = 0.5;
+/// Half size of the ground's box (it spans `[-G, G]²`, its top face at `z = 0`).
+const GROUND_HALF: f32 = 50.0;
+
+/// One joint: the parent and child links, the axis in the parent's frame.
+struct Joint {
+    parent: RigidBodyHandle,
+    child: RigidBodyHandle,
+    axis: Vector,
+}
+
+/// A capsule of the robot, for drawing: its end points in world coordinates.
+pub type Link = [[f64; 3]; 2];
+
+/// One episode's physics: a rapier world with the robot, the ground and the walls.
 ///
 /// A fresh `World` is built for every episode and stepped on one thread (with rapier's
 /// `enhanced-determinism`), so the same inputs give bit-identical runs.
 pub struct World {
     physics: PhysicsWorld,
-    rover: RigidBodyHandle,
-    trailer: RigidBodyHandle,
+    torso: RigidBodyHandle,
+    /// Thigh and shin of every leg, with the local end points of their capsules.
+    links: Vec<(RigidBodyHandle, Vector, Vector)>,
+    joints: Vec<Joint>,
     enclosure: Vec<ColliderHandle>,
-    max_force: f32,
+    max_torque: [f32; 2],
+}
+
+/// The groups of the robot's colliders: they touch the scenery, not each other.
+fn robot_groups() -> InteractionGroups {
+    InteractionGroups::new(Group::GROUP_1, Group::GROUP_2, InteractionTestMode::And)
+}
+
+/// The groups of the ground and the walls: they touch the robot.
+fn scenery_groups() -> InteractionGroups {
+    InteractionGroups::new(Group::GROUP_2, Group::GROUP_1, InteractionTestMode::And)
+}
+
+/// Torso height at the start: the feet just touch the ground.
+pub fn start_height() -> f64 {
+    f64::from(SHIN_DOWN + LIMB_RADIUS)
 }
 
 impl World {
-    /// Builds the scene of `task`: the rover at rest at its start with the trailer below it,
-    /// the arena's four walls and the four walls around the target.
+    /// Builds the scene of `task`: the robot at rest at its start, the feet on the ground, the
+    /// ground, and the four walls around the target.
     pub fn new(task: &Task) -> World {
         let mut physics = PhysicsWorld::new();
-        physics.gravity = Vector::ZERO;
+        physics.gravity = Vector::new(0.0, 0.0, -9.81);
         physics.integration_parameters.dt = TIMESTEP as f32;
+        physics.integration_parameters.num_solver_iterations = SOLVER_ITERATIONS;
 
         let [sx, sy] = task.start;
-        let (rover, _) = physics.insert(
+        let centre = Vector::new(sx as f32, sy as f32, start_height() as f32);
+        let (torso, _) = physics.insert(
             RigidBodyBuilder::dynamic()
-                .translation(Vector::new(sx as f32, sy as f32))
-                .linear_damping(LINEAR_DAMPING)
-                .angular_damping(ANGULAR_DAMPING)
-                .can_sleep(false)
-                .ccd_enabled(true),
-            ColliderBuilder::ball(ROVER_RADIUS)
-                .mass(ROVER_MASS)
-                .friction(FRICTION)
-                .restitution(RESTITUTION),
-        );
-        let (trailer, _) = physics.insert(
-            RigidBodyBuilder::dynamic()
-                .translation(Vector::new(sx as f32, sy as f32 - TOW_BAR))
-                .linear_damping(LINEAR_DAMPING)
-                .angular_damping(ANGULAR_DAMPING)
+                .translation(centre)
                 .can_sleep(false),
-            ColliderBuilder::ball(TRAILER_RADIUS)
-                .mass(TRAILER_MASS)
+            ColliderBuilder::ball(TORSO_RADIUS)
+                .mass(TORSO_MASS)
                 .friction(FRICTION)
-                .restitution(RESTITUTION),
+                .collision_groups(robot_groups()),
         );
-        let joint = RevoluteJointBuilder::new()
-            .local_anchor1(Vector::new(0.0, 0.0))
-            .local_anchor2(Vector::new(0.0, TOW_BAR))
-            .contacts_enabled(false);
-        physics.insert_impulse_joint(rover, trailer, joint);
-
-        let [w, h] = task.arena;
-        let t = task.wall_half_thickness;
-        for (cx, cy, hx, hy) in [
-            (0.5 * w, -t, 0.5 * w + 2.0 * t, t),
-            (0.5 * w, h + t, 0.5 * w + 2.0 * t, t),
-            (-t, 0.5 * h, t, 0.5 * h + 2.0 * t),
-            (w + t, 0.5 * h, t, 0.5 * h + 2.0 * t),
-        ] {
-            physics.insert_collider(wall(cx, cy, hx, hy), None);
+        let mut links = Vec::with_capacity(JOINTS);
+        let mut joints = Vec::with_capacity(JOINTS);
+        for l in 0..LEGS {
+            let a = std::f32::consts::FRAC_PI_4 + std::f32::consts::FRAC_PI_2 * l as f32;
+            let d = Vector::new(a.cos(), a.sin(), 0.0);
+            let hip = centre + d * TORSO_RADIUS;
+            let knee = hip + d * THIGH_LENGTH;
+            let thigh_end = d * THIGH_LENGTH;
+            let (thigh, _) = physics.insert(
+                RigidBodyBuilder::dynamic().translation(hip).can_sleep(false),
+                ColliderBuilder::capsule_from_endpoints(Vector::ZERO, thigh_end, LIMB_RADIUS)
+                    .mass(THIGH_MASS)
+                    .friction(FRICTION)
+                    .collision_groups(robot_groups()),
+            );
+            let foot = d * SHIN_OUT - Vector::Z * SHIN_DOWN;
+            let (shin, _) = physics.insert(
+                RigidBodyBuilder::dynamic().translation(knee).can_sleep(false),
+                ColliderBuilder::capsule_from_endpoints(Vector::ZERO, foot, LIMB_RADIUS)
+                    .mass(SHIN_MASS)
+                    .friction(FRICTION)
+                    .collision_groups(robot_groups()),
+            );
+            let hip_joint = RevoluteJointBuilder::new(Vector::Z)
+                .local_anchor1(d * TORSO_RADIUS)
+                .local_anchor2(Vector::ZERO)
+                .limits([-HIP_RANGE, HIP_RANGE])
+                .contacts_enabled(false);
+            physics
+                .insert_multibody_joint(torso, thigh, hip_joint)
+                .expect("a leg is a chain");
+            let knee_axis = Vector::Z.cross(d);
+            let knee_joint = RevoluteJointBuilder::new(knee_axis)
+                .local_anchor1(thigh_end)
+                .local_anchor2(Vector::ZERO)
+                .limits(KNEE_RANGE)
+                .contacts_enabled(false);
+            physics
+                .insert_multibody_joint(thigh, shin, knee_joint)
+                .expect("a leg is a chain");
+            links.push((thigh, Vector::ZERO, thigh_end));
+            links.push((shin, Vector::ZERO, foot));
+            joints.push(Joint {
+                parent: torso,
+                child: thigh,
+                axis: Vector::Z,
+            });
+            joints.push(Joint {
+                parent: thigh,
+                child: shin,
+                axis: knee_axis,
+            });
         }
+
+        physics.insert_collider(
+            ColliderBuilder::cuboid(GROUND_HALF, GROUND_HALF, 0.5)
+                .translation(Vector::new(0.0, 0.0, -0.5))
+                .friction(FRICTION)
+                .collision_groups(scenery_groups())
+                .build(),
+            None,
+        );
         let [tx, ty] = task.target;
         let e = task.enclosure_half;
+        let t = task.wall_half_thickness;
         let enclosure = [
             (tx, ty - e, e + t, t),
             (tx, ty + e, e + t, t),
@@ -102,16 +194,19 @@ impl World {
 
         World {
             physics,
-            rover,
-            trailer,
+            torso,
+            links,
+            joints,
             enclosure,
-            max_force: task.max_force as f32,
+            max_torque: [task.hip_torque as f32, task.knee_torque as f32],
         }
     }
 
-    /// Sets the force on the rover for the next step from an action: each component is
-    /// clipped to `[-1, 1]` (NaN counts as 0) and scaled by the task's `max_force`.
-    pub fn set_action(&mut self, ax: f64, ay: f64) {
+    /// Sets the joint torques for the next step from actions in `[-1, 1]` (one per joint, in
+    /// the order of [`JOINTS`]; clipped, NaN as 0), scaled by the task's `hip_torque` or
+    /// `knee_torque`; the joints' damping is added. Each joint's torque acts on its two links
+    /// in opposite senses.
+    pub fn set_torques(&mut self, actions: &[f64; JOINTS]) {
         let clip = |a: f64| {
             if a.is_nan() {
                 0.0
@@ -119,10 +214,18 @@ impl World {
                 a.clamp(-1.0, 1.0) as f32
             }
         };
-        let force = Vector::new(clip(ax), clip(ay)) * self.max_force;
-        let body = &mut self.physics.bodies[self.rover];
-        body.reset_forces(true);
-        body.add_force(force, true);
+        for (_, body) in self.physics.bodies.iter_mut() {
+            body.reset_torques(true);
+        }
+        for (j, joint) in self.joints.iter().enumerate() {
+            let bodies = &self.physics.bodies;
+            let (parent, child) = (&bodies[joint.parent], &bodies[joint.child]);
+            let axis = *parent.rotation() * joint.axis;
+            let relative = (child.angvel() - parent.angvel()).dot(axis);
+            let tau = clip(actions[j]) * self.max_torque[j % 2] - JOINT_DAMPING * relative;
+            self.physics.bodies[joint.child].add_torque(axis * tau, true);
+            self.physics.bodies[joint.parent].add_torque(-axis * tau, true);
+        }
     }
 
     /// Advances the physics by one step of [`TIMESTEP`] seconds.
@@ -142,51 +245,36 @@ impl World {
         !self.enclosure.is_empty()
     }
 
-    /// Centre of the rover, in world coordinates.
-    pub fn rover_position(&self) -> [f64; 2] {
-        let p = self.physics.bodies[self.rover].translation();
-        [f64::from(p.x), f64::from(p.y)]
+    /// Centre of the torso, in world coordinates.
+    pub fn torso_position(&self) -> [f64; 3] {
+        let p = self.physics.bodies[self.torso].translation();
+        [f64::from(p.x), f64::from(p.y), f64::from(p.z)]
     }
 
-    /// Centre of the trailer, in world coordinates.
-    pub fn trailer_position(&self) -> [f64; 2] {
-        let p = self.physics.bodies[self.trailer].translation();
-        [f64::from(p.x), f64::from(p.y)]
+    /// The robot's eight capsules (thigh, then shin, of every leg), end points in world
+    /// coordinates.
+    pub fn links(&self) -> Vec<Link> {
+        self.links
+            .iter()
+            .map(|&(h, a, b)| {
+                let pose = self.physics.bodies[h].position();
+                let (a, b) = (*pose * a, *pose * b);
+                [
+                    [f64::from(a.x), f64::from(a.y), f64::from(a.z)],
+                    [f64::from(b.x), f64::from(b.y), f64::from(b.z)],
+                ]
+            })
+            .collect()
     }
 }
 
-/// A fixed, axis-aligned wall with centre `(cx, cy)` and half extents `(hx, hy)`.
+/// A fixed wall around the target, standing on the ground: centre `(cx, cy)` and horizontal
+/// half extents `(hx, hy)`.
 fn wall(cx: f64, cy: f64, hx: f64, hy: f64) -> Collider {
-    ColliderBuilder::cuboid(hx as f32, hy as f32)
-        .translation(Vector::new(cx as f32, cy as f32))
+    let h = 0.5 * WALL_HEIGHT;
+    ColliderBuilder::cuboid(hx as f32, hy as f32, h)
+        .translation(Vector::new(cx as f32, cy as f32, h))
         .friction(FRICTION)
-        .restitution(RESTITUTION)
+        .collision_groups(scenery_groups())
         .build()
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-    use crate::task::task;
-
-    #[test]
-    fn a_constant_force_tends_to_the_terminal_speed_and_tows_the_trailer() {
-        let t = task(1);
-        let mut world = World::new(&t);
-        let mut last = world.rover_position();
-        let mut speed = 0.0;
-        for _ in 0..60 {
-            world.set_action(1.0, 0.0);
-            world.step();
-            let p = world.rover_position();
-            speed = (p[0] - last[0]) / TIMESTEP;
-            last = p;
-        }
-        // Rover and trailer together tend to 12 N / (1.3 kg * 2 /s) ≈ 4.6 m/s.
-        assert!(speed > 3.0 && speed < 4.7, "{speed}");
-        let q = world.trailer_position();
-        let bar = (last[0] - q[0]).hypot(last[1] - q[1]);
-        assert!((bar - f64::from(TOW_BAR)).abs() < 0.02, "{bar}");
-        assert!(q[0] < last[0], "the trailer follows");
-    }
 }
