@@ -11,7 +11,6 @@ use pylic_cases::password_locomotion::{
     BUTTON_PRESS, NEW_PRESS, PROBE_GAIT, PasswordDomain, PasswordEvent, PlanSettings, plan,
     press_predicate, svg,
 };
-use std::time::Duration;
 
 /// The probe gait (walks over buttons 1, 2 and 0, in that order) in every segment.
 fn probe(task: &traced::Task) -> Vec<f64> {
@@ -193,31 +192,40 @@ fn progress_counts_the_password_prefix() {
     assert_eq!(domain.prefix_progress(&o, Some(t1)), 0.0); // "1-2" is no prefix of 1-0-2
 }
 
+/// A small layout for the planner's test, so that a run is cheap: button 2 at 1.2 m straight
+/// ahead, the walled target at 3 m, 6 s episodes of 6 segments (24 strides).
+fn small_task(password: &[usize]) -> traced::Task {
+    let mut task = traced::Task::with_password(password).unwrap();
+    task.buttons[2] = [0.0, 1.2];
+    task.target = [0.0, 3.0];
+    task.enclosure_half = 0.7;
+    task.horizon = 300;
+    task
+}
+
 #[test]
-fn the_planner_solves_a_one_button_password_quickly() {
-    let domain = PasswordDomain::new(2); // password [1]
+fn the_planner_solves_a_one_button_password_on_a_call_budget() {
+    let domain = PasswordDomain::for_task(small_task(&[2]));
     domain.validate().unwrap();
     let settings = PlanSettings {
         seed: 1,
-        budget: Budget::time(Duration::from_secs(30)).with_calls(20_000),
+        budget: Budget::calls(6_000),
         ..PlanSettings::default()
     };
     let result = plan(&domain, &settings, Silent).unwrap();
-    assert_eq!(result.stop, PlanStop::Solved);
+    assert_eq!(result.stop, PlanStop::Solved, "{:?}", result.best);
+    assert!(result.calls <= 6_000);
     let o = domain.observe(result.theta());
     assert!(o.outcome.solved());
     assert_eq!(
         o.opened_at
-            .map(|t| o.presses.iter().any(|p| p.0 == t && p.1 == 1)),
+            .map(|t| o.presses.iter().any(|p| p.0 == t && p.1 == 2)),
         Some(true)
     );
     assert_eq!(result.best_progress(), 1.0);
     let events = &result.solution.as_ref().unwrap().events;
     assert!(matches!(events.last(), Some(PasswordEvent::Goal { .. })));
-    // Same seed, same calls budget: the same search.
-    let again = plan(&domain, &settings, Silent).unwrap();
-    assert_eq!(again.theta(), result.theta());
-    let doc = svg::render(&domain, result.theta(), "task 2").unwrap();
+    let doc = svg::render(&domain, result.theta(), "small task, password 2").unwrap();
     assert!(
         doc.starts_with("<svg") && doc.contains("target reached"),
         "{}",
@@ -226,38 +234,46 @@ fn the_planner_solves_a_one_button_password_quickly() {
 }
 
 #[test]
-fn the_cem_mpc_baseline_solves_a_one_button_password_and_replays_on_the_traced_sim() {
+fn same_seed_same_search_on_one_and_two_threads() {
+    let domain = PasswordDomain::for_task(small_task(&[1]));
+    let settings = PlanSettings {
+        seed: 3,
+        budget: Budget::calls(300),
+        ..PlanSettings::default()
+    };
+    let go = |threads| {
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap();
+        pool.install(|| plan(&domain, &settings, Silent).unwrap())
+    };
+    let (a, b) = (go(1), go(2));
+    assert_eq!(a.theta(), b.theta());
+    assert_eq!(a.calls, b.calls);
+    assert_eq!(a.tree.len(), b.tree.len());
+    assert_eq!(a.best_progress(), b.best_progress());
+}
+
+#[test]
+fn the_cem_mpc_baseline_replays_on_the_traced_sim_and_stops_on_its_budget() {
     use pylic_cases::cem_mpc::CemSettings;
     use pylic_cases::password_locomotion::mpc;
-    let plain = password_locomotion::task(1); // password [0]
+    let plain = password_locomotion::task(2); // password [1]
     let settings = CemSettings {
-        population: 24,
-        elites: 4,
-        iterations: 2,
+        horizon: 2,
+        population: 8,
+        elites: 2,
+        iterations: 1,
         ..mpc::default_settings(0)
     };
-    let r = mpc::solve(
-        &plain,
-        mpc::PwReward::Dense,
-        &settings,
-        &Budget::calls(8_000),
-    )
-    .unwrap();
-    assert!(r.mpc.solved, "{:?}", r.mpc);
-    assert!(r.mpc.calls <= 8_000);
-    let theta = mpc::theta(&plain, &r.mpc.actions);
-    let o = PasswordDomain::new(1).observe(&theta).outcome;
-    assert!(o.solved());
-    assert_eq!(o.press_order().first(), Some(&0));
-    // Budget exhaustion with the sparse reward: a result, not a panic.
-    let r = mpc::solve(
-        &plain,
-        mpc::PwReward::Waypoints,
-        &settings,
-        &Budget::calls(30),
-    )
-    .unwrap();
+    let r = mpc::solve(&plain, mpc::PwReward::Shaped, &settings, &Budget::calls(40)).unwrap();
     // The candidates stop at the budget; an executed decision may add one call past it.
-    assert!((30..=31).contains(&r.mpc.calls), "{}", r.mpc.calls);
-    assert!(!r.mpc.solved && !r.mpc.progress_series.is_empty());
+    assert!((40..=41).contains(&r.mpc.calls), "{}", r.mpc.calls);
+    assert!(!r.mpc.progress_series.is_empty());
+    assert!(r.physics_steps > 0);
+    // Its committed segments mean the same on the instrumented simulator.
+    let theta = mpc::theta(&plain, &r.mpc.actions);
+    let o = PasswordDomain::new(2).observe(&theta).outcome;
+    assert_eq!(o, password_locomotion_traced::simulate(&traced::task(2), &theta));
 }

@@ -9,8 +9,9 @@ use pylic::plan::{
 use pylic::solve::{Budget, Cmaes, CmaesOptions, Restarts};
 use serde::Serialize;
 
-/// Settings of SOLVE (CMA-ES on the free action segments); the defaults are the ones the
-/// benchmark measured.
+/// Settings of SOLVE (CMA-ES on the strides of the free action segments). The defaults were
+/// chosen for the legged robot by hand (a step size that makes a real gait from the start's
+/// zero strides), not tuned by a benchmark yet.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct SolveSettings {
     /// CMA-ES's initial step size, as a fraction of an action's range `[-1, 1]`.
@@ -30,7 +31,7 @@ pub struct SolveSettings {
 impl Default for SolveSettings {
     fn default() -> Self {
         SolveSettings {
-            sigma0: 0.3,
+            sigma0: 0.5,
             population: None,
             restarts: 1,
             calls: 800,
