@@ -149,7 +149,10 @@ fn grow_offers_unpressed_buttons_and_the_goal_first_once_open() {
         })
         .collect();
     expected.push(PasswordEvent::GOAL);
-    assert_eq!(children, expected, "the paper's GROW: the goal last while closed");
+    assert_eq!(
+        children, expected,
+        "the paper's GROW: the goal last while closed"
+    );
 
     // The probe presses 1 first, which opens the walls: its node offers the goal first.
     let mut tree = tree;
@@ -275,5 +278,8 @@ fn the_cem_mpc_baseline_replays_on_the_traced_sim_and_stops_on_its_budget() {
     // Its committed segments mean the same on the instrumented simulator.
     let theta = mpc::theta(&plain, &r.mpc.actions);
     let o = PasswordDomain::new(2).observe(&theta).outcome;
-    assert_eq!(o, password_locomotion_traced::simulate(&traced::task(2), &theta));
+    assert_eq!(
+        o,
+        password_locomotion_traced::simulate(&traced::task(2), &theta)
+    );
 }

@@ -87,6 +87,6 @@ pub fn segment_actions(task: &Task, strides: &[f64], t: usize) -> [f64; JOINTS] 
         }
     }
     let __pylic_v: [f64; JOINTS] = out;
-    ::pylic::returned!(__pylic_tracing, "gait::segment_actions::tail@54:5", __pylic_v);
+    ::pylic::returned!(__pylic_tracing, "gait::segment_actions::tail@55:5", __pylic_v);
     __pylic_v
 }

@@ -287,7 +287,7 @@ impl World {
             enclosure,
             max_torque: [task.hip_torque as f32, task.knee_torque as f32],
         };
-        ::pylic::returned!(__pylic_tracing, "world::World::new::tail@195:9", __pylic_v);
+        ::pylic::returned!(__pylic_tracing, "world::World::new::tail@199:9", __pylic_v);
         __pylic_v
     }
     /// Sets the joint torques for the next step from actions in `[-1, 1]` (one per joint, in
@@ -306,7 +306,7 @@ impl World {
                 ::pylic::instrument::traced(|| {
                     ::pylic::site![a]
                         .record_if(
-                            "world::World::set_torques::{closure}::if@211:13",
+                            "world::World::set_torques::{closure}::if@215:13",
                             ::pylic::Cond::from_bool(a.is_nan()),
                         )
                 })
@@ -320,7 +320,7 @@ impl World {
         } else {
             for (_, body) in self.physics.bodies.iter_mut() {
                 let __pylic_iter = ::pylic::instrument::Iteration::begin(
-                    "world::World::set_torques::for@217:9",
+                    "world::World::set_torques::for@221:9",
                     ::pylic::site![__pylic_tracing; body],
                 );
                 body.reset_torques(true);
@@ -340,7 +340,7 @@ impl World {
         } else {
             for (j, joint) in self.joints.iter().enumerate() {
                 let __pylic_iter = ::pylic::instrument::Iteration::begin(
-                    "world::World::set_torques::for@220:9",
+                    "world::World::set_torques::for@224:9",
                     ::pylic::site![__pylic_tracing; j, joint],
                 );
                 let bodies = &self.physics.bodies;
@@ -369,7 +369,7 @@ impl World {
         } else {
             for h in std::mem::take(&mut self.enclosure) {
                 let __pylic_iter = ::pylic::instrument::Iteration::begin(
-                    "world::World::open_walls::for@238:9",
+                    "world::World::open_walls::for@242:9",
                     ::pylic::site![__pylic_tracing; h],
                 );
                 self.physics.remove_collider(h);
@@ -381,7 +381,7 @@ impl World {
         let __pylic_tracing = ::pylic::tracing();
         let __pylic_v: bool = !self.enclosure.is_empty();
         ::pylic::returned!(
-            __pylic_tracing, "world::World::walls_closed::tail@245:9", __pylic_v
+            __pylic_tracing, "world::World::walls_closed::tail@249:9", __pylic_v
         );
         __pylic_v
     }
@@ -391,7 +391,7 @@ impl World {
         let p = self.physics.bodies[self.torso].translation();
         let __pylic_v: [f64; 3] = [f64::from(p.x), f64::from(p.y), f64::from(p.z)];
         ::pylic::returned!(
-            __pylic_tracing, "world::World::torso_position::tail@251:9", __pylic_v
+            __pylic_tracing, "world::World::torso_position::tail@255:9", __pylic_v
         );
         __pylic_v
     }
@@ -412,7 +412,7 @@ impl World {
             })
             .collect();
         ::pylic::returned!(
-            __pylic_tracing, "world::World::links::tail@257:9", __pylic_v
+            __pylic_tracing, "world::World::links::tail@261:9", __pylic_v
         );
         __pylic_v
     }
@@ -427,6 +427,6 @@ fn wall(cx: f64, cy: f64, hx: f64, hy: f64) -> Collider {
         .friction(FRICTION)
         .collision_groups(scenery_groups())
         .build();
-    ::pylic::returned!(__pylic_tracing, "world::wall::tail@275:5", __pylic_v);
+    ::pylic::returned!(__pylic_tracing, "world::wall::tail@279:5", __pylic_v);
     __pylic_v
 }

@@ -5,7 +5,9 @@ use password_locomotion::{simulate, task};
 use std::time::Instant;
 
 fn main() {
-    let arg = std::env::args().nth(1).unwrap_or_else(|| "1,1,-1,-1".into());
+    let arg = std::env::args()
+        .nth(1)
+        .unwrap_or_else(|| "1,1,-1,-1".into());
     let strides: Vec<f64> = arg
         .split(',')
         .map(|s| s.trim().parse().expect("strides are numbers"))

@@ -46,10 +46,11 @@ pub fn segment_actions(task: &Task, strides: &[f64], t: usize) -> [f64; JOINTS] 
     let time = t as f64 * TIMESTEP;
     let mut out = [0.0; JOINTS];
     for (l, &a) in strides.iter().enumerate() {
-        let phi = std::f64::consts::TAU * time / task.gait_period
-            + std::f64::consts::PI * (l % 2) as f64;
+        let phi =
+            std::f64::consts::TAU * time / task.gait_period + std::f64::consts::PI * (l % 2) as f64;
         out[2 * l] = a * phi.sin();
-        out[2 * l + 1] = s * (task.knee_bias + (1.0 - task.knee_bias) * (phi - task.knee_lag).sin());
+        out[2 * l + 1] =
+            s * (task.knee_bias + (1.0 - task.knee_bias) * (phi - task.knee_lag).sin());
     }
     out
 }

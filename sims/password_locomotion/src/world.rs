@@ -126,7 +126,9 @@ impl World {
             let knee = hip + d * THIGH_LENGTH;
             let thigh_end = d * THIGH_LENGTH;
             let (thigh, _) = physics.insert(
-                RigidBodyBuilder::dynamic().translation(hip).can_sleep(false),
+                RigidBodyBuilder::dynamic()
+                    .translation(hip)
+                    .can_sleep(false),
                 ColliderBuilder::capsule_from_endpoints(Vector::ZERO, thigh_end, LIMB_RADIUS)
                     .mass(THIGH_MASS)
                     .friction(FRICTION)
@@ -134,7 +136,9 @@ impl World {
             );
             let foot = d * SHIN_OUT - Vector::Z * SHIN_DOWN;
             let (shin, _) = physics.insert(
-                RigidBodyBuilder::dynamic().translation(knee).can_sleep(false),
+                RigidBodyBuilder::dynamic()
+                    .translation(knee)
+                    .can_sleep(false),
                 ColliderBuilder::capsule_from_endpoints(Vector::ZERO, foot, LIMB_RADIUS)
                     .mass(SHIN_MASS)
                     .friction(FRICTION)
