@@ -11,9 +11,11 @@
 //! counter-clockwise). Each leg has two links, as MuJoCo's ant: a thigh (a horizontal capsule
 //! along `d_l`) on a **hip** joint about the vertical axis, and a shin (a capsule pointing
 //! outwards and down to the foot) on a **knee** joint about the horizontal axis `z × d_l`
-//! (positive pushes the foot down and in, negative lifts it). Eight revolute joints, each with limits, each driven by a
-//! torque alone: [`World::set_torques`] applies `+tau` about the joint's axis to the child link
-//! and `-tau` to the parent, so no force or torque acts on the robot from outside but gravity
+//! (positive pushes the foot down and in, negative lifts it). Eight revolute joints, each
+//! with limits, in rapier's reduced-coordinate multibodies (impulse joints drifted apart and
+//! blew up at this step size with light links), each driven by a torque alone:
+//! [`World::set_torques`] applies `+tau` about the joint's axis to the child link and `-tau`
+//! to the parent, so no force or torque acts on the robot from outside but gravity
 //! and the ground's contacts (friction included). A viscous damping torque
 //! `-JOINT_DAMPING * (relative angular velocity)` acts in every joint, in the same pairs.
 //! Links of the robot do not collide with each other, only with the ground and the walls.
@@ -80,7 +82,7 @@ fn robot_groups() -> InteractionGroups {
         Group::GROUP_2,
         InteractionTestMode::And,
     );
-    ::pylic::returned!(__pylic_tracing, "world::robot_groups::tail@87:5", __pylic_v);
+    ::pylic::returned!(__pylic_tracing, "world::robot_groups::tail@89:5", __pylic_v);
     __pylic_v
 }
 /// The groups of the ground and the walls: they touch the robot.
@@ -91,14 +93,14 @@ fn scenery_groups() -> InteractionGroups {
         Group::GROUP_1,
         InteractionTestMode::And,
     );
-    ::pylic::returned!(__pylic_tracing, "world::scenery_groups::tail@92:5", __pylic_v);
+    ::pylic::returned!(__pylic_tracing, "world::scenery_groups::tail@94:5", __pylic_v);
     __pylic_v
 }
 /// Torso height at the start: the feet just touch the ground.
 pub fn start_height() -> f64 {
     let __pylic_tracing = ::pylic::tracing();
     let __pylic_v: f64 = f64::from(SHIN_DOWN + LIMB_RADIUS);
-    ::pylic::returned!(__pylic_tracing, "world::start_height::tail@97:5", __pylic_v);
+    ::pylic::returned!(__pylic_tracing, "world::start_height::tail@99:5", __pylic_v);
     __pylic_v
 }
 impl World {
@@ -191,7 +193,7 @@ impl World {
         } else {
             for l in 0..LEGS {
                 let __pylic_iter = ::pylic::instrument::Iteration::begin(
-                    "world::World::new::for@122:9",
+                    "world::World::new::for@124:9",
                     ::pylic::site![__pylic_tracing; l],
                 );
                 let a = std::f32::consts::FRAC_PI_4
@@ -287,7 +289,7 @@ impl World {
             enclosure,
             max_torque: [task.hip_torque as f32, task.knee_torque as f32],
         };
-        ::pylic::returned!(__pylic_tracing, "world::World::new::tail@199:9", __pylic_v);
+        ::pylic::returned!(__pylic_tracing, "world::World::new::tail@201:9", __pylic_v);
         __pylic_v
     }
     /// Sets the joint torques for the next step from actions in `[-1, 1]` (one per joint, in
@@ -306,7 +308,7 @@ impl World {
                 ::pylic::instrument::traced(|| {
                     ::pylic::site![a]
                         .record_if(
-                            "world::World::set_torques::{closure}::if@215:13",
+                            "world::World::set_torques::{closure}::if@217:13",
                             ::pylic::Cond::from_bool(a.is_nan()),
                         )
                 })
@@ -320,7 +322,7 @@ impl World {
         } else {
             for (_, body) in self.physics.bodies.iter_mut() {
                 let __pylic_iter = ::pylic::instrument::Iteration::begin(
-                    "world::World::set_torques::for@221:9",
+                    "world::World::set_torques::for@223:9",
                     ::pylic::site![__pylic_tracing; body],
                 );
                 body.reset_torques(true);
@@ -340,7 +342,7 @@ impl World {
         } else {
             for (j, joint) in self.joints.iter().enumerate() {
                 let __pylic_iter = ::pylic::instrument::Iteration::begin(
-                    "world::World::set_torques::for@224:9",
+                    "world::World::set_torques::for@226:9",
                     ::pylic::site![__pylic_tracing; j, joint],
                 );
                 let bodies = &self.physics.bodies;
@@ -369,7 +371,7 @@ impl World {
         } else {
             for h in std::mem::take(&mut self.enclosure) {
                 let __pylic_iter = ::pylic::instrument::Iteration::begin(
-                    "world::World::open_walls::for@242:9",
+                    "world::World::open_walls::for@244:9",
                     ::pylic::site![__pylic_tracing; h],
                 );
                 self.physics.remove_collider(h);
@@ -381,7 +383,7 @@ impl World {
         let __pylic_tracing = ::pylic::tracing();
         let __pylic_v: bool = !self.enclosure.is_empty();
         ::pylic::returned!(
-            __pylic_tracing, "world::World::walls_closed::tail@249:9", __pylic_v
+            __pylic_tracing, "world::World::walls_closed::tail@251:9", __pylic_v
         );
         __pylic_v
     }
@@ -391,7 +393,7 @@ impl World {
         let p = self.physics.bodies[self.torso].translation();
         let __pylic_v: [f64; 3] = [f64::from(p.x), f64::from(p.y), f64::from(p.z)];
         ::pylic::returned!(
-            __pylic_tracing, "world::World::torso_position::tail@255:9", __pylic_v
+            __pylic_tracing, "world::World::torso_position::tail@257:9", __pylic_v
         );
         __pylic_v
     }
@@ -412,7 +414,7 @@ impl World {
             })
             .collect();
         ::pylic::returned!(
-            __pylic_tracing, "world::World::links::tail@261:9", __pylic_v
+            __pylic_tracing, "world::World::links::tail@263:9", __pylic_v
         );
         __pylic_v
     }
@@ -427,6 +429,6 @@ fn wall(cx: f64, cy: f64, hx: f64, hy: f64) -> Collider {
         .friction(FRICTION)
         .collision_groups(scenery_groups())
         .build();
-    ::pylic::returned!(__pylic_tracing, "world::wall::tail@279:5", __pylic_v);
+    ::pylic::returned!(__pylic_tracing, "world::wall::tail@281:5", __pylic_v);
     __pylic_v
 }

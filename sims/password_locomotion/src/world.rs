@@ -10,9 +10,11 @@
 //! counter-clockwise). Each leg has two links, as MuJoCo's ant: a thigh (a horizontal capsule
 //! along `d_l`) on a **hip** joint about the vertical axis, and a shin (a capsule pointing
 //! outwards and down to the foot) on a **knee** joint about the horizontal axis `z × d_l`
-//! (positive pushes the foot down and in, negative lifts it). Eight revolute joints, each with limits, each driven by a
-//! torque alone: [`World::set_torques`] applies `+tau` about the joint's axis to the child link
-//! and `-tau` to the parent, so no force or torque acts on the robot from outside but gravity
+//! (positive pushes the foot down and in, negative lifts it). Eight revolute joints, each
+//! with limits, in rapier's reduced-coordinate multibodies (impulse joints drifted apart and
+//! blew up at this step size with light links), each driven by a torque alone:
+//! [`World::set_torques`] applies `+tau` about the joint's axis to the child link and `-tau`
+//! to the parent, so no force or torque acts on the robot from outside but gravity
 //! and the ground's contacts (friction included). A viscous damping torque
 //! `-JOINT_DAMPING * (relative angular velocity)` acts in every joint, in the same pairs.
 //! Links of the robot do not collide with each other, only with the ground and the walls.
