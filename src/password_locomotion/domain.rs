@@ -22,8 +22,9 @@ thread_local! {
 /// the built-in layout, in that order: [`PasswordDomain::schema`]'s probe.
 pub const PROBE_GAIT: [f64; 4] = [1.0, 0.0, -1.0, -1.0];
 
-/// The tunable domain knowledge of GROW.
+/// The tunable domain knowledge of GROW (read from JSON, an unknown key is an error).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct GrowOptions {
     /// Length, in steps, of the window after the parent's press in which the next button must
     /// be pressed (Listing 2's `0 <= t <= 60` is a window of 61 steps). The default, 300 steps
@@ -370,5 +371,23 @@ impl Domain for PasswordDomain {
             .first_free_segment(event.after())
             .min(self.task.segments());
         Free::Range(LEGS * k..self.task.theta_len())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn grow_options_from_json_reject_unknown_keys() {
+        let ok: GrowOptions =
+            serde_json::from_str(r#"{"window": 120, "goal_when_closed": false}"#).unwrap();
+        assert_eq!(ok.window, 120);
+        assert!(!ok.goal_when_closed);
+        let err = serde_json::from_str::<GrowOptions>(
+            r#"{"window": 120, "goal_when_closed": false, "windw": 3}"#,
+        )
+        .unwrap_err();
+        assert!(err.to_string().contains("unknown field"), "{err}");
     }
 }
