@@ -7,11 +7,11 @@
 //!   per leg, in `[-1, 1]`), the same parameterisation as the planner's theta
 //!   (`password_locomotion::gait`), applied for `segment_steps` physics steps.
 //! - **State** ([`PwState`]): the committed segments and what they did (presses, the walls'
-//!   opening, the target, the waypoints reached). A rapier world is not `Clone` (in rapier2d
+//!   opening, the target, the waypoints reached). A rapier world is not `Clone` (in rapier3d
 //!   0.36 the rigid-body, collider, joint and narrow-phase sets are, but the `PhysicsWorld`
 //!   that the simulator holds, with its physics pipeline and CCD solver, is not), so the state
-//!   cannot carry the physics (rapier3d is the same): every evaluation **re-simulates the
-//!   committed prefix from the start** (a fresh [`World`], as `simulate` builds one per episode), then the candidate's
+//!   cannot carry the physics: every evaluation **re-simulates the committed prefix from the
+//!   start** (a fresh [`World`], as `simulate` builds one per episode), then the candidate's
 //!   segments, with the plain simulator's public [`World`] in exactly the order of
 //!   `password_locomotion::simulate` (so the committed segments of a whole episode give
 //!   `simulate`'s outcome bit for bit, pinned by a test). As in [`crate::marble_run::mpc`],
