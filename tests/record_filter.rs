@@ -10,6 +10,7 @@ use pylic::reverse::{self, Rev};
 use pylic::{RecordFilter, Scalar, Tracer, trace};
 use pylic_cases::marble_maze::{Hit, MazeDomain, MazeEvent};
 use pylic_cases::marble_run::{MarbleRun, RunEvent};
+use pylic_cases::password_locomotion::{PasswordDomain, PasswordEvent};
 
 /// Robustness of `p` on the whole trace and on the filtered one.
 fn both<S: Scalar + Copy, R>(p: &Predicate<S>, run: impl Fn() -> R) -> (S, S, usize, usize) {
@@ -109,6 +110,33 @@ proptest! {
         let p = domain.predicate(&event).into_owned();
         let (whole, filtered, n_whole, n_filtered) =
             both(&p, || marble_run_traced::simulate(domain.task(), &theta));
+        prop_assert_eq!(whole.to_bits(), filtered.to_bits(), "{} vs {}", whole, filtered);
+        prop_assert!(n_filtered < n_whole);
+    }
+}
+
+proptest! {
+    // a legged-robot run is tens of milliseconds: few cases
+    #![proptest_config(ProptestConfig { cases: 6, ..ProptestConfig::default() })]
+
+    #[test]
+    fn password_events_are_bit_identical(
+        task in 1usize..=15,
+        strides in prop::collection::vec(-1.0f64..1.0, 64),
+        button in 0usize..3,
+        presses in 0usize..3,
+        after in prop::option::of(0usize..600),
+        goal in any::<bool>(),
+    ) {
+        let domain = PasswordDomain::new(task);
+        let event = if goal {
+            PasswordEvent::Goal { after }
+        } else {
+            PasswordEvent::Press { button, presses, after, by: after.unwrap_or(0) + 200 }
+        };
+        let p = event.predicate();
+        let (whole, filtered, n_whole, n_filtered) =
+            both(&p, || password_locomotion_traced::simulate(domain.task(), &strides));
         prop_assert_eq!(whole.to_bits(), filtered.to_bits(), "{} vs {}", whole, filtered);
         prop_assert!(n_filtered < n_whole);
     }

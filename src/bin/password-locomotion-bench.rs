@@ -1,6 +1,7 @@
 //! `password-locomotion-bench`: the planner on the fifteen password-locomotion tasks (every
 //! password of distinct buttons, length 1 to 3), one fixed budget each, and optionally the
-//! paper's CEM-MPC baseline (`--methods pylic,cem`) with the same budget and threads.
+//! paper's CEM-MPC baseline (`--methods pylic,cem`) with the same budget and threads, on the
+//! 3-D legged robot of `sims/password_locomotion`.
 //!
 //! ```text
 //! cargo run --release --bin password-locomotion-bench -- --budget 60 --threads 2 --out results/password_locomotion_bench.jsonl
@@ -14,16 +15,19 @@
 //! `[[seconds, progress], ...]`), wall and CPU time, the load at the start and end of the row
 //! and the host. Then a table (per row: solved, time to solve, simulator calls, nodes, the
 //! presses of the result) and the harness's summary per method. A planner call is one
-//! `simulate` run. Simulated steps: the CEM-MPC counts its physics steps; the planner does not
-//! yet, so its `sim_steps` is empty.
+//! `simulate` run. Simulated steps (`sim_steps`) count every physics step any simulator ran for
+//! the row: for the planner, every run the domain made (SOLVE, GROW, progress); for the
+//! CEM-MPC, every re-simulated prefix and candidate.
 //!
 //! The CEM-MPC (`pylic_cases::password_locomotion::mpc`) is given the password as waypoints
-//! (its buttons in order, then the target); `--cem-reward waypoints` (the default, the
-//! paper's) rewards each waypoint reached, `--cem-reward dense` adds minus the distance still
-//! to go along the waypoints at every step. A CEM-MPC call is one candidate evaluated: a
+//! (its buttons in order, then the target); `--cem-reward shaped` (the default, the paper's:
+//! rewarded as the robot moves towards and traverses the waypoints) rewards each waypoint
+//! reached plus minus the distance still to go along the waypoints at every step,
+//! `--cem-reward sparse` (a named variant) the waypoints alone. A CEM-MPC call is one
+//! candidate evaluated: a
 //! simulator run from the start (the committed segments re-simulated) to the end of the
 //! candidate's at most `H` segments, so it is a partial run; the table's "runs' worth" (physics
-//! steps simulated over the 720 of a run) is the figure that compares with the planner's calls.
+//! steps simulated over the 800 of a run) is the figure that compares with the planner's calls.
 
 use clap::Parser;
 use pylic::plan::{Observer, Update};
@@ -49,9 +53,10 @@ struct Cli {
     /// Simulator calls one SOLVE call may spend (default: the planner's).
     #[arg(long)]
     solve_calls: Option<u64>,
-    /// Offer the goal after every press (the paper's GROW), not only once the walls are open.
+    /// The named GROW variant goal-only-when-open: offer the goal only once the trace shows the
+    /// walls open (the paper's GROW, the default, offers it after every press).
     #[arg(long)]
-    goal_when_closed: bool,
+    goal_only_when_open: bool,
     /// Most SOLVE calls per node (1: the paper's depth-first CHOOSE, which never retries).
     #[arg(long, default_value_t = ChooseSettings::default().max_attempts)]
     max_attempts: usize,
@@ -59,11 +64,11 @@ struct Cli {
     /// '{"horizon": 8, "population": 96}'.
     #[arg(long)]
     cem_config: Option<String>,
-    /// The CEM-MPC's reward: `waypoints` (the paper's, after Sartoretti et al.: a reward for
-    /// each waypoint, the next password button and then the target, first reached; the
-    /// default) or `dense` (the waypoint rewards plus minus the distance still to go along the
-    /// waypoints at every step, a stronger baseline than the paper's).
-    #[arg(long, default_value = "waypoints")]
+    /// The CEM-MPC's reward: `shaped` (the paper's, the default: a reward for each waypoint,
+    /// the next password button and then the target, first reached, plus minus the distance
+    /// still to go along the waypoints at every step) or `sparse` (the named variant with the
+    /// waypoint rewards alone, after Sartoretti et al.).
+    #[arg(long, default_value = "shaped")]
     cem_reward: String,
     #[command(flatten)]
     sweep: SweepArgs,
@@ -85,7 +90,7 @@ struct Line {
     #[serde(flatten)]
     found: Found,
     /// Whole simulator runs' worth of physics steps (CEM-MPC only: every re-simulated prefix
-    /// included, over the 720 steps of a run).
+    /// included, over the 800 steps of a run).
     #[serde(default)]
     runs_worth: Option<f64>,
     /// The CEM-MPC's reward (`waypoints` or `dense`; CEM-MPC only).
@@ -137,11 +142,11 @@ fn run(cli: &Cli) -> Result<(), String> {
     }
     cem_settings(cli, 0)?;
     let reward = match cli.cem_reward.as_str() {
-        "waypoints" => mpc::PwReward::Waypoints,
-        "dense" => mpc::PwReward::Dense,
+        "shaped" => mpc::PwReward::Shaped,
+        "sparse" => mpc::PwReward::Sparse,
         other => {
             return Err(format!(
-                "unknown --cem-reward {other:?}; rewards are waypoints, dense"
+                "unknown --cem-reward {other:?}; rewards are shaped, sparse"
             ));
         }
     };
@@ -156,7 +161,7 @@ fn run(cli: &Cli) -> Result<(), String> {
             _ => Method {
                 name,
                 settings: json!({"plan": plan_settings(cli, 0, pylic::solve::Budget::UNLIMITED),
-                                 "goal_when_closed": cli.goal_when_closed}),
+                                 "goal_when_closed": !cli.goal_only_when_open}),
                 run: Box::new(move |row: &Row, quiet| planner_line(cli, row, quiet)),
             },
         })
@@ -232,7 +237,7 @@ fn plan_settings(cli: &Cli, seed: u64, budget: pylic::solve::Budget) -> PlanSett
 /// The tree planner on the row's task.
 fn planner_line(cli: &Cli, row: &Row, quiet: bool) -> Result<Outcome<Line>, String> {
     let domain = PasswordDomain::new(row.task as usize).with_options(GrowOptions {
-        goal_when_closed: cli.goal_when_closed,
+        goal_when_closed: !cli.goal_only_when_open,
         ..GrowOptions::default()
     });
     let settings = plan_settings(cli, row.seed, row.budget.budget());
@@ -252,10 +257,10 @@ fn planner_line(cli: &Cli, row: &Row, quiet: bool) -> Result<Outcome<Line>, Stri
             cem_reward: None,
             nodes: result.tree.len(),
             failed,
-            goal_when_closed: cli.goal_when_closed,
+            goal_when_closed: !cli.goal_only_when_open,
             presses: domain.observe(result.theta()).outcome.press_order(),
         },
-        sim_steps: None,
+        sim_steps: Some(domain.physics_steps()),
         threads: result.threads,
     })
 }

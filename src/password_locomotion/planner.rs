@@ -9,8 +9,9 @@ use pylic::plan::{
 use pylic::solve::{Budget, Cmaes, CmaesOptions, Restarts};
 use serde::Serialize;
 
-/// Settings of SOLVE (CMA-ES on the free action segments); the defaults are the ones the
-/// benchmark measured.
+/// Settings of SOLVE (CMA-ES on the strides of the free action segments). The defaults were
+/// chosen for the legged robot by hand (a step size that makes a real gait from the start's
+/// zero strides), not tuned by a benchmark yet.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct SolveSettings {
     /// CMA-ES's initial step size, as a fraction of an action's range `[-1, 1]`.
@@ -22,7 +23,7 @@ pub struct SolveSettings {
     /// Simulator calls one SOLVE call may spend.
     pub calls: u64,
     /// CMA-ES's `tol_fun`: a run ends when the robustness values of recent generations lie
-    /// within this (metres); it ends hopeless runs (a rover pushing against a closed wall)
+    /// within this (metres); it ends hopeless runs (a robot walking against a closed wall)
     /// early.
     pub tol_fun: f64,
 }
@@ -30,7 +31,7 @@ pub struct SolveSettings {
 impl Default for SolveSettings {
     fn default() -> Self {
         SolveSettings {
-            sigma0: 0.3,
+            sigma0: 0.5,
             population: None,
             restarts: 1,
             calls: 800,
@@ -84,7 +85,7 @@ pub fn solver(domain: &PasswordDomain, settings: &SolveSettings) -> Cmaes {
     .with_bounds(domain.bounds())
 }
 
-/// Runs the tree planner on `domain` from its start theta (no force), reporting to
+/// Runs the tree planner on `domain` from its start theta (no torque), reporting to
 /// `observer`: CHOOSE is depth-first first-unsolved ([`DepthFirstRetry`]: [`DepthFirst`], then
 /// failed nodes again), SOLVE is [`solver`].
 /// Runs on the current rayon pool (CMA-ES evaluates its population there).
