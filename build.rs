@@ -1,24 +1,15 @@
-//! Instruments the simulators with the Pylic transpiler, as the design asks: `sims/<case>` is
-//! transpiled into `generated/<case>` (checked in, reviewed as a diff; CI fails when it is
-//! stale), and the differential-test samples of `tests/samples` into `OUT_DIR`.
+//! Instruments the differential-test samples of `tests/samples` into `OUT_DIR`.
+//!
+//! The simulators are not instrumented here: each `generated/<case>` re-instruments
+//! `sims/<case>` from its own build script (`pylic_transpiler::refresh`), which cargo runs
+//! before it compiles that crate. This build script runs only after this package's
+//! dependencies, `generated/<case>` among them, were compiled: a copy written here would be
+//! compiled stale on the first build after an edit.
 
 use std::path::Path;
 
-const CASES: [&str; 3] = ["marble_maze", "marble_run", "password_locomotion"];
-
 fn main() {
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
-    for case in CASES {
-        let input = root.join("sims").join(case);
-        let output = root.join("generated").join(case);
-        if let Err(e) = pylic_transpiler::Transpiler::new(&input, &output)
-            .runtime_path(root.join("runtime"))
-            .run()
-        {
-            panic!("transpiling sims/{case} failed:\n{e}");
-        }
-        println!("cargo::rerun-if-changed=sims/{case}");
-    }
 
     let out = Path::new(&std::env::var_os("OUT_DIR").expect("cargo sets OUT_DIR")).join("samples");
     std::fs::create_dir_all(&out).expect("create OUT_DIR/samples");

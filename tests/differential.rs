@@ -1,4 +1,4 @@
-//! Differential test of invariants 1 and 2 (DESIGN.md): sample programs run original and
+//! Differential test of invariants 1 and 2 (docs/design.md): sample programs run original and
 //! instrumented (with and without a tape) on thousands of random inputs give identical results
 //! and identical panics, and on every IfNode the robustness sign agrees with the branch taken.
 //!

@@ -14,8 +14,8 @@
 //! names the first failing file) do not depend on the number of threads.
 
 use crate::error::Error;
-pub use crate::manifest::Runtime;
-use crate::manifest::{self, Edit, absolute};
+use crate::manifest::{self, Edit, Layout, absolute};
+pub use crate::manifest::{Dependency, Refresh, Runtime};
 use crate::rules::Site;
 use rayon::prelude::*;
 use std::collections::{BTreeMap, BTreeSet};
@@ -34,6 +34,7 @@ pub struct Transpiler {
     runtime: Runtime,
     suffix: String,
     standalone: bool,
+    refresh: Option<Refresh>,
 }
 
 /// What a run did.
@@ -90,7 +91,18 @@ impl Transpiler {
             runtime: Runtime::Version(env!("CARGO_PKG_VERSION").to_string()),
             suffix: "-traced".to_string(),
             standalone: false,
+            refresh: None,
         }
+    }
+
+    /// Make the copy keep itself fresh: it gets a build script (depending on the transpiler
+    /// as `transpiler` says) that re-instruments the source into the copy before cargo compiles
+    /// the copy, whenever a file of the source changed, and `[package.metadata.pylic]` in its
+    /// manifest records the source and these settings (see [`crate::refresh`]). A source crate
+    /// with a build script of its own cannot be refreshed this way (an error).
+    pub fn refresh_on_build(mut self, transpiler: Dependency) -> Self {
+        self.refresh = Some(Refresh { transpiler });
+        self
     }
 
     /// Depend on the runtime crate at this path (written relative to the output).
@@ -149,9 +161,9 @@ impl Transpiler {
         let mut report = Report::default();
         let mut errors = Vec::new();
         let mut labels: BTreeMap<String, Vec<(PathBuf, crate::Position)>> = BTreeMap::new();
-        let roots_2015 = std::fs::read_to_string(input.join("Cargo.toml"))
-            .map(|text| manifest::edition_2015_roots(&text, &input))
-            .unwrap_or_default();
+        let manifest_text = std::fs::read_to_string(input.join("Cargo.toml")).unwrap_or_default();
+        let roots_2015 = manifest::edition_2015_roots(&manifest_text, &input);
+        let layout = manifest::layout(&manifest_text, &input);
         // The walk is sequential and sorted; the files are then read and transpiled in
         // parallel (on the current rayon pool: the global one, or the one a caller `install`s),
         // and their results are taken in walk order, so the output, the report and the errors
@@ -182,7 +194,15 @@ impl Transpiler {
             .map(|path| {
                 let rel = path.strip_prefix(&input).unwrap_or(path).to_path_buf();
                 let shown = self.input.join(&rel);
-                let done = self.one_file(path, &rel, &shown, &input, &output, has_lib, &roots_2015);
+                let done = self.one_file(
+                    path,
+                    &rel,
+                    &shown,
+                    (&input, &output),
+                    has_lib,
+                    &roots_2015,
+                    &layout,
+                );
                 (rel, shown, done)
             })
             .collect();
@@ -232,6 +252,12 @@ impl Transpiler {
             }
         }
         Error::collect(errors)?;
+        if self.refresh.is_some() {
+            files.insert(
+                PathBuf::from("build.rs"),
+                manifest::BUILD_SCRIPT.as_bytes().to_vec(),
+            );
+        }
         files.insert(PathBuf::from(MARK), MARK_TEXT.as_bytes().to_vec());
         files.insert(
             PathBuf::from("rustfmt.toml"),
@@ -263,12 +289,20 @@ impl Transpiler {
         path: &Path,
         rel: &Path,
         shown: &Path,
-        input: &Path,
-        output: &Path,
+        (input, output): (&Path, &Path),
         has_lib: bool,
         roots_2015: &[PathBuf],
+        layout: &Layout,
     ) -> Result<Done, Error> {
         let bytes = std::fs::read(path).map_err(|e| Error::io(shown, e))?;
+        // The crate roots of binaries, examples, tests and benches name the library by its
+        // original name; the copy's library is renamed (see `manifest`).
+        let alias = match &layout.lib {
+            Some(lib) if has_lib && layout.roots.iter().any(|r| r == rel) => {
+                Some(manifest::alias_line(lib, &self.suffix))
+            }
+            _ => None,
+        };
         if rel == Path::new("Cargo.toml") {
             let text = String::from_utf8_lossy(&bytes);
             let edit = Edit {
@@ -278,6 +312,8 @@ impl Transpiler {
                 suffix: &self.suffix,
                 standalone: self.standalone,
                 has_lib,
+                refresh: self.refresh.as_ref(),
+                layout,
             };
             Ok(match manifest::rewrite(&text, shown, &edit) {
                 Ok(t) => Done::Copy(t.into_bytes()),
@@ -302,9 +338,28 @@ impl Transpiler {
                 &module_path(rel),
                 extern_runtime,
             );
+            let out = match (out, alias) {
+                (Ok(mut o), Some(alias)) => with_alias(&o.text, &alias, shown).map(|text| {
+                    o.text = text;
+                    o
+                }),
+                (out, _) => out,
+            };
             Ok(Done::Rust {
                 lines: source.lines().count(),
                 out,
+            })
+        } else if let Some(alias) = alias {
+            let Ok(source) = String::from_utf8(bytes) else {
+                return Ok(Done::Failed(Error::source(
+                    shown,
+                    crate::Position { line: 1, column: 1 },
+                    "not UTF-8",
+                )));
+            };
+            Ok(match with_alias(&source, &alias, shown) {
+                Ok(t) => Done::Copy(t.into_bytes()),
+                Err(e) => Done::Failed(e),
             })
         } else if rel != Path::new("Cargo.lock") {
             Ok(Done::Copy(bytes))
@@ -346,6 +401,37 @@ impl Transpiler {
         remove_empty_dirs(&output);
         Ok(plan.report)
     }
+}
+
+/// `text` (a crate root) with `alias` inserted after its shebang and inner attributes (inner
+/// doc comments included), where an item may stand.
+fn with_alias(text: &str, alias: &str, shown: &Path) -> Result<String, Error> {
+    use syn::spanned::Spanned;
+    let file = syn::parse_file(text).map_err(|e| Error::from_syn(shown, &e))?;
+    let after_line = file
+        .attrs
+        .iter()
+        .map(|a| a.span().end().line)
+        .max()
+        .unwrap_or(usize::from(file.shebang.is_some()));
+    let mut out = String::with_capacity(text.len() + alias.len());
+    let mut rest = text;
+    for _ in 0..after_line {
+        match rest.find('\n') {
+            Some(i) => {
+                out.push_str(&rest[..=i]);
+                rest = &rest[i + 1..];
+            }
+            None => {
+                out.push_str(rest);
+                out.push('\n');
+                rest = "";
+            }
+        }
+    }
+    out.push_str(alias);
+    out.push_str(rest);
+    Ok(out)
 }
 
 /// `src/lib.rs` -> "", `src/a/mod.rs` -> "a", `src/a/b.rs` -> "a::b".
@@ -398,6 +484,21 @@ fn remove_empty_dirs(root: &Path) {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn alias_goes_after_inner_attributes() {
+        let alias = "extern crate a_traced as a;\n";
+        let text = "//! Docs.\n//! More.\n#![allow(dead_code)]\n\nuse a::b;\nfn main() {}\n";
+        let out = with_alias(text, alias, Path::new("t.rs")).unwrap();
+        assert_eq!(
+            out,
+            "//! Docs.\n//! More.\n#![allow(dead_code)]\nextern crate a_traced as a;\n\nuse a::b;\nfn main() {}\n"
+        );
+        let out = with_alias("use a::b;\n", alias, Path::new("t.rs")).unwrap();
+        assert_eq!(out, "extern crate a_traced as a;\nuse a::b;\n");
+        let bad = with_alias("fn main( {}", alias, Path::new("t.rs")).unwrap_err();
+        assert!(bad.to_string().starts_with("t.rs:1:"), "{bad}");
+    }
 
     #[test]
     fn module_paths() {

@@ -3,11 +3,23 @@
 //! producing an instrumented copy whose every executed `if`, `for` and `return` records a node
 //! of Grammar 1 on the runtime's tape (`pylic` crate).
 //!
-//! Used from a build script in the manner of prost-build:
+//! Used from a build script in the manner of prost-build: a module of one's own crate into
+//! `OUT_DIR` (or a checked-in folder, [`Builder::out_dir`]), failing the build with
+//! file:line:column on an error,
 //!
 //! ```no_run
-//! pylic_transpiler::Transpiler::new("sims/marble_maze", "generated/marble_maze")
+//! // In build.rs's `fn main`; the crate then says include!(concat!(env!("OUT_DIR"), "/sim.rs")).
+//! pylic_transpiler::compile("src/sim.rs");
+//! ```
+//!
+//! or a whole simulator crate into a checked-in copy that keeps itself fresh (its own build
+//! script re-instruments the source before cargo compiles it; see [`refresh`]):
+//!
+//! ```no_run
+//! use pylic_transpiler::{Dependency, Transpiler};
+//! Transpiler::new("sims/marble_maze", "generated/marble_maze")
 //!     .runtime_path("runtime")
+//!     .refresh_on_build(Dependency::Path("transpiler".into()))
 //!     .run()
 //!     .unwrap();
 //! ```
@@ -58,6 +70,7 @@
 //! `sim::simulate::if@14:9` (module, enclosing items, kind, line and column). A label that
 //! names nothing, and a label used twice in one crate, are errors.
 
+mod builder;
 mod crate_copy;
 mod delimiters;
 mod error;
@@ -66,9 +79,11 @@ mod labels;
 mod manifest;
 mod pass_through;
 mod printing;
+pub mod refresh;
 mod rules;
 
-pub use crate_copy::{Report, Runtime, Transpiler};
+pub use builder::{Builder, compile};
+pub use crate_copy::{Dependency, Refresh, Report, Runtime, Transpiler};
 pub use error::{Error, Position};
 pub use file::{FileOutput, transpile_source};
 pub use labels::Kind;

@@ -8,6 +8,8 @@
 //! ```text
 //! cargo run --release -p marble-maze --example direct_optimisation [iterations]
 //! ```
+#[allow(unused_extern_crates)]
+extern crate marble_maze_traced as marble_maze; // added by pylic-transpiler: the copy's library is renamed
 
 use std::time::Instant;
 

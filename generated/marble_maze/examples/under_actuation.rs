@@ -9,6 +9,8 @@
 //! ```text
 //! cargo run --release -p marble-maze --example under_actuation [iterations]
 //! ```
+#[allow(unused_extern_crates)]
+extern crate marble_maze_traced as marble_maze; // added by pylic-transpiler: the copy's library is renamed
 
 #[path = "support/route_search.rs"]
 mod route_search;

@@ -1,5 +1,7 @@
 //! The generic simulator on forward-mode dual numbers: same values as on `f64`, derivatives that
 //! match central finite differences.
+#[allow(unused_extern_crates)]
+extern crate marble_maze_traced as marble_maze; // added by pylic-transpiler: the copy's library is renamed
 
 use marble_maze::{Maze, SplitMix64, goal_distance, simulate, trajectory};
 use nalgebra::{Const, U1};

@@ -1,4 +1,6 @@
 //! Properties of the generated mazes and of the benchmark set.
+#[allow(unused_extern_crates)]
+extern crate marble_maze_traced as marble_maze; // added by pylic-transpiler: the copy's library is renamed
 
 use marble_maze::{BENCHMARK_SEEDS, Maze, MazeConfig, trajectory};
 

@@ -1,4 +1,6 @@
 //! Behaviour of the simulator: determinism, bounces, no tunnelling through walls.
+#[allow(unused_extern_crates)]
+extern crate marble_maze_traced as marble_maze; // added by pylic-transpiler: the copy's library is renamed
 
 use marble_maze::{
     BENCHMARK_SEEDS, Maze, SplitMix64, State, clip, get_distance, simulate, step_coll, trajectory,

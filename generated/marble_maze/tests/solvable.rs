@@ -3,6 +3,8 @@
 //! The search is the one of `examples/under_actuation.rs`: a waypoint-chasing controller
 //! refined by seeded local search. A solution found here proves the maze solvable; the planner
 //! is expected to find its own.
+#[allow(unused_extern_crates)]
+extern crate marble_maze_traced as marble_maze; // added by pylic-transpiler: the copy's library is renamed
 
 #[path = "../examples/support/route_search.rs"]
 mod route_search;

@@ -14,6 +14,8 @@
 //! (budget: simulator calls per task and method, default 200000; seed default 1; methods
 //! `random`, `staged` or both, default `random,staged`).
 //! Prints one line per task and method, and the solution's theta when one is found.
+#[allow(unused_extern_crates)]
+extern crate marble_run_traced as marble_run; // added by pylic-transpiler: the copy's library is renamed
 
 use std::time::{Duration, Instant};
 

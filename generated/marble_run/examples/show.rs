@@ -3,6 +3,8 @@
 //! `cargo run -p marble-run --release --example show -- <task> [theta...]`
 //! (theta as numbers, commas and brackets allowed, so a printed theta can be pasted; missing
 //! entries are NaN, which puts a platform at the scene centre).
+#[allow(unused_extern_crates)]
+extern crate marble_run_traced as marble_run; // added by pylic-transpiler: the copy's library is renamed
 
 use marble_run::{simulate, task};
 

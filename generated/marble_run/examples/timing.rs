@@ -3,6 +3,8 @@
 //! mostly scheduling noise; `search_solutions` also times a call on each solution found.
 //!
 //! `cargo run -p marble-run --release --example timing`
+#[allow(unused_extern_crates)]
+extern crate marble_run_traced as marble_run; // added by pylic-transpiler: the copy's library is renamed
 
 use std::time::Instant;
 

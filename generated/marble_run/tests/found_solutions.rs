@@ -6,6 +6,8 @@
 //! rapier2d is built with `enhanced-determinism`, so they replay on any platform, but after any
 //! change to the simulator they need regenerating with
 //! `cargo run -p marble-run --release --example search_solutions -- 40000 1 staged`.
+#[allow(unused_extern_crates)]
+extern crate marble_run_traced as marble_run; // added by pylic-transpiler: the copy's library is renamed
 
 use marble_run::{simulate, task};
 

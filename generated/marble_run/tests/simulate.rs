@@ -1,5 +1,7 @@
 //! Behaviour of `simulate`: determinism, scripted hits, misses, robustness to any theta, and
 //! scripted solutions of tasks 1-3.
+#[allow(unused_extern_crates)]
+extern crate marble_run_traced as marble_run; // added by pylic-transpiler: the copy's library is renamed
 
 use marble_run::{
     CONTACT_TOLERANCE, Outcome, TASK_COUNT, Task, platform_from_theta, simulate, task,

@@ -7,6 +7,9 @@
 //! returns a [`PlanResult`] holding the solution, the tree, the record `D`, and the progress
 //! metric over time. An [`Observer`] sees every SOLVE outcome while it runs.
 //!
+//! For the simple case, [`TextDomain`] is a whole domain made of a traced simulator and events
+//! and a goal written as text predicates, with a GROW that offers the user's events in turn.
+//!
 //! ```
 //! use pylic::plan::{Domain, NodeId, Planner, Tree};
 //! use pylic::solve::{Bounds, Budget, Cmaes, CmaesOptions};
@@ -47,6 +50,7 @@ mod observer;
 mod planner;
 mod result;
 mod solver;
+mod text_domain;
 mod tree;
 
 pub use choose::{Choose, DepthFirst, Score, events_on_path};
@@ -56,4 +60,5 @@ pub use observer::{Observer, Silent, Update, UpdateKind};
 pub use planner::{PlanError, PlanOptions, Planner};
 pub use result::{Best, PlanResult, PlanStop, ProgressSample, Solution};
 pub use solver::NodeSolver;
+pub use text_domain::{GOAL, Grow, TextDomain, TextError, TextEvent};
 pub use tree::{Attempt, Node, NodeId, Status, Tree};

@@ -1,7 +1,7 @@
 //! `pylic-transpile`: the command line over the transpiler library.
 
 use clap::Parser;
-use pylic_transpiler::{Error, Transpiler, transpile_source};
+use pylic_transpiler::{Dependency, Error, Transpiler, transpile_source};
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -42,6 +42,16 @@ struct Cli {
     #[arg(long, default_value = "-traced")]
     suffix: String,
 
+    /// Give the copy a build script that re-instruments the source before cargo compiles the
+    /// copy, whenever the source changed (the copy then depends on the transpiler by
+    /// --transpiler-path, or by this tool's crates.io version).
+    #[arg(long)]
+    refresh_on_build: bool,
+
+    /// With --refresh-on-build: the transpiler crate's directory for the copy's build script.
+    #[arg(long, value_name = "DIR", requires = "refresh_on_build")]
+    transpiler_path: Option<PathBuf>,
+
     /// Write nothing; exit with status 1 when the output on disk is not what would be written.
     #[arg(long)]
     check: bool,
@@ -53,6 +63,8 @@ struct Cli {
 
 const EXAMPLES: &str = "Examples:
   pylic-transpile sims/marble_maze --out generated/marble_maze --runtime-path runtime
+  pylic-transpile sims/marble_maze --out generated/marble_maze --runtime-path runtime \\
+      --refresh-on-build --transpiler-path transpiler
   pylic-transpile --file sims/marble_maze/src/sim.rs
   pylic-transpile sims/marble_maze --out generated/marble_maze --check";
 
@@ -92,6 +104,12 @@ fn main() -> ExitCode {
     }
     if let Some(v) = cli.runtime_version {
         t = t.runtime_version(v);
+    }
+    if cli.refresh_on_build {
+        t = t.refresh_on_build(match cli.transpiler_path {
+            Some(p) => Dependency::Path(p),
+            None => Dependency::Version(env!("CARGO_PKG_VERSION").to_string()),
+        });
     }
     let started = std::time::Instant::now();
     let result = if cli.check { t.check() } else { t.run() };
