@@ -80,7 +80,7 @@ fn an_edit_of_the_source_is_compiled_by_the_next_build() {
     std::fs::copy(workspace().join("Cargo.lock"), ws.join("Cargo.lock")).unwrap();
     write(
         &ws.join("sims/tiny/Cargo.toml"),
-        "[package]\nname = \"tiny\"\nversion = \"0.1.0\"\nedition = \"2024\"\n\n[workspace]\n",
+        "[package]\nname = \"tiny\"\nversion = \"0.1.0\"\nedition = \"2024\"\n",
     );
     let lib = ws.join("sims/tiny/src/lib.rs");
     write(&lib, SOURCE);
