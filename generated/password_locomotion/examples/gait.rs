@@ -1,5 +1,7 @@
 //! Walks the robot with constant strides and prints where its torso ends up, and the cost of a
 //! step: `cargo run --release -p password-locomotion --example gait -- 1,1,-1,-1`.
+#[allow(unused_extern_crates)]
+extern crate password_locomotion_traced as password_locomotion; // added by pylic-transpiler: the copy's library is renamed
 
 use password_locomotion::{simulate, task};
 use std::time::Instant;
