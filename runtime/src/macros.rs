@@ -151,3 +151,15 @@ macro_rules! returned {
         }
     };
 }
+
+/// Runs `body` out of line, in a closure written here (in this crate's edition, 2024), through
+/// [`instrument::traced`](crate::instrument::traced). A closure's captures follow the edition of
+/// the code that spells it: written in an edition-2015 or 2018 crate, `|| self.capacity`
+/// captures all of `self`, which conflicts with a live borrow of another field (E0502); spelt
+/// here it captures only the field, in every edition of the calling crate.
+#[macro_export]
+macro_rules! traced {
+    ($($body:tt)*) => {
+        $crate::instrument::traced(|| { $($body)* })
+    };
+}

@@ -38,6 +38,15 @@ pub struct PassThrough {
     /// active they run instrumented (see the FORLOOP rule). Loops nested in one may be
     /// versioned, or counted here too.
     pub unversioned_loops: usize,
+    /// Conditions that read a local whose type is inferred only from later code (`let d =
+    /// vec![<_>::infinite(); n]` fixed by the return type): recorded with a fixed magnitude of
+    /// the right sign, since the robustness of a comparison dispatches on the operands' type,
+    /// which rustc does not know yet at the record.
+    pub inferred_type_conditions: usize,
+    /// Returned values holding a closure in a function returning `impl Trait` (or a closure
+    /// without a declared return type): not recorded, since the recording call would take away
+    /// the expected type that makes the closure's signature higher-ranked (`impl FnMut(&T, &T)`).
+    pub returned_closures: usize,
 }
 
 impl PassThrough {
@@ -64,6 +73,14 @@ impl PassThrough {
                 "for loops not versioned (items, macros or closures inside)",
                 self.unversioned_loops,
             ),
+            (
+                "conditions on values of a later-inferred type (fixed magnitude)",
+                self.inferred_type_conditions,
+            ),
+            (
+                "closures returned as impl Trait (not recorded)",
+                self.returned_closures,
+            ),
         ]
     }
 
@@ -86,5 +103,7 @@ impl AddAssign for PassThrough {
         self.diverging += o.diverging;
         self.unparsable_conditions += o.unparsable_conditions;
         self.unversioned_loops += o.unversioned_loops;
+        self.inferred_type_conditions += o.inferred_type_conditions;
+        self.returned_closures += o.returned_closures;
     }
 }

@@ -47,8 +47,28 @@ const CASES: &[(&str, &str)] = &[
     ),
 ];
 
-/// A crate in edition 2015, where `::pylic::..` paths name the crate root, not the extern
-/// prelude.
+/// Cases that depend on the edition (closure captures, paths): each is built instrumented in
+/// every edition a crate can use, in one workspace of one crate per edition.
+const EDITION_CASES: &[(&str, &str)] = &[
+    (
+        "disjoint_field_borrow",
+        include_str!("regressions/disjoint_field_borrow.rs"),
+    ),
+    (
+        "closure_tail_impl_fn",
+        include_str!("regressions/closure_tail_impl_fn.rs"),
+    ),
+    (
+        "element_type_from_return",
+        include_str!("regressions/element_type_from_return.rs"),
+    ),
+    ("try_in_loop", EDITION_2015),
+];
+
+/// The editions a crate can declare.
+const EDITIONS: &[&str] = &["2015", "2018", "2021", "2024"];
+
+/// In edition 2015 `::pylic::..` paths name the crate root, not the extern prelude.
 const EDITION_2015: &str = r#"
 pub fn parse_all(v: &[&str]) -> Result<f64, std::num::ParseFloatError> {
     let mut total = 0.0;
@@ -110,11 +130,28 @@ fn write_crate_with(
     modules: &[(&str, &str)],
 ) -> PathBuf {
     let dir = scratch().join(name);
-    let _ = std::fs::remove_dir_all(&dir);
+    write_package(&dir, name, edition, root_attrs, modules);
+    std::fs::OpenOptions::new()
+        .append(true)
+        .open(dir.join("Cargo.toml"))
+        .and_then(|mut f| std::io::Write::write_all(&mut f, b"\n[workspace]\n"))
+        .unwrap();
+    dir
+}
+
+/// Writes a package (no `[workspace]` of its own) at `dir`, one module per case.
+fn write_package(
+    dir: &Path,
+    name: &str,
+    edition: &str,
+    root_attrs: &str,
+    modules: &[(&str, &str)],
+) {
+    let _ = std::fs::remove_dir_all(dir);
     std::fs::create_dir_all(dir.join("src")).unwrap();
     let manifest = format!(
         "[package]\nname = \"{name}\"\nversion = \"0.1.0\"\nedition = \"{edition}\"\npublish = false\n\n\
-         [features]\ndefault = [\"two\"]\ntwo = []\nthree = []\n\n[workspace]\n"
+         [features]\ndefault = [\"two\"]\ntwo = []\nthree = []\n"
     );
     std::fs::write(dir.join("Cargo.toml"), manifest).unwrap();
     let mut lib = String::from(root_attrs);
@@ -123,7 +160,6 @@ fn write_crate_with(
         std::fs::write(dir.join(format!("src/{module}.rs")), source).unwrap();
     }
     std::fs::write(dir.join("src/lib.rs"), lib).unwrap();
-    dir
 }
 
 /// `cargo check` of the crate at `dir` with the given feature arguments; panics with the
@@ -189,11 +225,45 @@ fn regression_cases_build_instrumented_in_every_configuration() {
     }
 }
 
+/// Writes a workspace at `dir` with the given member directories and the workspace's lock file.
+fn write_workspace(dir: &Path, members: &[String]) {
+    let list: Vec<String> = members.iter().map(|m| format!("{m:?}")).collect();
+    let manifest = format!(
+        "[workspace]\nmembers = [{}]\nresolver = \"2\"\n",
+        list.join(", ")
+    );
+    std::fs::write(dir.join("Cargo.toml"), manifest).unwrap();
+}
+
 #[test]
-fn an_edition_2015_crate_builds_instrumented() {
-    let original = write_crate("edition2015", "2015", &[("parse", EDITION_2015)]);
-    check(&original, &[]);
-    check(&instrument(&original), &[]);
+fn edition_cases_build_instrumented_in_every_edition() {
+    let root = scratch().join("editions");
+    let traced = scratch().join("editions-traced");
+    let _ = std::fs::remove_dir_all(&root);
+    let _ = std::fs::remove_dir_all(&traced);
+    let mut members = Vec::new();
+    for edition in EDITIONS {
+        let name = format!("edition{edition}");
+        write_package(
+            &root.join(&name),
+            &name,
+            edition,
+            "#![deny(warnings)]\n",
+            EDITION_CASES,
+        );
+        members.push(name);
+    }
+    write_workspace(&root, &members);
+    cargo(&root, "check", &["--workspace"]);
+    std::fs::create_dir_all(&traced).unwrap();
+    for name in &members {
+        Transpiler::new(root.join(name), traced.join(name))
+            .runtime_path(workspace().join("runtime"))
+            .run()
+            .unwrap_or_else(|e| panic!("{name}: {e}"));
+    }
+    write_workspace(&traced, &members);
+    build(&traced, &["--workspace"]);
 }
 
 #[test]
@@ -206,7 +276,7 @@ fn a_no_std_crate_with_strict_lints_builds_instrumented() {
 
 #[test]
 fn regression_snapshots() {
-    for (name, source) in CASES {
+    for (name, source) in CASES.iter().chain(&EDITION_CASES[..3]) {
         let file = format!("regressions/{name}.rs");
         let out = transpile_source(source, Path::new(&file), name)
             .unwrap_or_else(|e| panic!("{name}: {e}"));

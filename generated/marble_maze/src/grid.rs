@@ -114,13 +114,11 @@ impl Grid {
         let __pylic_c = if !__pylic_tracing {
             c + 1 < self.cols
         } else {
-            ::pylic::instrument::traced(|| {
+            ::pylic::traced!(
                 ::pylic::site![c, self.cols]
-                    .record_if(
-                        "grid::Grid::neighbours::if@84:9",
-                        ::pylic::lt!(c + 1, self.cols),
-                    )
-            })
+                .record_if("grid::Grid::neighbours::if@84:9", ::pylic::lt!(c + 1, self
+                .cols))
+            )
         };
         if __pylic_c {
             out.push([c + 1, r]);
@@ -139,13 +137,11 @@ impl Grid {
         let __pylic_c = if !__pylic_tracing {
             r + 1 < self.rows
         } else {
-            ::pylic::instrument::traced(|| {
+            ::pylic::traced!(
                 ::pylic::site![r, self.rows]
-                    .record_if(
-                        "grid::Grid::neighbours::if@90:9",
-                        ::pylic::lt!(r + 1, self.rows),
-                    )
-            })
+                .record_if("grid::Grid::neighbours::if@90:9", ::pylic::lt!(r + 1, self
+                .rows))
+            )
         };
         if __pylic_c {
             out.push([c, r + 1]);
@@ -402,34 +398,15 @@ impl Grid {
             lo[1] == hi[1] && lo[0] + 1 == hi[0] && hi[0] < self.cols
                 && lo[1] < self.rows
         } else {
-            ::pylic::instrument::traced(|| {
+            ::pylic::traced!(
                 ::pylic::site![lo, hi, self.cols, self.rows]
-                    .record_if(
-                        "grid::Grid::passage_slot::if@211:9",
-                        {
-                            let __pylic_a = {
-                                let __pylic_a = {
-                                    let __pylic_a = ::pylic::eq!(lo[1], hi[1]);
-                                    if __pylic_a.taken() {
-                                        __pylic_a.and(::pylic::eq!(lo[0] + 1, hi[0]))
-                                    } else {
-                                        __pylic_a
-                                    }
-                                };
-                                if __pylic_a.taken() {
-                                    __pylic_a.and(::pylic::lt!(hi[0], self.cols))
-                                } else {
-                                    __pylic_a
-                                }
-                            };
-                            if __pylic_a.taken() {
-                                __pylic_a.and(::pylic::lt!(lo[1], self.rows))
-                            } else {
-                                __pylic_a
-                            }
-                        },
-                    )
-            })
+                .record_if("grid::Grid::passage_slot::if@211:9", { let __pylic_a = { let
+                __pylic_a = { let __pylic_a = ::pylic::eq!(lo[1], hi[1]); if __pylic_a
+                .taken() { __pylic_a.and(::pylic::eq!(lo[0] + 1, hi[0])) } else {
+                __pylic_a } }; if __pylic_a.taken() { __pylic_a.and(::pylic::lt!(hi[0],
+                self.cols)) } else { __pylic_a } }; if __pylic_a.taken() { __pylic_a
+                .and(::pylic::lt!(lo[1], self.rows)) } else { __pylic_a } })
+            )
         };
         let __pylic_v: Option<(bool, usize)> = if __pylic_c {
             Some((true, lo[1] * (self.cols - 1) + lo[0]))
@@ -438,34 +415,16 @@ impl Grid {
                 lo[0] == hi[0] && lo[1] + 1 == hi[1] && hi[1] < self.rows
                     && lo[0] < self.cols
             } else {
-                ::pylic::instrument::traced(|| {
+                ::pylic::traced!(
                     ::pylic::site![lo, hi, self.rows, self.cols]
-                        .record_if(
-                            "grid::Grid::passage_slot::if@213:16",
-                            {
-                                let __pylic_a = {
-                                    let __pylic_a = {
-                                        let __pylic_a = ::pylic::eq!(lo[0], hi[0]);
-                                        if __pylic_a.taken() {
-                                            __pylic_a.and(::pylic::eq!(lo[1] + 1, hi[1]))
-                                        } else {
-                                            __pylic_a
-                                        }
-                                    };
-                                    if __pylic_a.taken() {
-                                        __pylic_a.and(::pylic::lt!(hi[1], self.rows))
-                                    } else {
-                                        __pylic_a
-                                    }
-                                };
-                                if __pylic_a.taken() {
-                                    __pylic_a.and(::pylic::lt!(lo[0], self.cols))
-                                } else {
-                                    __pylic_a
-                                }
-                            },
-                        )
-                })
+                    .record_if("grid::Grid::passage_slot::if@213:16", { let __pylic_a = {
+                    let __pylic_a = { let __pylic_a = ::pylic::eq!(lo[0], hi[0]); if
+                    __pylic_a.taken() { __pylic_a.and(::pylic::eq!(lo[1] + 1, hi[1])) }
+                    else { __pylic_a } }; if __pylic_a.taken() { __pylic_a
+                    .and(::pylic::lt!(hi[1], self.rows)) } else { __pylic_a } }; if
+                    __pylic_a.taken() { __pylic_a.and(::pylic::lt!(lo[0], self.cols)) }
+                    else { __pylic_a } })
+                )
             };
             if __pylic_c { Some((false, lo[1] * self.cols + lo[0])) } else { None }
         };

@@ -65,13 +65,10 @@ pub fn simulate<S: RealField + Copy>(maze: &Maze, theta: &[S]) -> State<S> {
             let __pylic_c = if !__pylic_tracing {
                 g < S::from_subset(&maze.goal_radius)
             } else {
-                ::pylic::instrument::traced(|| {
-                    ::pylic::site![g, maze.goal_radius]
-                        .record_if(
-                            "goal_reached",
-                            ::pylic::lt!(g, S::from_subset(& maze.goal_radius)),
-                        )
-                })
+                ::pylic::traced!(
+                    ::pylic::site![g, maze.goal_radius] .record_if("goal_reached",
+                    ::pylic::lt!(g, S::from_subset(& maze.goal_radius)))
+                )
             };
             if __pylic_c {
                 new_state.reached = true;
@@ -173,15 +170,12 @@ pub fn trajectory<S: RealField + Copy>(maze: &Maze, theta: &[S]) -> Trajectory<S
                 let __pylic_c = if !__pylic_tracing {
                     get_distance(&new_state, &maze.obstacles[i]) < S::zero()
                 } else {
-                    ::pylic::instrument::traced(|| {
+                    ::pylic::traced!(
                         ::pylic::site![new_state, maze.obstacles, i]
-                            .record_if(
-                                "sim::trajectory::if@90:13",
-                                ::pylic::lt!(
-                                    get_distance(& new_state, & maze.obstacles[i]), S::zero()
-                                ),
-                            )
-                    })
+                        .record_if("sim::trajectory::if@90:13",
+                        ::pylic::lt!(get_distance(& new_state, & maze.obstacles[i]),
+                        S::zero()))
+                    )
                 };
                 if __pylic_c {
                     new_state = step_coll(maze, &new_state, i);
@@ -191,16 +185,12 @@ pub fn trajectory<S: RealField + Copy>(maze: &Maze, theta: &[S]) -> Trajectory<S
             let __pylic_c = if !__pylic_tracing {
                 goal_distance(maze, &new_state) < S::from_subset(&maze.goal_radius)
             } else {
-                ::pylic::instrument::traced(|| {
+                ::pylic::traced!(
                     ::pylic::site![maze, new_state, maze.goal_radius]
-                        .record_if(
-                            "sim::trajectory::if@95:9",
-                            ::pylic::lt!(
-                                goal_distance(maze, & new_state), S::from_subset(& maze
-                                .goal_radius)
-                            ),
-                        )
-                })
+                    .record_if("sim::trajectory::if@95:9",
+                    ::pylic::lt!(goal_distance(maze, & new_state), S::from_subset(& maze
+                    .goal_radius)))
+                )
             };
             if __pylic_c {
                 new_state.reached = true;

@@ -29,13 +29,11 @@ pub fn platform_from_theta(task: &Task, raw: &[f64]) -> [f64; 4] {
     let __pylic_c = if !__pylic_tracing {
         length > task.max_platform_length
     } else {
-        ::pylic::instrument::traced(|| {
+        ::pylic::traced!(
             ::pylic::site![length, task.max_platform_length]
-                .record_if(
-                    "platform::platform_from_theta::if@28:5",
-                    ::pylic::gt!(length, task.max_platform_length),
-                )
-        })
+            .record_if("platform::platform_from_theta::if@28:5", ::pylic::gt!(length,
+            task.max_platform_length))
+        )
     };
     if __pylic_c {
         let scale = task.max_platform_length / length;

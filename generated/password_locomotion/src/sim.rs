@@ -175,33 +175,16 @@ pub fn simulate(task: &Task, theta: &[f64]) -> Outcome {
                             n + 1 >= task.password.len() && world.walls_closed()
                                 && keypad_matches(&presses, &task.password)
                         } else {
-                            ::pylic::instrument::traced(|| {
+                            ::pylic::traced!(
                                 ::pylic::site![n, task.password, world, presses]
-                                    .record_if(
-                                        "password_entered",
-                                        {
-                                            let __pylic_a = {
-                                                let __pylic_a = ::pylic::ge!(n + 1, task.password.len());
-                                                if __pylic_a.taken() {
-                                                    __pylic_a
-                                                        .and(::pylic::Cond::from_bool(world.walls_closed()))
-                                                } else {
-                                                    __pylic_a
-                                                }
-                                            };
-                                            if __pylic_a.taken() {
-                                                __pylic_a
-                                                    .and(
-                                                        ::pylic::Cond::from_bool(
-                                                            keypad_matches(&presses, &task.password),
-                                                        ),
-                                                    )
-                                            } else {
-                                                __pylic_a
-                                            }
-                                        },
-                                    )
-                            })
+                                .record_if("password_entered", { let __pylic_a = { let
+                                __pylic_a = ::pylic::ge!(n + 1, task.password.len()); if
+                                __pylic_a.taken() { __pylic_a
+                                .and(::pylic::Cond::from_bool(world.walls_closed())) } else
+                                { __pylic_a } }; if __pylic_a.taken() { __pylic_a
+                                .and(::pylic::Cond::from_bool(keypad_matches(& presses, &
+                                task.password))) } else { __pylic_a } })
+                            )
                         };
                         if __pylic_c {
                             world.open_walls();

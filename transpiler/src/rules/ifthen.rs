@@ -15,6 +15,13 @@
 //! statements are spliced into the enclosing block; elsewhere they form a block expression.
 //! `while c` gets the same condition, evaluated (and recorded) on every test.
 //!
+//! The record runs out of line, in a closure passed to `::pylic::instrument::traced`, unless the
+//! condition holds control flow a closure would change (`?`, `return`, `.await`, macros). When
+//! the condition or a capture reads a field, the closure is spelt by the runtime's
+//! `::pylic::traced!(..)` macro, so that it captures fields disjointly (edition 2021 rules)
+//! whatever the edition of the instrumented crate. A condition that reads a local whose type only later code fixes (see
+//! `prog_state`) records a fixed magnitude of the right sign instead of a comparison's value.
+//!
 //! Conditions with `let` (`if let`, let-chains) cannot be re-evaluated, since their bindings
 //! scope over the branch; they are kept as they are and the record is made inside the branches
 //! with robustness `+BOOL_MAGNITUDE` (matched) or `-BOOL_MAGNITUDE` (not matched). `while let`,
@@ -36,14 +43,34 @@ impl Rewriter<'_> {
     /// The instrumented condition; `None` when its text would not parse back (syntax that syn
     /// accepts and rustc rejects), in which case the condition is copied through as it is.
     fn traced_condition(&mut self, id: &LitStr, vars: &[Expr], cond: &Expr) -> Option<Expr> {
-        let traced = robustness::cond(cond);
+        let reads = prog_state::reads(cond);
+        let inferred = reads
+            .iter()
+            .filter_map(prog_state::root)
+            .any(|r| self.inferred.contains(&r));
+        let traced = if inferred {
+            // The operands' type is fixed only by later code: a comparison's robustness, which
+            // dispatches on that type, would make rustc pick a wrong one (see `prog_state`).
+            self.pass(|p| p.inferred_type_conditions += 1);
+            quote::quote!(::pylic::Cond::from_bool(#cond))
+        } else {
+            robustness::cond(cond)
+        };
         let flag = self.flag();
         let record = quote::quote!(::pylic::site![#(#vars),*].record_if(#id, #traced));
         // Out of line when a closure can hold the condition, so the function keeps its size.
-        let record = if robustness::closure_safe(cond) {
-            quote::quote!(::pylic::instrument::traced(|| #record))
-        } else {
+        // When the condition or a capture reads a field (`self.capacity`), the closure is
+        // spelt by the runtime's `traced!` macro, in the runtime's edition: a closure written
+        // in an edition-2015 or 2018 crate captures the whole variable (`self`), not the field,
+        // which conflicts with a live borrow of another field (`let p = &mut self.data[0]`,
+        // E0502); one spelt in edition 2021 or later captures the field alone.
+        let reads_field = reads.iter().chain(vars).any(prog_state::is_field_chain);
+        let record = if !robustness::closure_safe(cond) {
             record
+        } else if reads_field {
+            quote::quote!(::pylic::traced!(#record))
+        } else {
+            quote::quote!(::pylic::instrument::traced(|| #record))
         };
         // The original condition comes first: rustc type-checks in source order, so a
         // variable whose type only the condition determines (`let p = None; .. if f(p)`) has

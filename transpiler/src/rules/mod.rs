@@ -95,6 +95,9 @@ pub(crate) struct Rewriter<'a> {
     /// Names in scope whose type may not be known yet (see `prog_state`): not captured by
     /// default.
     pub(crate) untyped: Vec<String>,
+    /// Locals whose type only later code fixes (see `prog_state::inferred_later`): also in
+    /// `untyped`; conditions reading them record a fixed magnitude.
+    pub(crate) inferred: Vec<String>,
     /// Number of conditions instrumented so far (`if`, `while`), in either mode.
     pub(crate) conditions: usize,
     /// Number of `for` loops versioned so far (see `forloop`), in either mode.
@@ -111,6 +114,7 @@ impl<'a> Rewriter<'a> {
             sites: Vec::new(),
             passed: PassThrough::default(),
             untyped: Vec::new(),
+            inferred: Vec::new(),
             conditions: 0,
             versioned_loops: 0,
         }
@@ -327,7 +331,10 @@ impl VisitMut for Rewriter<'_> {
     }
 
     fn visit_block_mut(&mut self, b: &mut Block) {
+        let scope = (self.untyped.len(), self.inferred.len());
         visit_mut::visit_block_mut(self, b);
+        self.untyped.truncate(scope.0);
+        self.inferred.truncate(scope.1);
         if b.stmts.iter().any(|s| splice(s).is_some()) {
             let mut out = Vec::with_capacity(b.stmts.len() + 2);
             for stmt in b.stmts.drain(..) {
@@ -374,22 +381,28 @@ impl VisitMut for Rewriter<'_> {
             }
             Expr::ForLoop(f) => {
                 // Loop variables of a `for` over a name of unknown type have unknown types too.
-                let scope = self.untyped.len();
-                let over_untyped = prog_state::reads(&f.expr)
+                let scope = (self.untyped.len(), self.inferred.len());
+                let roots: Vec<String> = prog_state::reads(&f.expr)
                     .iter()
                     .filter_map(prog_state::root)
-                    .any(|r| self.untyped.contains(&r));
-                if over_untyped {
-                    let bound = prog_state::bindings(&f.pat);
-                    self.untyped
-                        .extend(bound.iter().filter_map(prog_state::root));
+                    .collect();
+                let bound: Vec<String> = prog_state::bindings(&f.pat)
+                    .iter()
+                    .filter_map(prog_state::root)
+                    .collect();
+                if roots.iter().any(|r| self.untyped.contains(r)) {
+                    self.untyped.extend(bound.iter().cloned());
+                }
+                if roots.iter().any(|r| self.inferred.contains(r)) {
+                    self.inferred.extend(bound);
                 }
                 // The original copy of a versioned loop is taken before anything in it is
                 // rewritten.
                 let original = self.begin_versioned(f);
                 visit_mut::visit_expr_for_loop_mut(self, f);
                 self.rule_for(f);
-                self.untyped.truncate(scope);
+                self.untyped.truncate(scope.0);
+                self.inferred.truncate(scope.1);
                 if let Some(original) = original {
                     self.end_versioned(original, e);
                 }
@@ -418,6 +431,13 @@ impl VisitMut for Rewriter<'_> {
             }
             _ => visit_mut::visit_expr_mut(self, e),
         }
+    }
+
+    fn visit_local_mut(&mut self, l: &mut syn::Local) {
+        visit_mut::visit_local_mut(self, l);
+        let names = prog_state::inferred_later(l);
+        self.untyped.extend(names.iter().cloned());
+        self.inferred.extend(names);
     }
 
     fn visit_macro_mut(&mut self, _: &mut syn::Macro) {

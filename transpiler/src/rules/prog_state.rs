@@ -15,6 +15,13 @@
 //! from later calls), and the loop variables of a `for` over such a name. Capturing dispatches on
 //! the value's type, so a capture there would make the compiler pick a type for it. A label can
 //! still name them.
+//!
+//! The same holds for locals bound by a `let` whose type the source leaves to later code: no
+//! type annotation (or one with `_` in it) and an initializer that names the inferred type `_`
+//! (`vec![<_>::infinite(); n]`, `<_>::zero()`, `x as _`, `f::<_>()`) or is
+//! `Default::default()`. Their type is often fixed only by the function's return, after every
+//! record; they are not captured by default, and a condition that reads them records a fixed
+//! magnitude (`ifthen`).
 
 use quote::ToTokens;
 use syn::{Expr, Member, Pat};
@@ -76,6 +83,65 @@ pub(crate) fn untyped_params(c: &syn::ExprClosure) -> Vec<String> {
     out
 }
 
+/// The names a `let` binds when its type is left to code after it (see the module docs).
+pub(crate) fn inferred_later(l: &syn::Local) -> Vec<String> {
+    let annotated = match &l.pat {
+        Pat::Type(t) => Some(&*t.ty),
+        _ => None,
+    };
+    if annotated.is_some_and(|ty| !mentions_infer(ty.to_token_stream())) {
+        return Vec::new();
+    }
+    let open = match &l.init {
+        Some(init) => opens_type(&init.expr),
+        None => false,
+    };
+    if !open {
+        return Vec::new();
+    }
+    bindings(&l.pat).iter().filter_map(root).collect()
+}
+
+/// True when a token stream names the inferred type `_`: `<_>`, `<_,`, `, _>`, `as _`.
+fn mentions_infer(tokens: proc_macro2::TokenStream) -> bool {
+    use proc_macro2::TokenTree;
+    let trees: Vec<TokenTree> = tokens.into_iter().collect();
+    trees.iter().enumerate().any(|(i, t)| match t {
+        TokenTree::Group(g) => mentions_infer(g.stream()),
+        TokenTree::Ident(id) if id == "_" => {
+            let before = i.checked_sub(1).map(|j| &trees[j]);
+            let after = trees.get(i + 1);
+            let punct = |t: Option<&TokenTree>, c: char| {
+                matches!(t, Some(TokenTree::Punct(p)) if p.as_char() == c)
+            };
+            punct(before, '<')
+                || punct(after, '>')
+                || matches!(before, Some(TokenTree::Ident(a)) if a == "as")
+        }
+        _ => false,
+    })
+}
+
+/// True when an initializer leaves its type to later code.
+fn opens_type(e: &Expr) -> bool {
+    if let Expr::Call(c) = e
+        && let Expr::Path(p) = &*c.func
+        && p.qself.is_none()
+        && c.args.is_empty()
+    {
+        let segs: Vec<String> = p
+            .path
+            .segments
+            .iter()
+            .map(|s| s.ident.to_string())
+            .collect();
+        if segs.ends_with(&["Default".to_string(), "default".to_string()]) {
+            return true;
+        }
+    }
+    mentions_infer(e.to_token_stream())
+}
+
 /// Appends `extra` to `vars`, skipping duplicates (by their tokens).
 pub(crate) fn merge(vars: &mut Vec<Expr>, extra: &[Expr]) {
     for e in extra {
@@ -105,7 +171,7 @@ fn is_local_name(e: &Expr) -> bool {
 }
 
 /// A field chain `a.b.c` rooted at a local name.
-fn is_field_chain(e: &Expr) -> bool {
+pub(crate) fn is_field_chain(e: &Expr) -> bool {
     match e {
         Expr::Field(f) => {
             matches!(f.member, Member::Named(_) | Member::Unnamed(_))
@@ -228,6 +294,37 @@ mod tests {
     fn let_chains_read_up_to_the_first_binding() {
         let e: Expr = parse_quote!(a > 0 && let Some(y) = o && y > b);
         assert_eq!(names(reads_before_bindings(&e)), ["a", "o"]);
+    }
+
+    #[test]
+    fn lets_whose_type_later_code_fixes() {
+        let names = |l: syn::Stmt| match l {
+            syn::Stmt::Local(l) => inferred_later(&l),
+            _ => unreachable!(),
+        };
+        assert_eq!(
+            names(parse_quote!(let mut d = vec![<_>::infinite(); n];)),
+            ["d"]
+        );
+        assert_eq!(
+            names(parse_quote!(let (a, b) = (<_>::zero(), 1);)),
+            ["a", "b"]
+        );
+        assert_eq!(names(parse_quote!(let x = y as _;)), ["x"]);
+        assert_eq!(
+            names(parse_quote!(let v: Vec<_> = vec![<_>::zero()];)),
+            ["v"]
+        );
+        assert!(names(parse_quote!(let v: Vec<_> = it.collect();)).is_empty());
+        assert_eq!(
+            names(parse_quote!(let best = Default::default();)),
+            ["best"]
+        );
+        assert!(names(parse_quote!(let n;)).is_empty());
+        assert!(names(parse_quote!(let d: Vec<f64> = vec![<_>::infinite(); n];)).is_empty());
+        assert!(names(parse_quote!(let d = vec![0.0; n];)).is_empty());
+        assert!(names(parse_quote!(let _ = f(a, _b);)).is_empty());
+        assert!(names(parse_quote!(let m = |_| 1;)).is_empty());
     }
 
     #[test]

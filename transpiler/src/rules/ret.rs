@@ -15,7 +15,11 @@
 //!
 //! `T` is the function's declared return type, so the value keeps its inference and coercions;
 //! where it cannot be named (`impl Trait`, closures without a declared type) the value goes
-//! through `::pylic::instrument::returned`, which records it by type name. Variables a label
+//! through `::pylic::instrument::returned`, which records it by type name; a value that holds a
+//! closure is then copied through unrecorded (counted as `returned_closures`): inside the call
+//! the closure would lose the expected type (`impl FnMut(&T, &T) -> Ordering`) from which rustc
+//! makes its signature higher-ranked, and fail with "implementation of `FnMut` is not general
+//! enough". Variables a label
 //! names are captured in a site before the expression is evaluated. A `?` arms the frame while
 //! it may exit, and the frame records the `ReturnNode` when it does.
 
@@ -41,15 +45,51 @@ fn match_on(attrs: Vec<syn::Attribute>, scrutinee: Expr, arm: syn::Arm) -> Expr 
     })
 }
 
+/// True when `e` is a closure, or holds one where the type expected of `e` reaches it: through
+/// parentheses, references, tuples, arrays, struct fields, arguments of calls by path (`Some`,
+/// `Box::new`), block tails and the branches of `if` and `match`. A closure passed to a method
+/// (`it.map(|x| ..)`) gets its signature from the method's bounds and is not counted.
+fn holds_closure(e: &Expr) -> bool {
+    let tail = |b: &syn::Block| match b.stmts.last() {
+        Some(Stmt::Expr(e, None)) => holds_closure(e),
+        _ => false,
+    };
+    match e {
+        Expr::Closure(_) => true,
+        Expr::Paren(p) => holds_closure(&p.expr),
+        Expr::Group(g) => holds_closure(&g.expr),
+        Expr::Reference(r) => holds_closure(&r.expr),
+        Expr::Tuple(t) => t.elems.iter().any(holds_closure),
+        Expr::Array(a) => a.elems.iter().any(holds_closure),
+        Expr::Struct(s) => s.fields.iter().any(|f| holds_closure(&f.expr)),
+        Expr::Call(c) => matches!(*c.func, Expr::Path(_)) && c.args.iter().any(holds_closure),
+        Expr::Block(b) => tail(&b.block),
+        Expr::Unsafe(u) => tail(&u.block),
+        Expr::If(i) => {
+            tail(&i.then_branch)
+                || i.else_branch
+                    .as_ref()
+                    .is_some_and(|(_, e)| holds_closure(e))
+        }
+        Expr::Match(m) => m.arms.iter().any(|a| holds_closure(&a.body)),
+        _ => false,
+    }
+}
+
 impl Rewriter<'_> {
     /// Statements that evaluate `value`, record it as returned from the current function and
     /// end with the value as their tail expression.
-    pub(super) fn record_return(&self, id: LitStr, vars: Vec<Expr>, value: Expr) -> Vec<Stmt> {
+    pub(super) fn record_return(&mut self, id: LitStr, vars: Vec<Expr>, value: Expr) -> Vec<Stmt> {
         let Some(ctx) = self.current() else {
             return vec![Stmt::Expr(value, None)];
         };
-        if matches!(ctx.returns, Returns::Skip) {
-            return vec![Stmt::Expr(value, None)];
+        match ctx.returns {
+            Returns::Skip => return vec![Stmt::Expr(value, None)],
+            Returns::Untyped if holds_closure(&value) => {
+                self.pass(|p| p.returned_closures += 1);
+                return vec![Stmt::Expr(value, None)];
+            }
+            _ => {}
         }
         let flag = self.flag();
         let ctx = self.current().expect("checked above");
