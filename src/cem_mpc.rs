@@ -115,6 +115,7 @@ pub enum Execute {
 
 /// The CEM-MPC's settings.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct CemSettings {
     /// Planning horizon `H`, in actions.
     pub horizon: usize,
@@ -187,7 +188,14 @@ impl CemSettings {
         };
         for (k, v) in patch {
             if value.get(&k).is_none() {
-                return Err(format!("--cem-config: no setting {k:?}"));
+                let known: Vec<&str> = value
+                    .as_object()
+                    .map(|o| o.keys().map(String::as_str).collect())
+                    .unwrap_or_default();
+                return Err(format!(
+                    "--cem-config: unknown setting {k:?}; known settings: {}",
+                    known.join(", ")
+                ));
             }
             value[k] = v;
         }
@@ -548,7 +556,10 @@ mod tests {
         assert_eq!((p.horizon, p.population), (7, 12));
         assert_eq!(p.elites, base.elites, "other settings are kept");
         let e = base.patched(r#"{"horizn": 7}"#).unwrap_err();
-        assert!(e.contains("no setting \"horizn\""), "{e}");
+        assert!(
+            e.contains("unknown setting \"horizn\"; known settings: "),
+            "{e}"
+        );
         assert!(base.patched(r#"{"horizon": "long"}"#).is_err());
         assert!(base.patched("[1]").unwrap_err().contains("JSON object"));
         assert!(base.patched("{").unwrap_err().starts_with("--cem-config"));

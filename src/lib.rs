@@ -9,6 +9,7 @@ pub mod figure;
 pub mod marble_maze;
 pub mod marble_run;
 pub mod output;
+pub mod output_paths;
 pub mod password_locomotion;
 pub mod progress;
 pub mod timing;

@@ -373,3 +373,63 @@ fn the_cli_reports_bad_goals_and_a_spent_budget_by_exit_status() {
         .unwrap();
     assert_eq!(spent.status.code(), Some(2), "{spent:?}");
 }
+
+#[test]
+fn the_cli_checks_configs_and_output_paths_before_planning() {
+    let exe = env!("CARGO_BIN_EXE_marble-maze");
+    let typo = Command::new(exe)
+        .args(["--quiet", "--config", r#"{"grow": {"max_childrn": 8}}"#])
+        .output()
+        .unwrap();
+    assert_eq!(typo.status.code(), Some(1));
+    let err = String::from_utf8_lossy(&typo.stderr);
+    assert!(
+        err.contains("unknown field `max_childrn`") && err.contains("`max_children`"),
+        "{err}"
+    );
+    let inf = Command::new(exe)
+        .args(["--quiet", "--budget", "inf"])
+        .output()
+        .unwrap();
+    assert!(String::from_utf8_lossy(&inf.stderr).contains("finite, non-negative"));
+
+    let dir = std::env::temp_dir().join(format!("marble-maze-paths-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    std::fs::write(dir.join("file"), "x").unwrap();
+    let bad = dir.join("file/maze.svg");
+    let out = Command::new(exe)
+        .args([
+            "--quiet",
+            "--budget",
+            "3600",
+            "--svg",
+            bad.to_str().unwrap(),
+        ])
+        .output()
+        .unwrap();
+    assert_eq!(
+        out.status.code(),
+        Some(1),
+        "refused before planning: {out:?}"
+    );
+    assert!(String::from_utf8_lossy(&out.stderr).contains("is a file, not a folder"));
+
+    // Missing folders are created, and said.
+    let svg = dir.join("new/folder/maze.svg");
+    let json = dir.join("new/maze.json");
+    let ok = Command::new(exe)
+        .args(["--quiet", "--budget", "0"])
+        .args([
+            "--svg",
+            svg.to_str().unwrap(),
+            "--json",
+            json.to_str().unwrap(),
+        ])
+        .output()
+        .unwrap();
+    assert_eq!(ok.status.code(), Some(2), "{ok:?}");
+    assert!(String::from_utf8_lossy(&ok.stderr).contains("created the missing folder"));
+    assert!(svg.is_file() && json.is_file());
+    std::fs::remove_dir_all(&dir).unwrap();
+}

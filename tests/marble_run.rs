@@ -299,3 +299,50 @@ fn the_cli_rejects_bad_input_with_status_1() {
     let miss = marble_run_cli(&["--task", "1", "--quiet", "--theta", "0,8.5,1.5,9,0,0,0.3,0"]);
     assert_eq!(miss.status.code(), Some(3));
 }
+
+#[test]
+fn the_cli_checks_theta_and_output_paths_before_running() {
+    let len = pylic_cases::marble_run::MarbleRun::new(1)
+        .task()
+        .theta_len();
+    let theta = |v: &str| vec![v; len].join(",");
+    let nan = marble_run_cli(&["--task", "1", "--theta", &theta("nan")]);
+    assert_eq!(nan.status.code(), Some(1), "{nan:?}");
+    let err = String::from_utf8_lossy(&nan.stderr);
+    assert!(
+        err.contains("--theta: number 1 is NaN, not a finite number"),
+        "{err}"
+    );
+    let far = marble_run_cli(&["--task", "1", "--theta", &theta("1e9")]);
+    assert_eq!(far.status.code(), Some(1), "{far:?}");
+    let err = String::from_utf8_lossy(&far.stderr);
+    assert!(err.contains("outside task 1's bounds"), "{err}");
+    let inf = marble_run_cli(&["--task", "1", "--budget", "inf"]);
+    let err = String::from_utf8_lossy(&inf.stderr);
+    assert!(err.contains("finite, non-negative"), "{err}");
+
+    // A path under a file is refused before planning (a budget of an hour would otherwise be
+    // spent first), naming the file.
+    let dir = std::env::temp_dir().join(format!("marble-run-paths-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    let file = dir.join("file");
+    std::fs::write(&file, "x").unwrap();
+    let bad = file.join("run.json");
+    let out = marble_run_cli(&[
+        "--task",
+        "1",
+        "--budget",
+        "3600",
+        "--quiet",
+        "--json",
+        bad.to_str().unwrap(),
+    ]);
+    assert_eq!(out.status.code(), Some(1), "{out:?}");
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains(&format!("{} is a file, not a folder", file.display())),
+        "{err}"
+    );
+    std::fs::remove_dir_all(&dir).unwrap();
+}

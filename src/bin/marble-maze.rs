@@ -15,7 +15,7 @@ use marble_maze_traced::{DEFAULT_SEED, Maze};
 use pylic::plan::{PlanResult, PlanStop, Update};
 use pylic_cases::cli::{plan_summary, thread_pool};
 use pylic_cases::marble_maze::{Goal, MazeEvent, PlanConfig, Run, plan, svg};
-use pylic_cases::output::{write_atomic, write_json};
+use pylic_cases::output_paths::{self, Output};
 use pylic_cases::progress::PlanProgress;
 use serde::Serialize;
 use std::path::PathBuf;
@@ -89,7 +89,7 @@ fn main() -> ExitCode {
 fn run(cli: &Cli) -> Result<ExitCode, String> {
     if !(cli.budget.is_finite() && cli.budget >= 0.0) {
         return Err(format!(
-            "--budget must be a non-negative number of seconds, got {}",
+            "--budget must be a finite, non-negative number of seconds, got {}",
             cli.budget
         ));
     }
@@ -113,6 +113,11 @@ fn run(cli: &Cli) -> Result<ExitCode, String> {
         config.grow.window = w;
     }
     let pool = thread_pool(cli.threads)?;
+    // Before planning: an unwritable output must not cost the whole budget.
+    output_paths::prepare_all(&[
+        ("--json", cli.json.as_deref()),
+        ("--svg", cli.svg.as_deref()),
+    ])?;
 
     let mut bar = PlanProgress::new(cli.budget, cli.quiet);
     let result = pool
@@ -126,6 +131,7 @@ fn run(cli: &Cli) -> Result<ExitCode, String> {
 
     let theta = result.theta();
     let sim = Run::of(&maze, theta);
+    let mut outputs = Vec::new();
     if let Some(path) = &cli.json {
         let report = Report {
             maze: cli.maze,
@@ -133,17 +139,27 @@ fn run(cli: &Cli) -> Result<ExitCode, String> {
             config: &config,
             result: &result,
         };
-        write_json(path, &report).map_err(|e| format!("writing {}: {e}", path.display()))?;
+        let content = serde_json::to_vec_pretty(&report).map_err(|e| e.to_string());
+        outputs.push(Output {
+            flag: "--json",
+            path,
+            content,
+        });
     }
     if let Some(path) = &cli.svg {
         let caption = caption(cli.maze, &result, &sim, maze.dt);
-        let doc = svg::render(&maze, &sim, &caption)?;
-        write_atomic(path, doc.as_bytes())
-            .map_err(|e| format!("writing {}: {e}", path.display()))?;
+        let content = svg::render(&maze, &sim, &caption).map(String::into_bytes);
+        outputs.push(Output {
+            flag: "--svg",
+            path,
+            content,
+        });
     }
+    let written = output_paths::write_all(outputs);
     if !cli.quiet {
         summary(cli, &result, &sim, &maze);
     }
+    written?;
     Ok(match result.stop {
         PlanStop::Solved => ExitCode::SUCCESS,
         PlanStop::Budget(_) => ExitCode::from(2),

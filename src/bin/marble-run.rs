@@ -20,7 +20,7 @@ use pylic::predicate::{Functions, Predicate};
 use pylic::solve::Budget;
 use pylic_cases::cli::{plan_summary, thread_pool};
 use pylic_cases::marble_run::{MarbleRun, PlanSettings, RunEvent, plan, svg};
-use pylic_cases::output::{write_atomic, write_json};
+use pylic_cases::output_paths::{self, Output};
 use pylic_cases::progress::PlanProgress;
 use serde::Serialize;
 use std::path::PathBuf;
@@ -111,7 +111,7 @@ fn run(cli: &Cli) -> Result<ExitCode, String> {
     }
     if !(cli.budget.is_finite() && cli.budget >= 0.0) {
         return Err(format!(
-            "--budget must be a non-negative number of seconds, got {}",
+            "--budget must be a finite, non-negative number of seconds, got {}",
             cli.budget
         ));
     }
@@ -126,6 +126,15 @@ fn run(cli: &Cli) -> Result<ExitCode, String> {
     }
     domain.validate().map_err(|e| e.to_string())?;
     if let Some(theta) = &cli.theta {
+        if cli.json.is_some() {
+            return Err(
+                "--json is written by a planner run; with --theta (a replay) only --svg is \
+                        drawn: drop one of them"
+                    .into(),
+            );
+        }
+        check_theta(cli.task, &domain, theta)?;
+        output_paths::prepare_all(&[("--svg", cli.svg.as_deref())])?;
         return replay(cli, &domain, theta);
     }
     let mut budget = Budget::time(Duration::from_secs_f64(cli.budget));
@@ -138,6 +147,11 @@ fn run(cli: &Cli) -> Result<ExitCode, String> {
         ..PlanSettings::default()
     };
     let pool = thread_pool(cli.threads)?;
+    // Before planning: an unwritable output must not cost the whole budget.
+    output_paths::prepare_all(&[
+        ("--json", cli.json.as_deref()),
+        ("--svg", cli.svg.as_deref()),
+    ])?;
 
     let mut bar = PlanProgress::new(cli.budget, cli.quiet);
     let result = pool
@@ -150,6 +164,7 @@ fn run(cli: &Cli) -> Result<ExitCode, String> {
     bar.finish();
 
     let name = domain.task().name.clone();
+    let mut outputs = Vec::new();
     if let Some(path) = &cli.json {
         let report = Report {
             task: cli.task,
@@ -158,17 +173,27 @@ fn run(cli: &Cli) -> Result<ExitCode, String> {
             settings: &settings,
             result: &result,
         };
-        write_json(path, &report).map_err(|e| format!("writing {}: {e}", path.display()))?;
+        let content = serde_json::to_vec_pretty(&report).map_err(|e| e.to_string());
+        outputs.push(Output {
+            flag: "--json",
+            path,
+            content,
+        });
     }
     if let Some(path) = &cli.svg {
         let title = format!("task {} ({name})", cli.task);
-        let doc = svg::render(&domain, result.theta(), &title)?;
-        write_atomic(path, doc.as_bytes())
-            .map_err(|e| format!("writing {}: {e}", path.display()))?;
+        let content = svg::render(&domain, result.theta(), &title).map(String::into_bytes);
+        outputs.push(Output {
+            flag: "--svg",
+            path,
+            content,
+        });
     }
+    let written = output_paths::write_all(outputs);
     if !cli.quiet {
         summary(cli, &domain, &result);
     }
+    written?;
     Ok(match result.stop {
         PlanStop::Solved => ExitCode::SUCCESS,
         PlanStop::Budget(_) => ExitCode::from(2),
@@ -176,27 +201,55 @@ fn run(cli: &Cli) -> Result<ExitCode, String> {
     })
 }
 
-/// `--theta`: simulates the given platforms, prints what happened and draws it.
-fn replay(cli: &Cli, domain: &MarbleRun, theta: &[f64]) -> Result<ExitCode, String> {
+/// `--theta`: the task's length, finite numbers, inside the task's bounds (nothing is clamped
+/// or replaced).
+fn check_theta(task: usize, domain: &MarbleRun, theta: &[f64]) -> Result<(), String> {
     let len = domain.task().theta_len();
     if theta.len() != len {
         return Err(format!(
-            "--theta: task {} needs {len} numbers (4 per platform), got {}",
-            cli.task,
+            "--theta: task {task} needs {len} numbers (4 per platform), got {}",
             theta.len()
         ));
     }
+    let bounds = domain.bounds();
+    for (i, &v) in theta.iter().enumerate() {
+        let (lo, hi) = (bounds.lower()[i], bounds.upper()[i]);
+        if !v.is_finite() {
+            return Err(format!(
+                "--theta: number {} is {v}, not a finite number",
+                i + 1
+            ));
+        }
+        if !(lo..=hi).contains(&v) {
+            return Err(format!(
+                "--theta: number {} (platform {}, coordinate {}) is {v}, outside task {task}'s \
+                 bounds [{lo}, {hi}]",
+                i + 1,
+                i / 4 + 1,
+                i % 4 + 1
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// `--theta`: simulates the given platforms, prints what happened and draws it.
+fn replay(cli: &Cli, domain: &MarbleRun, theta: &[f64]) -> Result<ExitCode, String> {
+    let mut written = Ok(());
     if let Some(path) = &cli.svg {
         let title = format!("task {} ({})", cli.task, domain.task().name);
-        let doc = svg::render(domain, theta, &title)?;
-        write_atomic(path, doc.as_bytes())
-            .map_err(|e| format!("writing {}: {e}", path.display()))?;
+        written = output_paths::write_all(vec![Output {
+            flag: "--svg",
+            path,
+            content: svg::render(domain, theta, &title).map(String::into_bytes),
+        }]);
     }
     let goal = domain.robustness(&RunEvent::Goal, theta);
     if !cli.quiet {
         println!("goal robustness {goal:.4}");
         hits_and_platforms(domain, theta);
     }
+    written?;
     Ok(if goal > 0.0 {
         ExitCode::SUCCESS
     } else {

@@ -17,6 +17,7 @@ use std::collections::HashMap;
 
 /// The tunable domain knowledge of GROW.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct GrowOptions {
     /// Length, in steps, of the window after the parent's event in which an obstacle must be
     /// hit (Listing 2's `0 <= t <= 60` is a window of 61 steps).

@@ -12,6 +12,7 @@ use std::time::Duration;
 
 /// Everything that determines a planner run on a maze (with the maze and the thread count).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct PlanConfig {
     /// Wall-time budget in seconds.
     pub budget_s: f64,
@@ -60,9 +61,14 @@ impl PlanConfig {
         }
         let mut value = serde_json::to_value(self).map_err(|e| e.to_string())?;
         let patch: serde_json::Value =
-            serde_json::from_str(patch).map_err(|e| format!("config patch: {e}"))?;
+            serde_json::from_str(patch).map_err(|e| format!("--config: {e}"))?;
+        if !patch.is_object() {
+            return Err("--config must be a JSON object".into());
+        }
         merge(&mut value, patch);
-        serde_json::from_value(value).map_err(|e| format!("config patch: {e}"))
+        // Every settings struct denies unknown fields: a misspelt key is an error naming it
+        // and the known keys, never ignored.
+        serde_json::from_value(value).map_err(|e| format!("--config: {e}"))
     }
 }
 
@@ -100,4 +106,37 @@ pub fn plan<O: Observer<MazeEvent>>(
         .budget(budget(config))
         .seed(config.seed)
         .run(&theta0)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_patch_overrides_nested_settings_and_keeps_the_others() {
+        let base = PlanConfig::default();
+        let p = base.patched(r#"{"grow": {"max_children": 8}}"#).unwrap();
+        assert_eq!(p.grow.max_children, Some(8));
+        assert_eq!(p.grow.window, base.grow.window);
+        assert_eq!(p.solve, base.solve);
+    }
+
+    #[test]
+    fn unknown_keys_are_errors_naming_the_key_and_the_known_ones() {
+        let base = PlanConfig::default();
+        let e = base.patched(r#"{"grow": {"max_childrn": 8}}"#).unwrap_err();
+        assert!(
+            e.starts_with("--config: unknown field `max_childrn`"),
+            "{e}"
+        );
+        assert!(e.contains("`max_children`"), "{e}");
+        let e = base.patched(r#"{"budget": 3}"#).unwrap_err();
+        assert!(
+            e.contains("unknown field `budget`") && e.contains("`budget_s`"),
+            "{e}"
+        );
+        let e = base.patched(r#"{"solve": {"lrr": 0.1}}"#);
+        assert!(e.is_err(), "a key unknown to a nested struct: {e:?}");
+        assert!(base.patched("[1]").unwrap_err().contains("JSON object"));
+    }
 }

@@ -19,6 +19,7 @@ pub const CHUNK: usize = 50;
 
 /// Settings of the gradient SOLVE.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct SolveOptions {
     /// Adam's learning rate (thrusts are in `[-1, 1]`).
     pub lr: f64,

@@ -8,6 +8,7 @@ use serde::{Deserialize, Serialize};
 /// Gains of the steering guess: thrust `kp * (aim - pos) - kd * vel`, clipped, where `aim` is
 /// the centre of the route cell `look` cells ahead of the marble's.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct Steer {
     /// Gain on the offset to the aim point.
     pub kp: f64,
