@@ -2,7 +2,8 @@
 //! the geometry under rapier2d, about 80k lines, by default) transpiled with [`Transpiler`]
 //! into a standalone copy that depends on the runtime by path, then built and tested with its
 //! own unit and integration tests. For parry2d one test is added, which traces a distance and a
-//! contact query and checks that records come from inside parry2d.
+//! contact query and checks that records come from inside parry2d; for strsim (edition 2015)
+//! one that traces `jaro` and `levenshtein` (`-- strsim`).
 //!
 //! ```sh
 //! cargo run --release -p pylic-transpiler --example whole_crate                 # parry2d, tests
@@ -25,7 +26,7 @@
 //!
 //! Prints what was instrumented and what was copied through uninstrumented, the build and test
 //! times, and the test counts; exits with status 1 when the copy does not build, a test fails,
-//! or (parry2d) the trace test finds no records from inside the crate.
+//! or (parry2d, strsim) the trace test finds no records from inside the crate.
 
 #[path = "support/registry.rs"]
 mod registry;
@@ -37,6 +38,44 @@ use std::time::Instant;
 
 /// Dev-dependencies used only by examples (parry2d's).
 const EXAMPLE_ONLY_DEV_DEPS: &[&str] = &["kiss3d", "ptree"];
+
+/// The test added to the instrumented copy of strsim (edition 2015): traces of its string
+/// metrics, which must record `if`s and loops from inside strsim and give the untraced values.
+const STRSIM_TRACE_TEST: &str = r#"//! Added by pylic-transpiler's whole_crate example: traces of strsim, instrumented.
+extern crate pylic;
+extern crate strsim;
+
+#[test]
+fn jaro_and_levenshtein_record_inside_strsim() {
+    let (j, tr) = pylic::trace::<f64, _>(|| strsim::jaro("martha", "marhta"));
+    assert!(!pylic::tracing());
+    assert_eq!(j, strsim::jaro("martha", "marhta"), "tracing must not change the result");
+    assert!((j - 0.9444).abs() < 1e-3, "{j}");
+    println!("jaro: {} records, {} distinct IDs", tr.len(), tr.ids().len());
+    assert!(tr.if_nodes().count() > 0, "no IfNode recorded");
+    assert!(tr.ids().iter().any(|id| id.contains("jaro")), "{:?}", tr.ids());
+    let (d, tr) = pylic::trace::<f64, _>(|| strsim::levenshtein("kitten", "sitting") as f64);
+    assert_eq!(d, 3.0);
+    assert!(tr.ids().iter().any(|id| id.contains("levenshtein")), "{:?}", tr.ids());
+    for n in tr.if_nodes().take(5) {
+        println!("  {:?} {} robustness {:?}", n.kind(), n.id(), n.robustness());
+    }
+    println!("PYLIC_TRACE_OK strsim");
+}
+"#;
+
+/// The trace test added to the instrumented copy of `krate` and the markers its passing run
+/// prints, for the crates that have one.
+fn trace_test(krate: &str) -> Option<(&'static str, &'static [&'static str])> {
+    match krate {
+        "parry2d" => Some((
+            TRACE_TEST,
+            &["PYLIC_TRACE_OK distance", "PYLIC_TRACE_OK contact"],
+        )),
+        "strsim" => Some((STRSIM_TRACE_TEST, &["PYLIC_TRACE_OK strsim"])),
+        _ => None,
+    }
+}
 
 /// The test added to the instrumented copy: a trace of parry2d's own query functions.
 const TRACE_TEST: &str = r#"//! Added by pylic-transpiler's parry2d example: traces of parry2d queries, instrumented.
@@ -129,7 +168,7 @@ fn run(opts: &Options) -> Result<bool, String> {
         .into_iter()
         .next()
         .ok_or("crate not found")?;
-    let traced_test = opts.krate == "parry2d" && !opts.build_only;
+    let traced_test = trace_test(&opts.krate).filter(|_| !opts.build_only);
     let workspace = Path::new(env!("CARGO_MANIFEST_DIR"))
         .parent()
         .ok_or("no workspace")?
@@ -155,13 +194,13 @@ fn run(opts: &Options) -> Result<bool, String> {
         copy.display()
     );
     print_sites(&report);
-    prepare(&copy, &workspace, traced_test, opts.build_only)?;
+    prepare(&copy, &workspace, traced_test.map(|t| t.0), opts.build_only)?;
 
     let mut ok = true;
     if opts.baseline {
         let original = opts.root.join("original");
         copy_dir(&source, &original)?;
-        prepare(&original, &workspace, false, opts.build_only)?;
+        prepare(&original, &workspace, None, opts.build_only)?;
         println!("\n== the original {name}, same harness");
         ok &= cargo_test(
             &original,
@@ -173,8 +212,7 @@ fn run(opts: &Options) -> Result<bool, String> {
     println!("\n== the instrumented copy");
     let (passed, log) = cargo_test(&copy, &target, opts.build_only)?;
     ok &= passed;
-    let traced = !traced_test
-        || log.contains("PYLIC_TRACE_OK distance") && log.contains("PYLIC_TRACE_OK contact");
+    let traced = traced_test.is_none_or(|(_, markers)| markers.iter().all(|m| log.contains(m)));
     if !traced {
         println!("the trace test did not pass");
     }
@@ -203,7 +241,7 @@ fn print_sites(report: &pylic_transpiler::Report) {
 fn prepare(
     dir: &Path,
     workspace: &Path,
-    add_trace_test: bool,
+    trace_test: Option<&str>,
     build_only: bool,
 ) -> Result<(), String> {
     let manifest = dir.join("Cargo.toml");
@@ -230,7 +268,7 @@ fn prepare(
             }
         }
     }
-    if add_trace_test {
+    if let Some(test) = trace_test {
         let mut t = toml_edit::Table::new();
         t["name"] = toml_edit::value("pylic_trace");
         t["path"] = toml_edit::value("tests/pylic_trace.rs");
@@ -244,7 +282,8 @@ fn prepare(
         {
             arr.push(t);
         }
-        std::fs::write(dir.join("tests/pylic_trace.rs"), TRACE_TEST).map_err(|e| e.to_string())?;
+        std::fs::create_dir_all(dir.join("tests")).map_err(|e| e.to_string())?;
+        std::fs::write(dir.join("tests/pylic_trace.rs"), test).map_err(|e| e.to_string())?;
     }
     if doc.get("workspace").is_none() {
         doc["workspace"] = toml_edit::Item::Table(toml_edit::Table::new());

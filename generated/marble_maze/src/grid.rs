@@ -96,6 +96,7 @@ impl Grid {
     }
     /// The (up to four) grid neighbours of a cell, open or not, in the order west, east, south, north.
     #[allow(unconditional_panic, arithmetic_overflow)]
+    #[allow(clippy::suspicious_else_formatting)]
     pub fn neighbours(&self, cell: Cell) -> Vec<Cell> {
         let __pylic_tracing = ::pylic::tracing();
         let [c, r] = cell;
@@ -378,6 +379,7 @@ impl Grid {
     }
     /// `(is_east_west, slot index)` of the passage between two neighbours.
     #[allow(unconditional_panic, arithmetic_overflow)]
+    #[allow(clippy::suspicious_else_formatting)]
     fn passage_slot(&self, a: Cell, b: Cell) -> Option<(bool, usize)> {
         let __pylic_tracing = ::pylic::tracing();
         let (lo, hi) = {

@@ -15,6 +15,7 @@ use crate::physics::{State, clip, get_distance, goal_distance, step_coll, step_n
 #[rustfmt::skip]
 #[allow(unconditional_panic, arithmetic_overflow)]
 #[allow(clippy::collapsible_if, clippy::collapsible_else_if)]
+#[allow(clippy::suspicious_else_formatting)]
 pub fn simulate<S: RealField + Copy>(maze: &Maze, theta: &[S]) -> State<S> {
     let __pylic_tracing = ::pylic::tracing();
     check_theta_len(maze, theta.len());
@@ -127,6 +128,7 @@ impl<S: RealField + Copy> Trajectory<S> {
 /// If `theta.len() != maze.theta_len()`.
 #[allow(unconditional_panic, arithmetic_overflow)]
 #[allow(clippy::collapsible_if, clippy::collapsible_else_if)]
+#[allow(clippy::suspicious_else_formatting)]
 pub fn trajectory<S: RealField + Copy>(maze: &Maze, theta: &[S]) -> Trajectory<S> {
     let __pylic_tracing = ::pylic::tracing();
     check_theta_len(maze, theta.len());

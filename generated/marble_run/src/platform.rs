@@ -17,6 +17,7 @@ use crate::task::Task;
 ///
 /// If `raw` has fewer than four numbers; only the first four are read.
 #[allow(unconditional_panic, arithmetic_overflow)]
+#[allow(clippy::suspicious_else_formatting)]
 pub fn platform_from_theta(task: &Task, raw: &[f64]) -> [f64; 4] {
     let __pylic_tracing = ::pylic::tracing();
     let bounds = task.bounds;

@@ -82,6 +82,7 @@ fn distance(a: [f64; 2], b: [f64; 2]) -> f64 {
 #[allow(clippy::needless_range_loop)]
 #[allow(unconditional_panic, arithmetic_overflow)]
 #[allow(clippy::collapsible_if, clippy::collapsible_else_if)]
+#[allow(clippy::suspicious_else_formatting)]
 pub fn simulate(task: &Task, theta: &[f64]) -> Outcome {
     let __pylic_tracing = ::pylic::tracing();
     check_theta_len(task, theta);

@@ -188,6 +188,13 @@ pub(crate) fn allow_copied_loop_lints() -> syn::Attribute {
     super::templates::allow_copied_loop_lints()
 }
 
+/// `#[allow(clippy::suspicious_else_formatting)]`, for functions with a record spelt by the
+/// runtime's `traced!` macro (see `ifthen`): the printer lays out macro arguments as tokens,
+/// which may break a line between `}` and `else`, and clippy lints the layout.
+pub(crate) fn allow_macro_record_lints() -> syn::Attribute {
+    syn::parse_quote!(#[allow(clippy::suspicious_else_formatting)])
+}
+
 /// Name of the local that holds whether a tape is active, read once at function entry.
 pub(crate) const FLAG_VAR: &str = "__pylic_tracing";
 
@@ -253,6 +260,7 @@ impl Rewriter<'_> {
         }
         let conditions = self.conditions;
         let versioned_loops = self.versioned_loops;
+        let macro_records = self.macro_records;
         let returns = Returns::of(&sig.output);
         match returns {
             Returns::Unit => self.pass(|p| p.unit_fn_ends += 1),
@@ -311,8 +319,12 @@ impl Rewriter<'_> {
         if self.versioned_loops > versioned_loops {
             lints.push(allow_copied_loop_lints());
         }
+        if self.macro_records > macro_records {
+            lints.push(allow_macro_record_lints());
+        }
         self.conditions = conditions;
         self.versioned_loops = versioned_loops;
+        self.macro_records = macro_records;
         lints
     }
 

@@ -68,6 +68,7 @@ impl Rewriter<'_> {
         let record = if !robustness::closure_safe(cond) {
             record
         } else if reads_field {
+            self.macro_records += 1;
             quote::quote!(::pylic::traced!(#record))
         } else {
             quote::quote!(::pylic::instrument::traced(|| #record))

@@ -102,6 +102,8 @@ pub(crate) struct Rewriter<'a> {
     pub(crate) conditions: usize,
     /// Number of `for` loops versioned so far (see `forloop`), in either mode.
     pub(crate) versioned_loops: usize,
+    /// Number of records spelt by the runtime's `traced!` macro so far (see `ifthen`).
+    pub(crate) macro_records: usize,
 }
 
 impl<'a> Rewriter<'a> {
@@ -117,6 +119,7 @@ impl<'a> Rewriter<'a> {
             inferred: Vec::new(),
             conditions: 0,
             versioned_loops: 0,
+            macro_records: 0,
         }
     }
 
