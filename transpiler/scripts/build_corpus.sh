@@ -41,7 +41,7 @@ for c in "${CORPUS[@]}"; do
         result=builds; cause=
     else
         failed=$((failed + 1)); result=FAILS
-        err=$(grep -m1 -E '^error(\[E[0-9]+\])?:' "$log" | sed 's/|/\\|/g')
+        err=$(grep -m1 -E '^ *error(\[E[0-9]+\])?:' "$log" | sed 's/^ *//; s/|/\\|/g')
         at=$(grep -m1 -E '^ +--> ' "$log" | sed 's/^ *--> //')
         cause="$err at $at"
     fi

@@ -47,6 +47,10 @@ pub struct PassThrough {
     /// without a declared return type): not recorded, since the recording call would take away
     /// the expected type that makes the closure's signature higher-ranked (`impl FnMut(&T, &T)`).
     pub returned_closures: usize,
+    /// Tails that are invocations of macros other than the standard expression macros: a
+    /// macro in statement position may expand to statements or to a block with inner
+    /// attributes, which would not compile moved into an expression; not recorded.
+    pub macro_tails: usize,
 }
 
 impl PassThrough {
@@ -81,6 +85,7 @@ impl PassThrough {
                 "closures returned as impl Trait (not recorded)",
                 self.returned_closures,
             ),
+            ("tail invocations of non-std macros", self.macro_tails),
         ]
     }
 
@@ -105,5 +110,6 @@ impl AddAssign for PassThrough {
         self.unversioned_loops += o.unversioned_loops;
         self.inferred_type_conditions += o.inferred_type_conditions;
         self.returned_closures += o.returned_closures;
+        self.macro_tails += o.macro_tails;
     }
 }

@@ -45,6 +45,10 @@ const CASES: &[(&str, &str)] = &[
         "late_inferred_type",
         include_str!("regressions/late_inferred_type.rs"),
     ),
+    (
+        "macro_tail_block",
+        include_str!("regressions/macro_tail_block.rs"),
+    ),
 ];
 
 /// Cases that depend on the edition (closure captures, paths): each is built instrumented in

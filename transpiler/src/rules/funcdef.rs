@@ -87,13 +87,55 @@ fn recordable_tail(e: &Expr) -> bool {
     match e {
         Expr::Return(_) | Expr::Break(_) | Expr::Continue(_) => false,
         Expr::Loop(l) => loop_breaks(l),
-        Expr::Macro(m) => !m.mac.path.segments.last().is_some_and(|s| {
-            matches!(
-                s.ident.to_string().as_str(),
-                "panic" | "unreachable" | "todo" | "unimplemented"
-            )
-        }),
+        Expr::Macro(m) => expression_macro(m),
         _ => true,
+    }
+}
+
+/// True for the standard macros known to expand to one expression (`vec!`, `format!`,
+/// `matches!`, ...). Others are not moved out of the tail: a macro in statement position may
+/// expand to statements or to a block with inner attributes (`{ #![allow(..)] .. }`, as
+/// memchr's `unsafe_ifunc!`), which is rejected as an expression ("attributes on expressions
+/// are experimental"); `panic!` and its kin never give a value.
+fn expression_macro(m: &syn::ExprMacro) -> bool {
+    m.mac.path.segments.last().is_some_and(|s| {
+        matches!(
+            s.ident.to_string().as_str(),
+            "vec"
+                | "format"
+                | "format_args"
+                | "matches"
+                | "concat"
+                | "stringify"
+                | "env"
+                | "option_env"
+                | "include_str"
+                | "include_bytes"
+                | "line"
+                | "column"
+                | "file"
+                | "module_path"
+                | "cfg"
+                | "write"
+                | "writeln"
+                | "dbg"
+        )
+    })
+}
+
+/// True for a tail macro that [`recordable_tail`] leaves alone although it may give a value.
+fn unknown_macro(e: &Expr) -> bool {
+    match e {
+        Expr::Macro(m) => {
+            !expression_macro(m)
+                && !m.mac.path.segments.last().is_some_and(|s| {
+                    matches!(
+                        s.ident.to_string().as_str(),
+                        "panic" | "unreachable" | "todo" | "unimplemented"
+                    )
+                })
+        }
+        _ => false,
     }
 }
 
@@ -276,7 +318,11 @@ impl Rewriter<'_> {
             && let Some(Stmt::Expr(e, None)) = block.stmts.last()
             && !recordable_tail(e)
         {
-            self.pass(|p| p.diverging += 1);
+            if unknown_macro(e) {
+                self.pass(|p| p.macro_tails += 1);
+            } else {
+                self.pass(|p| p.diverging += 1);
+            }
         }
         self.fns.push(FnCtx::new(returns, frame));
         self.visit_block_mut(block);
