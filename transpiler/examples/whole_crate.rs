@@ -50,7 +50,7 @@ fn jaro_and_levenshtein_record_inside_strsim() {
     let (j, tr) = pylic::trace::<f64, _>(|| strsim::jaro("martha", "marhta"));
     assert!(!pylic::tracing());
     assert_eq!(j, strsim::jaro("martha", "marhta"), "tracing must not change the result");
-    assert!((j - 0.9444).abs() < 1e-3, "{j}");
+    assert!((j - 0.9444).abs() < 1e-3, "{}", j);
     println!("jaro: {} records, {} distinct IDs", tr.len(), tr.ids().len());
     assert!(tr.if_nodes().count() > 0, "no IfNode recorded");
     assert!(tr.ids().iter().any(|id| id.contains("jaro")), "{:?}", tr.ids());
@@ -269,6 +269,11 @@ fn prepare(
         }
     }
     if let Some(test) = trace_test {
+        // In edition 2015 a declared `[[test]]` turns off the discovery of `tests/*.rs`; the
+        // crate's own integration tests must still run.
+        if let Some(package) = doc.get_mut("package").and_then(|p| p.as_table_like_mut()) {
+            package.insert("autotests", toml_edit::value(true));
+        }
         let mut t = toml_edit::Table::new();
         t["name"] = toml_edit::value("pylic_trace");
         t["path"] = toml_edit::value("tests/pylic_trace.rs");
