@@ -90,6 +90,7 @@ fn distance(a: [f64; 2], b: [f64; 2]) -> f64 {
 #[allow(clippy::needless_range_loop)]
 #[allow(unconditional_panic, arithmetic_overflow)]
 #[allow(clippy::collapsible_if, clippy::collapsible_else_if)]
+#[allow(clippy::suspicious_else_formatting)]
 pub fn simulate(task: &Task, theta: &[f64]) -> Outcome {
     let __pylic_tracing = ::pylic::tracing();
     check_theta_len(task, theta);
@@ -201,33 +202,16 @@ pub fn simulate(task: &Task, theta: &[f64]) -> Outcome {
                             n + 1 >= task.password.len() && world.walls_closed()
                                 && keypad_matches(&presses, &task.password)
                         } else {
-                            ::pylic::instrument::traced(|| {
+                            ::pylic::traced!(
                                 ::pylic::site![n, task.password, world, presses]
-                                    .record_if(
-                                        "password_entered",
-                                        {
-                                            let __pylic_a = {
-                                                let __pylic_a = ::pylic::ge!(n + 1, task.password.len());
-                                                if __pylic_a.taken() {
-                                                    __pylic_a
-                                                        .and(::pylic::Cond::from_bool(world.walls_closed()))
-                                                } else {
-                                                    __pylic_a
-                                                }
-                                            };
-                                            if __pylic_a.taken() {
-                                                __pylic_a
-                                                    .and(
-                                                        ::pylic::Cond::from_bool(
-                                                            keypad_matches(&presses, &task.password),
-                                                        ),
-                                                    )
-                                            } else {
-                                                __pylic_a
-                                            }
-                                        },
-                                    )
-                            })
+                                .record_if("password_entered", { let __pylic_a = { let
+                                __pylic_a = ::pylic::ge!(n + 1, task.password.len()); if
+                                __pylic_a.taken() { __pylic_a
+                                .and(::pylic::Cond::from_bool(world.walls_closed())) } else
+                                { __pylic_a } }; if __pylic_a.taken() { __pylic_a
+                                .and(::pylic::Cond::from_bool(keypad_matches(& presses, &
+                                task.password))) } else { __pylic_a } })
+                            )
                         };
                         if __pylic_c {
                             world.open_walls();

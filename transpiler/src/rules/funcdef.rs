@@ -87,13 +87,55 @@ fn recordable_tail(e: &Expr) -> bool {
     match e {
         Expr::Return(_) | Expr::Break(_) | Expr::Continue(_) => false,
         Expr::Loop(l) => loop_breaks(l),
-        Expr::Macro(m) => !m.mac.path.segments.last().is_some_and(|s| {
-            matches!(
-                s.ident.to_string().as_str(),
-                "panic" | "unreachable" | "todo" | "unimplemented"
-            )
-        }),
+        Expr::Macro(m) => expression_macro(m),
         _ => true,
+    }
+}
+
+/// True for the standard macros known to expand to one expression (`vec!`, `format!`,
+/// `matches!`, ...). Others are not moved out of the tail: a macro in statement position may
+/// expand to statements or to a block with inner attributes (`{ #![allow(..)] .. }`, as
+/// memchr's `unsafe_ifunc!`), which is rejected as an expression ("attributes on expressions
+/// are experimental"); `panic!` and its kin never give a value.
+fn expression_macro(m: &syn::ExprMacro) -> bool {
+    m.mac.path.segments.last().is_some_and(|s| {
+        matches!(
+            s.ident.to_string().as_str(),
+            "vec"
+                | "format"
+                | "format_args"
+                | "matches"
+                | "concat"
+                | "stringify"
+                | "env"
+                | "option_env"
+                | "include_str"
+                | "include_bytes"
+                | "line"
+                | "column"
+                | "file"
+                | "module_path"
+                | "cfg"
+                | "write"
+                | "writeln"
+                | "dbg"
+        )
+    })
+}
+
+/// True for a tail macro that [`recordable_tail`] leaves alone although it may give a value.
+fn unknown_macro(e: &Expr) -> bool {
+    match e {
+        Expr::Macro(m) => {
+            !expression_macro(m)
+                && !m.mac.path.segments.last().is_some_and(|s| {
+                    matches!(
+                        s.ident.to_string().as_str(),
+                        "panic" | "unreachable" | "todo" | "unimplemented"
+                    )
+                })
+        }
+        _ => false,
     }
 }
 
@@ -188,6 +230,13 @@ pub(crate) fn allow_copied_loop_lints() -> syn::Attribute {
     super::templates::allow_copied_loop_lints()
 }
 
+/// `#[allow(clippy::suspicious_else_formatting)]`, for functions with a record spelt by the
+/// runtime's `traced!` macro (see `ifthen`): the printer lays out macro arguments as tokens,
+/// which may break a line between `}` and `else`, and clippy lints the layout.
+pub(crate) fn allow_macro_record_lints() -> syn::Attribute {
+    syn::parse_quote!(#[allow(clippy::suspicious_else_formatting)])
+}
+
 /// Name of the local that holds whether a tape is active, read once at function entry.
 pub(crate) const FLAG_VAR: &str = "__pylic_tracing";
 
@@ -253,6 +302,7 @@ impl Rewriter<'_> {
         }
         let conditions = self.conditions;
         let versioned_loops = self.versioned_loops;
+        let macro_records = self.macro_records;
         let returns = Returns::of(&sig.output);
         match returns {
             Returns::Unit => self.pass(|p| p.unit_fn_ends += 1),
@@ -268,7 +318,11 @@ impl Rewriter<'_> {
             && let Some(Stmt::Expr(e, None)) = block.stmts.last()
             && !recordable_tail(e)
         {
-            self.pass(|p| p.diverging += 1);
+            if unknown_macro(e) {
+                self.pass(|p| p.macro_tails += 1);
+            } else {
+                self.pass(|p| p.diverging += 1);
+            }
         }
         self.fns.push(FnCtx::new(returns, frame));
         self.visit_block_mut(block);
@@ -311,8 +365,12 @@ impl Rewriter<'_> {
         if self.versioned_loops > versioned_loops {
             lints.push(allow_copied_loop_lints());
         }
+        if self.macro_records > macro_records {
+            lints.push(allow_macro_record_lints());
+        }
         self.conditions = conditions;
         self.versioned_loops = versioned_loops;
+        self.macro_records = macro_records;
         lints
     }
 
