@@ -50,7 +50,7 @@ pub const DEFAULT_CHUNK: usize = 8;
 /// `DualSVec64<FORWARD_MAX_FREE>`); reverse mode above. Measured on the marble maze
 /// (`cargo bench --bench solve -- gradient`, BENCHMARKS.md): forward mode wins only when the
 /// free set is this small.
-pub const FORWARD_MAX_FREE: usize = 2;
+pub const FORWARD_MAX_FREE: usize = 4;
 
 /// How gradients are computed.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
