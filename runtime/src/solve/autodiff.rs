@@ -137,19 +137,25 @@ pub fn gradient_reverse<D: Differentiable + ?Sized>(
     let free: Vec<usize> = free.iter().copied().filter(|&i| i < theta.len()).collect();
     let (rho, mut grad, _) = guarded(|| reverse::gradient(theta, &free, |x| f.eval::<Rev>(x)))?;
     let rho = Failure::check(rho)?;
-    let mut nonfinite = 0;
-    for g in &mut grad {
-        if !g.is_finite() {
-            *g = 0.0;
-            nonfinite += 1;
-        }
-    }
+    let nonfinite = zero_nonfinite(&mut grad);
     Ok(Gradient {
         rho,
         grad,
         nonfinite,
         calls: 1,
     })
+}
+
+/// Replaces the partials that are not finite by zero; returns how many there were.
+fn zero_nonfinite(grad: &mut [f64]) -> usize {
+    let mut nonfinite = 0;
+    for g in grad {
+        if !g.is_finite() {
+            *g = 0.0;
+            nonfinite += 1;
+        }
+    }
+    nonfinite
 }
 
 /// Simulator calls that one forward-mode gradient over `free` coordinates takes with chunk `n`.
@@ -209,13 +215,7 @@ pub fn gradient<const N: usize, D: Differentiable + ?Sized>(
         }
         grad.extend(g);
     }
-    let mut nonfinite = 0;
-    for g in &mut grad {
-        if !g.is_finite() {
-            *g = 0.0;
-            nonfinite += 1;
-        }
-    }
+    let nonfinite = zero_nonfinite(&mut grad);
     Ok(Gradient {
         rho,
         grad,
