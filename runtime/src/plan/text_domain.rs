@@ -275,6 +275,8 @@ mod tests {
     use crate::solve::{Bounds, Budget, Cmaes, CmaesOptions};
 
     /// Two switches at `theta[i] > 0.5`; the goal `done` needs both.
+    // `i` is the loop variable the events' predicates read (`i == 0`), so it stays a range loop.
+    #[allow(clippy::needless_range_loop)]
     fn simulate(theta: &[f64]) {
         let mut on = 0;
         for i in 0..2usize {

@@ -23,12 +23,11 @@ where
     let all: Vec<usize> = (0..x.len()).collect();
     let (y, g, _) = gradient(x, &all, &f);
     assert_eq!(y, plain(x), "value");
-    for i in 0..x.len() {
+    for (i, &gi) in g.iter().enumerate() {
         let want = fd(&plain, x, i);
         assert!(
-            (g[i] - want).abs() <= 1e-6 * want.abs().max(1.0),
-            "d/dx{i}: reverse {} vs finite differences {want}",
-            g[i]
+            (gi - want).abs() <= 1e-6 * want.abs().max(1.0),
+            "d/dx{i}: reverse {gi} vs finite differences {want}"
         );
     }
 }
