@@ -5,8 +5,29 @@
 /// source text: `site![v, state.pos]`. With no tape active it evaluates nothing.
 /// `site![on; v]` first tests the boolean `on` (the function's `__pylic_tracing`), which saves
 /// the thread-local read when it is false.
+///
+/// `site![if id; v, ..]` (and `site![on; if id; v, ..]`) opens the site of the `if` labelled
+/// `id`: a tape whose record filter rejects that record before it is made captures nothing and
+/// gives an inactive site (see [`record_if!`]).
 #[macro_export]
 macro_rules! site {
+    (if $id:literal; $($e:expr),* $(,)?) => {
+        if $crate::tracing() {
+            $crate::instrument::cold_path();
+            #[allow(unused_imports)]
+            use $crate::instrument::capture::{CaptureAny as _, CapturePlain as _, CaptureReal as _, CaptureRealRef as _};
+            $crate::instrument::Site::capture_if($id, &[$( (stringify!($e), (&&&&$crate::instrument::Probe(&$e)).captured()) ),*])
+        } else {
+            $crate::instrument::Site::INACTIVE
+        }
+    };
+    ($on:expr; if $id:literal; $($e:expr),* $(,)?) => {
+        if $on {
+            $crate::site![if $id; $($e),*]
+        } else {
+            $crate::instrument::Site::INACTIVE
+        }
+    };
     ($on:expr; $($e:expr),* $(,)?) => {
         if $on {
             $crate::site![$($e),*]
@@ -24,6 +45,23 @@ macro_rules! site {
             $crate::instrument::Site::INACTIVE
         }
     };
+}
+
+/// IFTHEN: records the `if` labelled `id`, capturing the variables `[v, ..]`, with the
+/// robustness of `robust` (the condition's `Cond`, built by `lt!`, `gt!`, ..), and yields the
+/// outcome the branch must take. When the tape's record filter rejects the record before it is
+/// made (or no tape is active), nothing is captured and `plain`, the original condition, is
+/// evaluated instead: `record_if!("col", [x], x < 0.0, ::pylic::lt!(x, 0.0))`.
+#[macro_export]
+macro_rules! record_if {
+    ($id:literal, [$($e:expr),* $(,)?], $plain:expr, $robust:expr) => {{
+        let __pylic_site = $crate::site![if $id; $($e),*];
+        if __pylic_site.is_active() {
+            __pylic_site.record_if($id, $robust)
+        } else {
+            $plain
+        }
+    }};
 }
 
 #[doc(hidden)]

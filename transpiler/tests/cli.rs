@@ -54,7 +54,7 @@ fn transpiles_a_crate_and_is_idempotent() {
     ]);
     assert!(ok, "{err}");
     let lib = std::fs::read_to_string(root.join("out/src/lib.rs")).unwrap();
-    assert!(lib.contains("record_if(\"col\""), "{lib}");
+    assert!(lib.contains("record_if!(\"col\""), "{lib}");
     let manifest = std::fs::read_to_string(root.join("out/Cargo.toml")).unwrap();
     assert!(manifest.contains("name = \"demo-traced\""), "{manifest}");
     assert!(manifest.contains("[workspace]"), "{manifest}");

@@ -108,11 +108,10 @@ impl Obstacle {
                     d == 0.0
                 } else {
                     ::pylic::instrument::traced(|| {
-                        ::pylic::site![d]
-                            .record_if(
-                                "geometry::Obstacle::intersects_segment::if@64:13",
-                                ::pylic::eq!(d, 0.0),
-                            )
+                        ::pylic::record_if!(
+                            "geometry::Obstacle::intersects_segment::if@64:13", [d], d ==
+                            0.0, ::pylic::eq!(d, 0.0)
+                        )
                     })
                 };
                 if __pylic_c {
@@ -120,18 +119,12 @@ impl Obstacle {
                         a[k] < lo[k] || a[k] > hi[k]
                     } else {
                         ::pylic::instrument::traced(|| {
-                            ::pylic::site![a, k, lo, hi]
-                                .record_if(
-                                    "geometry::Obstacle::intersects_segment::if@65:17",
-                                    {
-                                        let __pylic_a = ::pylic::lt!(a[k], lo[k]);
-                                        if __pylic_a.taken() {
-                                            __pylic_a
-                                        } else {
-                                            __pylic_a.or(::pylic::gt!(a[k], hi[k]))
-                                        }
-                                    },
-                                )
+                            ::pylic::record_if!(
+                                "geometry::Obstacle::intersects_segment::if@65:17", [a, k,
+                                lo, hi], a[k] < lo[k] || a[k] > hi[k], { let __pylic_a =
+                                ::pylic::lt!(a[k], lo[k]); if __pylic_a.taken() { __pylic_a
+                                } else { __pylic_a.or(::pylic::gt!(a[k], hi[k])) } }
+                            )
                         })
                     };
                     if __pylic_c {
@@ -154,11 +147,10 @@ impl Obstacle {
                         t0 > t1
                     } else {
                         ::pylic::instrument::traced(|| {
-                            ::pylic::site![t0, t1]
-                                .record_if(
-                                    "geometry::Obstacle::intersects_segment::if@73:17",
-                                    ::pylic::gt!(t0, t1),
-                                )
+                            ::pylic::record_if!(
+                                "geometry::Obstacle::intersects_segment::if@73:17", [t0,
+                                t1], t0 > t1, ::pylic::gt!(t0, t1)
+                            )
                         })
                     };
                     if __pylic_c {
@@ -205,18 +197,12 @@ pub fn disc_box_distance<S: RealField + Copy>(
         qx > S::zero() && qy > S::zero()
     } else {
         ::pylic::instrument::traced(|| {
-            ::pylic::site![qx, qy]
-                .record_if(
-                    "geometry::disc_box_distance::if@92:5",
-                    {
-                        let __pylic_a = ::pylic::gt!(qx, S::zero());
-                        if __pylic_a.taken() {
-                            __pylic_a.and(::pylic::gt!(qy, S::zero()))
-                        } else {
-                            __pylic_a
-                        }
-                    },
-                )
+            ::pylic::record_if!(
+                "geometry::disc_box_distance::if@92:5", [qx, qy], qx > S::zero() && qy >
+                S::zero(), { let __pylic_a = ::pylic::gt!(qx, S::zero()); if __pylic_a
+                .taken() { __pylic_a.and(::pylic::gt!(qy, S::zero())) } else { __pylic_a
+                } }
+            )
         })
     };
     let __pylic_v: S = if __pylic_c {
@@ -245,11 +231,10 @@ pub fn disc_box_contact<S: RealField + Copy>(
             dx < S::zero()
         } else {
             ::pylic::instrument::traced(|| {
-                ::pylic::site![dx]
-                    .record_if(
-                        "geometry::disc_box_contact::if@108:14",
-                        ::pylic::lt!(dx, S::zero()),
-                    )
+                ::pylic::record_if!(
+                    "geometry::disc_box_contact::if@108:14", [dx], dx < S::zero(),
+                    ::pylic::lt!(dx, S::zero())
+                )
             })
         };
         if __pylic_c { -S::one() } else { S::one() }
@@ -259,11 +244,10 @@ pub fn disc_box_contact<S: RealField + Copy>(
             dy < S::zero()
         } else {
             ::pylic::instrument::traced(|| {
-                ::pylic::site![dy]
-                    .record_if(
-                        "geometry::disc_box_contact::if@109:14",
-                        ::pylic::lt!(dy, S::zero()),
-                    )
+                ::pylic::record_if!(
+                    "geometry::disc_box_contact::if@109:14", [dy], dy < S::zero(),
+                    ::pylic::lt!(dy, S::zero())
+                )
             })
         };
         if __pylic_c { -S::one() } else { S::one() }
@@ -275,18 +259,12 @@ pub fn disc_box_contact<S: RealField + Copy>(
         qx > S::zero() && qy > S::zero()
     } else {
         ::pylic::instrument::traced(|| {
-            ::pylic::site![qx, qy]
-                .record_if(
-                    "geometry::disc_box_contact::if@113:5",
-                    {
-                        let __pylic_a = ::pylic::gt!(qx, S::zero());
-                        if __pylic_a.taken() {
-                            __pylic_a.and(::pylic::gt!(qy, S::zero()))
-                        } else {
-                            __pylic_a
-                        }
-                    },
-                )
+            ::pylic::record_if!(
+                "geometry::disc_box_contact::if@113:5", [qx, qy], qx > S::zero() && qy >
+                S::zero(), { let __pylic_a = ::pylic::gt!(qx, S::zero()); if __pylic_a
+                .taken() { __pylic_a.and(::pylic::gt!(qy, S::zero())) } else { __pylic_a
+                } }
+            )
         })
     };
     let __pylic_v: (S, Vector2<S>) = if __pylic_c {
@@ -297,11 +275,10 @@ pub fn disc_box_contact<S: RealField + Copy>(
             qx > qy
         } else {
             ::pylic::instrument::traced(|| {
-                ::pylic::site![qx, qy]
-                    .record_if(
-                        "geometry::disc_box_contact::if@116:12",
-                        ::pylic::gt!(qx, qy),
-                    )
+                ::pylic::record_if!(
+                    "geometry::disc_box_contact::if@116:12", [qx, qy], qx > qy,
+                    ::pylic::gt!(qx, qy)
+                )
             })
         };
         if __pylic_c {

@@ -51,11 +51,10 @@ impl Grid {
                 unvisited.is_empty()
             } else {
                 ::pylic::instrument::traced(|| {
-                    ::pylic::site![unvisited]
-                        .record_if(
-                            "grid::Grid::carve::if@50:13",
-                            ::pylic::Cond::from_bool(unvisited.is_empty()),
-                        )
+                    ::pylic::record_if!(
+                        "grid::Grid::carve::if@50:13", [unvisited], unvisited.is_empty(),
+                        ::pylic::Cond::from_bool(unvisited.is_empty())
+                    )
                 })
             };
             if __pylic_c {
@@ -105,8 +104,9 @@ impl Grid {
             c > 0
         } else {
             ::pylic::instrument::traced(|| {
-                ::pylic::site![c]
-                    .record_if("grid::Grid::neighbours::if@81:9", ::pylic::gt!(c, 0))
+                ::pylic::record_if!(
+                    "grid::Grid::neighbours::if@81:9", [c], c > 0, ::pylic::gt!(c, 0)
+                )
             })
         };
         if __pylic_c {
@@ -116,9 +116,8 @@ impl Grid {
             c + 1 < self.cols
         } else {
             ::pylic::traced!(
-                ::pylic::site![c, self.cols]
-                .record_if("grid::Grid::neighbours::if@84:9", ::pylic::lt!(c + 1, self
-                .cols))
+                ::pylic::record_if!("grid::Grid::neighbours::if@84:9", [c, self.cols], c
+                + 1 < self.cols, ::pylic::lt!(c + 1, self.cols))
             )
         };
         if __pylic_c {
@@ -128,8 +127,9 @@ impl Grid {
             r > 0
         } else {
             ::pylic::instrument::traced(|| {
-                ::pylic::site![r]
-                    .record_if("grid::Grid::neighbours::if@87:9", ::pylic::gt!(r, 0))
+                ::pylic::record_if!(
+                    "grid::Grid::neighbours::if@87:9", [r], r > 0, ::pylic::gt!(r, 0)
+                )
             })
         };
         if __pylic_c {
@@ -139,9 +139,8 @@ impl Grid {
             r + 1 < self.rows
         } else {
             ::pylic::traced!(
-                ::pylic::site![r, self.rows]
-                .record_if("grid::Grid::neighbours::if@90:9", ::pylic::lt!(r + 1, self
-                .rows))
+                ::pylic::record_if!("grid::Grid::neighbours::if@90:9", [r, self.rows], r
+                + 1 < self.rows, ::pylic::lt!(r + 1, self.rows))
             )
         };
         if __pylic_c {
@@ -203,8 +202,10 @@ impl Grid {
                 cell == to
             } else {
                 ::pylic::instrument::traced(|| {
-                    ::pylic::site![cell, to]
-                        .record_if("grid::Grid::path::if@133:13", ::pylic::eq!(cell, to))
+                    ::pylic::record_if!(
+                        "grid::Grid::path::if@133:13", [cell, to], cell == to,
+                        ::pylic::eq!(cell, to)
+                    )
                 })
             };
             if __pylic_c {
@@ -241,11 +242,11 @@ impl Grid {
                         !seen[self.index(n)]
                     } else {
                         ::pylic::instrument::traced(|| {
-                            ::pylic::site![seen, self, n]
-                                .record_if(
-                                    "grid::Grid::path::if@144:17",
-                                    (::pylic::Cond::from_bool(seen[self.index(n)])).not(),
-                                )
+                            ::pylic::record_if!(
+                                "grid::Grid::path::if@144:17", [seen, self, n], ! seen[self
+                                .index(n)], (::pylic::Cond::from_bool(seen[self.index(n)]))
+                                .not()
+                            )
                         })
                     };
                     if __pylic_c {
@@ -288,11 +289,11 @@ impl Grid {
                         dist[self.index(n)].is_none()
                     } else {
                         ::pylic::instrument::traced(|| {
-                            ::pylic::site![dist, self, n]
-                                .record_if(
-                                    "grid::Grid::distances::if@163:17",
-                                    ::pylic::Cond::from_bool(dist[self.index(n)].is_none()),
-                                )
+                            ::pylic::record_if!(
+                                "grid::Grid::distances::if@163:17", [dist, self, n],
+                                dist[self.index(n)].is_none(),
+                                ::pylic::Cond::from_bool(dist[self.index(n)].is_none())
+                            )
                         })
                     };
                     if __pylic_c {
@@ -343,11 +344,11 @@ impl Grid {
                         !seen[self.index(n)]
                     } else {
                         ::pylic::instrument::traced(|| {
-                            ::pylic::site![seen, self, n]
-                                .record_if(
-                                    "grid::Grid::reachable_count::if@186:17",
-                                    (::pylic::Cond::from_bool(seen[self.index(n)])).not(),
-                                )
+                            ::pylic::record_if!(
+                                "grid::Grid::reachable_count::if@186:17", [seen, self, n], !
+                                seen[self.index(n)], (::pylic::Cond::from_bool(seen[self
+                                .index(n)])).not()
+                            )
                         })
                     };
                     if __pylic_c {
@@ -387,11 +388,10 @@ impl Grid {
                 (a[1], a[0]) <= (b[1], b[0])
             } else {
                 ::pylic::instrument::traced(|| {
-                    ::pylic::site![a, b]
-                        .record_if(
-                            "grid::Grid::passage_slot::if@206:24",
-                            ::pylic::le!((a[1], a[0]), (b[1], b[0])),
-                        )
+                    ::pylic::record_if!(
+                        "grid::Grid::passage_slot::if@206:24", [a, b], (a[1], a[0]) <=
+                        (b[1], b[0]), ::pylic::le!((a[1], a[0]), (b[1], b[0]))
+                    )
                 })
             };
             if __pylic_c { (a, b) } else { (b, a) }
@@ -401,13 +401,14 @@ impl Grid {
                 && lo[1] < self.rows
         } else {
             ::pylic::traced!(
-                ::pylic::site![lo, hi, self.cols, self.rows]
-                .record_if("grid::Grid::passage_slot::if@211:9", { let __pylic_a = { let
-                __pylic_a = { let __pylic_a = ::pylic::eq!(lo[1], hi[1]); if __pylic_a
-                .taken() { __pylic_a.and(::pylic::eq!(lo[0] + 1, hi[0])) } else {
-                __pylic_a } }; if __pylic_a.taken() { __pylic_a.and(::pylic::lt!(hi[0],
-                self.cols)) } else { __pylic_a } }; if __pylic_a.taken() { __pylic_a
-                .and(::pylic::lt!(lo[1], self.rows)) } else { __pylic_a } })
+                ::pylic::record_if!("grid::Grid::passage_slot::if@211:9", [lo, hi, self
+                .cols, self.rows], lo[1] == hi[1] && lo[0] + 1 == hi[0] && hi[0] < self
+                .cols && lo[1] < self.rows, { let __pylic_a = { let __pylic_a = { let
+                __pylic_a = ::pylic::eq!(lo[1], hi[1]); if __pylic_a.taken() { __pylic_a
+                .and(::pylic::eq!(lo[0] + 1, hi[0])) } else { __pylic_a } }; if __pylic_a
+                .taken() { __pylic_a.and(::pylic::lt!(hi[0], self.cols)) } else {
+                __pylic_a } }; if __pylic_a.taken() { __pylic_a.and(::pylic::lt!(lo[1],
+                self.rows)) } else { __pylic_a } })
             )
         };
         let __pylic_v: Option<(bool, usize)> = if __pylic_c {
@@ -418,14 +419,14 @@ impl Grid {
                     && lo[0] < self.cols
             } else {
                 ::pylic::traced!(
-                    ::pylic::site![lo, hi, self.rows, self.cols]
-                    .record_if("grid::Grid::passage_slot::if@213:16", { let __pylic_a = {
-                    let __pylic_a = { let __pylic_a = ::pylic::eq!(lo[0], hi[0]); if
-                    __pylic_a.taken() { __pylic_a.and(::pylic::eq!(lo[1] + 1, hi[1])) }
-                    else { __pylic_a } }; if __pylic_a.taken() { __pylic_a
-                    .and(::pylic::lt!(hi[1], self.rows)) } else { __pylic_a } }; if
-                    __pylic_a.taken() { __pylic_a.and(::pylic::lt!(lo[0], self.cols)) }
-                    else { __pylic_a } })
+                    ::pylic::record_if!("grid::Grid::passage_slot::if@213:16", [lo, hi,
+                    self.rows, self.cols], lo[0] == hi[0] && lo[1] + 1 == hi[1] && hi[1]
+                    < self.rows && lo[0] < self.cols, { let __pylic_a = { let __pylic_a =
+                    { let __pylic_a = ::pylic::eq!(lo[0], hi[0]); if __pylic_a.taken() {
+                    __pylic_a.and(::pylic::eq!(lo[1] + 1, hi[1])) } else { __pylic_a } };
+                    if __pylic_a.taken() { __pylic_a.and(::pylic::lt!(hi[1], self.rows))
+                    } else { __pylic_a } }; if __pylic_a.taken() { __pylic_a
+                    .and(::pylic::lt!(lo[0], self.cols)) } else { __pylic_a } })
                 )
             };
             if __pylic_c { Some((false, lo[1] * self.cols + lo[0])) } else { None }

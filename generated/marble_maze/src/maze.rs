@@ -353,26 +353,15 @@ pub fn pick_goal(grid: &Grid, start: Cell, moves: usize) -> Cell {
                 *d == Some(target) && (best == start || euclid2(cell) > euclid2(best))
             } else {
                 ::pylic::instrument::traced(|| {
-                    ::pylic::site![d, target, best, start, cell]
-                        .record_if(
-                            "maze::pick_goal::if@276:9",
-                            {
-                                let __pylic_a = ::pylic::eq!(* d, Some(target));
-                                if __pylic_a.taken() {
-                                    __pylic_a
-                                        .and({
-                                            let __pylic_a = ::pylic::eq!(best, start);
-                                            if __pylic_a.taken() {
-                                                __pylic_a
-                                            } else {
-                                                __pylic_a.or(::pylic::gt!(euclid2(cell), euclid2(best)))
-                                            }
-                                        })
-                                } else {
-                                    __pylic_a
-                                }
-                            },
-                        )
+                    ::pylic::record_if!(
+                        "maze::pick_goal::if@276:9", [d, target, best, start, cell], * d
+                        == Some(target) && (best == start || euclid2(cell) >
+                        euclid2(best)), { let __pylic_a = ::pylic::eq!(* d,
+                        Some(target)); if __pylic_a.taken() { __pylic_a.and({ let
+                        __pylic_a = ::pylic::eq!(best, start); if __pylic_a.taken() {
+                        __pylic_a } else { __pylic_a.or(::pylic::gt!(euclid2(cell),
+                        euclid2(best))) } }) } else { __pylic_a } }
+                    )
                 })
             };
             if __pylic_c {
@@ -499,7 +488,9 @@ fn runs(n: usize, present: impl Fn(usize) -> bool) -> Vec<(usize, usize)> {
             }
         }
     }
-    let __pylic_site = ::pylic::site![__pylic_tracing; first];
+    let __pylic_site = ::pylic::site![
+        __pylic_tracing; if "maze::runs::if_let@325:5"; first
+    ];
     if let Some(a) = first {
         let _ = __pylic_site
             .record_if("maze::runs::if_let@325:5", ::pylic::Cond::from_bool(true));

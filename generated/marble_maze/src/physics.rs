@@ -103,8 +103,10 @@ pub fn step_coll<S: RealField + Copy>(
         dist < S::zero()
     } else {
         ::pylic::instrument::traced(|| {
-            ::pylic::site![dist]
-                .record_if("physics::step_coll::if@85:5", ::pylic::lt!(dist, S::zero()))
+            ::pylic::record_if!(
+                "physics::step_coll::if@85:5", [dist], dist < S::zero(),
+                ::pylic::lt!(dist, S::zero())
+            )
         })
     };
     if __pylic_c {
@@ -115,8 +117,10 @@ pub fn step_coll<S: RealField + Copy>(
         vn < S::zero()
     } else {
         ::pylic::instrument::traced(|| {
-            ::pylic::site![vn]
-                .record_if("physics::step_coll::if@89:5", ::pylic::lt!(vn, S::zero()))
+            ::pylic::record_if!(
+                "physics::step_coll::if@89:5", [vn], vn < S::zero(), ::pylic::lt!(vn,
+                S::zero())
+            )
         })
     };
     if __pylic_c {
@@ -139,11 +143,10 @@ pub fn goal_distance<S: RealField + Copy>(maze: &Maze, state: &State<S>) -> S {
         d2 > S::zero()
     } else {
         ::pylic::instrument::traced(|| {
-            ::pylic::site![d2]
-                .record_if(
-                    "physics::goal_distance::if@102:5",
-                    ::pylic::gt!(d2, S::zero()),
-                )
+            ::pylic::record_if!(
+                "physics::goal_distance::if@102:5", [d2], d2 > S::zero(),
+                ::pylic::gt!(d2, S::zero())
+            )
         })
     };
     let __pylic_v: S = if __pylic_c { d2.sqrt() } else { S::zero() };

@@ -54,8 +54,10 @@ pub fn simulate<S: RealField + Copy>(maze: &Maze, theta: &[S]) -> State<S> {
                     v < S::zero()
                 } else {
                     ::pylic::instrument::traced(|| {
-                        ::pylic::site![v]
-                            .record_if("collision_check", ::pylic::lt!(v, S::zero()))
+                        ::pylic::record_if!(
+                            "collision_check", [v], v < S::zero(), ::pylic::lt!(v,
+                            S::zero())
+                        )
                     })
                 };
                 if __pylic_c {
@@ -67,8 +69,9 @@ pub fn simulate<S: RealField + Copy>(maze: &Maze, theta: &[S]) -> State<S> {
                 g < S::from_subset(&maze.goal_radius)
             } else {
                 ::pylic::traced!(
-                    ::pylic::site![g, maze.goal_radius] .record_if("goal_reached",
-                    ::pylic::lt!(g, S::from_subset(& maze.goal_radius)))
+                    ::pylic::record_if!("goal_reached", [g, maze.goal_radius], g <
+                    S::from_subset(& maze.goal_radius), ::pylic::lt!(g, S::from_subset(&
+                    maze.goal_radius)))
                 )
             };
             if __pylic_c {
@@ -173,10 +176,10 @@ pub fn trajectory<S: RealField + Copy>(maze: &Maze, theta: &[S]) -> Trajectory<S
                     get_distance(&new_state, &maze.obstacles[i]) < S::zero()
                 } else {
                     ::pylic::traced!(
-                        ::pylic::site![new_state, maze.obstacles, i]
-                        .record_if("sim::trajectory::if@90:13",
-                        ::pylic::lt!(get_distance(& new_state, & maze.obstacles[i]),
-                        S::zero()))
+                        ::pylic::record_if!("sim::trajectory::if@90:13", [new_state, maze
+                        .obstacles, i], get_distance(& new_state, & maze.obstacles[i]) <
+                        S::zero(), ::pylic::lt!(get_distance(& new_state, & maze
+                        .obstacles[i]), S::zero()))
                     )
                 };
                 if __pylic_c {
@@ -188,10 +191,10 @@ pub fn trajectory<S: RealField + Copy>(maze: &Maze, theta: &[S]) -> Trajectory<S
                 goal_distance(maze, &new_state) < S::from_subset(&maze.goal_radius)
             } else {
                 ::pylic::traced!(
-                    ::pylic::site![maze, new_state, maze.goal_radius]
-                    .record_if("sim::trajectory::if@95:9",
-                    ::pylic::lt!(goal_distance(maze, & new_state), S::from_subset(& maze
-                    .goal_radius)))
+                    ::pylic::record_if!("sim::trajectory::if@95:9", [maze, new_state,
+                    maze.goal_radius], goal_distance(maze, & new_state) <
+                    S::from_subset(& maze.goal_radius), ::pylic::lt!(goal_distance(maze,
+                    & new_state), S::from_subset(& maze.goal_radius)))
                 )
             };
             if __pylic_c {

@@ -31,9 +31,9 @@ pub fn platform_from_theta(task: &Task, raw: &[f64]) -> [f64; 4] {
         length > task.max_platform_length
     } else {
         ::pylic::traced!(
-            ::pylic::site![length, task.max_platform_length]
-            .record_if("platform::platform_from_theta::if@28:5", ::pylic::gt!(length,
-            task.max_platform_length))
+            ::pylic::record_if!("platform::platform_from_theta::if@28:5", [length, task
+            .max_platform_length], length > task.max_platform_length,
+            ::pylic::gt!(length, task.max_platform_length))
         )
     };
     if __pylic_c {
@@ -64,11 +64,10 @@ fn clamp_or_default(value: f64, lo: f64, hi: f64, default: f64) -> f64 {
         value.is_nan()
     } else {
         ::pylic::instrument::traced(|| {
-            ::pylic::site![value]
-                .record_if(
-                    "platform::clamp_or_default::if@41:5",
-                    ::pylic::Cond::from_bool(value.is_nan()),
-                )
+            ::pylic::record_if!(
+                "platform::clamp_or_default::if@41:5", [value], value.is_nan(),
+                ::pylic::Cond::from_bool(value.is_nan())
+            )
         })
     };
     if __pylic_c {

@@ -112,11 +112,10 @@ pub fn simulate(task: &Task, theta: &[f64]) -> Outcome {
                     hit[b]
                 } else {
                     ::pylic::instrument::traced(|| {
-                        ::pylic::site![hit, b]
-                            .record_if(
-                                "sim::simulate::if@75:13",
-                                ::pylic::Cond::from_bool(hit[b]),
-                            )
+                        ::pylic::record_if!(
+                            "sim::simulate::if@75:13", [hit, b], hit[b],
+                            ::pylic::Cond::from_bool(hit[b])
+                        )
                     })
                 };
                 if __pylic_c {
@@ -126,8 +125,10 @@ pub fn simulate(task: &Task, theta: &[f64]) -> Outcome {
                     d < CONTACT_TOLERANCE
                 } else {
                     ::pylic::instrument::traced(|| {
-                        ::pylic::site![d]
-                            .record_if("box_hit", ::pylic::lt!(d, CONTACT_TOLERANCE))
+                        ::pylic::record_if!(
+                            "box_hit", [d], d < CONTACT_TOLERANCE, ::pylic::lt!(d,
+                            CONTACT_TOLERANCE)
+                        )
                     })
                 };
                 if __pylic_c {
@@ -137,11 +138,10 @@ pub fn simulate(task: &Task, theta: &[f64]) -> Outcome {
                         placed < platform_count
                     } else {
                         ::pylic::instrument::traced(|| {
-                            ::pylic::site![placed, platform_count]
-                                .record_if(
-                                    "sim::simulate::if@81:17",
-                                    ::pylic::lt!(placed, platform_count),
-                                )
+                            ::pylic::record_if!(
+                                "sim::simulate::if@81:17", [placed, platform_count], placed
+                                < platform_count, ::pylic::lt!(placed, platform_count)
+                            )
                         })
                     };
                     if __pylic_c {
@@ -154,11 +154,10 @@ pub fn simulate(task: &Task, theta: &[f64]) -> Outcome {
                 world.marble_out_of_bounds()
             } else {
                 ::pylic::instrument::traced(|| {
-                    ::pylic::site![world]
-                        .record_if(
-                            "sim::simulate::if@87:9",
-                            ::pylic::Cond::from_bool(world.marble_out_of_bounds()),
-                        )
+                    ::pylic::record_if!(
+                        "sim::simulate::if@87:9", [world], world.marble_out_of_bounds(),
+                        ::pylic::Cond::from_bool(world.marble_out_of_bounds())
+                    )
                 })
             };
             if __pylic_c {

@@ -27,8 +27,10 @@ fn clip(a: f64) -> f64 {
         a.is_nan()
     } else {
         ::pylic::instrument::traced(|| {
-            ::pylic::site![a]
-                .record_if("gait::clip::if@25:5", ::pylic::Cond::from_bool(a.is_nan()))
+            ::pylic::record_if!(
+                "gait::clip::if@25:5", [a], a.is_nan(), ::pylic::Cond::from_bool(a
+                .is_nan())
+            )
         })
     };
     let __pylic_v: f64 = if __pylic_c { 0.0 } else { a.clamp(-1.0, 1.0) };

@@ -158,11 +158,10 @@ pub fn simulate(task: &Task, theta: &[f64]) -> Outcome {
                 t % POSE_EVERY == 0
             } else {
                 ::pylic::instrument::traced(|| {
-                    ::pylic::site![t]
-                        .record_if(
-                            "sim::simulate::if@106:9",
-                            ::pylic::eq!(t % POSE_EVERY, 0),
-                        )
+                    ::pylic::record_if!(
+                        "sim::simulate::if@106:9", [t], t % POSE_EVERY == 0,
+                        ::pylic::eq!(t % POSE_EVERY, 0)
+                    )
                 })
             };
             if __pylic_c {
@@ -179,8 +178,9 @@ pub fn simulate(task: &Task, theta: &[f64]) -> Outcome {
                     d < r
                 } else {
                     ::pylic::instrument::traced(|| {
-                        ::pylic::site![d, r, n]
-                            .record_if("button_press", ::pylic::lt!(d, r))
+                        ::pylic::record_if!(
+                            "button_press", [d, r, n], d < r, ::pylic::lt!(d, r)
+                        )
                     })
                 };
                 if __pylic_c {
@@ -188,11 +188,10 @@ pub fn simulate(task: &Task, theta: &[f64]) -> Outcome {
                         !on[i]
                     } else {
                         ::pylic::instrument::traced(|| {
-                            ::pylic::site![on, i]
-                                .record_if(
-                                    "new_press",
-                                    (::pylic::Cond::from_bool(on[i])).not(),
-                                )
+                            ::pylic::record_if!(
+                                "new_press", [on, i], ! on[i],
+                                (::pylic::Cond::from_bool(on[i])).not()
+                            )
                         })
                     };
                     if __pylic_c {
@@ -203,12 +202,14 @@ pub fn simulate(task: &Task, theta: &[f64]) -> Outcome {
                                 && keypad_matches(&presses, &task.password)
                         } else {
                             ::pylic::traced!(
-                                ::pylic::site![n, task.password, world, presses]
-                                .record_if("password_entered", { let __pylic_a = { let
-                                __pylic_a = ::pylic::ge!(n + 1, task.password.len()); if
-                                __pylic_a.taken() { __pylic_a
-                                .and(::pylic::Cond::from_bool(world.walls_closed())) } else
-                                { __pylic_a } }; if __pylic_a.taken() { __pylic_a
+                                ::pylic::record_if!("password_entered", [n, task.password,
+                                world, presses], n + 1 >= task.password.len() && world
+                                .walls_closed() && keypad_matches(& presses, & task
+                                .password), { let __pylic_a = { let __pylic_a =
+                                ::pylic::ge!(n + 1, task.password.len()); if __pylic_a
+                                .taken() { __pylic_a.and(::pylic::Cond::from_bool(world
+                                .walls_closed())) } else { __pylic_a } }; if __pylic_a
+                                .taken() { __pylic_a
                                 .and(::pylic::Cond::from_bool(keypad_matches(& presses, &
                                 task.password))) } else { __pylic_a } })
                             )
@@ -228,8 +229,10 @@ pub fn simulate(task: &Task, theta: &[f64]) -> Outcome {
                 g < target_radius
             } else {
                 ::pylic::instrument::traced(|| {
-                    ::pylic::site![g, target_radius]
-                        .record_if("goal_reached", ::pylic::lt!(g, target_radius))
+                    ::pylic::record_if!(
+                        "goal_reached", [g, target_radius], g < target_radius,
+                        ::pylic::lt!(g, target_radius)
+                    )
                 })
             };
             if __pylic_c {
@@ -237,11 +240,10 @@ pub fn simulate(task: &Task, theta: &[f64]) -> Outcome {
                     reached_at.is_none()
                 } else {
                     ::pylic::instrument::traced(|| {
-                        ::pylic::site![reached_at]
-                            .record_if(
-                                "sim::simulate::if@128:13",
-                                ::pylic::Cond::from_bool(reached_at.is_none()),
-                            )
+                        ::pylic::record_if!(
+                            "sim::simulate::if@128:13", [reached_at], reached_at
+                            .is_none(), ::pylic::Cond::from_bool(reached_at.is_none())
+                        )
                     })
                 };
                 if __pylic_c {

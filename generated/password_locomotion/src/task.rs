@@ -86,11 +86,10 @@ impl Task {
             password.is_empty()
         } else {
             ::pylic::instrument::traced(|| {
-                ::pylic::site![password]
-                    .record_if(
-                        "task::Task::with_password::if@87:9",
-                        ::pylic::Cond::from_bool(password.is_empty()),
-                    )
+                ::pylic::record_if!(
+                    "task::Task::with_password::if@87:9", [password], password
+                    .is_empty(), ::pylic::Cond::from_bool(password.is_empty())
+                )
             })
         };
         if __pylic_c {
@@ -104,7 +103,9 @@ impl Task {
                 __pylic_v
             };
         }
-        let __pylic_site = ::pylic::site![__pylic_tracing; password];
+        let __pylic_site = ::pylic::site![
+            __pylic_tracing; if "task::Task::with_password::if_let@90:9"; password
+        ];
         if let Some(b) = password.iter().find(|&&b| b >= BUTTONS) {
             let _ = __pylic_site
                 .record_if(

@@ -306,11 +306,10 @@ impl World {
                 a.is_nan()
             } else {
                 ::pylic::instrument::traced(|| {
-                    ::pylic::site![a]
-                        .record_if(
-                            "world::World::set_torques::{closure}::if@217:13",
-                            ::pylic::Cond::from_bool(a.is_nan()),
-                        )
+                    ::pylic::record_if!(
+                        "world::World::set_torques::{closure}::if@217:13", [a], a
+                        .is_nan(), ::pylic::Cond::from_bool(a.is_nan())
+                    )
                 })
             };
             if __pylic_c { 0.0 } else { a.clamp(-1.0, 1.0) as f32 }

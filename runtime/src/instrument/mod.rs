@@ -9,7 +9,7 @@
 //! let __pylic_c = if !__pylic_tracing {
 //!     x < 0
 //! } else {
-//!     ::pylic::instrument::traced(|| ::pylic::site![x].record_if("col", ::pylic::lt!(x, 0)))
+//!     ::pylic::instrument::traced(|| ::pylic::record_if!("col", [x], x < 0, ::pylic::lt!(x, 0)))
 //! };
 //! if __pylic_c { ... }
 //! ```
@@ -68,6 +68,20 @@ impl Site {
         match with_tape(|t| t.open_site(vars)) {
             Some(mark) => Site { mark, active: true },
             None => Site::INACTIVE,
+        }
+    }
+
+    /// Opens the site of the `if` (or `while`) labelled `id` on the active tape: like
+    /// [`Site::capture`], but a tape with a record filter that can tell from `id` and the
+    /// variables' values that the record would be dropped captures nothing and gives an
+    /// inactive site (the record still counts against the step limit). Instrumented code then
+    /// evaluates the condition as the original code does.
+    #[doc(hidden)]
+    #[inline(never)]
+    pub fn capture_if(id: &'static str, vars: &[(&'static str, Capture<'_>)]) -> Site {
+        match with_tape(|t| t.open_if_site(id, vars)) {
+            Some(Some(mark)) => Site { mark, active: true },
+            _ => Site::INACTIVE,
         }
     }
 

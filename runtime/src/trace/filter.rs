@@ -34,6 +34,18 @@ pub struct RecordFilter<S> {
     flat: Vec<Option<Vec<Simple>>>,
 }
 
+/// A record filter's verdict on a record before the record is made
+/// ([`RecordFilter::verdict`]).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum Verdict {
+    /// Some test keeps the record.
+    Keep,
+    /// No test can keep the record.
+    Reject,
+    /// A test that may keep it must see the record made.
+    Unknown,
+}
+
 /// A conjunct of the common shapes, owned, tested without building anything.
 #[derive(Clone, Debug, PartialEq)]
 enum Simple {
@@ -121,6 +133,44 @@ impl<S: Scalar> RecordFilter<S> {
         self.ids
             .iter()
             .any(|r| r.as_ref().is_none_or(|r| same_name(id, r)))
+    }
+
+    /// The verdict on a record before it is made, from its ID, its kind and a lookup of the
+    /// variables of its prog_state (as `f64`): [`Verdict::Unknown`] when a test that may keep
+    /// this ID is not a flat conjunction of simple tests (it then needs the record itself).
+    /// Agrees with [`RecordFilter::keeps`] on the record once made whenever it is not `Unknown`.
+    #[inline]
+    pub(crate) fn verdict(
+        &self,
+        id: &str,
+        kind: NodeKind,
+        lookup: impl Fn(&str) -> Option<f64>,
+    ) -> Verdict {
+        let mut unknown = false;
+        for k in 0..self.tests.len() {
+            if !self.ids[k].as_ref().is_none_or(|r| same_name(id, r)) {
+                continue;
+            }
+            match &self.flat[k] {
+                Some(atoms) => {
+                    let accepts = atoms.iter().all(|a| match a {
+                        Simple::Id(want) => same_name(id, want),
+                        Simple::Kind(k) => kind == *k,
+                        Simple::Const(b) => *b,
+                        Simple::VarConst(op, x, c) => lookup(x).is_some_and(|v| op.holds(v, *c)),
+                    });
+                    if accepts {
+                        return Verdict::Keep;
+                    }
+                }
+                None => unknown = true,
+            }
+        }
+        if unknown {
+            Verdict::Unknown
+        } else {
+            Verdict::Reject
+        }
     }
 
     /// Whether record `index` of `trace` (whose enclosing iterations are in `trace`) is kept.

@@ -16,16 +16,24 @@
 //!
 //! # Record filter
 //! [`Tracer::with_filter`] makes the tape keep only the records a set of predicates can read
-//! ([`RecordFilter`]): each record is made as usual, tested, and removed again (with the
-//! variables and scalars its site added) when the filter rejects it; a loop iteration in which
-//! nothing was kept is removed whole when it ends. Kept records keep their enclosing
-//! iterations, so their prog_state is the same as on the whole trace.
+//! ([`RecordFilter`]). Where the filter's tests are flat conjunctions of simple tests (an ID, a
+//! kind, a variable against a constant: Listing 2's shape), an `if` is judged before anything
+//! of it is captured, from its ID and the values of its prog_state
+//! ([`Site::capture_if`](crate::instrument::Site::capture_if)): a rejected `if` costs one call
+//! and its condition is evaluated as in the original code. Loop iterations are opened lazily:
+//! an iteration's loop variables are captured, but its node is pushed only when a record inside
+//! it is kept (then every pending enclosing iteration is pushed first, in order), and an
+//! iteration in which nothing was kept leaves nothing behind. Other records are made as usual,
+//! tested, and removed again (with the variables and scalars their sites added) when the filter
+//! rejects them. Kept records keep their enclosing iterations, so their prog_state is the same
+//! as on the whole trace.
 
-use super::filter::RecordFilter;
+use super::filter::{RecordFilter, Verdict};
 use super::node::{NO_SCOPE, Node, Stored};
 use super::{Slot, Trace};
-use crate::Scalar;
 use crate::instrument::Capture;
+use crate::predicate::node_test::same_name;
+use crate::{NodeKind, Scalar};
 use std::any::{Any, TypeId};
 use std::cell::Cell;
 use std::marker::PhantomData;
@@ -47,6 +55,23 @@ pub(crate) struct Tape<S> {
     records: usize,
     /// What to keep (see [`Tracer::with_filter`]); `None` keeps every record.
     filter: Option<RecordFilter<S>>,
+    /// With a filter: the loop iterations open now, outermost first. The first `materialized`
+    /// of them have their start node on the trace; the rest are pending (see the module docs).
+    open: Vec<Open>,
+    /// How many of `open` (a prefix) have their start node on the trace.
+    materialized: usize,
+}
+
+/// A loop iteration open on a tape with a record filter.
+#[derive(Clone, Copy, Debug)]
+struct Open {
+    id: &'static str,
+    /// Its loop variables, a range of the trace's variables.
+    vars: (u32, u32),
+    /// Length of the arena of scalars before its variables were captured.
+    reals: u32,
+    /// Its start node, once materialized.
+    node: u32,
 }
 
 /// The lengths of a trace's arenas when a site was opened, and the site's captured variables:
@@ -59,6 +84,9 @@ pub(crate) struct Mark {
     pub(crate) reals: u32,
     /// Number of nodes when the site was opened.
     pub(crate) nodes: u32,
+    /// The record filter already kept the record made from this site (its verdict was given
+    /// before the site was opened).
+    pub(crate) kept: bool,
 }
 
 impl Mark {
@@ -67,6 +95,7 @@ impl Mark {
         vars: (0, 0),
         reals: 0,
         nodes: 0,
+        kept: false,
     };
 }
 
@@ -154,10 +183,30 @@ pub(crate) enum Captured<'a> {
     Plain(Plain),
 }
 
+impl Captured<'_> {
+    /// The value as `f64`, as a trace holding it gives it back (`ValueRef::as_f64`).
+    #[inline]
+    pub(crate) fn as_f64(&self) -> Option<f64> {
+        match *self {
+            Captured::Real(_, re) => Some(re),
+            Captured::Plain(Plain::Int(i)) => Some(i as f64),
+            Captured::Plain(Plain::Bool(b)) => Some(if b { 1.0 } else { 0.0 }),
+            Captured::Plain(Plain::Opaque(_)) => None,
+        }
+    }
+}
+
 /// The tape behind a type-erased pointer: instrumented code does not know the scalar type.
 pub(crate) trait ErasedTape {
     /// Pushes the variables of a new site; returns their range and the arenas' lengths before.
     fn open_site(&mut self, vars: &[(&'static str, Capture<'_>)]) -> Mark;
+    /// Opens the site of the `if` (or `while`) `id` with these variables, or gives `None`
+    /// (having counted the record) when the record filter rejects it before it is made.
+    fn open_if_site(
+        &mut self,
+        id: &'static str,
+        vars: &[(&'static str, Capture<'_>)],
+    ) -> Option<Mark>;
     /// Pushes a real atom robustness value (`x` is of the instrumented code's real type `T`;
     /// kept as is when `T` is the tape's scalar, else lifted from `re`). Returns its slot.
     fn push_atom(&mut self, x: ErasedReal<'_>, re: f64) -> u32;
@@ -176,7 +225,73 @@ impl<S: Scalar> Tape<S> {
             limit: None,
             records: 0,
             filter: None,
+            open: Vec::new(),
+            materialized: 0,
         }
+    }
+
+    /// Clears the trace and the run's state, for a new run.
+    fn reset(&mut self) {
+        self.trace.clear();
+        self.scope = NO_SCOPE;
+        self.records = 0;
+        self.open.clear();
+        self.materialized = 0;
+    }
+
+    /// The value of variable `x` as `f64` in the loop variables of the open iterations
+    /// `open[..depth]`: the first binding of `x`, innermost first, as a predicate's lookup of
+    /// a record's prog_state finds it past the record's own variables.
+    #[inline]
+    fn scope_value(&self, depth: usize, x: &str) -> Option<f64> {
+        for e in self.open[..depth].iter().rev() {
+            for k in e.vars.0..e.vars.1 {
+                let (name, slot) = self.trace.vars[k as usize];
+                if same_name(name, x) {
+                    return slot.get(&self.trace.reals).as_f64();
+                }
+            }
+        }
+        None
+    }
+
+    /// The value of variable `x` as `f64` among the trace variables `vars`: `Some(value)` when
+    /// one of them is named `x` (the value itself `None` when it is not a number).
+    #[inline]
+    fn own_value(&self, vars: (u32, u32), x: &str) -> Option<Option<f64>> {
+        (vars.0..vars.1).find_map(|k| {
+            let (name, slot) = self.trace.vars[k as usize];
+            same_name(name, x).then(|| slot.get(&self.trace.reals).as_f64())
+        })
+    }
+
+    /// Pushes the start nodes of the pending open iterations, outermost first.
+    fn materialize(&mut self) {
+        while self.materialized < self.open.len() {
+            let e = self.open[self.materialized];
+            let index = self.trace.nodes.len() as u32;
+            self.trace.nodes.push(Node {
+                id: e.id,
+                record: Stored::ForIterStart { reals: e.reals },
+                vars: e.vars.0..e.vars.1,
+                scope: self.scope,
+            });
+            self.scope = index;
+            self.open[self.materialized].node = index;
+            self.materialized += 1;
+        }
+    }
+
+    /// The filter's verdict on the start or end node of the open iteration `open[depth]`.
+    fn iteration_verdict(&self, depth: usize, kind: NodeKind) -> Verdict {
+        let Some(filter) = &self.filter else {
+            return Verdict::Keep;
+        };
+        let e = self.open[depth];
+        filter.verdict(e.id, kind, |x| match self.own_value(e.vars, x) {
+            Some(v) => v,
+            None => self.scope_value(depth, x),
+        })
     }
 
     /// The arenas' lengths now, with no variables: the mark of a record without a site.
@@ -186,6 +301,7 @@ impl<S: Scalar> Tape<S> {
             vars: (vars, vars),
             reals: self.trace.reals.len() as u32,
             nodes: self.trace.nodes.len() as u32,
+            kept: false,
         }
     }
 
@@ -317,6 +433,36 @@ impl<S: Scalar> ErasedTape for Tape<S> {
             vars: (start, end),
             reals,
             nodes,
+            kept: false,
+        }
+    }
+
+    fn open_if_site(
+        &mut self,
+        id: &'static str,
+        vars: &[(&'static str, Capture<'_>)],
+    ) -> Option<Mark> {
+        let Some(filter) = &self.filter else {
+            return Some(self.open_site(vars));
+        };
+        let depth = self.open.len();
+        let verdict = filter.verdict(id, NodeKind::If, |x| {
+            match vars.iter().find(|(name, _)| same_name(name, x)) {
+                Some((_, c)) => c.0.as_f64(),
+                None => self.scope_value(depth, x),
+            }
+        });
+        match verdict {
+            Verdict::Reject => {
+                self.count_record();
+                None
+            }
+            Verdict::Keep | Verdict::Unknown => {
+                self.materialize();
+                let mut mark = self.open_site(vars);
+                mark.kept = verdict == Verdict::Keep;
+                Some(mark)
+            }
         }
     }
 
@@ -325,9 +471,10 @@ impl<S: Scalar> ErasedTape for Tape<S> {
     }
 
     fn record_if(&mut self, id: &'static str, site: Mark, rob: Held) {
-        if self.rejects_id(id, Some(site)) {
+        if !site.kept && self.rejects_id(id, Some(site)) {
             return;
         }
+        self.materialize();
         let reals = &self.trace.reals;
         let robustness = match rob {
             Held::Slot { slot, negated } if (slot as usize) < reals.len() => {
@@ -343,13 +490,16 @@ impl<S: Scalar> ErasedTape for Tape<S> {
         };
         let vars = self.checked(site.vars);
         self.push_node(id, Stored::If { robustness }, vars);
-        self.settle(site);
+        if !site.kept {
+            self.settle(site);
+        }
     }
 
     fn record_return(&mut self, id: &'static str, site: Option<Mark>, value: &Captured<'_>) {
         if self.rejects_id(id, site) {
             return;
         }
+        self.materialize();
         let site = site.unwrap_or_else(|| self.here());
         let value = self.slot(value);
         let vars = self.checked(site.vars);
@@ -359,12 +509,53 @@ impl<S: Scalar> ErasedTape for Tape<S> {
 
     fn begin_iteration(&mut self, id: &'static str, site: Mark) -> u32 {
         let vars = self.checked(site.vars);
+        if self.filter.is_some() {
+            // Lazily: the start node is pushed when something inside is kept (`materialize`).
+            self.count_record();
+            self.open.push(Open {
+                id,
+                vars,
+                reals: site.reals,
+                node: NO_SCOPE,
+            });
+            let depth = self.open.len() - 1;
+            if self.iteration_verdict(depth, NodeKind::ForIterStart) != Verdict::Reject {
+                self.materialize();
+            }
+            return depth as u32;
+        }
         let index = self.push_node(id, Stored::ForIterStart { reals: site.reals }, vars);
         self.scope = index;
         index
     }
 
     fn end_iteration(&mut self, id: &'static str, start: u32) {
+        let start = if self.filter.is_some() {
+            // `start` is the iteration's depth in `open`. Guards drop in LIFO order, but check
+            // anyway: a stale guard must not corrupt the tape.
+            let depth = start as usize;
+            match self.open.last() {
+                Some(e) if depth + 1 == self.open.len() && same_name(e.id, id) => {}
+                _ => return,
+            }
+            if depth >= self.materialized {
+                if self.iteration_verdict(depth, NodeKind::ForIterEnd) == Verdict::Reject {
+                    // Nothing inside was kept (it would have materialized this iteration), and
+                    // every record rejected after the iteration began left nothing behind.
+                    let e = self.open.pop().expect("checked above");
+                    self.count_record();
+                    self.trace.vars.truncate(e.vars.0 as usize);
+                    self.trace.reals.truncate(e.reals as usize);
+                    return;
+                }
+                self.materialize();
+            }
+            let e = self.open.pop().expect("checked above");
+            self.materialized = depth;
+            e.node
+        } else {
+            start
+        };
         // Guards drop in LIFO order, but check anyway: a stale guard must not corrupt the tape.
         let Some(node) = self.trace.nodes.get(start as usize) else {
             return;
@@ -379,23 +570,24 @@ impl<S: Scalar> ErasedTape for Tape<S> {
         }
         let (vars, parent) = ((node.vars.start, node.vars.end), node.scope);
         self.scope = parent;
-        if let Some(filter) = &self.filter {
-            // An iteration that holds no kept record is needed by nothing: drop it whole.
-            if self.trace.nodes.len() == start as usize + 1
-                && !filter.keeps(&self.trace, start as usize)
-            {
-                self.rollback(Mark {
-                    vars,
-                    reals,
-                    nodes: start,
-                });
-                return;
-            }
-        }
         self.push_node(id, Stored::ForIterEnd, vars);
-        if let Some(filter) = &self.filter
-            && !filter.keeps(&self.trace, self.trace.nodes.len() - 1)
-        {
+        let Some(filter) = &self.filter else {
+            return;
+        };
+        let end = self.trace.nodes.len() - 1;
+        if filter.keeps(&self.trace, end) {
+            return;
+        }
+        if end == start as usize + 1 && !filter.keeps(&self.trace, start as usize) {
+            // An iteration that holds no kept record (and whose end is not kept either) is
+            // needed by nothing: drop it whole.
+            self.rollback(Mark {
+                vars,
+                reals,
+                nodes: start,
+                kept: false,
+            });
+        } else {
             self.trace.nodes.pop();
         }
     }
@@ -545,9 +737,7 @@ impl<S: Scalar> Tracer<S> {
     /// Propagates the panics of `f`; with a step limit, unwinds with [`LimitExceeded`] when the
     /// run would exceed it.
     pub fn run<R>(&mut self, f: impl FnOnce() -> R) -> R {
-        self.tape.trace.clear();
-        self.tape.scope = NO_SCOPE;
-        self.tape.records = 0;
+        self.tape.reset();
         let _active = Activation::new(&mut self.tape);
         f()
     }

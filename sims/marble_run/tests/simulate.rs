@@ -218,7 +218,7 @@ fn the_only_label_is_box_hit_on_its_if_line() {
         let path = entry.unwrap().path();
         let text = std::fs::read_to_string(&path).unwrap();
         if text.starts_with("// @generated") {
-            recorded.extend(text.matches(".record_if(\"box_hit\"").map(str::to_string));
+            recorded.extend(text.matches("\"box_hit\", [").map(str::to_string));
             continue;
         }
         for line in text.lines().filter(|l| l.contains("// ID:")) {

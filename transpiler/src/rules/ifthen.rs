@@ -4,14 +4,15 @@
 //! if c { a } else { b }   =>   let __pylic_c = if !__pylic_tracing {
 //!                                  c
 //!                              } else {
-//!                                  ::pylic::site![vars].record_if("id", RBST(c))
+//!                                  ::pylic::record_if!("id", [vars], c, RBST(c))
 //!                              };
 //!                              if __pylic_c { a } else { b }
 //! ```
 //!
 //! The branch is taken on the original boolean, which `RBST(c)` computes alongside the
 //! robustness, evaluating each operand once and keeping short-circuits (see `robustness`).
-//! With no tape active only the original condition runs. In statement position the two
+//! With no tape active only the original condition runs; so it does when the tape's record
+//! filter rejects the record before it is made (`record_if!` then captures nothing). In statement position the two
 //! statements are spliced into the enclosing block; elsewhere they form a block expression.
 //! `while c` gets the same condition, evaluated (and recorded) on every test.
 //!
@@ -57,7 +58,9 @@ impl Rewriter<'_> {
             robustness::cond(cond)
         };
         let flag = self.flag();
-        let record = quote::quote!(::pylic::site![#(#vars),*].record_if(#id, #traced));
+        // The original condition is also the fallback of a record the tape's filter rejects
+        // before it is made (`record_if!` evaluates one of the two).
+        let record = quote::quote!(::pylic::record_if!(#id, [#(#vars),*], #cond, #traced));
         // Out of line when a closure can hold the condition, so the function keeps its size.
         // When the condition or a capture reads a field (`self.capacity`), the closure is
         // spelt by the runtime's `traced!` macro, in the runtime's edition: a closure written
@@ -171,7 +174,7 @@ impl Rewriter<'_> {
             }
         }
         let flag = self.flag();
-        let local: Stmt = syn::parse_quote!(let #site = ::pylic::site![#flag; #(#vars),*];);
+        let local: Stmt = syn::parse_quote!(let #site = ::pylic::site![#flag; if #id; #(#vars),*];);
         super::block_expr(vec![local, Stmt::Expr(Expr::If(i), None)])
     }
 }
