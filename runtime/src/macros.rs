@@ -64,6 +64,23 @@ macro_rules! record_if {
     }};
 }
 
+/// FORLOOP: starts an iteration of the loop labelled `id`, capturing its loop variables, when
+/// `on` (the function's `__pylic_tracing`) is true; the [`Iteration`](crate::instrument::Iteration)
+/// guard records the iteration's end when dropped: `let _it = iteration!(on; "id"; i);`.
+#[macro_export]
+macro_rules! iteration {
+    ($on:expr; $id:literal; $($e:expr),* $(,)?) => {
+        if $on {
+            $crate::instrument::cold_path();
+            #[allow(unused_imports)]
+            use $crate::instrument::capture::{CaptureAny as _, CapturePlain as _, CaptureReal as _, CaptureRealRef as _};
+            $crate::instrument::Iteration::begin_with($id, &[$( (stringify!($e), (&&&&$crate::instrument::Probe(&$e)).captured()) ),*])
+        } else {
+            $crate::instrument::Iteration::inactive($id)
+        }
+    };
+}
+
 #[doc(hidden)]
 #[macro_export]
 macro_rules! __comparison {

@@ -4,7 +4,7 @@
 //! and the step limit must count the same records as on the whole trace.
 //!
 //! `sim` below is the transpiler's output shape for this plain source (`record_if!` for the
-//! `if`s, `Iteration::begin` for the loops):
+//! `if`s, `iteration!` for the loops):
 //!
 //! ```ignore
 //! fn sim(xs: &[f64]) -> f64 {
@@ -60,7 +60,8 @@ fn sim(xs: &[f64]) -> f64 {
         let _step = Iteration::begin("sim::for_t", ::pylic::site![tracing; t]);
         x += xs[t];
         for i in 0..3usize {
-            let _obstacle = Iteration::begin("sim::for_i", ::pylic::site![tracing; i]);
+            // The transpiler's form; the outer loop uses the two-call form of hand-written code.
+            let _obstacle = ::pylic::iteration!(tracing; "sim::for_i"; i);
             let v = x - i as f64;
             let c = if !tracing {
                 v < 0.0

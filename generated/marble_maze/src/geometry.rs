@@ -99,9 +99,9 @@ impl Obstacle {
             }
         } else {
             for k in 0..2 {
-                let __pylic_iter = ::pylic::instrument::Iteration::begin(
-                    "geometry::Obstacle::intersects_segment::for@62:9",
-                    ::pylic::site![__pylic_tracing; k],
+                let __pylic_iter = ::pylic::iteration!(
+                    __pylic_tracing; "geometry::Obstacle::intersects_segment::for@62:9";
+                    k
                 );
                 let d = b[k] - a[k];
                 let __pylic_c = if !__pylic_tracing {
@@ -330,14 +330,15 @@ mod tests {
             }
         } else {
             for i in -30..30 {
-                let __pylic_iter = ::pylic::instrument::Iteration::begin(
-                    "geometry::tests::distance_only_agrees_with_contact::for@147:9",
-                    ::pylic::site![__pylic_tracing; i],
+                let __pylic_iter = ::pylic::iteration!(
+                    __pylic_tracing;
+                    "geometry::tests::distance_only_agrees_with_contact::for@147:9"; i
                 );
                 for j in -30..30 {
-                    let __pylic_iter = ::pylic::instrument::Iteration::begin(
-                        "geometry::tests::distance_only_agrees_with_contact::for@148:13",
-                        ::pylic::site![__pylic_tracing; j],
+                    let __pylic_iter = ::pylic::iteration!(
+                        __pylic_tracing;
+                        "geometry::tests::distance_only_agrees_with_contact::for@148:13";
+                        j
                     );
                     let p = Vector2::new(0.1 * f64::from(i), 0.1 * f64::from(j));
                     let d = disc_box_distance(&b, &p, 0.2);

@@ -234,9 +234,8 @@ impl Grid {
                 }
             } else {
                 for n in self.open_neighbours(cell) {
-                    let __pylic_iter = ::pylic::instrument::Iteration::begin(
-                        "grid::Grid::path::for@143:13",
-                        ::pylic::site![__pylic_tracing; n],
+                    let __pylic_iter = ::pylic::iteration!(
+                        __pylic_tracing; "grid::Grid::path::for@143:13"; n
                     );
                     let __pylic_c = if !__pylic_tracing {
                         !seen[self.index(n)]
@@ -281,9 +280,8 @@ impl Grid {
                 }
             } else {
                 for n in self.open_neighbours(cell) {
-                    let __pylic_iter = ::pylic::instrument::Iteration::begin(
-                        "grid::Grid::distances::for@162:13",
-                        ::pylic::site![__pylic_tracing; n],
+                    let __pylic_iter = ::pylic::iteration!(
+                        __pylic_tracing; "grid::Grid::distances::for@162:13"; n
                     );
                     let __pylic_c = if !__pylic_tracing {
                         dist[self.index(n)].is_none()
@@ -336,9 +334,8 @@ impl Grid {
                 }
             } else {
                 for n in self.open_neighbours(cell) {
-                    let __pylic_iter = ::pylic::instrument::Iteration::begin(
-                        "grid::Grid::reachable_count::for@185:13",
-                        ::pylic::site![__pylic_tracing; n],
+                    let __pylic_iter = ::pylic::iteration!(
+                        __pylic_tracing; "grid::Grid::reachable_count::for@185:13"; n
                     );
                     let __pylic_c = if !__pylic_tracing {
                         !seen[self.index(n)]
@@ -453,9 +450,9 @@ mod tests {
             }
         } else {
             for seed in 0..50 {
-                let __pylic_iter = ::pylic::instrument::Iteration::begin(
-                    "grid::tests::carved_maze_is_a_spanning_tree::for@227:9",
-                    ::pylic::site![__pylic_tracing; seed],
+                let __pylic_iter = ::pylic::iteration!(
+                    __pylic_tracing;
+                    "grid::tests::carved_maze_is_a_spanning_tree::for@227:9"; seed
                 );
                 let mut rng = SplitMix64::new(seed);
                 let grid = Grid::carve(5, 4, [0, 0], &mut rng);
@@ -479,9 +476,9 @@ mod tests {
             }
         } else {
             for w in path.windows(2) {
-                let __pylic_iter = ::pylic::instrument::Iteration::begin(
-                    "grid::tests::path_follows_open_passages::for@244:9",
-                    ::pylic::site![__pylic_tracing; w],
+                let __pylic_iter = ::pylic::iteration!(
+                    __pylic_tracing;
+                    "grid::tests::path_follows_open_passages::for@244:9"; w
                 );
                 assert!(grid.is_open(w[0], w[1]));
             }

@@ -169,9 +169,8 @@ impl Maze {
             }
         } else {
             for cell in [start_cell, goal_cell] {
-                let __pylic_iter = ::pylic::instrument::Iteration::begin(
-                    "maze::Maze::from_grid::for@154:9",
-                    ::pylic::site![__pylic_tracing; cell],
+                let __pylic_iter = ::pylic::iteration!(
+                    __pylic_tracing; "maze::Maze::from_grid::for@154:9"; cell
                 );
                 assert!(
                     cell[0] < grid.cols && cell[1] < grid.rows,
@@ -344,9 +343,8 @@ pub fn pick_goal(grid: &Grid, start: Cell, moves: usize) -> Cell {
         }
     } else {
         for (k, d) in dist.iter().enumerate() {
-            let __pylic_iter = ::pylic::instrument::Iteration::begin(
-                "maze::pick_goal::for@274:5",
-                ::pylic::site![__pylic_tracing; k, d],
+            let __pylic_iter = ::pylic::iteration!(
+                __pylic_tracing; "maze::pick_goal::for@274:5"; k, d
             );
             let cell = grid.cell(k);
             let __pylic_c = if !__pylic_tracing {
@@ -383,9 +381,8 @@ pub fn wall_boxes(grid: &Grid, cell: f64, thickness: f64) -> Vec<Obstacle> {
     let at = |k: usize| k as f64 * cell;
     let mut boxes = Vec::new();
     for j in 0..=grid.rows {
-        let __pylic_iter = ::pylic::instrument::Iteration::begin(
-            "maze::wall_boxes::for@290:5",
-            ::pylic::site![__pylic_tracing; j],
+        let __pylic_iter = ::pylic::iteration!(
+            __pylic_tracing; "maze::wall_boxes::for@290:5"; j
         );
         let closed = |c: usize| {
             j == 0 || j == grid.rows || !grid.is_open([c, j - 1], [c, j])
@@ -402,9 +399,8 @@ pub fn wall_boxes(grid: &Grid, cell: f64, thickness: f64) -> Vec<Obstacle> {
             }
         } else {
             for (a, b) in runs(grid.cols, closed) {
-                let __pylic_iter = ::pylic::instrument::Iteration::begin(
-                    "maze::wall_boxes::for@292:9",
-                    ::pylic::site![__pylic_tracing; a, b],
+                let __pylic_iter = ::pylic::iteration!(
+                    __pylic_tracing; "maze::wall_boxes::for@292:9"; a, b
                 );
                 boxes
                     .push(
@@ -417,9 +413,8 @@ pub fn wall_boxes(grid: &Grid, cell: f64, thickness: f64) -> Vec<Obstacle> {
         }
     }
     for i in 0..=grid.cols {
-        let __pylic_iter = ::pylic::instrument::Iteration::begin(
-            "maze::wall_boxes::for@299:5",
-            ::pylic::site![__pylic_tracing; i],
+        let __pylic_iter = ::pylic::iteration!(
+            __pylic_tracing; "maze::wall_boxes::for@299:5"; i
         );
         let closed = |r: usize| {
             i == 0 || i == grid.cols || !grid.is_open([i - 1, r], [i, r])
@@ -436,9 +431,8 @@ pub fn wall_boxes(grid: &Grid, cell: f64, thickness: f64) -> Vec<Obstacle> {
             }
         } else {
             for (a, b) in runs(grid.rows, closed) {
-                let __pylic_iter = ::pylic::instrument::Iteration::begin(
-                    "maze::wall_boxes::for@301:9",
-                    ::pylic::site![__pylic_tracing; a, b],
+                let __pylic_iter = ::pylic::iteration!(
+                    __pylic_tracing; "maze::wall_boxes::for@301:9"; a, b
                 );
                 boxes
                     .push(
@@ -474,9 +468,8 @@ fn runs(n: usize, present: impl Fn(usize) -> bool) -> Vec<(usize, usize)> {
         }
     } else {
         for k in 0..n {
-            let __pylic_iter = ::pylic::instrument::Iteration::begin(
-                "maze::runs::for@315:5",
-                ::pylic::site![__pylic_tracing; k],
+            let __pylic_iter = ::pylic::iteration!(
+                __pylic_tracing; "maze::runs::for@315:5"; k
             );
             match (present(k), first) {
                 (true, None) => first = Some(k),

@@ -86,14 +86,12 @@ mod tests {
             }
         } else {
             for n in 1..20 {
-                let __pylic_iter = ::pylic::instrument::Iteration::begin(
-                    "rng::tests::below_stays_in_range::for@61:9",
-                    ::pylic::site![__pylic_tracing; n],
+                let __pylic_iter = ::pylic::iteration!(
+                    __pylic_tracing; "rng::tests::below_stays_in_range::for@61:9"; n
                 );
                 for _ in 0..100 {
-                    let __pylic_iter = ::pylic::instrument::Iteration::begin(
-                        "rng::tests::below_stays_in_range::for@62:13",
-                        ::pylic::site![__pylic_tracing;],
+                    let __pylic_iter = ::pylic::iteration!(
+                        __pylic_tracing; "rng::tests::below_stays_in_range::for@62:13";
                     );
                     assert!(rng.below(n) < n);
                 }

@@ -38,16 +38,14 @@ pub fn simulate<S: RealField + Copy>(maze: &Maze, theta: &[S]) -> State<S> {
         }
     } else {
         for t in 0..maze.horizon {
-            let __pylic_iter = ::pylic::instrument::Iteration::begin(
-                "sim::simulate::for@23:5",
-                ::pylic::site![__pylic_tracing; t],
+            let __pylic_iter = ::pylic::iteration!(
+                __pylic_tracing; "sim::simulate::for@23:5"; t
             );
             let action = clip(theta[2 * t], theta[2 * t + 1]);
             let mut new_state = step_nocoll(maze, &state, action);
             for i in 0..maze.obstacles.len() {
-                let __pylic_iter = ::pylic::instrument::Iteration::begin(
-                    "sim::simulate::for@26:9",
-                    ::pylic::site![__pylic_tracing; i],
+                let __pylic_iter = ::pylic::iteration!(
+                    __pylic_tracing; "sim::simulate::for@26:9"; i
                 );
                 let v = get_distance(&new_state, &maze.obstacles[i]);
                 let __pylic_c = if !__pylic_tracing {
@@ -161,16 +159,14 @@ pub fn trajectory<S: RealField + Copy>(maze: &Maze, theta: &[S]) -> Trajectory<S
         }
     } else {
         for t in 0..maze.horizon {
-            let __pylic_iter = ::pylic::instrument::Iteration::begin(
-                "sim::trajectory::for@86:5",
-                ::pylic::site![__pylic_tracing; t],
+            let __pylic_iter = ::pylic::iteration!(
+                __pylic_tracing; "sim::trajectory::for@86:5"; t
             );
             let action = clip(theta[2 * t], theta[2 * t + 1]);
             let mut new_state = step_nocoll(maze, &state, action);
             for i in 0..maze.obstacles.len() {
-                let __pylic_iter = ::pylic::instrument::Iteration::begin(
-                    "sim::trajectory::for@89:9",
-                    ::pylic::site![__pylic_tracing; i],
+                let __pylic_iter = ::pylic::iteration!(
+                    __pylic_tracing; "sim::trajectory::for@89:9"; i
                 );
                 let __pylic_c = if !__pylic_tracing {
                     get_distance(&new_state, &maze.obstacles[i]) < S::zero()

@@ -95,16 +95,14 @@ pub fn simulate(task: &Task, theta: &[f64]) -> Outcome {
         }
     } else {
         for step in 0..task.max_steps {
-            let __pylic_iter = ::pylic::instrument::Iteration::begin(
-                "sim::simulate::for@69:5",
-                ::pylic::site![__pylic_tracing; step],
+            let __pylic_iter = ::pylic::iteration!(
+                __pylic_tracing; "sim::simulate::for@69:5"; step
             );
             world.step();
             path.push(world.marble_position());
             for b in 0..task.boxes.len() {
-                let __pylic_iter = ::pylic::instrument::Iteration::begin(
-                    "sim::simulate::for@72:9",
-                    ::pylic::site![__pylic_tracing; b],
+                let __pylic_iter = ::pylic::iteration!(
+                    __pylic_tracing; "sim::simulate::for@72:9"; b
                 );
                 let d = world.marble_box_distance(b);
                 closest[b] = closest[b].min(d);

@@ -95,15 +95,13 @@ impl Task {
             }
         } else {
             for row in rows {
-                let __pylic_iter = ::pylic::instrument::Iteration::begin(
-                    "task::Task::from_rows::for@82:9",
-                    ::pylic::site![__pylic_tracing; row],
+                let __pylic_iter = ::pylic::iteration!(
+                    __pylic_tracing; "task::Task::from_rows::for@82:9"; row
                 );
                 let mut indices = Vec::new();
                 for center in row.iter() {
-                    let __pylic_iter = ::pylic::instrument::Iteration::begin(
-                        "task::Task::from_rows::for@84:13",
-                        ::pylic::site![__pylic_tracing; center],
+                    let __pylic_iter = ::pylic::iteration!(
+                        __pylic_tracing; "task::Task::from_rows::for@84:13"; center
                     );
                     indices.push(boxes.len());
                     boxes

@@ -68,9 +68,8 @@ impl<'a> World<'a> {
             }
         } else {
             for spec in &task.boxes {
-                let __pylic_iter = ::pylic::instrument::Iteration::begin(
-                    "world::World::new::for@63:9",
-                    ::pylic::site![__pylic_tracing; spec],
+                let __pylic_iter = ::pylic::iteration!(
+                    __pylic_tracing; "world::World::new::for@63:9"; spec
                 );
                 let [cx, cy] = spec.center;
                 let [hx, hy] = spec.half_extents;
@@ -225,16 +224,17 @@ mod tests {
             }
         } else {
             for _ in 0..120 {
-                let __pylic_iter = ::pylic::instrument::Iteration::begin(
-                    "world::tests::distance_follows_the_marble_after_each_step::for@168:9",
-                    ::pylic::site![__pylic_tracing;],
+                let __pylic_iter = ::pylic::iteration!(
+                    __pylic_tracing;
+                    "world::tests::distance_follows_the_marble_after_each_step::for@168:9";
                 );
                 world.step();
                 let p = world.marble_position();
                 for (b, spec) in t.boxes.iter().enumerate() {
-                    let __pylic_iter = ::pylic::instrument::Iteration::begin(
-                        "world::tests::distance_follows_the_marble_after_each_step::for@171:13",
-                        ::pylic::site![__pylic_tracing; b, spec],
+                    let __pylic_iter = ::pylic::iteration!(
+                        __pylic_tracing;
+                        "world::tests::distance_follows_the_marble_after_each_step::for@171:13";
+                        b, spec
                     );
                     let expected = analytic_distance(
                         p,

@@ -76,9 +76,8 @@ pub fn segment_actions(task: &Task, strides: &[f64], t: usize) -> [f64; JOINTS] 
         }
     } else {
         for (l, &a) in strides.iter().enumerate() {
-            let __pylic_iter = ::pylic::instrument::Iteration::begin(
-                "gait::segment_actions::for@48:5",
-                ::pylic::site![__pylic_tracing; l, a],
+            let __pylic_iter = ::pylic::iteration!(
+                __pylic_tracing; "gait::segment_actions::for@48:5"; l, a
             );
             let phi = std::f64::consts::TAU * time / task.gait_period
                 + std::f64::consts::PI * (l % 2) as f64;

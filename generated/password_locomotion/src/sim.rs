@@ -144,9 +144,8 @@ pub fn simulate(task: &Task, theta: &[f64]) -> Outcome {
         }
     } else {
         for t in 0..task.horizon {
-            let __pylic_iter = ::pylic::instrument::Iteration::begin(
-                "sim::simulate::for@99:5",
-                ::pylic::site![__pylic_tracing; t],
+            let __pylic_iter = ::pylic::iteration!(
+                __pylic_tracing; "sim::simulate::for@99:5"; t
             );
             world.set_torques(&joint_actions(task, theta, t));
             world.step();
@@ -168,9 +167,8 @@ pub fn simulate(task: &Task, theta: &[f64]) -> Outcome {
                 poses.push((t, world.links()));
             }
             for i in 0..task.buttons.len() {
-                let __pylic_iter = ::pylic::instrument::Iteration::begin(
-                    "sim::simulate::for@109:9",
-                    ::pylic::site![__pylic_tracing; i],
+                let __pylic_iter = ::pylic::iteration!(
+                    __pylic_tracing; "sim::simulate::for@109:9"; i
                 );
                 let d = distance(p, task.buttons[i]);
                 let n = presses.len();

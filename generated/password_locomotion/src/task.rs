@@ -187,32 +187,27 @@ pub fn all_passwords() -> Vec<Vec<usize>> {
     let __pylic_tracing = ::pylic::tracing();
     let mut out: Vec<Vec<usize>> = (0..BUTTONS).map(|a| vec![a]).collect();
     for a in 0..BUTTONS {
-        let __pylic_iter = ::pylic::instrument::Iteration::begin(
-            "task::all_passwords::for@135:5",
-            ::pylic::site![__pylic_tracing; a],
+        let __pylic_iter = ::pylic::iteration!(
+            __pylic_tracing; "task::all_passwords::for@135:5"; a
         );
         for b in (0..BUTTONS).filter(|&b| b != a) {
-            let __pylic_iter = ::pylic::instrument::Iteration::begin(
-                "task::all_passwords::for@136:9",
-                ::pylic::site![__pylic_tracing; b],
+            let __pylic_iter = ::pylic::iteration!(
+                __pylic_tracing; "task::all_passwords::for@136:9"; b
             );
             out.push(vec![a, b]);
         }
     }
     for a in 0..BUTTONS {
-        let __pylic_iter = ::pylic::instrument::Iteration::begin(
-            "task::all_passwords::for@140:5",
-            ::pylic::site![__pylic_tracing; a],
+        let __pylic_iter = ::pylic::iteration!(
+            __pylic_tracing; "task::all_passwords::for@140:5"; a
         );
         for b in (0..BUTTONS).filter(|&b| b != a) {
-            let __pylic_iter = ::pylic::instrument::Iteration::begin(
-                "task::all_passwords::for@141:9",
-                ::pylic::site![__pylic_tracing; b],
+            let __pylic_iter = ::pylic::iteration!(
+                __pylic_tracing; "task::all_passwords::for@141:9"; b
             );
             for c in (0..BUTTONS).filter(|&c| c != a && c != b) {
-                let __pylic_iter = ::pylic::instrument::Iteration::begin(
-                    "task::all_passwords::for@142:13",
-                    ::pylic::site![__pylic_tracing; c],
+                let __pylic_iter = ::pylic::iteration!(
+                    __pylic_tracing; "task::all_passwords::for@142:13"; c
                 );
                 out.push(vec![a, b, c]);
             }
@@ -259,9 +254,9 @@ mod tests {
             }
         } else {
             for (k, p) in all.iter().enumerate() {
-                let __pylic_iter = ::pylic::instrument::Iteration::begin(
-                    "task::tests::fifteen_distinct_passwords::for@173:9",
-                    ::pylic::site![__pylic_tracing; k, p],
+                let __pylic_iter = ::pylic::iteration!(
+                    __pylic_tracing;
+                    "task::tests::fifteen_distinct_passwords::for@173:9"; k, p
                 );
                 let mut q = p.clone();
                 q.sort_unstable();

@@ -192,9 +192,8 @@ impl World {
             }
         } else {
             for l in 0..LEGS {
-                let __pylic_iter = ::pylic::instrument::Iteration::begin(
-                    "world::World::new::for@124:9",
-                    ::pylic::site![__pylic_tracing; l],
+                let __pylic_iter = ::pylic::iteration!(
+                    __pylic_tracing; "world::World::new::for@124:9"; l
                 );
                 let a = std::f32::consts::FRAC_PI_4
                     + std::f32::consts::FRAC_PI_2 * l as f32;
@@ -320,9 +319,8 @@ impl World {
             }
         } else {
             for (_, body) in self.physics.bodies.iter_mut() {
-                let __pylic_iter = ::pylic::instrument::Iteration::begin(
-                    "world::World::set_torques::for@223:9",
-                    ::pylic::site![__pylic_tracing; body],
+                let __pylic_iter = ::pylic::iteration!(
+                    __pylic_tracing; "world::World::set_torques::for@223:9"; body
                 );
                 body.reset_torques(true);
             }
@@ -340,9 +338,8 @@ impl World {
             }
         } else {
             for (j, joint) in self.joints.iter().enumerate() {
-                let __pylic_iter = ::pylic::instrument::Iteration::begin(
-                    "world::World::set_torques::for@226:9",
-                    ::pylic::site![__pylic_tracing; j, joint],
+                let __pylic_iter = ::pylic::iteration!(
+                    __pylic_tracing; "world::World::set_torques::for@226:9"; j, joint
                 );
                 let bodies = &self.physics.bodies;
                 let (parent, child) = (&bodies[joint.parent], &bodies[joint.child]);
@@ -369,9 +366,8 @@ impl World {
             }
         } else {
             for h in std::mem::take(&mut self.enclosure) {
-                let __pylic_iter = ::pylic::instrument::Iteration::begin(
-                    "world::World::open_walls::for@244:9",
-                    ::pylic::site![__pylic_tracing; h],
+                let __pylic_iter = ::pylic::iteration!(
+                    __pylic_tracing; "world::World::open_walls::for@244:9"; h
                 );
                 self.physics.remove_collider(h);
             }

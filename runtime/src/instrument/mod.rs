@@ -143,6 +143,32 @@ impl Iteration {
         Iteration::begin_recorded(id, site)
     }
 
+    /// An iteration of loop `id` that records nothing (no tape active).
+    #[doc(hidden)]
+    #[inline(always)]
+    pub fn inactive(id: &'static str) -> Iteration {
+        Iteration {
+            id,
+            start: 0,
+            active: false,
+        }
+    }
+
+    /// Records the start of an iteration of loop `id` whose loop variables are `vars`: one
+    /// call for [`Iteration::begin`] and the site's capture (what `iteration!` expands to).
+    #[doc(hidden)]
+    #[inline(never)]
+    pub fn begin_with(id: &'static str, vars: &[(&'static str, Capture<'_>)]) -> Iteration {
+        match with_tape(|t| t.begin_iteration_with(id, vars)) {
+            Some(start) => Iteration {
+                id,
+                start,
+                active: true,
+            },
+            None => Iteration::inactive(id),
+        }
+    }
+
     #[inline(never)]
     fn begin_recorded(id: &'static str, site: Site) -> Iteration {
         match with_tape(|t| t.begin_iteration(id, site.mark)) {

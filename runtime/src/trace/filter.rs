@@ -32,6 +32,20 @@ pub struct RecordFilter<S> {
     /// Each test as a flat list of simple conjuncts, when it is one (Listing 2's shape: the
     /// record-time test then builds nothing).
     flat: Vec<Option<Vec<Simple>>>,
+    /// Whether some test may keep a node of each kind (indexed by [`kind_index`]); a flat
+    /// test that requires a kind keeps no other.
+    kinds: [bool; 4],
+}
+
+/// The index of a node kind in [`RecordFilter`]'s table of kinds.
+#[inline]
+fn kind_index(kind: NodeKind) -> usize {
+    match kind {
+        NodeKind::If => 0,
+        NodeKind::ForIterStart => 1,
+        NodeKind::ForIterEnd => 2,
+        NodeKind::Return => 3,
+    }
 }
 
 /// A record filter's verdict on a record before the record is made
@@ -118,7 +132,32 @@ impl<S: Scalar> RecordFilter<S> {
                 flatten(t, &mut atoms).then_some(atoms)
             })
             .collect();
-        Some(RecordFilter { tests, ids, flat })
+        let mut kinds = [false; 4];
+        for atoms in &flat {
+            let atoms: &Option<Vec<Simple>> = atoms;
+            let required = atoms.as_ref().and_then(|a| {
+                a.iter().find_map(|s| match s {
+                    Simple::Kind(k) => Some(*k),
+                    _ => None,
+                })
+            });
+            match required {
+                Some(k) => kinds[kind_index(k)] = true,
+                None => kinds = [true; 4],
+            }
+        }
+        Some(RecordFilter {
+            tests,
+            ids,
+            flat,
+            kinds,
+        })
+    }
+
+    /// False when no record of this kind can be kept.
+    #[inline]
+    pub(crate) fn may_keep_kind(&self, kind: NodeKind) -> bool {
+        self.kinds[kind_index(kind)]
     }
 
     /// The tests, one per trace expression the predicates use (a record is kept when one

@@ -72,6 +72,9 @@ struct Open {
     reals: u32,
     /// Its start node, once materialized.
     node: u32,
+    /// Its loop variable and its value, when it has exactly one (the common case: a lookup
+    /// then reads no arena).
+    single: Option<(&'static str, Option<f64>)>,
 }
 
 /// The lengths of a trace's arenas when a site was opened, and the site's captured variables:
@@ -214,6 +217,12 @@ pub(crate) trait ErasedTape {
     /// `site` is `None` for a return without captured variables.
     fn record_return(&mut self, id: &'static str, site: Option<Mark>, value: &Captured<'_>);
     fn begin_iteration(&mut self, id: &'static str, site: Mark) -> u32;
+    /// `begin_iteration` on a site opened with `vars` (one call instead of two).
+    fn begin_iteration_with(
+        &mut self,
+        id: &'static str,
+        vars: &[(&'static str, Capture<'_>)],
+    ) -> u32;
     fn end_iteration(&mut self, id: &'static str, start: u32);
 }
 
@@ -245,6 +254,12 @@ impl<S: Scalar> Tape<S> {
     #[inline]
     fn scope_value(&self, depth: usize, x: &str) -> Option<f64> {
         for e in self.open[..depth].iter().rev() {
+            if let Some((name, v)) = e.single {
+                if same_name(name, x) {
+                    return v;
+                }
+                continue;
+            }
             for k in e.vars.0..e.vars.1 {
                 let (name, slot) = self.trace.vars[k as usize];
                 if same_name(name, x) {
@@ -283,10 +298,14 @@ impl<S: Scalar> Tape<S> {
     }
 
     /// The filter's verdict on the start or end node of the open iteration `open[depth]`.
+    #[inline]
     fn iteration_verdict(&self, depth: usize, kind: NodeKind) -> Verdict {
         let Some(filter) = &self.filter else {
             return Verdict::Keep;
         };
+        if !filter.may_keep_kind(kind) {
+            return Verdict::Reject;
+        }
         let e = self.open[depth];
         filter.verdict(e.id, kind, |x| match self.own_value(e.vars, x) {
             Some(v) => v,
@@ -512,11 +531,16 @@ impl<S: Scalar> ErasedTape for Tape<S> {
         if self.filter.is_some() {
             // Lazily: the start node is pushed when something inside is kept (`materialize`).
             self.count_record();
+            let single = (vars.1 == vars.0 + 1).then(|| {
+                let (name, slot) = self.trace.vars[vars.0 as usize];
+                (name, slot.get(&self.trace.reals).as_f64())
+            });
             self.open.push(Open {
                 id,
                 vars,
                 reals: site.reals,
                 node: NO_SCOPE,
+                single,
             });
             let depth = self.open.len() - 1;
             if self.iteration_verdict(depth, NodeKind::ForIterStart) != Verdict::Reject {
@@ -527,6 +551,15 @@ impl<S: Scalar> ErasedTape for Tape<S> {
         let index = self.push_node(id, Stored::ForIterStart { reals: site.reals }, vars);
         self.scope = index;
         index
+    }
+
+    fn begin_iteration_with(
+        &mut self,
+        id: &'static str,
+        vars: &[(&'static str, Capture<'_>)],
+    ) -> u32 {
+        let site = self.open_site(vars);
+        self.begin_iteration(id, site)
     }
 
     fn end_iteration(&mut self, id: &'static str, start: u32) {

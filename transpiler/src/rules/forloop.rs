@@ -14,7 +14,7 @@
 //!                                          }
 //!                              =>      } else {
 //!                                          for i in 0..n {
-//!                                              let __pylic_iter = ::pylic::instrument::Iteration::begin("id", ::pylic::site![__pylic_tracing; i]);
+//!                                              let __pylic_iter = ::pylic::iteration!(__pylic_tracing; "id"; i);
 //!                                              body'                     // instrumented
 //!                                          }
 //!                                      }
@@ -183,7 +183,7 @@ impl Rewriter<'_> {
         f.body.stmts.insert(
             0,
             syn::parse_quote!(
-                let __pylic_iter = ::pylic::instrument::Iteration::begin(#id, ::pylic::site![#flag; #(#vars),*]);
+                let __pylic_iter = ::pylic::iteration!(#flag; #id; #(#vars),*);
             ),
         );
     }
@@ -227,7 +227,7 @@ mod tests {
         (
             v.0,
             out.passed_through.unversioned_loops,
-            out.text.matches("Iteration::begin(").count(),
+            out.text.matches("::pylic::iteration!(").count(),
         )
     }
 
