@@ -46,6 +46,59 @@ proptest! {
     }
 }
 
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(4))]
+
+    /// SOLVE's robustness runs only the event's window; it must be the whole episode's.
+    #[test]
+    fn a_run_of_the_window_gives_the_whole_episodes_robustness(
+        theta in proptest::collection::vec(-1.0f64..1.0, 64),
+        button in 0usize..3,
+        after in proptest::option::of(0usize..400),
+        window in 1usize..400,
+    ) {
+        let domain = PasswordDomain::new(13); // password [1, 2, 0]
+        let from = after.map_or(0, |s| s + 1);
+        let by = (from + window - 1).min(799);
+        let presses = usize::from(after.is_some());
+        let events = [
+            PasswordEvent::Press { button, presses, after, by },
+            PasswordEvent::Goal { after },
+        ];
+        // The probe gait presses buttons, so records with n > 0 and positive values occur too.
+        for theta in [theta, probe(domain.task())] {
+            for e in &events {
+                let (runs, steps) = (domain.runs(), domain.physics_steps());
+                let window_rho = domain.robustness(e, &theta);
+                prop_assert_eq!(domain.runs(), runs + 1);
+                prop_assert_eq!(domain.physics_steps(), steps + domain.window_end(e) as u64 + 1);
+                let full = domain.robustness_full(e, &theta);
+                prop_assert_eq!(window_rho.to_bits(), full.to_bits(), "{} {}", e, full);
+            }
+        }
+    }
+}
+
+/// The coordinates SOLVE frees: the window's segments, after the parent's press.
+#[test]
+fn solve_frees_the_segments_of_the_window_only() {
+    let domain = PasswordDomain::new(1);
+    let press = |after, by| PasswordEvent::Press {
+        button: 0,
+        presses: 0,
+        after,
+        by,
+    };
+    assert_eq!(domain.free_of(&press(None, 299)), Free::Range(0..24));
+    assert_eq!(domain.free_of(&press(None, 300)), Free::Range(0..28));
+    // A press at step 120 (segment 2): segments 3.. to the one holding step 420 (segment 8).
+    assert_eq!(domain.free_of(&press(Some(120), 420)), Free::Range(12..36));
+    assert_eq!(
+        domain.free_of(&PasswordEvent::Goal { after: Some(120) }),
+        Free::Range(12..64)
+    );
+}
+
 #[test]
 fn scripted_presses_appear_on_the_trace_with_their_button() {
     let task = traced::task(12); // password [1, 0, 2]
@@ -160,7 +213,8 @@ fn grow_offers_unpressed_buttons_and_the_goal_first_once_open() {
     let press1 = tree
         .add_child(NodeId::ROOT, expected[1].clone(), start.clone())
         .unwrap();
-    assert_eq!(domain.free(&tree, press1), Free::Range(0..64));
+    // Only the segments acting in the window (steps 0..=299: segments 0 to 5) are free.
+    assert_eq!(domain.free(&tree, press1), Free::Range(0..24));
     let o = domain.observe(&walk);
     let s = o.presses[0].0;
     let children = domain.grow(&tree, press1, &walk);
@@ -178,7 +232,12 @@ fn grow_offers_unpressed_buttons_and_the_goal_first_once_open() {
     );
     assert!(domain.robustness(&children[0], &walk) < 0.0, "walks past");
     assert!(domain.runs() > 0);
-    assert_eq!(domain.physics_steps(), domain.runs() * 800);
+    assert!(domain.physics_steps() <= domain.runs() * 800);
+    // A press's robustness simulates its window (300 steps), not the episode.
+    let (runs, steps) = (domain.runs(), domain.physics_steps());
+    domain.robustness(&expected[1], &walk);
+    assert_eq!(domain.runs(), runs + 1);
+    assert_eq!(domain.physics_steps(), steps + 300);
 }
 
 #[test]

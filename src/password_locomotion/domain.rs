@@ -124,9 +124,14 @@ fn taken(trace: &Trace<f64>, id: &str) -> Vec<(usize, usize)> {
 ///   goal-only-when-open leaves it out). Because every press event asks for the *next* press, the presses on the trace are
 ///   exactly the events on the node's path (no stray press in between). The planner is never
 ///   told the password: it sees only the simulator's trace.
-/// - **Free coordinates**: the action segments that start after the parent's press; earlier
+/// - **Free coordinates**: the action segments that start after the parent's press and act
+///   before the end of the event's window (for the goal, to the end of the episode); earlier
 ///   segments stay as the parent left them, so (the simulator being deterministic) every
-///   press up to the parent's happens exactly as before.
+///   press up to the parent's happens exactly as before, and later ones cannot change the
+///   event's robustness. SOLVE starts from the parent's theta (the paper's warm start).
+/// - **Robustness** is read off a run that stops at the end of the event's window: exactly the
+///   robustness on the whole episode (the window's filter reads no later record, and the
+///   simulator is causal), for the window's steps alone.
 /// - **Progress**: the correct password prefix entered by the node's press, over
 ///   `password.len() + 1`: `k / (len + 1)` for the longest `k` such that the presses so far end
 ///   with the password's first `k` buttons (`len / (len + 1)` once the walls are open), and 1
@@ -136,6 +141,8 @@ pub struct PasswordDomain {
     options: GrowOptions,
     /// Simulator runs made through this domain (SOLVE's, GROW's and progress's alike).
     runs: AtomicU64,
+    /// Physics steps those runs simulated (a run of an event's window is a prefix).
+    steps: AtomicU64,
 }
 
 impl PasswordDomain {
@@ -154,6 +161,7 @@ impl PasswordDomain {
             task,
             options: GrowOptions::default(),
             runs: AtomicU64::new(0),
+            steps: AtomicU64::new(0),
         }
     }
 
@@ -174,15 +182,39 @@ impl PasswordDomain {
     }
 
     /// Simulator runs made through this domain so far (every traced run: SOLVE's
-    /// robustness, GROW, progress, the schema's probe), each of `task.horizon` physics steps.
+    /// robustness, GROW, progress, the schema's probe). A run for a press event's robustness
+    /// stops at the end of the event's window ([`PasswordDomain::window_end`]); the others
+    /// last `task.horizon` steps.
     pub fn runs(&self) -> u64 {
         self.runs.load(Ordering::Relaxed)
     }
 
-    /// Physics steps simulated through this domain so far: [`PasswordDomain::runs`] times the
-    /// horizon.
+    /// Physics steps simulated through this domain so far (every step of every run counted
+    /// by [`PasswordDomain::runs`]).
     pub fn physics_steps(&self) -> u64 {
-        self.runs() * self.task.horizon as u64
+        self.steps.load(Ordering::Relaxed)
+    }
+
+    /// The last step whose records `event`'s predicate can read: the end of a press's window
+    /// (`by`), the horizon's last step for the goal.
+    pub fn window_end(&self, event: &PasswordEvent) -> usize {
+        let last = self.task.horizon - 1;
+        match event {
+            PasswordEvent::Press { by, .. } => (*by).min(last),
+            PasswordEvent::Goal { .. } => last,
+        }
+    }
+
+    /// The first `steps` steps of this task's episode, as a task of its own: the same task
+    /// with `horizon = steps`, and the length of theta it takes (the segments that act in
+    /// those steps). The simulator is causal and nothing in its step loop reads the horizon,
+    /// so steps `0..steps` of the prefix, and their records on the trace, are those of the
+    /// whole episode bit for bit (a test pins this).
+    pub fn prefix(&self, steps: usize) -> (Task, usize) {
+        let mut task = self.task.clone();
+        task.horizon = steps.clamp(1, self.task.horizon);
+        let len = task.theta_len();
+        (task, len)
     }
 
     /// The planner's start theta: all strides 0, no torque at all (the robot stays at its
@@ -231,13 +263,33 @@ impl PasswordDomain {
         theta: &[f64],
         f: impl FnOnce(&Outcome, &Trace<f64>, &mut Evaluator) -> R,
     ) -> R {
+        self.with_prefix_trace(&self.task, theta, f)
+    }
+
+    /// [`PasswordDomain::with_trace`] on `task` (this task or one of its prefixes), with
+    /// `theta` cut to the segments `task` has.
+    fn with_prefix_trace<R>(
+        &self,
+        task: &Task,
+        theta: &[f64],
+        f: impl FnOnce(&Outcome, &Trace<f64>, &mut Evaluator) -> R,
+    ) -> R {
         self.runs.fetch_add(1, Ordering::Relaxed);
+        self.steps.fetch_add(task.horizon as u64, Ordering::Relaxed);
+        let theta = &theta[..task.theta_len().min(theta.len())];
         TRACING.with(|cell| {
             let mut guard = cell.borrow_mut();
             let (tracer, evaluator) = &mut *guard;
-            let outcome = tracer.run(|| simulate(&self.task, theta));
+            let outcome = tracer.run(|| simulate(task, theta));
             f(&outcome, tracer.trace(), evaluator)
         })
+    }
+
+    /// The robustness of `event` on the whole episode of `theta`, however long its window:
+    /// what [`Domain::robustness`] gives from a run of the window alone.
+    pub fn robustness_full(&self, event: &PasswordEvent, theta: &[f64]) -> f64 {
+        let p = event.predicate();
+        self.with_trace(theta, |_, trace, evaluator| evaluator.robustness(&p, trace))
     }
 
     /// One traced run of `theta`: the outcome and what the trace shows.
@@ -280,6 +332,15 @@ impl PasswordDomain {
         s.map_or(0, |s| self.task.segment_of(s) + 1)
     }
 
+    /// The coordinates SOLVE frees for `event`: the strides of the segments from the first one
+    /// after the parent's press to the one that holds the end of the event's window.
+    pub fn free_of(&self, event: &PasswordEvent) -> Free {
+        let segments = self.task.segments();
+        let first = self.first_free_segment(event.after()).min(segments);
+        let last = (self.task.segment_of(self.window_end(event)) + 1).min(segments);
+        Free::Range(LEGS * first..LEGS * last.max(first))
+    }
+
     /// The paper's progress metric for the presses up to step `s` of `o` (see the type's
     /// documentation); the goal's 1 is the planner's.
     pub fn prefix_progress(&self, o: &Observation, s: Option<usize>) -> f64 {
@@ -302,9 +363,17 @@ impl PasswordDomain {
 impl Domain for PasswordDomain {
     type Event = PasswordEvent;
 
+    /// The event's robustness on the trace of a run that stops at the end of the event's
+    /// window ([`PasswordDomain::window_end`]): the records after it cannot pass the event's
+    /// filter (`t <= by`), and the steps before it do not depend on how long the episode goes
+    /// on, so this equals the robustness on the whole episode ([`PasswordDomain::robustness_full`])
+    /// bit for bit, at the cost of the window's steps only.
     fn robustness(&self, event: &PasswordEvent, theta: &[f64]) -> f64 {
         let p = event.predicate();
-        self.with_trace(theta, |_, trace, evaluator| evaluator.robustness(&p, trace))
+        let (task, _) = self.prefix(self.window_end(event) + 1);
+        self.with_prefix_trace(&task, theta, |_, trace, evaluator| {
+            evaluator.robustness(&p, trace)
+        })
     }
 
     fn goal(&self) -> PasswordEvent {
@@ -361,16 +430,14 @@ impl Domain for PasswordDomain {
         self.prefix_progress(&o, s)
     }
 
-    /// The action segments that start after the parent's press (all of them for children of
-    /// the root).
+    /// The action segments that start after the parent's press and act before the end of the
+    /// event's window (all of them for the root): a segment that starts after the window
+    /// cannot change the event's robustness, so SOLVE leaves it at the parent's theta.
     fn free(&self, tree: &Tree<PasswordEvent>, node: NodeId) -> Free {
         let Some(event) = tree.get(node).and_then(|n| n.event.as_ref()) else {
             return Free::All;
         };
-        let k = self
-            .first_free_segment(event.after())
-            .min(self.task.segments());
-        Free::Range(LEGS * k..self.task.theta_len())
+        self.free_of(event)
     }
 }
 
