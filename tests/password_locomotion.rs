@@ -8,8 +8,8 @@ use pylic::plan::{Domain, NodeId, PlanStop, Silent, Tree};
 use pylic::solve::{Budget, Free};
 use pylic::trace;
 use pylic_cases::password_locomotion::{
-    BUTTON_PRESS, NEW_PRESS, PROBE_GAIT, PasswordDomain, PasswordEvent, PlanSettings, plan,
-    press_predicate, svg,
+    BUTTON_PRESS, GrowOptions, NEW_PRESS, PROBE_GAIT, PasswordDomain, PasswordEvent, PlanSettings,
+    plan, press_predicate, svg,
 };
 
 /// The probe gait (walks over buttons 1, 2 and 0, in that order) in every segment.
@@ -254,40 +254,45 @@ fn progress_counts_the_password_prefix() {
     assert_eq!(domain.prefix_progress(&o, Some(t1)), 0.0); // "1-2" is no prefix of 1-0-2
 }
 
-/// A small layout for the planner's test, so that a run is cheap: button 2 at 1.2 m straight
-/// ahead, the walled target at 3 m, 6 s episodes of 6 segments (24 strides).
+/// A small layout for the planner's test, so that a run is cheap: button 0 (the first press
+/// child in depth-first order) at 1.2 m straight ahead, the walled target at 3 m, 8 s episodes
+/// of 8 segments (32 strides).
 fn small_task(password: &[usize]) -> traced::Task {
     let mut task = traced::Task::with_password(password).unwrap();
-    task.buttons[2] = [0.0, 1.2];
+    task.buttons[0] = [0.0, 1.2];
     task.target = [0.0, 3.0];
     task.enclosure_half = 0.7;
-    task.horizon = 300;
+    task.horizon = 400;
     task
 }
 
 #[test]
 fn the_planner_solves_a_one_button_password_on_a_call_budget() {
-    let domain = PasswordDomain::for_task(small_task(&[2]));
+    // A window of 4 s for the press leaves the goal 4 s.
+    let domain = PasswordDomain::for_task(small_task(&[0])).with_options(GrowOptions {
+        window: 200,
+        goal_when_closed: true,
+    });
     domain.validate().unwrap();
     let settings = PlanSettings {
         seed: 1,
-        budget: Budget::calls(6_000),
+        budget: Budget::calls(1_000),
         ..PlanSettings::default()
     };
     let result = plan(&domain, &settings, Silent).unwrap();
     assert_eq!(result.stop, PlanStop::Solved, "{:?}", result.best);
-    assert!(result.calls <= 6_000);
+    assert!(result.calls <= 1_000);
     let o = domain.observe(result.theta());
     assert!(o.outcome.solved());
     assert_eq!(
         o.opened_at
-            .map(|t| o.presses.iter().any(|p| p.0 == t && p.1 == 2)),
+            .map(|t| o.presses.iter().any(|p| p.0 == t && p.1 == 0)),
         Some(true)
     );
     assert_eq!(result.best_progress(), 1.0);
     let events = &result.solution.as_ref().unwrap().events;
     assert!(matches!(events.last(), Some(PasswordEvent::Goal { .. })));
-    let doc = svg::render(&domain, result.theta(), "small task, password 2").unwrap();
+    let doc = svg::render(&domain, result.theta(), "small task, password 0").unwrap();
     assert!(
         doc.starts_with("<svg") && doc.contains("target reached"),
         "{}",

@@ -20,7 +20,7 @@ thread_local! {
 
 /// Strides (one per leg) of a constant gait that walks the robot over buttons 1, 2 and 0 of
 /// the built-in layout, in that order: [`PasswordDomain::schema`]'s probe.
-pub const PROBE_GAIT: [f64; 4] = [1.0, 0.0, -1.0, -1.0];
+pub const PROBE_GAIT: [f64; 4] = [0.5, 0.0, -1.0, -1.0];
 
 /// The tunable domain knowledge of GROW (read from JSON, an unknown key is an error).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]

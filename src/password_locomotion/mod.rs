@@ -25,7 +25,9 @@
 //!   attempts each ([`DepthFirstRetry`]), instead of stopping; `max_attempts: 1` is plain
 //!   [`pylic::plan::DepthFirst`].
 //! - **SOLVE** is CMA-ES ([`pylic::solve::Cmaes`]) on the strides of the action segments
-//!   after the parent's press ([`solver`]).
+//!   after the parent's press that act within the event's window, from the parent's theta
+//!   ([`solver`]); a press's robustness is read off a run that stops at the window's end
+//!   (exactly the whole episode's value).
 //! - **Progress** is the correct password prefix entered over `len + 1`, and 1 at the goal.
 //!
 //! [`plan`] puts them together; [`svg`] draws a run. [`mpc`] is the paper's CEM-MPC baseline

@@ -9,9 +9,11 @@ use pylic::plan::{
 use pylic::solve::{Budget, Cmaes, CmaesOptions, Restarts};
 use serde::Serialize;
 
-/// Settings of SOLVE (CMA-ES on the strides of the free action segments). The defaults were
-/// chosen for the legged robot by hand (a step size that makes a real gait from the start's
-/// zero strides), not tuned by a benchmark yet.
+/// Settings of SOLVE (CMA-ES on the strides of the free action segments). The step size and
+/// the call cap were set from SOLVE runs of the root's three press events (the first press, from
+/// zero strides, on the layout every task shares; `BENCHMARKS.md`, "Password locomotion on the
+/// legged robot"), not from a planner benchmark: calls to success, two seeds per button, were
+/// 183 to 755 (median about 500) at `sigma0` 0.5 and 92 to 157 at 0.15.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct SolveSettings {
     /// CMA-ES's initial step size, as a fraction of an action's range `[-1, 1]`.
@@ -31,10 +33,10 @@ pub struct SolveSettings {
 impl Default for SolveSettings {
     fn default() -> Self {
         SolveSettings {
-            sigma0: 0.5,
+            sigma0: 0.2,
             population: None,
             restarts: 1,
-            calls: 800,
+            calls: 300,
             tol_fun: 1e-3,
         }
     }

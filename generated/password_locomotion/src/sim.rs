@@ -273,12 +273,13 @@ fn check_theta_len(task: &Task, theta: &[f64]) {
 mod tests {
     use super::*;
     use crate::task::{Task, task};
+    use crate::world::start_height;
     /// A theta whose every segment has the strides `a`.
     fn constant(task: &Task, a: [f64; 4]) -> Vec<f64> {
         let __pylic_tracing = ::pylic::tracing();
         let __pylic_v: Vec<f64> = a.repeat(task.segments());
         ::pylic::returned!(
-            __pylic_tracing, "sim::tests::constant::tail@160:9", __pylic_v
+            __pylic_tracing, "sim::tests::constant::tail@161:9", __pylic_v
         );
         __pylic_v
     }
@@ -302,7 +303,9 @@ mod tests {
         assert!(moved(& still) < 0.3, "{:?}", still.path.last());
         assert!(moved(& walk) > 3.0, "{:?}", walk.path.last());
         assert!(walk.height.iter().all(|& z | z > 0.3 && z < 0.8));
-        assert!(still.height.last().unwrap() < & 0.3, "sags onto its belly");
+        assert!(
+            * still.height.last().unwrap() < start_height() - 0.02, "sags on its limits"
+        );
         assert_eq!(walk.poses.len(), t.horizon.div_ceil(POSE_EVERY));
         assert_eq!(walk.poses[0].1.len(), crate ::JOINTS);
     }

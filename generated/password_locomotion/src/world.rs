@@ -23,8 +23,11 @@ use rapier3d::prelude::*;
 use crate::task::Task;
 /// Length of one physics step, in seconds (50 Hz).
 pub const TIMESTEP: f64 = 1.0 / 50.0;
-/// Solver iterations per step (rapier's default is 4).
-const SOLVER_ITERATIONS: usize = 2;
+/// Solver iterations (substeps) per step, rapier's default. With 2, about one random theta
+/// in ten blew the robot up (the torso thrown metres high at over 5 m/s, 4 of 40 uniform thetas
+/// in `[-1, 1]`), and CMA-ES found and used such throws to "press" a button from the air; with
+/// 4, none of 100 did, at about 1.6 times the cost of a step.
+const SOLVER_ITERATIONS: usize = 4;
 /// Number of legs.
 pub const LEGS: usize = 4;
 /// Number of actuated joints: a hip and a knee per leg. Joint `2 l` is leg `l`'s hip, joint
@@ -82,7 +85,7 @@ fn robot_groups() -> InteractionGroups {
         Group::GROUP_2,
         InteractionTestMode::And,
     );
-    ::pylic::returned!(__pylic_tracing, "world::robot_groups::tail@89:5", __pylic_v);
+    ::pylic::returned!(__pylic_tracing, "world::robot_groups::tail@92:5", __pylic_v);
     __pylic_v
 }
 /// The groups of the ground and the walls: they touch the robot.
@@ -93,14 +96,14 @@ fn scenery_groups() -> InteractionGroups {
         Group::GROUP_1,
         InteractionTestMode::And,
     );
-    ::pylic::returned!(__pylic_tracing, "world::scenery_groups::tail@94:5", __pylic_v);
+    ::pylic::returned!(__pylic_tracing, "world::scenery_groups::tail@97:5", __pylic_v);
     __pylic_v
 }
 /// Torso height at the start: the feet just touch the ground.
 pub fn start_height() -> f64 {
     let __pylic_tracing = ::pylic::tracing();
     let __pylic_v: f64 = f64::from(SHIN_DOWN + LIMB_RADIUS);
-    ::pylic::returned!(__pylic_tracing, "world::start_height::tail@99:5", __pylic_v);
+    ::pylic::returned!(__pylic_tracing, "world::start_height::tail@102:5", __pylic_v);
     __pylic_v
 }
 impl World {
@@ -193,7 +196,7 @@ impl World {
         } else {
             for l in 0..LEGS {
                 let __pylic_iter = ::pylic::instrument::Iteration::begin(
-                    "world::World::new::for@124:9",
+                    "world::World::new::for@127:9",
                     ::pylic::site![__pylic_tracing; l],
                 );
                 let a = std::f32::consts::FRAC_PI_4
@@ -289,7 +292,7 @@ impl World {
             enclosure,
             max_torque: [task.hip_torque as f32, task.knee_torque as f32],
         };
-        ::pylic::returned!(__pylic_tracing, "world::World::new::tail@201:9", __pylic_v);
+        ::pylic::returned!(__pylic_tracing, "world::World::new::tail@204:9", __pylic_v);
         __pylic_v
     }
     /// Sets the joint torques for the next step from actions in `[-1, 1]` (one per joint, in
@@ -308,7 +311,7 @@ impl World {
                 ::pylic::instrument::traced(|| {
                     ::pylic::site![a]
                         .record_if(
-                            "world::World::set_torques::{closure}::if@217:13",
+                            "world::World::set_torques::{closure}::if@220:13",
                             ::pylic::Cond::from_bool(a.is_nan()),
                         )
                 })
@@ -322,7 +325,7 @@ impl World {
         } else {
             for (_, body) in self.physics.bodies.iter_mut() {
                 let __pylic_iter = ::pylic::instrument::Iteration::begin(
-                    "world::World::set_torques::for@223:9",
+                    "world::World::set_torques::for@226:9",
                     ::pylic::site![__pylic_tracing; body],
                 );
                 body.reset_torques(true);
@@ -342,7 +345,7 @@ impl World {
         } else {
             for (j, joint) in self.joints.iter().enumerate() {
                 let __pylic_iter = ::pylic::instrument::Iteration::begin(
-                    "world::World::set_torques::for@226:9",
+                    "world::World::set_torques::for@229:9",
                     ::pylic::site![__pylic_tracing; j, joint],
                 );
                 let bodies = &self.physics.bodies;
@@ -371,7 +374,7 @@ impl World {
         } else {
             for h in std::mem::take(&mut self.enclosure) {
                 let __pylic_iter = ::pylic::instrument::Iteration::begin(
-                    "world::World::open_walls::for@244:9",
+                    "world::World::open_walls::for@247:9",
                     ::pylic::site![__pylic_tracing; h],
                 );
                 self.physics.remove_collider(h);
@@ -383,7 +386,7 @@ impl World {
         let __pylic_tracing = ::pylic::tracing();
         let __pylic_v: bool = !self.enclosure.is_empty();
         ::pylic::returned!(
-            __pylic_tracing, "world::World::walls_closed::tail@251:9", __pylic_v
+            __pylic_tracing, "world::World::walls_closed::tail@254:9", __pylic_v
         );
         __pylic_v
     }
@@ -393,7 +396,7 @@ impl World {
         let p = self.physics.bodies[self.torso].translation();
         let __pylic_v: [f64; 3] = [f64::from(p.x), f64::from(p.y), f64::from(p.z)];
         ::pylic::returned!(
-            __pylic_tracing, "world::World::torso_position::tail@257:9", __pylic_v
+            __pylic_tracing, "world::World::torso_position::tail@260:9", __pylic_v
         );
         __pylic_v
     }
@@ -414,7 +417,7 @@ impl World {
             })
             .collect();
         ::pylic::returned!(
-            __pylic_tracing, "world::World::links::tail@263:9", __pylic_v
+            __pylic_tracing, "world::World::links::tail@266:9", __pylic_v
         );
         __pylic_v
     }
@@ -429,6 +432,6 @@ fn wall(cx: f64, cy: f64, hx: f64, hy: f64) -> Collider {
         .friction(FRICTION)
         .collision_groups(scenery_groups())
         .build();
-    ::pylic::returned!(__pylic_tracing, "world::wall::tail@281:5", __pylic_v);
+    ::pylic::returned!(__pylic_tracing, "world::wall::tail@284:5", __pylic_v);
     __pylic_v
 }

@@ -154,6 +154,7 @@ fn check_theta_len(task: &Task, theta: &[f64]) {
 mod tests {
     use super::*;
     use crate::task::{Task, task};
+    use crate::world::start_height;
 
     /// A theta whose every segment has the strides `a`.
     fn constant(task: &Task, a: [f64; 4]) -> Vec<f64> {
@@ -182,7 +183,11 @@ mod tests {
         assert!(moved(&walk) > 3.0, "{:?}", walk.path.last());
         // It walks: the torso stays up off the ground all along.
         assert!(walk.height.iter().all(|&z| z > 0.3 && z < 0.8));
-        assert!(still.height.last().unwrap() < &0.3, "sags onto its belly");
+        // No torque: the legs sag onto their joint limits, the torso sinks below its start.
+        assert!(
+            *still.height.last().unwrap() < start_height() - 0.02,
+            "sags on its limits"
+        );
         assert_eq!(walk.poses.len(), t.horizon.div_ceil(POSE_EVERY));
         assert_eq!(walk.poses[0].1.len(), crate::JOINTS);
     }

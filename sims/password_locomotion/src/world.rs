@@ -26,8 +26,11 @@ use crate::task::Task;
 /// Length of one physics step, in seconds (50 Hz).
 pub const TIMESTEP: f64 = 1.0 / 50.0;
 
-/// Solver iterations per step (rapier's default is 4).
-const SOLVER_ITERATIONS: usize = 2;
+/// Solver iterations (substeps) per step, rapier's default. With 2, about one random theta
+/// in ten blew the robot up (the torso thrown metres high at over 5 m/s, 4 of 40 uniform thetas
+/// in `[-1, 1]`), and CMA-ES found and used such throws to "press" a button from the air; with
+/// 4, none of 100 did, at about 1.6 times the cost of a step.
+const SOLVER_ITERATIONS: usize = 4;
 
 /// Number of legs.
 pub const LEGS: usize = 4;
