@@ -15,7 +15,8 @@
 //! `[[seconds, progress], ...]`), wall and CPU time, the load at the start and end of the row
 //! and the host. Then a table (per row: solved, time to solve, simulator calls, nodes, the
 //! presses of the result) and the harness's summary per method. A planner call is one
-//! `simulate` run. Simulated steps (`sim_steps`) count every physics step any simulator ran for
+//! `simulate` run (a press event's run stops at the end of its window, so "runs' worth", the
+//! physics steps over the 800 of an episode, is the figure that compares). Simulated steps (`sim_steps`) count every physics step any simulator ran for
 //! the row: for the planner, every run the domain made (SOLVE, GROW, progress); for the
 //! CEM-MPC, every re-simulated prefix and candidate.
 //!
@@ -248,19 +249,23 @@ fn planner_line(cli: &Cli, row: &Row, quiet: bool) -> Result<Outcome<Line>, Stri
     .map_err(|e| e.to_string())?;
     bar.finish();
     let (_, _, failed) = result.tree.census();
+    // A press's robustness runs only to the end of its window, so a call is a partial run:
+    // the runs' worth is the physics steps over the horizon, as for the CEM-MPC.
+    let steps = domain.physics_steps();
+    let runs_worth = steps as f64 / domain.task().horizon as f64;
     Ok(Outcome {
         line: Line {
             name: domain.task().name.clone(),
             password: domain.task().password.clone(),
             found: Found::of_plan(&result),
-            runs_worth: None,
+            runs_worth: Some(runs_worth),
             cem_reward: None,
             nodes: result.tree.len(),
             failed,
             goal_when_closed: !cli.goal_only_when_open,
             presses: domain.observe(result.theta()).outcome.press_order(),
         },
-        sim_steps: Some(domain.physics_steps()),
+        sim_steps: Some(steps),
         threads: result.threads,
     })
 }
