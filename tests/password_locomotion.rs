@@ -8,8 +8,8 @@ use pylic::plan::{Domain, NodeId, PlanStop, Silent, Tree};
 use pylic::solve::{Budget, Free};
 use pylic::trace;
 use pylic_cases::password_locomotion::{
-    BUTTON_PRESS, NEW_PRESS, PROBE_GAIT, PasswordDomain, PasswordEvent, PlanSettings, plan,
-    press_predicate, svg,
+    BUTTON_PRESS, GrowOptions, NEW_PRESS, PROBE_GAIT, PasswordDomain, PasswordEvent, PlanSettings,
+    plan, press_predicate, svg,
 };
 
 /// The probe gait (walks over buttons 1, 2 and 0, in that order) in every segment.
@@ -44,6 +44,59 @@ proptest! {
         prop_assert_eq!(tr.with_id(BUTTON_PRESS).count(), task.horizon * task.buttons.len());
         prop_assert_eq!(tr.with_id("goal_reached").count(), task.horizon);
     }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(4))]
+
+    /// SOLVE's robustness runs only the event's window; it must be the whole episode's.
+    #[test]
+    fn a_run_of_the_window_gives_the_whole_episodes_robustness(
+        theta in proptest::collection::vec(-1.0f64..1.0, 64),
+        button in 0usize..3,
+        after in proptest::option::of(0usize..400),
+        window in 1usize..400,
+    ) {
+        let domain = PasswordDomain::new(13); // password [1, 2, 0]
+        let from = after.map_or(0, |s| s + 1);
+        let by = (from + window - 1).min(799);
+        let presses = usize::from(after.is_some());
+        let events = [
+            PasswordEvent::Press { button, presses, after, by },
+            PasswordEvent::Goal { after },
+        ];
+        // The probe gait presses buttons, so records with n > 0 and positive values occur too.
+        for theta in [theta, probe(domain.task())] {
+            for e in &events {
+                let (runs, steps) = (domain.runs(), domain.physics_steps());
+                let window_rho = domain.robustness(e, &theta);
+                prop_assert_eq!(domain.runs(), runs + 1);
+                prop_assert_eq!(domain.physics_steps(), steps + domain.window_end(e) as u64 + 1);
+                let full = domain.robustness_full(e, &theta);
+                prop_assert_eq!(window_rho.to_bits(), full.to_bits(), "{} {}", e, full);
+            }
+        }
+    }
+}
+
+/// The coordinates SOLVE frees: the window's segments, after the parent's press.
+#[test]
+fn solve_frees_the_segments_of_the_window_only() {
+    let domain = PasswordDomain::new(1);
+    let press = |after, by| PasswordEvent::Press {
+        button: 0,
+        presses: 0,
+        after,
+        by,
+    };
+    assert_eq!(domain.free_of(&press(None, 299)), Free::Range(0..24));
+    assert_eq!(domain.free_of(&press(None, 300)), Free::Range(0..28));
+    // A press at step 120 (segment 2): segments 3.. to the one holding step 420 (segment 8).
+    assert_eq!(domain.free_of(&press(Some(120), 420)), Free::Range(12..36));
+    assert_eq!(
+        domain.free_of(&PasswordEvent::Goal { after: Some(120) }),
+        Free::Range(12..64)
+    );
 }
 
 #[test]
@@ -160,7 +213,8 @@ fn grow_offers_unpressed_buttons_and_the_goal_first_once_open() {
     let press1 = tree
         .add_child(NodeId::ROOT, expected[1].clone(), start.clone())
         .unwrap();
-    assert_eq!(domain.free(&tree, press1), Free::Range(0..64));
+    // Only the segments acting in the window (steps 0..=299: segments 0 to 5) are free.
+    assert_eq!(domain.free(&tree, press1), Free::Range(0..24));
     let o = domain.observe(&walk);
     let s = o.presses[0].0;
     let children = domain.grow(&tree, press1, &walk);
@@ -178,7 +232,12 @@ fn grow_offers_unpressed_buttons_and_the_goal_first_once_open() {
     );
     assert!(domain.robustness(&children[0], &walk) < 0.0, "walks past");
     assert!(domain.runs() > 0);
-    assert_eq!(domain.physics_steps(), domain.runs() * 800);
+    assert!(domain.physics_steps() <= domain.runs() * 800);
+    // A press's robustness simulates its window (300 steps), not the episode.
+    let (runs, steps) = (domain.runs(), domain.physics_steps());
+    domain.robustness(&expected[1], &walk);
+    assert_eq!(domain.runs(), runs + 1);
+    assert_eq!(domain.physics_steps(), steps + 300);
 }
 
 #[test]
@@ -195,40 +254,45 @@ fn progress_counts_the_password_prefix() {
     assert_eq!(domain.prefix_progress(&o, Some(t1)), 0.0); // "1-2" is no prefix of 1-0-2
 }
 
-/// A small layout for the planner's test, so that a run is cheap: button 2 at 1.2 m straight
-/// ahead, the walled target at 3 m, 6 s episodes of 6 segments (24 strides).
+/// A small layout for the planner's test, so that a run is cheap: button 0 (the first press
+/// child in depth-first order) at 1.2 m straight ahead, the walled target at 3 m, 8 s episodes
+/// of 8 segments (32 strides).
 fn small_task(password: &[usize]) -> traced::Task {
     let mut task = traced::Task::with_password(password).unwrap();
-    task.buttons[2] = [0.0, 1.2];
+    task.buttons[0] = [0.0, 1.2];
     task.target = [0.0, 3.0];
     task.enclosure_half = 0.7;
-    task.horizon = 300;
+    task.horizon = 400;
     task
 }
 
 #[test]
 fn the_planner_solves_a_one_button_password_on_a_call_budget() {
-    let domain = PasswordDomain::for_task(small_task(&[2]));
+    // A window of 4 s for the press leaves the goal 4 s.
+    let domain = PasswordDomain::for_task(small_task(&[0])).with_options(GrowOptions {
+        window: 200,
+        goal_when_closed: true,
+    });
     domain.validate().unwrap();
     let settings = PlanSettings {
         seed: 1,
-        budget: Budget::calls(6_000),
+        budget: Budget::calls(1_000),
         ..PlanSettings::default()
     };
     let result = plan(&domain, &settings, Silent).unwrap();
     assert_eq!(result.stop, PlanStop::Solved, "{:?}", result.best);
-    assert!(result.calls <= 6_000);
+    assert!(result.calls <= 1_000);
     let o = domain.observe(result.theta());
     assert!(o.outcome.solved());
     assert_eq!(
         o.opened_at
-            .map(|t| o.presses.iter().any(|p| p.0 == t && p.1 == 2)),
+            .map(|t| o.presses.iter().any(|p| p.0 == t && p.1 == 0)),
         Some(true)
     );
     assert_eq!(result.best_progress(), 1.0);
     let events = &result.solution.as_ref().unwrap().events;
     assert!(matches!(events.last(), Some(PasswordEvent::Goal { .. })));
-    let doc = svg::render(&domain, result.theta(), "small task, password 2").unwrap();
+    let doc = svg::render(&domain, result.theta(), "small task, password 0").unwrap();
     assert!(
         doc.starts_with("<svg") && doc.contains("target reached"),
         "{}",
