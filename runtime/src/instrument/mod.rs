@@ -23,7 +23,7 @@ pub mod robustness;
 pub use capture::{Capture, Probe};
 pub use robustness::{BOOL_MAGNITUDE, Cmp, Cond, TIE_MARGIN};
 
-use crate::trace::tape::{Captured, Mark, Plain, with_tape};
+use crate::trace::tape::{Captured, Mark, Plain, with_tape, with_tape_or};
 use std::cell::Cell;
 
 /// Marks the path it is called on as rarely taken: the recording branches of instrumented
@@ -49,25 +49,20 @@ pub fn traced<R>(f: impl FnOnce() -> R) -> R {
 #[derive(Clone, Copy, Debug)]
 pub struct Site {
     mark: Mark,
-    active: bool,
 }
 
 impl Site {
     /// The site of instrumented code running with no tape active: records nothing.
     #[doc(hidden)]
-    pub const INACTIVE: Site = Site {
-        mark: Mark::EMPTY,
-        active: false,
-    };
+    pub const INACTIVE: Site = Site { mark: Mark::EMPTY };
 
     /// Opens a site on the active tape with these captured variables (inert when no tape is
     /// active).
     #[doc(hidden)]
     #[inline(never)]
     pub fn capture(vars: &[(&'static str, Capture<'_>)]) -> Site {
-        match with_tape(|t| t.open_site(vars)) {
-            Some(mark) => Site { mark, active: true },
-            None => Site::INACTIVE,
+        Site {
+            mark: with_tape_or(Mark::EMPTY, |t| t.open_site(vars)),
         }
     }
 
@@ -79,23 +74,22 @@ impl Site {
     #[doc(hidden)]
     #[inline(never)]
     pub fn capture_if(id: &'static str, vars: &[(&'static str, Capture<'_>)]) -> Site {
-        match with_tape(|t| t.open_if_site(id, vars)) {
-            Some(Some(mark)) => Site { mark, active: true },
-            _ => Site::INACTIVE,
+        Site {
+            mark: with_tape_or(Mark::EMPTY, |t| t.open_if_site(id, vars)),
         }
     }
 
     /// True when the site records to a tape.
     #[inline]
     pub fn is_active(&self) -> bool {
-        self.active
+        self.mark.active()
     }
 
     /// IFTHEN: records an `IfNode` with the condition's robustness and returns the outcome the
     /// branch must take (the original boolean).
     #[inline]
     pub fn record_if(self, id: &'static str, cond: Cond) -> bool {
-        if self.active {
+        if self.mark.active() {
             with_tape(|t| t.record_if(id, self.mark, cond.held()));
         }
         cond.taken()
@@ -105,7 +99,7 @@ impl Site {
     #[doc(hidden)]
     #[inline(never)]
     pub fn record_return(self, id: &'static str, value: Capture<'_>) {
-        if self.active {
+        if self.mark.active() {
             with_tape(|t| t.record_return(id, Some(self.mark), &value.0));
         }
     }
@@ -133,7 +127,7 @@ impl Iteration {
     /// `site`.
     #[inline]
     pub fn begin(id: &'static str, site: Site) -> Iteration {
-        if !site.active {
+        if !site.mark.active() {
             return Iteration {
                 id,
                 start: 0,
@@ -282,7 +276,7 @@ impl Drop for Frame {
 #[doc(hidden)]
 #[inline]
 pub fn returned<T>(id: &'static str, site: Site, value: T) -> T {
-    if site.active {
+    if site.mark.active() {
         let name = std::any::type_name::<T>();
         with_tape(|t| t.record_return(id, Some(site.mark), &Captured::Plain(Plain::Opaque(name))));
     }

@@ -87,9 +87,9 @@ pub(crate) struct Mark {
     pub(crate) reals: u32,
     /// Number of nodes when the site was opened.
     pub(crate) nodes: u32,
-    /// The record filter already kept the record made from this site (its verdict was given
-    /// before the site was opened).
-    pub(crate) kept: bool,
+    /// [`Mark::KEPT`] and [`Mark::INACTIVE`] (a `u32`, not `bool`s: a mark is returned and
+    /// copied by value on the hot path, and whole-word fields copy without partial loads).
+    pub(crate) flags: u32,
 }
 
 impl Mark {
@@ -98,8 +98,28 @@ impl Mark {
         vars: (0, 0),
         reals: 0,
         nodes: 0,
-        kept: false,
+        flags: Mark::INACTIVE,
     };
+
+    /// Flag: the record filter already kept the record made from this site (its verdict was
+    /// given before the site was opened).
+    pub(crate) const KEPT: u32 = 1;
+
+    /// Flag: the site records nothing (no tape, or the filter rejected its record before it
+    /// was made).
+    pub(crate) const INACTIVE: u32 = 2;
+
+    /// True when the filter kept the record made from this site before it was made.
+    #[inline(always)]
+    pub(crate) fn kept(&self) -> bool {
+        self.flags & Mark::KEPT != 0
+    }
+
+    /// True when the site records to a tape.
+    #[inline(always)]
+    pub(crate) fn active(&self) -> bool {
+        self.flags & Mark::INACTIVE == 0
+    }
 }
 
 /// The payload a run is stopped with when its trace would exceed the tracer's step limit
@@ -203,13 +223,9 @@ impl Captured<'_> {
 pub(crate) trait ErasedTape {
     /// Pushes the variables of a new site; returns their range and the arenas' lengths before.
     fn open_site(&mut self, vars: &[(&'static str, Capture<'_>)]) -> Mark;
-    /// Opens the site of the `if` (or `while`) `id` with these variables, or gives `None`
-    /// (having counted the record) when the record filter rejects it before it is made.
-    fn open_if_site(
-        &mut self,
-        id: &'static str,
-        vars: &[(&'static str, Capture<'_>)],
-    ) -> Option<Mark>;
+    /// Opens the site of the `if` (or `while`) `id` with these variables, or gives an inactive
+    /// mark (having counted the record) when the record filter rejects it before it is made.
+    fn open_if_site(&mut self, id: &'static str, vars: &[(&'static str, Capture<'_>)]) -> Mark;
     /// Pushes a real atom robustness value (`x` is of the instrumented code's real type `T`;
     /// kept as is when `T` is the tape's scalar, else lifted from `re`). Returns its slot.
     fn push_atom(&mut self, x: ErasedReal<'_>, re: f64) -> u32;
@@ -281,7 +297,15 @@ impl<S: Scalar> Tape<S> {
     }
 
     /// Pushes the start nodes of the pending open iterations, outermost first.
+    #[inline(always)]
     fn materialize(&mut self) {
+        if self.materialized < self.open.len() {
+            self.materialize_pending();
+        }
+    }
+
+    #[inline(never)]
+    fn materialize_pending(&mut self) {
         while self.materialized < self.open.len() {
             let e = self.open[self.materialized];
             let index = self.trace.nodes.len() as u32;
@@ -320,7 +344,7 @@ impl<S: Scalar> Tape<S> {
             vars: (vars, vars),
             reals: self.trace.reals.len() as u32,
             nodes: self.trace.nodes.len() as u32,
-            kept: false,
+            flags: 0,
         }
     }
 
@@ -452,17 +476,13 @@ impl<S: Scalar> ErasedTape for Tape<S> {
             vars: (start, end),
             reals,
             nodes,
-            kept: false,
+            flags: 0,
         }
     }
 
-    fn open_if_site(
-        &mut self,
-        id: &'static str,
-        vars: &[(&'static str, Capture<'_>)],
-    ) -> Option<Mark> {
+    fn open_if_site(&mut self, id: &'static str, vars: &[(&'static str, Capture<'_>)]) -> Mark {
         let Some(filter) = &self.filter else {
-            return Some(self.open_site(vars));
+            return self.open_site(vars);
         };
         let depth = self.open.len();
         let verdict = filter.verdict(id, NodeKind::If, |x| {
@@ -474,13 +494,15 @@ impl<S: Scalar> ErasedTape for Tape<S> {
         match verdict {
             Verdict::Reject => {
                 self.count_record();
-                None
+                Mark::EMPTY
             }
             Verdict::Keep | Verdict::Unknown => {
                 self.materialize();
                 let mut mark = self.open_site(vars);
-                mark.kept = verdict == Verdict::Keep;
-                Some(mark)
+                if verdict == Verdict::Keep {
+                    mark.flags |= Mark::KEPT;
+                }
+                mark
             }
         }
     }
@@ -490,7 +512,7 @@ impl<S: Scalar> ErasedTape for Tape<S> {
     }
 
     fn record_if(&mut self, id: &'static str, site: Mark, rob: Held) {
-        if !site.kept && self.rejects_id(id, Some(site)) {
+        if !site.kept() && self.rejects_id(id, Some(site)) {
             return;
         }
         self.materialize();
@@ -509,7 +531,7 @@ impl<S: Scalar> ErasedTape for Tape<S> {
         };
         let vars = self.checked(site.vars);
         self.push_node(id, Stored::If { robustness }, vars);
-        if !site.kept {
+        if !site.kept() {
             self.settle(site);
         }
     }
@@ -618,7 +640,7 @@ impl<S: Scalar> ErasedTape for Tape<S> {
                 vars,
                 reals,
                 nodes: start,
-                kept: false,
+                flags: 0,
             });
         } else {
             self.trace.nodes.pop();
@@ -636,6 +658,17 @@ thread_local! {
 #[inline(always)]
 pub fn tracing() -> bool {
     ACTIVE.with(|a| a.get().is_some())
+}
+
+/// Runs `f` on the active tape, or gives `default` when none is active (`f`'s result is
+/// returned in place, with no `Option` around it to copy).
+#[inline]
+pub(crate) fn with_tape_or<R>(default: R, f: impl FnOnce(&mut dyn ErasedTape) -> R) -> R {
+    ACTIVE.with(|a| match a.get() {
+        // SAFETY: as in `with_tape`.
+        Some(mut ptr) => f(unsafe { ptr.as_mut() }),
+        None => default,
+    })
 }
 
 /// Runs `f` on the active tape, if any.
