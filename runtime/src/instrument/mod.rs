@@ -128,11 +128,7 @@ impl Iteration {
     #[inline]
     pub fn begin(id: &'static str, site: Site) -> Iteration {
         if !site.mark.active() {
-            return Iteration {
-                id,
-                start: 0,
-                active: false,
-            };
+            return Iteration::inactive(id);
         }
         Iteration::begin_recorded(id, site)
     }
@@ -148,12 +144,10 @@ impl Iteration {
         }
     }
 
-    /// Records the start of an iteration of loop `id` whose loop variables are `vars`: one
-    /// call for [`Iteration::begin`] and the site's capture (what `iteration!` expands to).
-    #[doc(hidden)]
-    #[inline(never)]
-    pub fn begin_with(id: &'static str, vars: &[(&'static str, Capture<'_>)]) -> Iteration {
-        match with_tape(|t| t.begin_iteration_with(id, vars)) {
+    /// The guard of an iteration the tape began at `start` (inactive without a tape).
+    #[inline(always)]
+    fn started(id: &'static str, start: Option<u32>) -> Iteration {
+        match start {
             Some(start) => Iteration {
                 id,
                 start,
@@ -163,20 +157,17 @@ impl Iteration {
         }
     }
 
+    /// Records the start of an iteration of loop `id` whose loop variables are `vars`: one
+    /// call for [`Iteration::begin`] and the site's capture (what `iteration!` expands to).
+    #[doc(hidden)]
+    #[inline(never)]
+    pub fn begin_with(id: &'static str, vars: &[(&'static str, Capture<'_>)]) -> Iteration {
+        Iteration::started(id, with_tape(|t| t.begin_iteration_with(id, vars)))
+    }
+
     #[inline(never)]
     fn begin_recorded(id: &'static str, site: Site) -> Iteration {
-        match with_tape(|t| t.begin_iteration(id, site.mark)) {
-            Some(start) => Iteration {
-                id,
-                start,
-                active: true,
-            },
-            None => Iteration {
-                id,
-                start: 0,
-                active: false,
-            },
-        }
+        Iteration::started(id, with_tape(|t| t.begin_iteration(id, site.mark)))
     }
 
     /// Takes the guard's fields by value, not `&self`: a reference passed to an out-of-line call
