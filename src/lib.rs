@@ -12,5 +12,6 @@ pub mod output;
 pub mod output_paths;
 pub mod password_locomotion;
 pub mod progress;
+pub mod sim_steps;
 pub mod sweep;
 pub mod timing;

@@ -24,15 +24,17 @@
 //!
 //! A CEM-MPC call is one candidate's segment of at most `H = 40` steps, not a whole run of 200
 //! steps; `sim_steps / 200` (the table's "runs' worth") is the figure that compares with the
-//! planner's calls. The CEM-MPC counts its simulated steps; the planner does not yet (its
-//! calls include gradient passes over many lanes, and GROW's and steering's simulations are
-//! not counted), so its `sim_steps` is empty.
+//! planner's calls. Every method counts its simulated steps (`sim_steps`): the planner's
+//! include GROW's and progress's runs, SOLVE's robustness runs and gradient passes (each pass
+//! counted once; `ad_steps` and `lane_steps` say how many were on AD numbers and with how many
+//! derivative lanes) and the guided planner's steering guesses.
 
 use clap::Parser;
 use marble_maze_traced::{BENCHMARK_SEEDS, HELDOUT_SEEDS, Maze};
 use pylic_cases::cem_mpc::CemSettings;
-use pylic_cases::marble_maze::{Goal, PlanConfig, Run, mpc, plan, svg};
+use pylic_cases::marble_maze::{Goal, PlanConfig, Run, mpc, plan_counting, svg};
 use pylic_cases::progress::PlanProgress;
+use pylic_cases::sim_steps::SimSteps;
 use pylic_cases::sweep::{self, BenchLine, Found, Method, Outcome, Record, Row, Sweep, SweepArgs};
 use serde::{Deserialize, Serialize};
 use serde_json::json;
@@ -70,9 +72,10 @@ struct Cli {
 /// One maze's outcome for one method: the method's part of a results line.
 #[derive(Clone, Debug, Serialize, Deserialize)]
 struct Line {
-    /// Solved (the goal reached within the budget), stop, time, calls (planner: whole runs, a
-    /// gradient over `d` free thrusts costs `ceil(d / 50)`; CEM-MPC: candidate segments of at
-    /// most `H` steps plus executed decisions), progress (fraction of the route) and its series.
+    /// Solved (the goal reached within the budget), stop, time, calls (planner: whole runs; a
+    /// reverse-mode gradient is one call, a forward-mode one `ceil(d / N)` passes over `d` free
+    /// thrusts; CEM-MPC: candidate segments of at most `H` steps plus executed decisions),
+    /// progress (fraction of the route) and its series.
     #[serde(flatten)]
     found: Found,
     /// The maze set, `benchmark` or `heldout` (`None` for `--seeds` outside both).
@@ -88,6 +91,14 @@ struct Line {
     contacts: usize,
     /// Step at which the goal is reached, in the solution.
     goal_step: Option<usize>,
+    /// Of the row's simulated steps, those run on AD numbers (gradient passes; each counted
+    /// once in `sim_steps`); `None` in rows written before steps were counted.
+    #[serde(default)]
+    ad_steps: Option<u64>,
+    /// `ad_steps` weighted by each pass's derivative lanes (1 in reverse mode, `N` for a
+    /// forward chunk of `N`).
+    #[serde(default)]
+    lane_steps: Option<u64>,
 }
 
 impl BenchLine for Line {
@@ -201,6 +212,8 @@ fn cem_line(cli: &Cli, row: &Row, reward: mpc::MazeReward) -> Result<Outcome<Lin
             events: 0,
             contacts: svg::contacts(&sim).len(),
             goal_step: if r.solved { sim.goal_at } else { None },
+            ad_steps: Some(0),
+            lane_steps: Some(0),
         },
         sim_steps: Some(r.steps),
         threads: rayon::current_num_threads(),
@@ -217,13 +230,16 @@ fn planner_line(config: &PlanConfig, row: &Row, quiet: bool) -> Result<Outcome<L
         ..config.clone()
     };
     let mut bar = PlanProgress::new(row.budget.seconds, quiet);
-    let result = plan(
+    let counter = SimSteps::new();
+    let result = plan_counting(
         &maze,
         Goal::Reached,
         &config,
         |u: &pylic::plan::Update<'_, _>| pylic::plan::Observer::observe(&mut bar, u),
+        &counter,
     )
     .map_err(|e| e.to_string())?;
+    let steps = counter.totals();
     bar.finish();
     let sim = Run::of(&maze, result.theta());
     let events = match &result.solution {
@@ -239,8 +255,10 @@ fn planner_line(config: &PlanConfig, row: &Row, quiet: bool) -> Result<Outcome<L
             events,
             contacts: svg::contacts(&sim).len(),
             goal_step: if result.solved() { sim.goal_at } else { None },
+            ad_steps: Some(steps.ad_steps),
+            lane_steps: steps.lane_steps,
         },
-        sim_steps: None,
+        sim_steps: Some(steps.steps),
         threads: result.threads,
     })
 }

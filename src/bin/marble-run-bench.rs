@@ -15,9 +15,10 @@
 //! the progress over time (`progress_series`, `[[seconds, progress], ...]`), wall and CPU time,
 //! the load at the start and end of the row and the host. Then a table: per row whether it was
 //! solved, the time to solve, simulator calls and the boxes hit; and the harness's summary per
-//! method. Every method's call is one `simulate` run. Simulated steps: the CEM-MPC counts them;
-//! the planner and plain CMA-ES do not yet (a call is at most the task's `max_steps`, fewer when
-//! the marble leaves the board).
+//! method. Every method's call is one `simulate` run. Simulated steps (`sim_steps`) count every
+//! physics step any run made for the row (a run is at most the task's `max_steps`, fewer when
+//! the marble leaves the board): the planner's traced runs (GROW, progress, SOLVE), plain
+//! CMA-ES's objective runs and replays, the CEM-MPC's rollouts.
 
 use clap::Parser;
 use pylic::plan::{Observer, Update};
@@ -222,7 +223,7 @@ fn planner_line(row: &Row, slack: Option<f64>, quiet: bool) -> Result<Outcome<Li
             nodes: result.tree.len(),
             slack,
         },
-        sim_steps: None,
+        sim_steps: Some(domain.sim_steps().totals().steps),
         threads: result.threads,
     })
 }
@@ -251,7 +252,7 @@ fn baseline_line(row: &Row) -> Outcome<Line> {
             nodes: r.runs as usize,
             slack: None,
         },
-        sim_steps: None,
+        sim_steps: Some(r.steps),
         threads: rayon::current_num_threads(),
     }
 }

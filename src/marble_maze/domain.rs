@@ -6,6 +6,7 @@ use super::goal::Goal;
 use super::rank::Ranker;
 use super::route::Route;
 use super::run::Run;
+use crate::sim_steps::SimSteps;
 use marble_maze_traced::{Maze, simulate};
 use pylic::plan::{DifferentiableDomain, Domain, NodeId, Tree};
 use pylic::solve::Free;
@@ -123,6 +124,7 @@ pub struct MazeDomain {
     ranker: Ranker,
     goal: Goal,
     options: GrowOptions,
+    steps: SimSteps,
 }
 
 impl MazeDomain {
@@ -141,7 +143,20 @@ impl MazeDomain {
             ranker,
             goal,
             options,
+            steps: SimSteps::new(),
         }
+    }
+
+    /// The same domain counting its simulated steps into `steps` (every run it makes: GROW's,
+    /// progress's, SOLVE's robustness and gradients, the steering guess).
+    pub fn counting_into(mut self, steps: SimSteps) -> Self {
+        self.steps = steps;
+        self
+    }
+
+    /// The counter of every step this domain simulated.
+    pub fn sim_steps(&self) -> &SimSteps {
+        &self.steps
     }
 
     /// The maze.
@@ -166,6 +181,7 @@ impl MazeDomain {
 
     /// What the simulator does under `theta`.
     pub fn run(&self, theta: &[f64]) -> Run {
+        self.steps.add_plain(self.maze.horizon as u64);
         Run::of(&self.maze, theta)
     }
 
@@ -312,6 +328,7 @@ impl DifferentiableDomain for MazeDomain {
     fn robustness_generic<S: Scalar + Copy>(&self, event: &MazeEvent, theta: &[S]) -> S {
         let predicate = event.predicate::<S>(&self.goal);
         let filter = RecordFilter::of([&predicate]);
+        self.steps.add::<S>(self.maze.horizon as u64);
         with_tracer::<S, _>(|tracer| {
             tracer.set_filter(filter);
             tracer.run(|| simulate(&self.maze, theta));

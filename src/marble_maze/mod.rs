@@ -58,7 +58,7 @@ pub mod svg;
 pub use domain::{GoalOrder, GrowOptions, MazeDomain};
 pub use event::{Hit, MazeEvent};
 pub use goal::{Goal, GoalError};
-pub use plan::{METHODS, PlanConfig, plan, start_theta};
+pub use plan::{METHODS, PlanConfig, plan, plan_counting, start_theta};
 pub use route::Route;
 pub use run::Run;
 pub use solver::{MazeSolver, SolveOptions, Tail};

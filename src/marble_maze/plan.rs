@@ -4,6 +4,7 @@ use super::domain::{GrowOptions, MazeDomain};
 use super::event::MazeEvent;
 use super::goal::Goal;
 use super::solver::{MazeSolver, SolveOptions};
+use crate::sim_steps::SimSteps;
 use marble_maze_traced::{Maze, SplitMix64};
 use pylic::plan::{DepthFirst, Observer, PlanError, PlanResult, Planner};
 use pylic::solve::Budget;
@@ -143,7 +144,20 @@ pub fn plan<O: Observer<MazeEvent>>(
     config: &PlanConfig,
     observer: O,
 ) -> Result<PlanResult<MazeEvent>, PlanError> {
-    let domain = MazeDomain::with(maze.clone(), goal, config.grow.clone());
+    plan_counting(maze, goal, config, observer, &SimSteps::new())
+}
+
+/// [`plan`], counting every step the planner simulates (GROW, progress, SOLVE's robustness and
+/// gradients, the steering guess) into `steps`.
+pub fn plan_counting<O: Observer<MazeEvent>>(
+    maze: &Maze,
+    goal: Goal,
+    config: &PlanConfig,
+    observer: O,
+    steps: &SimSteps,
+) -> Result<PlanResult<MazeEvent>, PlanError> {
+    let domain =
+        MazeDomain::with(maze.clone(), goal, config.grow.clone()).counting_into(steps.clone());
     let solver = MazeSolver::new(maze.theta_len(), config.solve.clone());
     let theta0 = start_theta(maze, config.seed, config.start_noise);
     Planner::new(&domain, &solver)

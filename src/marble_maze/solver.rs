@@ -108,7 +108,12 @@ impl Tail {
         match self {
             Tail::Keep => {}
             Tail::Zero => theta[range].fill(0.0),
-            Tail::Steer(s) => s.apply(domain.maze(), domain.route(), theta, from, to),
+            Tail::Steer(s) => {
+                // The guess simulates the marble up to `to`.
+                let steps = (to.min(horizon.saturating_sub(1)) + 1) as u64;
+                domain.sim_steps().add_plain(steps);
+                s.apply(domain.maze(), domain.route(), theta, from, to)
+            }
         }
     }
 }

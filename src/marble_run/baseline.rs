@@ -13,7 +13,7 @@ use pylic::solve::{
 };
 use serde::{Deserialize, Serialize};
 use std::sync::Mutex;
-use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::atomic::{AtomicU64, AtomicUsize, Ordering};
 use std::time::Instant;
 
 /// The objective the baseline maximises, positive exactly when every box is hit:
@@ -24,8 +24,8 @@ pub fn surrogate(task: &Task, theta: &[f64]) -> f64 {
     surrogate_and_hits(task, theta).0
 }
 
-/// [`surrogate`] and the number of boxes hit, from one simulator run.
-pub fn surrogate_and_hits(task: &Task, theta: &[f64]) -> (f64, usize) {
+/// [`surrogate`], the number of boxes hit and the steps simulated, from one simulator run.
+pub fn surrogate_and_hits(task: &Task, theta: &[f64]) -> (f64, usize, usize) {
     let o = simulate(task, theta);
     let closest_missed = o
         .closest
@@ -42,6 +42,7 @@ pub fn surrogate_and_hits(task: &Task, theta: &[f64]) -> (f64, usize) {
     (
         o.hits() as f64 - task.boxes.len() as f64 + 0.5 + 0.5 * shaping,
         o.hits(),
+        o.path.len(),
     )
 }
 
@@ -58,6 +59,9 @@ pub struct BaselineResult {
     pub runs: u32,
     /// Boxes hit by the best theta (the surrogate orders thetas by boxes hit first).
     pub best_hits: usize,
+    /// Physics steps simulated (every objective evaluation's run, and the best theta's replay).
+    #[serde(default)]
+    pub steps: u64,
     /// The best theta found.
     pub theta: Vec<f64>,
     /// Most boxes hit by any theta evaluated, over time: `(seconds, hits / boxes)` at the start
@@ -110,8 +114,10 @@ pub fn plain_cmaes(task: &Task, budget: Budget, settings: &BaselineSettings) -> 
     let boxes = task.boxes.len().max(1) as f64;
     let most_hits = AtomicUsize::new(0);
     let series = Mutex::new(vec![(0.0, 0.0)]);
+    let steps = AtomicU64::new(0);
     let objective = |theta: &[f64]| {
-        let (value, hits) = surrogate_and_hits(task, theta);
+        let (value, hits, n) = surrogate_and_hits(task, theta);
+        steps.fetch_add(n as u64, Ordering::Relaxed);
         if hits > most_hits.fetch_max(hits, Ordering::Relaxed)
             && let Ok(mut s) = series.lock()
         {
@@ -128,6 +134,7 @@ pub fn plain_cmaes(task: &Task, budget: Budget, settings: &BaselineSettings) -> 
         elapsed_s: 0.0,
         runs: 0,
         best_hits: 0,
+        steps: 0,
         theta: Vec::new(),
         progress_series: Vec::new(),
     };
@@ -156,7 +163,9 @@ pub fn plain_cmaes(task: &Task, budget: Budget, settings: &BaselineSettings) -> 
         {
             best_rho = rho;
             result.theta = report.best_theta.clone();
-            result.best_hits = simulate(task, &result.theta).hits();
+            let replay = simulate(task, &result.theta);
+            steps.fetch_add(replay.path.len() as u64, Ordering::Relaxed);
+            result.best_hits = replay.hits();
         }
         if report.stop == StopReason::Success {
             result.solved = true;
@@ -170,6 +179,7 @@ pub fn plain_cmaes(task: &Task, budget: Budget, settings: &BaselineSettings) -> 
         }
     }
     result.elapsed_s = started.elapsed().as_secs_f64();
+    result.steps = steps.into_inner();
     result.progress_series = series.into_inner().unwrap_or_default();
     result
 }

@@ -2,6 +2,7 @@
 //! paper's GROW, the progress metric and the platform SOLVE may move.
 
 use super::event::{BOX_HIT_ID, RunEvent, all_boxes_predicate, hit_predicate};
+use crate::sim_steps::SimSteps;
 use marble_run_traced::{Outcome, Task, simulate, task};
 use pylic::Trace;
 use pylic::plan::{Domain, Node, NodeId, Tree};
@@ -85,6 +86,7 @@ pub struct MarbleRun {
     task: Task,
     goal: Predicate<f64>,
     slack: Option<f64>,
+    steps: SimSteps,
 }
 
 /// The deadline slack of the `pylic-guided` variant ([`MarbleRun::with_slack`]): the next hit
@@ -113,7 +115,13 @@ impl MarbleRun {
             goal: all_boxes_predicate(task.boxes.len()),
             task,
             slack: None,
+            steps: SimSteps::new(),
         }
+    }
+
+    /// The counter of every physics step this domain's runs simulated (shared by its clones).
+    pub fn sim_steps(&self) -> &SimSteps {
+        &self.steps
     }
 
     /// This domain with GROW's deadlines scaled by `slack` (`None`: no deadlines, the paper's
@@ -211,6 +219,7 @@ impl MarbleRun {
             let mut guard = cell.borrow_mut();
             let (tracer, evaluator) = &mut *guard;
             let outcome = tracer.run(|| simulate(&self.task, theta));
+            self.steps.add_plain(outcome.path.len() as u64);
             f(&outcome, tracer.trace(), evaluator)
         })
     }

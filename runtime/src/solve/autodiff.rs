@@ -163,6 +163,30 @@ pub fn passes(free: usize, n: usize) -> u64 {
     free.div_ceil(n.max(1)).max(1) as u64
 }
 
+/// Derivative lanes one run on the scalar type `S` carries, for counting compute: 0 for `f64`
+/// (a plain run), 1 for [`Rev`] (one recorded run and one backward sweep), `N` for
+/// `DualSVec64<N>` with the chunk sizes in use here (1 to 8, 16, 32, 50, 64, 128); `None` for
+/// any other type.
+pub fn lanes<S: 'static>() -> Option<usize> {
+    use std::any::TypeId;
+    let t = TypeId::of::<S>();
+    if t == TypeId::of::<f64>() {
+        return Some(0);
+    }
+    if t == TypeId::of::<Rev>() {
+        return Some(1);
+    }
+    macro_rules! dual_lanes {
+        ($($n:literal),*) => {
+            $(if t == TypeId::of::<DualSVec64<$n>>() {
+                return Some($n);
+            })*
+        };
+    }
+    dual_lanes!(1, 2, 3, 4, 5, 6, 7, 8, 16, 32, 50, 64, 128);
+    None
+}
+
 /// The robustness of `f` at `theta` and its partial derivatives with respect to the coordinates
 /// `free` (indices into `theta`), by `ceil(free.len() / N)` forward-mode passes with
 /// `DualSVec64<N>`.
@@ -222,4 +246,23 @@ pub fn gradient<const N: usize, D: Differentiable + ?Sized>(
         nonfinite,
         calls: chunks.len() as u64,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn lanes_count_the_derivatives_a_run_carries() {
+        assert_eq!(lanes::<f64>(), Some(0));
+        assert_eq!(lanes::<Rev>(), Some(1));
+        assert_eq!(
+            lanes::<DualSVec64<FORWARD_MAX_FREE>>(),
+            Some(FORWARD_MAX_FREE)
+        );
+        assert_eq!(lanes::<DualSVec64<DEFAULT_CHUNK>>(), Some(DEFAULT_CHUNK));
+        assert_eq!(lanes::<DualSVec64<50>>(), Some(50));
+        assert_eq!(lanes::<f32>(), None);
+        assert_eq!(lanes::<DualSVec64<9>>(), None);
+    }
 }

@@ -39,7 +39,7 @@ mod seed;
 mod start;
 
 pub use autodiff::{
-    Ad, DEFAULT_CHUNK, FORWARD_MAX_FREE, Gradient, gradient, gradient_reverse, passes,
+    Ad, DEFAULT_CHUNK, FORWARD_MAX_FREE, Gradient, gradient, gradient_reverse, lanes, passes,
 };
 pub use bounds::Bounds;
 pub use budget::{Budget, Exhausted, Meter};
