@@ -1,5 +1,6 @@
 //! Figure 5 of the paper from benchmark results: for each case study, the success rate (the
-//! cumulative count of tasks solved by each time) and the progress (the median across tasks of
+//! cumulative count of tasks solved by each time, the mean over planner seeds, the range of the
+//! seeds shaded) and the progress (the median across tasks of
 //! each method's best progress so far, with a 95% confidence interval of the median shaded),
 //! against planning time, one line per method.
 //!
@@ -120,11 +121,69 @@ impl CaseStudy {
             .count()
     }
 
+    /// The seeds `method` ran with, in order of first appearance (`None` for records that do
+    /// not say).
+    pub fn seeds(&self, method: &str) -> Vec<Option<u64>> {
+        let mut out = Vec::new();
+        for r in self.of(method) {
+            if !out.contains(&r.seed) {
+                out.push(r.seed);
+            }
+        }
+        out
+    }
+
+    /// Tasks of `method` solved by time `t`, per seed: the mean over its seeds and the fewest
+    /// and most any seed solved (equal to the mean with one seed).
+    pub fn success_at(&self, method: &str, t: f64) -> SeedBand {
+        let counts: Vec<f64> = self
+            .seeds(method)
+            .into_iter()
+            .map(|seed| {
+                self.of(method)
+                    .filter(|r| r.seed == seed && r.solved && r.elapsed_s <= t)
+                    .count() as f64
+            })
+            .collect();
+        if counts.is_empty() {
+            return SeedBand::default();
+        }
+        SeedBand {
+            low: counts.iter().copied().fold(f64::INFINITY, f64::min),
+            mean: counts.iter().sum::<f64>() / counts.len() as f64,
+            high: counts.iter().copied().fold(f64::NEG_INFINITY, f64::max),
+        }
+    }
+
+    /// The most tasks one seed of any method ran: the success panel's scale.
+    pub fn tasks_per_seed(&self) -> usize {
+        self.methods()
+            .iter()
+            .flat_map(|m| {
+                self.seeds(m)
+                    .into_iter()
+                    .map(move |seed| self.of(m).filter(|r| r.seed == seed).count())
+            })
+            .max()
+            .unwrap_or(0)
+    }
+
     /// The median across `method`'s tasks of the progress at time `t`, with a 95% interval.
     pub fn progress_at(&self, method: &str, t: f64) -> MedianInterval {
         let values: Vec<f64> = self.of(method).map(|r| r.progress_at(t)).collect();
         median_interval(&values)
     }
+}
+
+/// A count across seeds: its mean and the range the seeds span.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct SeedBand {
+    /// The smallest over seeds.
+    pub low: f64,
+    /// The mean over seeds.
+    pub mean: f64,
+    /// The largest over seeds.
+    pub high: f64,
 }
 
 /// A median with a distribution-free 95% confidence interval.
@@ -226,11 +285,7 @@ pub fn render(cases: &[CaseStudy]) -> Result<String, String> {
             let end = case.budget().max(1e-3);
             let grid = time_grid(case, end, 200);
             let methods = case.methods();
-            let tasks = methods
-                .iter()
-                .map(|m| case.of(m).count())
-                .max()
-                .unwrap_or(0);
+            let tasks = case.tasks_per_seed();
 
             let mut chart = ChartBuilder::on(&rows[2 * i])
                 .caption(format!("{}: success rate", case.name), ("sans-serif", 16))
@@ -242,17 +297,24 @@ pub fn render(cases: &[CaseStudy]) -> Result<String, String> {
             chart
                 .configure_mesh()
                 .x_desc("planning time (s)")
-                .y_desc("tasks solved")
+                .y_desc("tasks solved (mean over seeds)")
                 .x_label_formatter(&|x| format!("{x:.0}"))
                 .y_label_formatter(&|y| format!("{y:.0}"))
                 .draw()
                 .map_err(err)?;
             for m in &methods {
                 let c = colour_of(m);
-                let points: Vec<(f64, f64)> = grid
+                let stats: Vec<(f64, SeedBand)> =
+                    grid.iter().map(|&t| (t, case.success_at(m, t))).collect();
+                let band: Vec<(f64, f64)> = stats
                     .iter()
-                    .map(|&t| (t, case.solved_by(m, t) as f64))
+                    .map(|(t, s)| (*t, s.high))
+                    .chain(stats.iter().rev().map(|(t, s)| (*t, s.low)))
                     .collect();
+                chart
+                    .draw_series(std::iter::once(Polygon::new(band, c.mix(0.15).filled())))
+                    .map_err(err)?;
+                let points: Vec<(f64, f64)> = stats.iter().map(|(t, s)| (*t, s.mean)).collect();
                 chart
                     .draw_series(LineSeries::new(points, c.stroke_width(2)))
                     .map_err(err)?
@@ -413,6 +475,35 @@ mod tests {
             4.0,
             "the axis ends at the smallest method budget"
         );
+    }
+
+    #[test]
+    fn success_is_the_mean_over_seeds_with_their_range() {
+        let seeded = |method: &str, task, seed, solved, elapsed| RunRecord {
+            seed: Some(seed),
+            ..record(method, task, solved, elapsed, &[])
+        };
+        let case = CaseStudy {
+            name: "toy".into(),
+            runs: vec![
+                seeded("pylic", 1, 0, true, 1.0),
+                seeded("pylic", 2, 0, true, 2.0),
+                seeded("pylic", 1, 1, true, 3.0),
+                seeded("pylic", 2, 1, false, 10.0),
+                seeded("cem", 1, 0, true, 4.0),
+            ],
+        };
+        assert_eq!(case.seeds("pylic"), vec![Some(0), Some(1)]);
+        assert_eq!(case.tasks_per_seed(), 2);
+        let at = |m, t| {
+            let b = case.success_at(m, t);
+            (b.low, b.mean, b.high)
+        };
+        assert_eq!(at("pylic", 0.5), (0.0, 0.0, 0.0));
+        assert_eq!(at("pylic", 2.0), (0.0, 1.0, 2.0));
+        assert_eq!(at("pylic", 10.0), (1.0, 1.5, 2.0));
+        assert_eq!(at("cem", 10.0), (1.0, 1.0, 1.0));
+        assert_eq!(at("sac", 10.0), (0.0, 0.0, 0.0));
     }
 
     #[test]
