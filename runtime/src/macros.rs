@@ -14,9 +14,8 @@ macro_rules! site {
     (if $id:literal; $($e:expr),* $(,)?) => {
         if $crate::tracing() {
             $crate::instrument::cold_path();
-            #[allow(unused_imports)]
-            use $crate::instrument::capture::{CaptureAny as _, CapturePlain as _, CaptureReal as _, CaptureRealRef as _};
-            $crate::instrument::Site::capture_if($id, &[$( (stringify!($e), (&&&&$crate::instrument::Probe(&$e)).captured()) ),*])
+            $crate::__use_capture!();
+            $crate::instrument::Site::capture_if($id, &$crate::__vars![$($e),*])
         } else {
             $crate::instrument::Site::INACTIVE
         }
@@ -38,9 +37,8 @@ macro_rules! site {
     ($($e:expr),* $(,)?) => {
         if $crate::tracing() {
             $crate::instrument::cold_path();
-            #[allow(unused_imports)]
-            use $crate::instrument::capture::{CaptureAny as _, CapturePlain as _, CaptureReal as _, CaptureRealRef as _};
-            $crate::instrument::Site::capture(&[$( (stringify!($e), (&&&&$crate::instrument::Probe(&$e)).captured()) ),*])
+            $crate::__use_capture!();
+            $crate::instrument::Site::capture(&$crate::__vars![$($e),*])
         } else {
             $crate::instrument::Site::INACTIVE
         }
@@ -72,9 +70,8 @@ macro_rules! iteration {
     ($on:expr; $id:literal; $($e:expr),* $(,)?) => {
         if $on {
             $crate::instrument::cold_path();
-            #[allow(unused_imports)]
-            use $crate::instrument::capture::{CaptureAny as _, CapturePlain as _, CaptureReal as _, CaptureRealRef as _};
-            $crate::instrument::Iteration::begin_with($id, &[$( (stringify!($e), (&&&&$crate::instrument::Probe(&$e)).captured()) ),*])
+            $crate::__use_capture!();
+            $crate::instrument::Iteration::begin_with($id, &$crate::__vars![$($e),*])
         } else {
             $crate::instrument::Iteration::inactive($id)
         }
@@ -162,9 +159,8 @@ macro_rules! ret {
     ($id:expr, $value:expr) => {{
         let __pylic_value = $value;
         if $crate::tracing() {
-            #[allow(unused_imports)]
-            use $crate::instrument::capture::{CaptureAny as _, CapturePlain as _, CaptureReal as _, CaptureRealRef as _};
-            $crate::instrument::Site::record_return_now($id, (&&&&$crate::instrument::Probe(&__pylic_value)).captured());
+            $crate::__use_capture!();
+            $crate::instrument::Site::record_return_now($id, $crate::__captured!(__pylic_value));
         }
         __pylic_value
     }};
@@ -172,9 +168,8 @@ macro_rules! ret {
         let __pylic_site: $crate::instrument::Site = $site;
         let __pylic_value = $value;
         if __pylic_site.is_active() {
-            #[allow(unused_imports)]
-            use $crate::instrument::capture::{CaptureAny as _, CapturePlain as _, CaptureReal as _, CaptureRealRef as _};
-            __pylic_site.record_return($id, (&&&&$crate::instrument::Probe(&__pylic_value)).captured());
+            $crate::__use_capture!();
+            __pylic_site.record_return($id, $crate::__captured!(__pylic_value));
         }
         __pylic_value
     }};
@@ -190,18 +185,16 @@ macro_rules! returned {
     (site $site:expr, $id:expr, $value:expr $(, frame $frame:ident)?) => {{
         let __pylic_site: $crate::instrument::Site = $site;
         if __pylic_site.is_active() {
-            #[allow(unused_imports)]
-            use $crate::instrument::capture::{CaptureAny as _, CapturePlain as _, CaptureReal as _, CaptureRealRef as _};
-            __pylic_site.record_return($id, (&&&&$crate::instrument::Probe(&$value)).captured());
+            $crate::__use_capture!();
+            __pylic_site.record_return($id, $crate::__captured!($value));
             $( $frame.returned(); )?
         }
     }};
     ($on:expr, $id:expr, $value:expr $(, frame $frame:ident)?) => {
         if $on {
             $crate::instrument::cold_path();
-            #[allow(unused_imports)]
-            use $crate::instrument::capture::{CaptureAny as _, CapturePlain as _, CaptureReal as _, CaptureRealRef as _};
-            $crate::instrument::Site::record_return_now($id, (&&&&$crate::instrument::Probe(&$value)).captured());
+            $crate::__use_capture!();
+            $crate::instrument::Site::record_return_now($id, $crate::__captured!($value));
             $( $frame.returned(); )?
         }
     };
@@ -216,5 +209,38 @@ macro_rules! returned {
 macro_rules! traced {
     ($($body:tt)*) => {
         $crate::instrument::traced(|| { $($body)* })
+    };
+}
+
+/// Brings the capture traits into scope for [`__captured!`] (autoref specialisation picks the
+/// most specific one for each captured value's type).
+#[doc(hidden)]
+#[macro_export]
+macro_rules! __use_capture {
+    () => {
+        #[allow(unused_imports)]
+        use $crate::instrument::capture::{
+            CaptureAny as _, CapturePlain as _, CaptureReal as _, CaptureRealRef as _,
+        };
+    };
+}
+
+/// The capture of the place `e` (a number keeps its type, anything else a printable form);
+/// needs [`__use_capture!`] in scope.
+#[doc(hidden)]
+#[macro_export]
+macro_rules! __captured {
+    ($e:expr) => {
+        (&&&&$crate::instrument::Probe(&$e)).captured()
+    };
+}
+
+/// The prog_state variables `[(name, capture), ..]` of a site, named by their source text;
+/// needs [`__use_capture!`] in scope.
+#[doc(hidden)]
+#[macro_export]
+macro_rules! __vars {
+    ($($e:expr),*) => {
+        [$( (stringify!($e), $crate::__captured!($e)) ),*]
     };
 }

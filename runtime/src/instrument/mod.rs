@@ -4,7 +4,7 @@
 //! Generated code uses these through the macros at the crate root (`site!`, `lt!`, `ret!`, ...)
 //! and [`tracing`](crate::tracing); a reader of generated code sees, for Listing 3,
 //!
-//! ```ignore
+//! ```text
 //! let __pylic_tracing = ::pylic::tracing(); // once, at function entry
 //! let __pylic_c = if !__pylic_tracing {
 //!     x < 0
