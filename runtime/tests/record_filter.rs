@@ -215,3 +215,67 @@ fn a_filtered_run_is_stopped_by_the_step_limit_at_the_same_record() {
             .is_ok()
     );
 }
+
+#[test]
+fn one_tracer_gives_each_new_filter_its_own_records() {
+    // The tape caches each filter's verdict per ID; a new filter must not see the old one's.
+    let mut whole = Tracer::<f64>::new();
+    whole.run(|| sim(&XS));
+    let whole = whole.trace().clone();
+    let mut tracer = Tracer::<f64>::new();
+    for text in PREDICATES.iter().chain(PREDICATES.iter().rev()) {
+        let p: Predicate<f64> = text.parse().expect(text);
+        let filter = RecordFilter::of([&p]).expect("no user functions");
+        tracer.set_filter(Some(filter.clone()));
+        tracer.run(|| sim(&XS));
+        let mut fresh = Tracer::new().with_filter(filter);
+        fresh.run(|| sim(&XS));
+        let got: Vec<_> = (0..tracer.trace().len())
+            .map(|k| describe(tracer.trace(), k))
+            .collect();
+        let want: Vec<_> = (0..fresh.trace().len())
+            .map(|k| describe(fresh.trace(), k))
+            .collect();
+        assert_eq!(got, want, "{text}");
+        assert_eq!(
+            p.robustness(tracer.trace()).to_bits(),
+            p.robustness(&whole).to_bits(),
+            "{text}"
+        );
+    }
+}
+
+#[test]
+fn a_filter_of_more_tests_than_a_mask_holds_keeps_the_same_records() {
+    // 70 tests: more than the 64 bits of the per-ID mask, so the tape judges each record
+    // against every test's text.
+    let text = (0..70)
+        .map(|k| {
+            format!(
+                r#"if_or(filter(input, id == "hit" && t == {} && i == {}))"#,
+                k % 12,
+                k % 3
+            )
+        })
+        .collect::<Vec<_>>()
+        .join(" || ");
+    let p: Predicate<f64> = text.parse().expect("70 disjuncts");
+    let filter = RecordFilter::of([&p]).expect("no user functions");
+    assert!(filter.tests().len() > 64, "{} tests", filter.tests().len());
+    let mut whole = Tracer::<f64>::new();
+    whole.run(|| sim(&XS));
+    let mut tracer = Tracer::new().with_filter(filter.clone());
+    tracer.run(|| sim(&XS));
+    assert_eq!(
+        p.robustness(tracer.trace()).to_bits(),
+        p.robustness(whole.trace()).to_bits()
+    );
+    let got: Vec<_> = (0..tracer.trace().len())
+        .map(|k| describe(tracer.trace(), k))
+        .collect();
+    let want: Vec<_> = expected(whole.trace(), &filter)
+        .into_iter()
+        .filter(|(_, kind, _)| *kind != NodeKind::ForIterEnd)
+        .collect();
+    assert_eq!(got, want);
+}

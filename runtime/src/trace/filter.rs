@@ -174,6 +174,65 @@ impl<S: Scalar> RecordFilter<S> {
             .any(|r| r.as_ref().is_none_or(|r| same_name(id, r)))
     }
 
+    /// The tests that may keep a record with ID `id`, as a bit set (bit `k`: test `k`): those
+    /// whose required ID, and every ID conjunct of whose flat form, accept `id`. `None` when
+    /// there are more than 64 tests. A tape computes it once per ID and run (see
+    /// [`RecordFilter::verdict_masked`]), so the verdict compares no ID text per record.
+    pub(crate) fn id_mask(&self, id: &str) -> Option<u64> {
+        if self.tests.len() > 64 {
+            return None;
+        }
+        let mut mask = 0u64;
+        for k in 0..self.tests.len() {
+            let required = self.ids[k].as_ref().is_none_or(|r| same_name(id, r));
+            let flat_ids = self.flat[k].as_ref().is_none_or(|atoms| {
+                atoms.iter().all(|a| match a {
+                    Simple::Id(want) => same_name(id, want),
+                    _ => true,
+                })
+            });
+            if required && flat_ids {
+                mask |= 1 << k;
+            }
+        }
+        Some(mask)
+    }
+
+    /// [`RecordFilter::verdict`] on a record whose ID gave `mask` ([`RecordFilter::id_mask`]):
+    /// only the tests in `mask` are tried, and their ID conjuncts are not tested again.
+    #[inline]
+    pub(crate) fn verdict_masked(
+        &self,
+        mut mask: u64,
+        kind: NodeKind,
+        lookup: impl Fn(&str) -> Option<f64>,
+    ) -> Verdict {
+        let mut unknown = false;
+        while mask != 0 {
+            let k = mask.trailing_zeros() as usize;
+            mask &= mask - 1;
+            match &self.flat[k] {
+                Some(atoms) => {
+                    let accepts = atoms.iter().all(|a| match a {
+                        Simple::Id(_) => true,
+                        Simple::Kind(k) => kind == *k,
+                        Simple::Const(b) => *b,
+                        Simple::VarConst(op, x, c) => lookup(x).is_some_and(|v| op.holds(v, *c)),
+                    });
+                    if accepts {
+                        return Verdict::Keep;
+                    }
+                }
+                None => unknown = true,
+            }
+        }
+        if unknown {
+            Verdict::Unknown
+        } else {
+            Verdict::Reject
+        }
+    }
+
     /// The verdict on a record before it is made, from its ID, its kind and a lookup of the
     /// variables of its prog_state (as `f64`): [`Verdict::Unknown`] when a test that may keep
     /// this ID is not a flat conjunction of simple tests (it then needs the record itself).

@@ -60,6 +60,32 @@ pub(crate) struct Tape<S> {
     open: Vec<Open>,
     /// How many of `open` (a prefix) have their start node on the trace.
     materialized: usize,
+    /// The filter's [`RecordFilter::id_mask`] of the IDs seen, by address.
+    id_masks: IdMasks,
+}
+
+/// Slots of [`IdMasks`].
+const ID_MASK_SLOTS: usize = 64;
+
+/// A direct-mapped cache of a record filter's [`RecordFilter::id_mask`] by the address and
+/// length of the ID: a site's ID is a `&'static str` literal, so one comparison of its address
+/// replaces comparing its text with every test's (two `memcmp` calls per record before).
+/// Cleared whenever the filter changes.
+#[derive(Clone, Copy)]
+struct IdMasks {
+    /// `(address, length, mask)`; address 0 marks an empty slot.
+    slots: [(usize, usize, u64); ID_MASK_SLOTS],
+}
+
+impl IdMasks {
+    const EMPTY: IdMasks = IdMasks {
+        slots: [(0, 0, 0); ID_MASK_SLOTS],
+    };
+
+    #[inline]
+    fn slot(id: &'static str) -> usize {
+        (id.as_ptr() as usize >> 3) % ID_MASK_SLOTS
+    }
 }
 
 /// A loop iteration open on a tape with a record filter.
@@ -252,7 +278,28 @@ impl<S: Scalar> Tape<S> {
             filter: None,
             open: Vec::new(),
             materialized: 0,
+            id_masks: IdMasks::EMPTY,
         }
+    }
+
+    /// Sets the record filter (and forgets the ID masks of the previous one).
+    fn set_filter(&mut self, filter: Option<RecordFilter<S>>) {
+        self.filter = filter;
+        self.id_masks = IdMasks::EMPTY;
+    }
+
+    /// The filter's [`RecordFilter::id_mask`] of `id`, cached by the ID's address; `None`
+    /// without a filter or when the filter has too many tests for a mask.
+    #[inline]
+    fn id_mask(&mut self, id: &'static str) -> Option<u64> {
+        let (address, len) = (id.as_ptr() as usize, id.len());
+        let slot = &mut self.id_masks.slots[IdMasks::slot(id)];
+        if slot.0 == address && slot.1 == len {
+            return Some(slot.2);
+        }
+        let mask = self.filter.as_ref()?.id_mask(id)?;
+        *slot = (address, len, mask);
+        Some(mask)
     }
 
     /// Clears the trace and the run's state, for a new run.
@@ -323,18 +370,26 @@ impl<S: Scalar> Tape<S> {
 
     /// The filter's verdict on the start or end node of the open iteration `open[depth]`.
     #[inline]
-    fn iteration_verdict(&self, depth: usize, kind: NodeKind) -> Verdict {
-        let Some(filter) = &self.filter else {
-            return Verdict::Keep;
-        };
-        if !filter.may_keep_kind(kind) {
-            return Verdict::Reject;
+    fn iteration_verdict(&mut self, depth: usize, kind: NodeKind) -> Verdict {
+        match &self.filter {
+            None => return Verdict::Keep,
+            Some(filter) if !filter.may_keep_kind(kind) => return Verdict::Reject,
+            Some(_) => {}
         }
         let e = self.open[depth];
-        filter.verdict(e.id, kind, |x| match self.own_value(e.vars, x) {
+        let mask = self.id_mask(e.id);
+        let Some(filter) = &self.filter else {
+            unreachable!("the filter was checked above");
+        };
+        let lookup = |x: &str| match self.own_value(e.vars, x) {
             Some(v) => v,
             None => self.scope_value(depth, x),
-        })
+        };
+        match mask {
+            Some(0) => Verdict::Reject,
+            Some(mask) => filter.verdict_masked(mask, kind, lookup),
+            None => filter.verdict(e.id, kind, lookup),
+        }
     }
 
     /// The arenas' lengths now, with no variables: the mark of a record without a site.
@@ -410,10 +465,14 @@ impl<S: Scalar> Tape<S> {
     /// record is counted and what its site added is removed, so the caller records nothing.
     #[inline]
     fn rejects_id(&mut self, id: &'static str, site: Option<Mark>) -> bool {
-        let Some(filter) = &self.filter else {
+        if self.filter.is_none() {
             return false;
+        }
+        let may_keep = match self.id_mask(id) {
+            Some(mask) => mask != 0,
+            None => self.filter.as_ref().is_some_and(|f| f.may_keep_id(id)),
         };
-        if filter.may_keep_id(id) {
+        if may_keep {
             return false;
         }
         self.count_record();
@@ -481,16 +540,23 @@ impl<S: Scalar> ErasedTape for Tape<S> {
     }
 
     fn open_if_site(&mut self, id: &'static str, vars: &[(&'static str, Capture<'_>)]) -> Mark {
-        let Some(filter) = &self.filter else {
+        if self.filter.is_none() {
             return self.open_site(vars);
-        };
+        }
         let depth = self.open.len();
-        let verdict = filter.verdict(id, NodeKind::If, |x| {
-            match vars.iter().find(|(name, _)| same_name(name, x)) {
-                Some((_, c)) => c.0.as_f64(),
-                None => self.scope_value(depth, x),
-            }
-        });
+        let mask = self.id_mask(id);
+        let Some(filter) = &self.filter else {
+            unreachable!("the filter was checked above");
+        };
+        let lookup = |x: &str| match vars.iter().find(|(name, _)| same_name(name, x)) {
+            Some((_, c)) => c.0.as_f64(),
+            None => self.scope_value(depth, x),
+        };
+        let verdict = match mask {
+            Some(0) => Verdict::Reject,
+            Some(mask) => filter.verdict_masked(mask, NodeKind::If, lookup),
+            None => filter.verdict(id, NodeKind::If, lookup),
+        };
         match verdict {
             Verdict::Reject => {
                 self.count_record();
@@ -763,14 +829,14 @@ impl<S: Scalar> Tracer<S> {
     /// those predicates have exactly the robustness they have on the whole trace (see
     /// [`RecordFilter`]).
     pub fn with_filter(mut self, filter: RecordFilter<S>) -> Self {
-        self.tape.filter = Some(filter);
+        self.tape.set_filter(Some(filter));
         self
     }
 
     /// Sets (`Some`) or removes (`None`, the default: every record of Grammar 1) the record
     /// filter for the following runs.
     pub fn set_filter(&mut self, filter: Option<RecordFilter<S>>) {
-        self.tape.filter = filter;
+        self.tape.set_filter(filter);
     }
 
     /// The record filter, if any.
