@@ -181,7 +181,8 @@ impl MazeDomain {
 
     /// What the simulator does under `theta`.
     pub fn run(&self, theta: &[f64]) -> Run {
-        self.steps.add_plain(self.maze.horizon as u64);
+        // [`Run::of`] simulates twice: the traced run and the recorded trajectory.
+        self.steps.add_plain(2 * self.maze.horizon as u64);
         Run::of(&self.maze, theta)
     }
 
