@@ -230,6 +230,34 @@ fn the_planner_solves_tasks_1_to_3() {
 }
 
 #[test]
+fn staged_hits_let_the_paper_planner_solve_the_long_row() {
+    // Task 4: without stages, the third box's SOLVEs failed after two late hits (14,717 calls
+    // to solve with seed 1); hits solved in growing windows first leave the marble time.
+    let domain = MarbleRun::new(4);
+    let settings = PlanSettings {
+        seed: 1,
+        budget: Budget::calls(4_000).with_time(Duration::from_secs(600)),
+        ..PlanSettings::default()
+    };
+    assert!(!settings.solve.stages.is_empty());
+    let result = plan(&domain, &settings, Silent).unwrap();
+    assert_eq!(result.stop, PlanStop::Solved);
+    let unstaged = PlanSettings {
+        solve: pylic_cases::marble_run::SolveSettings {
+            stages: Vec::new(),
+            ..settings.solve.clone()
+        },
+        ..settings.clone()
+    };
+    let result = plan(&domain, &unstaged, Silent).unwrap();
+    assert_ne!(
+        result.stop,
+        PlanStop::Solved,
+        "the stages are what solves it here"
+    );
+}
+
+#[test]
 fn planner_runs_repeat_for_a_seed() {
     let domain = MarbleRun::new(3);
     let settings = PlanSettings {

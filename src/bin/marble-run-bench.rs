@@ -25,7 +25,9 @@ use pylic::plan::{Observer, Update};
 use pylic_cases::cem_mpc::CemSettings;
 use pylic_cases::marble_run::baseline::{BaselineSettings, plain_cmaes};
 use pylic_cases::marble_run::mpc;
-use pylic_cases::marble_run::{GUIDED_SLACK, MarbleRun, PlanSettings, RunEvent, plan};
+use pylic_cases::marble_run::{
+    GUIDED_SLACK, MarbleRun, PlanSettings, RunEvent, SolveSettings, plan,
+};
 use pylic_cases::progress::PlanProgress;
 use pylic_cases::sweep::{self, BenchLine, Found, Method, Outcome, Record, Row, Sweep, SweepArgs};
 use serde::{Deserialize, Serialize};
@@ -55,6 +57,11 @@ struct Cli {
     /// even share of the steps left (see `marble-run --help`).
     #[arg(long, default_value_t = GUIDED_SLACK)]
     slack: f64,
+    /// The planners' hit stages: SOLVE first asks for the hit within these fractions of the
+    /// steps left after the parent's last hit, then with no deadline (comma-separated, each in
+    /// `(0, 1)`; `none`: the event alone). Default: the planner's (`SolveSettings::stages`).
+    #[arg(long)]
+    stages: Option<String>,
     #[command(flatten)]
     sweep: SweepArgs,
 }
@@ -129,16 +136,40 @@ fn run(cli: &Cli) -> Result<(), String> {
     sweep::run(&cli.sweep, sweep, &print_table)
 }
 
+/// The planners' SOLVE settings: the defaults with `--stages` applied.
+fn solve_settings(cli: &Cli) -> Result<SolveSettings, String> {
+    let mut settings = SolveSettings::default();
+    if let Some(text) = &cli.stages {
+        settings.stages = if text.trim() == "none" {
+            Vec::new()
+        } else {
+            text.split(',')
+                .map(|f| match f.trim().parse::<f64>() {
+                    Ok(x) if x > 0.0 && x < 1.0 => Ok(x),
+                    _ => Err(format!(
+                        "--stages: {f:?} is not a fraction in (0, 1) (or give `none`)"
+                    )),
+                })
+                .collect::<Result<_, _>>()?
+        };
+    }
+    Ok(settings)
+}
+
 /// The plug-in of method `name`.
 fn method<'a>(cli: &'a Cli, name: &'static str) -> Result<Method<'a, Line>, String> {
     Ok(match name {
         "pylic" | "pylic-guided" => {
             // the paper's GROW has no deadlines; the guided variant's events carry them
             let slack = (name == "pylic-guided").then_some(cli.slack);
+            let plan = PlanSettings {
+                solve: solve_settings(cli)?,
+                ..PlanSettings::default()
+            };
             Method {
                 name,
-                settings: json!({"plan": PlanSettings::default(), "slack": slack}),
-                run: Box::new(move |row: &Row, quiet| planner_line(row, slack, quiet)),
+                settings: json!({"plan": plan, "slack": slack}),
+                run: Box::new(move |row: &Row, quiet| planner_line(row, slack, &plan, quiet)),
             }
         }
         "cem" => Method {
@@ -200,12 +231,17 @@ fn cem_line(cli: &Cli, row: &Row) -> Result<Outcome<Line>, String> {
 }
 
 /// The tree planner on the row's task.
-fn planner_line(row: &Row, slack: Option<f64>, quiet: bool) -> Result<Outcome<Line>, String> {
+fn planner_line(
+    row: &Row,
+    slack: Option<f64>,
+    plan_settings: &PlanSettings,
+    quiet: bool,
+) -> Result<Outcome<Line>, String> {
     let domain = MarbleRun::new(row.task as usize).with_slack(slack);
     let settings = PlanSettings {
         seed: row.seed,
         budget: row.budget.budget(),
-        ..PlanSettings::default()
+        ..plan_settings.clone()
     };
     let mut bar = PlanProgress::new(row.budget.seconds, quiet);
     let result = plan(&domain, &settings, |u: &Update<'_, RunEvent>| {

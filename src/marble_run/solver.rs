@@ -26,6 +26,12 @@ pub struct SolveSettings {
     pub restarts: u32,
     /// Simulator calls one SOLVE call may spend, probes included.
     pub calls: u64,
+    /// A hit is solved in stages of growing windows: first "hit the box within this fraction
+    /// of the steps left after the parent's last hit", each earlier stage with a quarter of
+    /// [`SolveSettings::calls`], then with no deadline (the event itself) on what is left. The
+    /// first stage that succeeds ends SOLVE, so a solved node leaves its successors time (the
+    /// marble maze solves its hits the same way). Empty: the event alone.
+    pub stages: Vec<f64>,
 }
 
 impl Default for SolveSettings {
@@ -37,6 +43,7 @@ impl Default for SolveSettings {
             population: None,
             restarts: 2,
             calls: 600,
+            stages: vec![0.25, 0.5],
         }
     }
 }
@@ -103,8 +110,72 @@ fn platform_near(at: [f64; 2], near: f64, max_length: f64, rng: &mut Stream) -> 
     [x, y, x + length * angle.cos(), y + length * angle.sin()]
 }
 
-impl NodeSolver<MarbleRun> for RunSolver {
-    fn solve_node(
+impl RunSolver {
+    /// SOLVE of a hit with no deadline in the stages of [`SolveSettings::stages`].
+    fn solve_staged(
+        &self,
+        domain: &MarbleRun,
+        b: usize,
+        start: &[f64],
+        free: &Free,
+        limit: &Budget,
+        seed: u64,
+    ) -> Result<SolveReport, SolveError> {
+        let started = Instant::now();
+        let steps = domain.task().max_steps;
+        let last = domain.observe(start).hits.last().map_or(0, |&(s, _)| s);
+        let left = steps.saturating_sub(last);
+        let mut deadlines: Vec<Option<usize>> = self
+            .settings
+            .stages
+            .iter()
+            .map(|f| last + (f * left as f64).ceil() as usize)
+            .filter(|&by| by + 1 < steps)
+            .map(Some)
+            .collect();
+        deadlines.dedup();
+        deadlines.push(None);
+        let budget = self.cmaes.options().budget.min(limit);
+        let stage_calls = (self.settings.calls / 4).max(1);
+        let mut total: Option<SolveReport> = None;
+        for (k, &by) in deadlines.iter().enumerate() {
+            let last_stage = k + 1 == deadlines.len();
+            let spent = total.as_ref().map_or(0, |t| t.calls);
+            let mut left = budget.remaining(spent, started.elapsed());
+            if !last_stage {
+                left = left.min(&Budget::calls(stage_calls));
+            }
+            let event = RunEvent::HitBox { b, by };
+            let report = self.solve_once(domain, &event, start, free, &left, seed)?;
+            let solved = report.solved();
+            let after = budget.remaining(spent + report.calls, started.elapsed());
+            let out_of_budget =
+                after.max_calls == Some(0) || after.max_time.is_some_and(|t| t.is_zero());
+            total = Some(match total {
+                None => report,
+                Some(mut t) => {
+                    t.stop = report.stop;
+                    t.best_rho = report.best_rho;
+                    t.best_theta = report.best_theta;
+                    t.calls += report.calls;
+                    t.evaluations += report.evaluations;
+                    t.iterations += report.iterations;
+                    t.runs += report.runs;
+                    t.failures.merge(&report.failures);
+                    t
+                }
+            });
+            if solved || out_of_budget {
+                break;
+            }
+        }
+        let mut total = total.expect("at least one stage");
+        total.elapsed_s = started.elapsed().as_secs_f64();
+        Ok(total)
+    }
+
+    /// One SOLVE of `event`: probes near the marble, then CMA-ES.
+    fn solve_once(
         &self,
         domain: &MarbleRun,
         event: &RunEvent,
@@ -182,6 +253,25 @@ impl NodeSolver<MarbleRun> for RunSolver {
             report.best_theta[4 * k..4 * k + 4].copy_from_slice(&platform);
         }
         Ok(report)
+    }
+}
+
+impl NodeSolver<MarbleRun> for RunSolver {
+    fn solve_node(
+        &self,
+        domain: &MarbleRun,
+        event: &RunEvent,
+        start: &[f64],
+        free: &Free,
+        limit: &Budget,
+        seed: u64,
+    ) -> Result<SolveReport, SolveError> {
+        match *event {
+            RunEvent::HitBox { b, by: None } if !self.settings.stages.is_empty() => {
+                self.solve_staged(domain, b, start, free, limit, seed)
+            }
+            _ => self.solve_once(domain, event, start, free, limit, seed),
+        }
     }
 
     fn own_budget(&self) -> Budget {
