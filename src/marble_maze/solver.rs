@@ -206,17 +206,7 @@ impl MazeSolver {
             let solved = report.solved();
             total = Some(match total {
                 None => report,
-                Some(mut t) => {
-                    t.stop = report.stop;
-                    t.best_rho = report.best_rho;
-                    t.best_theta = report.best_theta;
-                    t.calls += report.calls;
-                    t.evaluations += report.evaluations;
-                    t.iterations += report.iterations;
-                    t.runs += report.runs;
-                    t.failures.merge(&report.failures);
-                    t
-                }
+                Some(t) => t.followed_by(report),
             });
             if solved || last || matches!(stop, StopReason::Budget(_)) {
                 break;

@@ -153,17 +153,7 @@ impl RunSolver {
                 after.max_calls == Some(0) || after.max_time.is_some_and(|t| t.is_zero());
             total = Some(match total {
                 None => report,
-                Some(mut t) => {
-                    t.stop = report.stop;
-                    t.best_rho = report.best_rho;
-                    t.best_theta = report.best_theta;
-                    t.calls += report.calls;
-                    t.evaluations += report.evaluations;
-                    t.iterations += report.iterations;
-                    t.runs += report.runs;
-                    t.failures.merge(&report.failures);
-                    t
-                }
+                Some(t) => t.followed_by(report),
             });
             if solved || out_of_budget {
                 break;

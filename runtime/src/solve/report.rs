@@ -106,4 +106,20 @@ impl SolveReport {
     pub fn solved(&self) -> bool {
         self.best_rho.is_some_and(|r| r > 0.0)
     }
+
+    /// This report followed by `next`, a later stage of the same SOLVE started from this one's
+    /// result: `next`'s stop and best point, the costs of both added up, the wall time `next`'s
+    /// (the caller sets the whole SOLVE's).
+    pub fn followed_by(mut self, next: SolveReport) -> SolveReport {
+        self.stop = next.stop;
+        self.best_rho = next.best_rho;
+        self.best_theta = next.best_theta;
+        self.calls += next.calls;
+        self.evaluations += next.evaluations;
+        self.iterations += next.iterations;
+        self.runs += next.runs;
+        self.failures.merge(&next.failures);
+        self.elapsed_s = next.elapsed_s;
+        self
+    }
 }

@@ -97,6 +97,23 @@ fn flatten<S>(f: &Filter<S>, out: &mut Vec<Simple>) -> bool {
     }
 }
 
+/// Tests a record not made yet against simple conjuncts, from its ID (`None`: the ID
+/// conjuncts are known to hold), its kind and a lookup of its variables.
+#[inline]
+fn accepts_unmade(
+    atoms: &[Simple],
+    id: Option<&str>,
+    kind: NodeKind,
+    lookup: &impl Fn(&str) -> Option<f64>,
+) -> bool {
+    atoms.iter().all(|a| match a {
+        Simple::Id(want) => id.is_none_or(|id| same_name(id, want)),
+        Simple::Kind(k) => kind == *k,
+        Simple::Const(b) => *b,
+        Simple::VarConst(op, x, c) => lookup(x).is_some_and(|v| op.holds(v, *c)),
+    })
+}
+
 /// Tests node `index` of `trace` against simple conjuncts (as `Conjuncts::accepts` does).
 fn accepts_flat<S: Scalar>(atoms: &[Simple], trace: &Trace<S>, index: usize) -> bool {
     let node = trace.node(index);
@@ -207,30 +224,14 @@ impl<S: Scalar> RecordFilter<S> {
         kind: NodeKind,
         lookup: impl Fn(&str) -> Option<f64>,
     ) -> Verdict {
-        let mut unknown = false;
-        while mask != 0 {
-            let k = mask.trailing_zeros() as usize;
-            mask &= mask - 1;
-            match &self.flat[k] {
-                Some(atoms) => {
-                    let accepts = atoms.iter().all(|a| match a {
-                        Simple::Id(_) => true,
-                        Simple::Kind(k) => kind == *k,
-                        Simple::Const(b) => *b,
-                        Simple::VarConst(op, x, c) => lookup(x).is_some_and(|v| op.holds(v, *c)),
-                    });
-                    if accepts {
-                        return Verdict::Keep;
-                    }
-                }
-                None => unknown = true,
-            }
-        }
-        if unknown {
-            Verdict::Unknown
-        } else {
-            Verdict::Reject
-        }
+        let tests = std::iter::from_fn(move || {
+            (mask != 0).then(|| {
+                let k = mask.trailing_zeros() as usize;
+                mask &= mask - 1;
+                k
+            })
+        });
+        self.verdict_of(tests, None, kind, &lookup)
     }
 
     /// The verdict on a record before it is made, from its ID, its kind and a lookup of the
@@ -244,23 +245,26 @@ impl<S: Scalar> RecordFilter<S> {
         kind: NodeKind,
         lookup: impl Fn(&str) -> Option<f64>,
     ) -> Verdict {
+        let tests = (0..self.tests.len())
+            .filter(|&k| self.ids[k].as_ref().is_none_or(|r| same_name(id, r)));
+        self.verdict_of(tests, Some(id), kind, &lookup)
+    }
+
+    /// The verdict of the tests `tests` (whose required IDs accept the record's) on a record
+    /// not made yet; `id: None` when their ID conjuncts are known to hold.
+    #[inline]
+    fn verdict_of(
+        &self,
+        tests: impl Iterator<Item = usize>,
+        id: Option<&str>,
+        kind: NodeKind,
+        lookup: &impl Fn(&str) -> Option<f64>,
+    ) -> Verdict {
         let mut unknown = false;
-        for k in 0..self.tests.len() {
-            if !self.ids[k].as_ref().is_none_or(|r| same_name(id, r)) {
-                continue;
-            }
+        for k in tests {
             match &self.flat[k] {
-                Some(atoms) => {
-                    let accepts = atoms.iter().all(|a| match a {
-                        Simple::Id(want) => same_name(id, want),
-                        Simple::Kind(k) => kind == *k,
-                        Simple::Const(b) => *b,
-                        Simple::VarConst(op, x, c) => lookup(x).is_some_and(|v| op.holds(v, *c)),
-                    });
-                    if accepts {
-                        return Verdict::Keep;
-                    }
-                }
+                Some(atoms) if accepts_unmade(atoms, id, kind, lookup) => return Verdict::Keep,
+                Some(_) => {}
                 None => unknown = true,
             }
         }
