@@ -1,0 +1,61 @@
+"""Prints the README's "Results at a glance" table from the bench result files, so that no
+count, budget or load in it is typed by hand.
+
+Usage: python3 scripts/results_glance.py   (from the repository root)
+
+Each row is (case study, label, file, method): the rows of `file` whose `method` matches (a
+file written before the sweep harness names no method: its rows are the planner's). Solved is
+over task x planner seed; time is the median time to solve over the solved rows; load is the
+range of the 1-minute load average at the start and end of the rows (older files record one
+`load` per row), as `sweep load` prints it.
+"""
+import json
+import statistics
+
+ROWS = [
+    ("marble maze, benchmark 1-25", "Pylic (the paper's)", "results/marble_maze_pylic_benchmark.jsonl", "pylic"),
+    ("marble maze, held-out 101-125", "Pylic (the paper's)", "results/marble_maze_pylic_heldout.jsonl", "pylic"),
+    ("marble maze, benchmark 1-25", "Pylic-guided (route)", "results/marble_maze_bench.jsonl", "pylic"),
+    ("marble maze, benchmark 1-25", "CEM-MPC, the paper's sparse reward", "results/marble_maze_cem_waypoints.jsonl", "cem"),
+    ("marble maze, benchmark 1-25", "CEM-MPC, dense route reward", "results/marble_maze_cem.jsonl", "cem"),
+    ("password locomotion, legged robot", "Pylic (the paper's)", "results/password_locomotion_legged_pylic_60s_seed0.jsonl", "pylic"),
+    ("marble run", "Pylic (the paper's)", "results/marble_run_pylic_60s.jsonl", "pylic"),
+    ("marble run", "Pylic-guided (deadlines)", "results/marble_run_pylic_60s.jsonl", "pylic-guided"),
+    ("marble run", "CMA-ES, whole problem", "results/marble_run_cem.jsonl", "cmaes"),
+    ("marble run", "CEM-MPC", "results/marble_run_cem.jsonl", "cem"),
+]
+
+
+def rows_of(path, method):
+    try:
+        lines = [json.loads(l) for l in open(path) if l.strip()]
+    except FileNotFoundError:
+        return None
+    return [r for r in lines if r.get("method", "pylic") == method]
+
+
+def main():
+    print("| case study | method | solved (task x seed) | seeds | budget (s) | time to solve, median (s) | load | file |")
+    print("|---|---|---:|---|---:|---:|---|---|")
+    for case, label, path, method in ROWS:
+        rows = rows_of(path, method)
+        if not rows:
+            continue
+        solved = [r for r in rows if r["solved"]]
+        seeds = sorted({r.get("seed", 0) if r.get("seed") is not None else 0 for r in rows})
+        budgets = sorted({r["budget_s"] for r in rows})
+        loads = [
+            x
+            for r in rows
+            for x in (r.get("load_start"), r.get("load_end"), r.get("load"))
+            if isinstance(x, (int, float))
+        ]
+        median = statistics.median(r["elapsed_s"] for r in solved) if solved else None
+        print(
+            f"| {case} | {label} | **{len(solved)}** of {len(rows)} | {','.join(map(str, seeds))} "
+            f"| {'/'.join(f'{b:g}' for b in budgets)} | {'-' if median is None else f'{median:.2f}'} "
+            f"| {f'{min(loads):.1f} to {max(loads):.1f}' if loads else 'not recorded'} | `{path}` |"
+        )
+
+
+main()
