@@ -15,6 +15,7 @@ use serde::{Deserialize, Serialize};
 use std::any::{Any, TypeId};
 use std::cell::RefCell;
 use std::collections::HashMap;
+use std::sync::{Arc, Mutex};
 
 /// Where GROW puts the goal among a node's children (depth-first CHOOSE tries them in order).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
@@ -125,6 +126,8 @@ pub struct MazeDomain {
     goal: Goal,
     options: GrowOptions,
     steps: SimSteps,
+    /// The last [`MazeDomain::run`], by theta: GROW and progress read the same node's run.
+    last_run: Arc<Mutex<Option<(Vec<f64>, Run)>>>,
 }
 
 impl MazeDomain {
@@ -144,6 +147,7 @@ impl MazeDomain {
             goal,
             options,
             steps: SimSteps::new(),
+            last_run: Arc::default(),
         }
     }
 
@@ -180,10 +184,22 @@ impl MazeDomain {
     }
 
     /// What the simulator does under `theta`.
+    /// The last theta's run is kept, so GROW and progress of one node simulate once.
     pub fn run(&self, theta: &[f64]) -> Run {
+        if let Ok(last) = self.last_run.lock()
+            && let Some((t, run)) = last.as_ref()
+            && t.len() == theta.len()
+            && t.iter().zip(theta).all(|(a, b)| a.to_bits() == b.to_bits())
+        {
+            return run.clone();
+        }
         // [`Run::of`] simulates twice: the traced run and the recorded trajectory.
         self.steps.add_plain(2 * self.maze.horizon as u64);
-        Run::of(&self.maze, theta)
+        let run = Run::of(&self.maze, theta);
+        if let Ok(mut last) = self.last_run.lock() {
+            *last = Some((theta.to_vec(), run.clone()));
+        }
+        run
     }
 
     /// The step at which `event`'s own hit (or the goal) happens in `run` (`None` for the
