@@ -117,6 +117,9 @@ impl GrowOptions {
     }
 }
 
+/// A theta and its run.
+type LastRun = (Vec<f64>, Run);
+
 /// The marble maze task: the instrumented simulator, its goal, and the domain knowledge.
 #[derive(Clone, Debug)]
 pub struct MazeDomain {
@@ -127,7 +130,7 @@ pub struct MazeDomain {
     options: GrowOptions,
     steps: SimSteps,
     /// The last [`MazeDomain::run`], by theta: GROW and progress read the same node's run.
-    last_run: Arc<Mutex<Option<(Vec<f64>, Run)>>>,
+    last_run: Arc<Mutex<Option<LastRun>>>,
 }
 
 impl MazeDomain {
