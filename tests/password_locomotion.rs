@@ -8,13 +8,13 @@ use pylic::plan::{Domain, NodeId, PlanStop, Silent, Tree};
 use pylic::solve::{Budget, Free};
 use pylic::trace;
 use pylic_cases::password_locomotion::{
-    BUTTON_PRESS, GrowOptions, NEW_PRESS, PROBE_GAIT, PasswordDomain, PasswordEvent, PlanSettings,
-    plan, press_predicate, svg,
+    BUTTON_PRESS, GrowOptions, NEW_PRESS, PasswordDomain, PasswordEvent, PlanSettings, plan,
+    press_predicate, probe_theta, svg,
 };
 
-/// The probe gait (walks over buttons 1, 2 and 0, in that order) in every segment.
+/// The probe walk (over buttons 1, 2 and 0, in that order, then standing still).
 fn probe(task: &traced::Task) -> Vec<f64> {
-    PROBE_GAIT.repeat(task.segments())
+    probe_theta(task)
 }
 
 proptest! {
@@ -23,7 +23,7 @@ proptest! {
     #[test]
     fn instrumented_and_plain_simulators_agree(
         n in 1..=traced::TASK_COUNT,
-        theta in proptest::collection::vec(-1.2f64..1.2, 64),
+        theta in proptest::collection::vec(-1.2f64..1.2, 32),
     ) {
         let plain_task = password_locomotion::task(n);
         let task = traced::task(n);
@@ -52,7 +52,7 @@ proptest! {
     /// SOLVE's robustness runs only the event's window; it must be the whole episode's.
     #[test]
     fn a_run_of_the_window_gives_the_whole_episodes_robustness(
-        theta in proptest::collection::vec(-1.0f64..1.0, 64),
+        theta in proptest::collection::vec(-1.0f64..1.0, 32),
         button in 0usize..3,
         after in proptest::option::of(0usize..400),
         window in 1usize..400,
@@ -89,13 +89,13 @@ fn solve_frees_the_segments_of_the_window_only() {
         after,
         by,
     };
-    assert_eq!(domain.free_of(&press(None, 299)), Free::Range(0..24));
-    assert_eq!(domain.free_of(&press(None, 300)), Free::Range(0..28));
+    assert_eq!(domain.free_of(&press(None, 299)), Free::Range(0..12));
+    assert_eq!(domain.free_of(&press(None, 300)), Free::Range(0..14));
     // A press at step 120 (segment 2): segments 3.. to the one holding step 420 (segment 8).
-    assert_eq!(domain.free_of(&press(Some(120), 420)), Free::Range(12..36));
+    assert_eq!(domain.free_of(&press(Some(120), 420)), Free::Range(6..18));
     assert_eq!(
         domain.free_of(&PasswordEvent::Goal { after: Some(120) }),
-        Free::Range(12..64)
+        Free::Range(6..32)
     );
 }
 
@@ -182,7 +182,7 @@ fn the_walls_open_only_for_the_password() {
             opens_at_press.map(|k: usize| o.presses[k].0),
             "task {n}"
         );
-        assert!(!o.solved(), "task {n}: the probe walks past the target");
+        assert!(!o.solved(), "task {n}: the probe stops on button 0");
     }
 }
 
@@ -214,7 +214,7 @@ fn grow_offers_unpressed_buttons_and_the_goal_first_once_open() {
         .add_child(NodeId::ROOT, expected[1].clone(), start.clone())
         .unwrap();
     // Only the segments acting in the window (steps 0..=299: segments 0 to 5) are free.
-    assert_eq!(domain.free(&tree, press1), Free::Range(0..24));
+    assert_eq!(domain.free(&tree, press1), Free::Range(0..12));
     let o = domain.observe(&walk);
     let s = o.presses[0].0;
     let children = domain.grow(&tree, press1, &walk);
@@ -228,9 +228,9 @@ fn grow_offers_unpressed_buttons_and_the_goal_first_once_open() {
     let k = domain.task().segment_of(s) + 1;
     assert_eq!(
         domain.free(&tree, goal),
-        Free::Range(4 * k..domain.task().theta_len())
+        Free::Range(2 * k..domain.task().theta_len())
     );
-    assert!(domain.robustness(&children[0], &walk) < 0.0, "walks past");
+    assert!(domain.robustness(&children[0], &walk) < 0.0, "stops short");
     assert!(domain.runs() > 0);
     assert!(domain.physics_steps() <= domain.runs() * 800);
     // A press's robustness simulates its window (300 steps), not the episode.
@@ -256,7 +256,7 @@ fn progress_counts_the_password_prefix() {
 
 /// A small layout for the planner's test, so that a run is cheap: button 0 (the first press
 /// child in depth-first order) at 1.2 m straight ahead, the walled target at 3 m, 8 s episodes
-/// of 8 segments (32 strides).
+/// of 8 segments (16 numbers).
 fn small_task(password: &[usize]) -> traced::Task {
     let mut task = traced::Task::with_password(password).unwrap();
     task.buttons[0] = [0.0, 1.2];

@@ -122,7 +122,7 @@ proptest! {
     #[test]
     fn password_events_are_bit_identical(
         task in 1usize..=15,
-        strides in prop::collection::vec(-1.0f64..1.0, 64),
+        strides in prop::collection::vec(-1.0f64..1.0, 32),
         button in 0usize..3,
         presses in 0usize..3,
         after in prop::option::of(0usize..600),

@@ -308,6 +308,34 @@ fn cmaes_converges_and_restarts() {
 }
 
 #[test]
+fn cmaes_stops_a_stagnating_run_after_its_patience() {
+    // a slope that ends in a ceiling below zero: the run climbs, then stalls
+    let capped = |t: &[f64]| (t.iter().sum::<f64>() - 1.0).min(-0.5);
+    let patient = |patience| {
+        Cmaes::new(CmaesOptions {
+            seed: 4,
+            patience,
+            tol_improve: 1e-6,
+            ..Default::default()
+        })
+        .with_bounds(Bounds::uniform(6, -1.0, 1.0).unwrap())
+    };
+    let short = patient(Some(3)).solve(&capped, &[0.0; 6]).unwrap();
+    assert_eq!(
+        short.stop,
+        StopReason::Converged(Criterion::NoImprovement),
+        "{short:?}"
+    );
+    assert_eq!(short.best_rho, Some(-0.5));
+    let long = patient(None).solve(&capped, &[0.0; 6]).unwrap();
+    assert!(short.calls < long.calls, "{short:?} vs {long:?}");
+    // an improving run is not stopped: it climbs to success
+    let slope = |t: &[f64]| t.iter().sum::<f64>() - 3.0;
+    let r = patient(Some(3)).solve(&slope, &[0.0; 6]).unwrap();
+    assert_eq!(r.stop, StopReason::Success, "{r:?}");
+}
+
+#[test]
 fn only_free_coordinates_change() {
     let rho = |t: &[f64]| t[2] + t[3] - 1.9;
     let start = [0.25, -0.5, 0.0, 0.0, 0.75, 0.1];

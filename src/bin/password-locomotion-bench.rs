@@ -54,6 +54,10 @@ struct Cli {
     /// Simulator calls one SOLVE call may spend (default: the planner's).
     #[arg(long)]
     solve_calls: Option<u64>,
+    /// Override SOLVE's settings with a JSON object over its defaults, e.g.
+    /// '{"stages": [], "patience": null}' (the SOLVE before stages and stagnation stops).
+    #[arg(long)]
+    solve_config: Option<String>,
     /// The named GROW variant goal-only-when-open: offer the goal only once the trace shows the
     /// walls open (the paper's GROW, the default, offers it after every press).
     #[arg(long)]
@@ -151,6 +155,7 @@ fn run(cli: &Cli) -> Result<(), String> {
             ));
         }
     };
+    let plan0 = plan_settings(cli, 0, pylic::solve::Budget::UNLIMITED)?;
     let methods = sweep::chosen_methods(&cli.sweep, &METHODS)?
         .into_iter()
         .map(|name| match name {
@@ -161,7 +166,7 @@ fn run(cli: &Cli) -> Result<(), String> {
             },
             _ => Method {
                 name,
-                settings: json!({"plan": plan_settings(cli, 0, pylic::solve::Budget::UNLIMITED),
+                settings: json!({"plan": plan0,
                                  "goal_when_closed": !cli.goal_only_when_open}),
                 run: Box::new(move |row: &Row, quiet| planner_line(cli, row, quiet)),
             },
@@ -220,19 +225,26 @@ fn cem_line(cli: &Cli, row: &Row, reward: mpc::PwReward) -> Result<Outcome<Line>
 }
 
 /// The planner's settings for `seed` and `budget`.
-fn plan_settings(cli: &Cli, seed: u64, budget: pylic::solve::Budget) -> PlanSettings {
-    let mut solve = SolveSettings::default();
+fn plan_settings(
+    cli: &Cli,
+    seed: u64,
+    budget: pylic::solve::Budget,
+) -> Result<PlanSettings, String> {
+    let mut solve = match &cli.solve_config {
+        Some(text) => SolveSettings::from_json(text).map_err(|e| format!("--solve-config: {e}"))?,
+        None => SolveSettings::default(),
+    };
     if let Some(c) = cli.solve_calls {
         solve.calls = c;
     }
-    PlanSettings {
+    Ok(PlanSettings {
         seed,
         budget,
         solve,
         choose: ChooseSettings {
             max_attempts: cli.max_attempts,
         },
-    }
+    })
 }
 
 /// The tree planner on the row's task.
@@ -241,7 +253,7 @@ fn planner_line(cli: &Cli, row: &Row, quiet: bool) -> Result<Outcome<Line>, Stri
         goal_when_closed: !cli.goal_only_when_open,
         ..GrowOptions::default()
     });
-    let settings = plan_settings(cli, row.seed, row.budget.budget());
+    let settings = plan_settings(cli, row.seed, row.budget.budget())?;
     let mut bar = PlanProgress::new(row.budget.seconds, quiet);
     let result = plan(&domain, &settings, |u: &Update<'_, PasswordEvent>| {
         bar.observe(u)

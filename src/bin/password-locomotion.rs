@@ -21,7 +21,8 @@ use pylic::solve::Budget;
 use pylic_cases::cli::{plan_summary, thread_pool};
 use pylic_cases::output::{write_atomic, write_json};
 use pylic_cases::password_locomotion::{
-    ChooseSettings, GrowOptions, PasswordDomain, PasswordEvent, PlanSettings, plan, svg,
+    ChooseSettings, GrowOptions, PasswordDomain, PasswordEvent, PlanSettings, SolveSettings, plan,
+    svg,
 };
 use pylic_cases::progress::PlanProgress;
 use serde::Serialize;
@@ -70,6 +71,10 @@ struct Cli {
     /// this many times in all (1: the paper's depth-first CHOOSE, which never retries).
     #[arg(long, default_value_t = ChooseSettings::default().max_attempts)]
     max_attempts: usize,
+    /// Override SOLVE's settings with a JSON object over its defaults, e.g.
+    /// '{"stages": [], "patience": null}' (the SOLVE before stages and stagnation stops).
+    #[arg(long)]
+    solve_config: Option<String>,
     /// Write the planner result (tree, record D, progress over time, solution) as JSON here.
     #[arg(long)]
     json: Option<PathBuf>,
@@ -77,8 +82,8 @@ struct Cli {
     /// poses, seen from above, as SVG here.
     #[arg(long)]
     svg: Option<PathBuf>,
-    /// Do not plan: simulate these actions (comma-separated theta, 4 strides in [-1, 1] per
-    /// segment, one per leg, 64 in all) and report and draw them.
+    /// Do not plan: simulate these actions (comma-separated theta, a translation u, v in
+    /// [-1, 1] per segment, 32 in all) and report and draw them.
     #[arg(long, value_delimiter = ',', allow_hyphen_values = true)]
     theta: Option<Vec<f64>>,
     /// No progress bar and no summary (errors are still printed).
@@ -172,10 +177,15 @@ fn run(cli: &Cli) -> Result<ExitCode, String> {
     let settings = PlanSettings {
         seed: cli.seed,
         budget,
+        solve: match &cli.solve_config {
+            Some(text) => {
+                SolveSettings::from_json(text).map_err(|e| format!("--solve-config: {e}"))?
+            }
+            None => SolveSettings::default(),
+        },
         choose: ChooseSettings {
             max_attempts: cli.max_attempts,
         },
-        ..PlanSettings::default()
     };
     let pool = thread_pool(cli.threads)?;
 
@@ -245,7 +255,7 @@ fn replay(
 fn check_theta(theta: &[f64], len: usize) -> Result<(), String> {
     if theta.len() != len {
         return Err(format!(
-            "--theta: needs {len} numbers (4 strides per segment), got {}",
+            "--theta: needs {len} numbers (a translation u, v per segment), got {}",
             theta.len()
         ));
     }

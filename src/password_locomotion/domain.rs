@@ -3,7 +3,7 @@
 //! may change.
 
 use super::event::{BUTTON_PRESS, NEW_PRESS, PASSWORD_ENTERED, PasswordEvent};
-use password_locomotion_traced::{LEGS, Outcome, Task, simulate, task};
+use password_locomotion_traced::{Outcome, SEGMENT_ACTIONS, Task, simulate, task};
 use pylic::Trace;
 use pylic::plan::{Domain, NodeId, Tree};
 use pylic::predicate::{BindError, Evaluator, Schema};
@@ -18,9 +18,21 @@ thread_local! {
     static TRACING: RefCell<(Tracer<f64>, Evaluator)> = RefCell::new((Tracer::new(), Evaluator::new()));
 }
 
-/// Strides (one per leg) of a constant gait that walks the robot over buttons 1, 2 and 0 of
-/// the built-in layout, in that order: [`PasswordDomain::schema`]'s probe.
-pub const PROBE_GAIT: [f64; 4] = [0.5, 0.0, -1.0, -1.0];
+/// A walk over buttons 1, 2 and 0 of the built-in layout, in that order (presses at steps
+/// 146, 317 and 445): `(segments, [u, v])` legs of translations, the segments after them
+/// standing still (on button 0). [`PasswordDomain::schema`]'s probe ([`probe_theta`]).
+pub const PROBE_WALK: [(usize, [f64; 2]); 3] =
+    [(3, [0.0, 1.0]), (3, [-1.0, -0.25]), (3, [0.0, -1.0])];
+
+/// [`PROBE_WALK`] as a theta of `task` (cut to its segments, padded with standing still).
+pub fn probe_theta(task: &Task) -> Vec<f64> {
+    let mut theta: Vec<f64> = PROBE_WALK
+        .iter()
+        .flat_map(|&(n, uv)| uv.repeat(n))
+        .collect();
+    theta.resize(task.theta_len(), 0.0);
+    theta
+}
 
 /// The tunable domain knowledge of GROW (read from JSON, an unknown key is an error).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -217,7 +229,7 @@ impl PasswordDomain {
         (task, len)
     }
 
-    /// The planner's start theta: all strides 0, no torque at all (the robot stays at its
+    /// The planner's start theta: all translations 0, no torque at all (the robot stays at its
     /// start).
     pub fn start(&self) -> Vec<f64> {
         vec![0.0; self.task.theta_len()]
@@ -228,10 +240,10 @@ impl PasswordDomain {
         Bounds::uniform(self.task.theta_len(), -1.0, 1.0).expect("[-1, 1] is an interval")
     }
 
-    /// The IDs and variables of the simulator's traces, from a probe run of a gait that walks
-    /// over buttons 1, 2 and 0 (so that every labelled `if` is recorded).
+    /// The IDs and variables of the simulator's traces, from a probe run that walks over
+    /// buttons 1, 2 and 0 ([`probe_theta`]; so that every labelled `if` is recorded).
     pub fn schema(&self) -> Schema {
-        let theta = PROBE_GAIT.repeat(self.task.segments());
+        let theta = probe_theta(&self.task);
         self.with_trace(&theta, |_, trace, _| Schema::from_trace(trace))
     }
 
@@ -314,6 +326,34 @@ impl PasswordDomain {
         })
     }
 
+    /// The step at which `event`'s press happens under `theta` (`None` when it does not, and
+    /// for goals), from one traced run that stops at the end of the event's window (counted
+    /// in [`PasswordDomain::runs`]).
+    pub fn press_step_at(&self, event: &PasswordEvent, theta: &[f64]) -> Option<usize> {
+        let PasswordEvent::Press {
+            button,
+            presses,
+            after,
+            by,
+        } = *event
+        else {
+            return None;
+        };
+        let (task, _) = self.prefix(self.window_end(event) + 1);
+        self.with_prefix_trace(&task, theta, |_, trace, _| {
+            trace
+                .with_id(BUTTON_PRESS)
+                .filter(|n| n.robustness().is_some_and(|r| *r > 0.0))
+                .find_map(|node| {
+                    let t = usize::try_from(node.var("t")?.as_int()?).ok()?;
+                    let i = usize::try_from(node.var("i")?.as_int()?).ok()?;
+                    let n = usize::try_from(node.var("n")?.as_int()?).ok()?;
+                    let hit = i == button && n == presses && after.is_none_or(|s| t > s) && t <= by;
+                    hit.then_some(t)
+                })
+        })
+    }
+
     /// The step at which a node's press happens in `o` (`None` for the root and for goals).
     pub fn event_step(&self, event: Option<&PasswordEvent>, o: &Observation) -> Option<usize> {
         match event? {
@@ -332,13 +372,13 @@ impl PasswordDomain {
         s.map_or(0, |s| self.task.segment_of(s) + 1)
     }
 
-    /// The coordinates SOLVE frees for `event`: the strides of the segments from the first one
+    /// The coordinates SOLVE frees for `event`: the translations of the segments from the first one
     /// after the parent's press to the one that holds the end of the event's window.
     pub fn free_of(&self, event: &PasswordEvent) -> Free {
         let segments = self.task.segments();
         let first = self.first_free_segment(event.after()).min(segments);
         let last = (self.task.segment_of(self.window_end(event)) + 1).min(segments);
-        Free::Range(LEGS * first..LEGS * last.max(first))
+        Free::Range(SEGMENT_ACTIONS * first..SEGMENT_ACTIONS * last.max(first))
     }
 
     /// The paper's progress metric for the presses up to step `s` of `o` (see the type's

@@ -4,8 +4,9 @@
 //! The simulator is `sims/password_locomotion`, instrumented into
 //! `generated/password_locomotion`. A torso and four two-link legs (eight revolute joints,
 //! driven by torques alone, under gravity, with ground friction) walk by a periodic trot
-//! whose stride per leg is constant over 16 segments of 1 s (`theta`: 64 numbers in
-//! `[-1, 1]`, four per segment; 800 steps of 1/50 s; see `password_locomotion::gait`); three
+//! whose translation `(u, v)` (leg strides `(u, v, -u, -v)`) is constant over 16 segments
+//! of 1 s (`theta`: 32 numbers in `[-1, 1]`, two per segment; 800 steps of 1/50 s; see
+//! `password_locomotion::gait`); three
 //! buttons lie on the ground, pressed when the torso comes over them; the target is walled in
 //! until the last presses equal the password, which the planner is not given. The physics is
 //! a black box to the planner: it reads only the records of the high-level button and wall
@@ -24,10 +25,12 @@
 //!   unexplored, failed nodes (still unsolved) are tried again with new seeds, up to three
 //!   attempts each ([`DepthFirstRetry`]), instead of stopping; `max_attempts: 1` is plain
 //!   [`pylic::plan::DepthFirst`].
-//! - **SOLVE** is CMA-ES ([`pylic::solve::Cmaes`]) on the strides of the action segments
+//! - **SOLVE** is CMA-ES ([`pylic::solve::Cmaes`]) on the translations of the action segments
 //!   after the parent's press that act within the event's window, from the parent's theta
-//!   ([`solver`]); a press's robustness is read off a run that stops at the window's end
-//!   (exactly the whole episode's value).
+//!   ([`PasswordSolver`]); a press's robustness is read off a run that stops at the window's
+//!   end (exactly the whole episode's value); a press is solved in stages of growing windows
+//!   (the first that succeeds gives the node an early press), and a CMA-ES run that stops
+//!   improving ends early ([`SolveSettings`]).
 //! - **Progress** is the correct password prefix entered over `len + 1`, and 1 at the goal.
 //!
 //! [`plan`] puts them together; [`svg`] draws a run. [`mpc`] is the paper's CEM-MPC baseline
@@ -37,11 +40,13 @@ mod domain;
 mod event;
 pub mod mpc;
 mod planner;
+mod solver;
 pub mod svg;
 
-pub use domain::{GrowOptions, Observation, PROBE_GAIT, PasswordDomain};
+pub use domain::{GrowOptions, Observation, PROBE_WALK, PasswordDomain, probe_theta};
 pub use event::{
     BUTTON_PRESS, GOAL_REACHED, NEW_PRESS, PASSWORD_ENTERED, PasswordEvent, goal_predicate,
     press_predicate,
 };
-pub use planner::{ChooseSettings, DepthFirstRetry, PlanSettings, SolveSettings, plan, solver};
+pub use planner::{ChooseSettings, DepthFirstRetry, PlanSettings, plan, solver};
+pub use solver::{PasswordSolver, SolveSettings};

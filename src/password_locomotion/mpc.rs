@@ -3,9 +3,9 @@
 //! **given the password** as domain knowledge, encoded as a sequence of waypoints: the buttons
 //! of the password in order, then the target (as the paper's baselines are given it).
 //!
-//! - **Decisions**: the 16 action segments; one action is one segment's four strides (one
-//!   per leg, in `[-1, 1]`), the same parameterisation as the planner's theta
-//!   (`password_locomotion::gait`), applied for `segment_steps` physics steps.
+//! - **Decisions**: the 16 action segments; one action is one segment's translation `(u, v)`
+//!   (in `[-1, 1]`; leg strides `(u, v, -u, -v)`), the same parameterisation as the planner's
+//!   theta (`password_locomotion::gait`), applied for `segment_steps` physics steps.
 //! - **State** ([`PwState`]): the committed segments and what they did (presses, the walls'
 //!   opening, the target, the waypoints reached). A rapier world is not `Clone` (in rapier3d
 //!   0.36 the rigid-body, collider, joint and narrow-phase sets are, but the `PhysicsWorld`
@@ -47,7 +47,7 @@
 
 use crate::cem_mpc::{CemError, CemSettings, Env, MpcResult};
 use password_locomotion::gait::segment_actions;
-use password_locomotion::{LEGS, Task, World, keypad_matches};
+use password_locomotion::{SEGMENT_ACTIONS, Task, World, keypad_matches};
 use pylic::solve::Budget;
 use std::sync::atomic::{AtomicU64, Ordering};
 
@@ -86,7 +86,7 @@ pub struct Summary {
 /// The controller's state: the committed segments and what they did.
 #[derive(Clone, Debug, PartialEq)]
 pub struct PwState {
-    /// The committed actions, flat (four strides per segment).
+    /// The committed actions, flat (a translation `(u, v)` per segment).
     pub committed: Vec<f64>,
     /// What they did.
     pub summary: Summary,
@@ -95,7 +95,7 @@ pub struct PwState {
 impl PwState {
     /// Segments committed.
     pub fn segments(&self) -> usize {
-        self.committed.len() / LEGS
+        self.committed.len() / SEGMENT_ACTIONS
     }
 }
 
@@ -107,7 +107,7 @@ struct Episode<'a> {
 }
 
 impl Episode<'_> {
-    /// One segment with the strides `a`: the steps of `simulate`'s loop, in its order.
+    /// One segment with the translation `a`: the steps of `simulate`'s loop, in its order.
     /// Returns the reward of the segment's steps (accumulated only when `score`); stops after
     /// the step that reaches the target when `stop_at_goal`.
     fn segment(&mut self, a: &[f64], score: bool, stop_at_goal: bool) -> f64 {
@@ -299,11 +299,11 @@ impl PwEnv {
     /// stopping at the target); the episode and the reward of `actions`.
     fn replay(&self, committed: &[f64], actions: &[f64]) -> (Episode<'_>, f64) {
         let mut e = self.episode();
-        for a in committed.chunks(LEGS) {
+        for a in committed.chunks(SEGMENT_ACTIONS) {
             e.segment(a, false, false);
         }
         let mut total = 0.0;
-        for a in actions.chunks(LEGS) {
+        for a in actions.chunks(SEGMENT_ACTIONS) {
             if e.s.t >= self.task.horizon || e.s.reached_at.is_some() {
                 break;
             }
@@ -316,7 +316,7 @@ impl PwEnv {
     /// what `password_locomotion::simulate` reports, computed step by step.
     pub fn run(&self, theta: &[f64]) -> Summary {
         let mut e = self.episode();
-        for a in theta.chunks(LEGS) {
+        for a in theta.chunks(SEGMENT_ACTIONS) {
             e.segment(a, false, false);
         }
         e.s
@@ -334,11 +334,11 @@ impl Env for PwEnv {
     }
 
     fn action_dim(&self) -> usize {
-        LEGS
+        SEGMENT_ACTIONS
     }
 
     fn action_bounds(&self) -> (Vec<f64>, Vec<f64>) {
-        (vec![-1.0; LEGS], vec![1.0; LEGS])
+        (vec![-1.0; SEGMENT_ACTIONS], vec![1.0; SEGMENT_ACTIONS])
     }
 
     fn steps_left(&self, s: &PwState) -> usize {
@@ -348,8 +348,8 @@ impl Env for PwEnv {
     /// Commits the segment `a`: re-simulates the committed prefix and the new segment (one
     /// call), and returns the new segment's reward.
     fn step(&self, s: &mut PwState, a: &[f64]) -> f64 {
-        let (e, reward) = self.replay(&s.committed, &a[..LEGS]);
-        s.committed.extend_from_slice(&a[..LEGS]);
+        let (e, reward) = self.replay(&s.committed, &a[..SEGMENT_ACTIONS]);
+        s.committed.extend_from_slice(&a[..SEGMENT_ACTIONS]);
         s.summary = e.s;
         reward
     }
@@ -389,13 +389,13 @@ pub fn default_settings(seed: u64) -> CemSettings {
 #[derive(Clone, Debug, PartialEq)]
 pub struct PwResult {
     /// The controller's result; `actions` are the committed segments of the best episode
-    /// (padded with zero strides to a whole theta by [`theta`]).
+    /// (padded with standing still to a whole theta by [`theta`]).
     pub mpc: MpcResult,
     /// Physics steps simulated (every re-simulated prefix included).
     pub physics_steps: u64,
 }
 
-/// The whole theta of `actions` (committed segments), padded with zero strides.
+/// The whole theta of `actions` (committed segments), padded with standing still (zeros).
 pub fn theta(task: &Task, actions: &[f64]) -> Vec<f64> {
     let mut theta: Vec<f64> = actions.iter().copied().take(task.theta_len()).collect();
     theta.resize(task.theta_len(), 0.0);
@@ -420,7 +420,6 @@ pub fn solve(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::password_locomotion::PROBE_GAIT;
     use password_locomotion::{simulate, task};
     use rand::{Rng, SeedableRng};
     use rand_chacha::ChaCha8Rng;
@@ -444,7 +443,7 @@ mod tests {
             // Env steps, one segment each, up to the target (where an episode ends).
             let mut s = env.initial();
             let mut total = 0.0;
-            for a in theta.chunks(LEGS) {
+            for a in theta.chunks(SEGMENT_ACTIONS) {
                 if env.done(&s) {
                     break;
                 }
@@ -461,21 +460,23 @@ mod tests {
 
     #[test]
     fn a_scripted_walk_is_rewarded_per_waypoint() {
-        // Password [1]: the probe gait walks over button 1 first, which opens the walls.
+        // Password [1]: this translation walks over button 1 (and on, past the target), which
+        // opens the walls.
+        const TOWARDS_BUTTON_1: [f64; 2] = [0.0, 1.0];
         let task = task(2);
         let env = PwEnv::new(task.clone(), PwReward::Sparse).unwrap();
         let mut s = env.initial();
         let mut total = 0.0;
         while !env.done(&s) {
-            total += env.step(&mut s, &PROBE_GAIT);
+            total += env.step(&mut s, &TOWARDS_BUTTON_1);
         }
         assert!(s.summary.opened_at.is_some());
         assert_eq!(env.progress(&s), 0.5);
         assert!((total - 0.5).abs() < 1e-12, "{total}");
         // The shaped reward prefers walking towards button 1 to standing still.
         let shaped = PwEnv::new(task.clone(), PwReward::Shaped).unwrap();
-        let still = shaped.segment_reward(&shaped.initial(), &[0.0; LEGS].repeat(3));
-        let walk = shaped.segment_reward(&shaped.initial(), &PROBE_GAIT.repeat(3));
+        let still = shaped.segment_reward(&shaped.initial(), &[0.0; SEGMENT_ACTIONS].repeat(3));
+        let walk = shaped.segment_reward(&shaped.initial(), &TOWARDS_BUTTON_1.repeat(3));
         assert!(walk > still, "{walk} vs {still}");
         assert!(env.physics_steps() > 0);
     }

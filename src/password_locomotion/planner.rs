@@ -3,44 +3,12 @@
 
 use super::domain::PasswordDomain;
 use super::event::PasswordEvent;
+use super::solver::{PasswordSolver, SolveSettings};
 use pylic::plan::{
     Choose, Dataset, DepthFirst, NodeId, Observer, PlanError, PlanResult, Planner, Status, Tree,
 };
-use pylic::solve::{Budget, Cmaes, CmaesOptions, Restarts};
+use pylic::solve::Budget;
 use serde::Serialize;
-
-/// Settings of SOLVE (CMA-ES on the strides of the free action segments). The step size and
-/// the call cap were set from SOLVE runs of the root's three press events (the first press, from
-/// zero strides, on the layout every task shares; `BENCHMARKS.md`, "Password locomotion on the
-/// legged robot"), not from a planner benchmark: calls to success, two seeds per button, were
-/// 183 to 755 (median about 500) at `sigma0` 0.5 and 92 to 157 at 0.15.
-#[derive(Clone, Debug, PartialEq, Serialize)]
-pub struct SolveSettings {
-    /// CMA-ES's initial step size, as a fraction of an action's range `[-1, 1]`.
-    pub sigma0: f64,
-    /// CMA-ES population (`None`: the crate's `4 + 3 ln d` for `d` free coordinates).
-    pub population: Option<usize>,
-    /// IPOP restarts after the first run.
-    pub restarts: u32,
-    /// Simulator calls one SOLVE call may spend.
-    pub calls: u64,
-    /// CMA-ES's `tol_fun`: a run ends when the robustness values of recent generations lie
-    /// within this (metres); it ends hopeless runs (a robot walking against a closed wall)
-    /// early.
-    pub tol_fun: f64,
-}
-
-impl Default for SolveSettings {
-    fn default() -> Self {
-        SolveSettings {
-            sigma0: 0.2,
-            population: None,
-            restarts: 1,
-            calls: 300,
-            tol_fun: 1e-3,
-        }
-    }
-}
 
 /// What a planner run is given besides the domain.
 #[derive(Clone, Debug, Default, PartialEq, Serialize)]
@@ -70,26 +38,15 @@ impl Default for ChooseSettings {
     }
 }
 
-/// The SOLVE of `domain`: CMA-ES (`pylic::solve::Cmaes`) bounded to `[-1, 1]` per action,
-/// with IPOP restarts and a per-call budget.
-pub fn solver(domain: &PasswordDomain, settings: &SolveSettings) -> Cmaes {
-    Cmaes::new(CmaesOptions {
-        sigma0: settings.sigma0,
-        population: settings.population,
-        restarts: Restarts::Ipop {
-            max_restarts: settings.restarts,
-            increase: 2,
-        },
-        budget: Budget::calls(settings.calls),
-        tol_fun: Some(settings.tol_fun),
-        ..Default::default()
-    })
-    .with_bounds(domain.bounds())
+/// The SOLVE of `domain`: [`PasswordSolver`] (CMA-ES bounded to `[-1, 1]` per action, a
+/// press in stages of growing windows, a per-call budget).
+pub fn solver(domain: &PasswordDomain, settings: &SolveSettings) -> PasswordSolver {
+    PasswordSolver::new(domain, settings)
 }
 
 /// Runs the tree planner on `domain` from its start theta (no torque), reporting to
 /// `observer`: CHOOSE is depth-first first-unsolved ([`DepthFirstRetry`]: [`DepthFirst`], then
-/// failed nodes again), SOLVE is [`solver`].
+/// failed nodes again), SOLVE is [`solver`] ([`PasswordSolver`]).
 /// Runs on the current rayon pool (CMA-ES evaluates its population there).
 pub fn plan<O: Observer<PasswordEvent>>(
     domain: &PasswordDomain,

@@ -1,5 +1,6 @@
-//! Walks the robot with constant strides and prints where its torso ends up, and the cost of a
-//! step: `cargo run --release -p password-locomotion --example gait -- 1,1,-1,-1`.
+//! Walks the robot with a constant translation `u,v` (or a whole theta, two numbers per
+//! segment) and prints where its torso ends up, and the cost of a step:
+//! `cargo run --release -p password-locomotion --example gait -- 1,-1`.
 #[allow(unused_extern_crates)]
 extern crate password_locomotion_traced as password_locomotion; // added by pylic-transpiler: the copy's library is renamed
 
@@ -7,14 +8,11 @@ use password_locomotion::{simulate, task};
 use std::time::Instant;
 
 fn main() {
-    let arg = std::env::args()
-        .nth(1)
-        .unwrap_or_else(|| "1,1,-1,-1".into());
-    let strides: Vec<f64> = arg
+    let arg = std::env::args().nth(1).unwrap_or_else(|| "1,-1".into());
+    let numbers: Vec<f64> = arg
         .split(',')
-        .map(|s| s.trim().parse().expect("strides are numbers"))
+        .map(|s| s.trim().parse().expect("u, v are numbers"))
         .collect();
-    assert_eq!(strides.len(), 4, "four strides, one per leg");
     let mut task = task(1);
     let env = |k: &str| std::env::var(k).ok().and_then(|v| v.parse::<f64>().ok());
     task.hip_torque = env("HIP").unwrap_or(task.hip_torque);
@@ -22,7 +20,12 @@ fn main() {
     task.gait_period = env("PERIOD").unwrap_or(task.gait_period);
     task.knee_bias = env("BIAS").unwrap_or(task.knee_bias);
     task.knee_lag = env("LAG").unwrap_or(task.knee_lag);
-    let theta = strides.repeat(task.segments());
+    let theta = if numbers.len() == task.theta_len() {
+        numbers
+    } else {
+        assert_eq!(numbers.len(), 2, "a translation u,v or a whole theta");
+        numbers.repeat(task.segments())
+    };
     let start = Instant::now();
     let o = simulate(&task, &theta);
     let elapsed = start.elapsed().as_secs_f64();

@@ -23,7 +23,7 @@ const ENCLOSURE_HALF: f64 = 0.9;
 const WALL_HALF_THICKNESS: f64 = 0.1;
 /// Steps of an episode (16 s at 50 Hz).
 const HORIZON: usize = 800;
-/// Steps per action segment (1 s): 16 segments, `theta` of 64 numbers.
+/// Steps per action segment (1 s): 16 segments, `theta` of 32 numbers.
 const SEGMENT_STEPS: usize = 50;
 /// Period of the gait, in seconds.
 const GAIT_PERIOD: f64 = 0.5;
@@ -162,12 +162,13 @@ impl Task {
         );
         __pylic_v
     }
-    /// Length of `theta`: one stride per leg (in `[-1, 1]`) per segment (see [`crate::gait`]).
+    /// Length of `theta`: a translation `(u, v)` (in `[-1, 1]`) per segment (see
+    /// [`crate::gait`]).
     pub fn theta_len(&self) -> usize {
         let __pylic_tracing = ::pylic::tracing();
-        let __pylic_v: usize = crate::LEGS * self.segments();
+        let __pylic_v: usize = crate::gait::SEGMENT_ACTIONS * self.segments();
         ::pylic::returned!(
-            __pylic_tracing, "task::Task::theta_len::tail@122:9", __pylic_v
+            __pylic_tracing, "task::Task::theta_len::tail@123:9", __pylic_v
         );
         __pylic_v
     }
@@ -176,7 +177,7 @@ impl Task {
         let __pylic_tracing = ::pylic::tracing();
         let __pylic_v: usize = t / self.segment_steps.max(1);
         ::pylic::returned!(
-            __pylic_tracing, "task::Task::segment_of::tail@127:9", __pylic_v
+            __pylic_tracing, "task::Task::segment_of::tail@128:9", __pylic_v
         );
         __pylic_v
     }
@@ -188,33 +189,33 @@ pub fn all_passwords() -> Vec<Vec<usize>> {
     let mut out: Vec<Vec<usize>> = (0..BUTTONS).map(|a| vec![a]).collect();
     for a in 0..BUTTONS {
         let __pylic_iter = ::pylic::iteration!(
-            __pylic_tracing; "task::all_passwords::for@135:5"; a
+            __pylic_tracing; "task::all_passwords::for@136:5"; a
         );
         for b in (0..BUTTONS).filter(|&b| b != a) {
             let __pylic_iter = ::pylic::iteration!(
-                __pylic_tracing; "task::all_passwords::for@136:9"; b
+                __pylic_tracing; "task::all_passwords::for@137:9"; b
             );
             out.push(vec![a, b]);
         }
     }
     for a in 0..BUTTONS {
         let __pylic_iter = ::pylic::iteration!(
-            __pylic_tracing; "task::all_passwords::for@140:5"; a
+            __pylic_tracing; "task::all_passwords::for@141:5"; a
         );
         for b in (0..BUTTONS).filter(|&b| b != a) {
             let __pylic_iter = ::pylic::iteration!(
-                __pylic_tracing; "task::all_passwords::for@141:9"; b
+                __pylic_tracing; "task::all_passwords::for@142:9"; b
             );
             for c in (0..BUTTONS).filter(|&c| c != a && c != b) {
                 let __pylic_iter = ::pylic::iteration!(
-                    __pylic_tracing; "task::all_passwords::for@142:13"; c
+                    __pylic_tracing; "task::all_passwords::for@143:13"; c
                 );
                 out.push(vec![a, b, c]);
             }
         }
     }
     let __pylic_v: Vec<Vec<usize>> = out;
-    ::pylic::returned!(__pylic_tracing, "task::all_passwords::tail@147:5", __pylic_v);
+    ::pylic::returned!(__pylic_tracing, "task::all_passwords::tail@148:5", __pylic_v);
     __pylic_v
 }
 /// The built-in task `n`, for `n` in `1..=TASK_COUNT`: the `n`-th password of
@@ -232,7 +233,7 @@ pub fn task(n: usize) -> Task {
     let password = &all_passwords()[n - 1];
     let __pylic_v: Task = Task::with_password(password)
         .expect("built-in passwords are valid");
-    ::pylic::returned!(__pylic_tracing, "task::task::tail@162:5", __pylic_v);
+    ::pylic::returned!(__pylic_tracing, "task::task::tail@163:5", __pylic_v);
     __pylic_v
 }
 #[cfg(test)]
@@ -256,7 +257,7 @@ mod tests {
             for (k, p) in all.iter().enumerate() {
                 let __pylic_iter = ::pylic::iteration!(
                     __pylic_tracing;
-                    "task::tests::fifteen_distinct_passwords::for@173:9"; k, p
+                    "task::tests::fifteen_distinct_passwords::for@174:9"; k, p
                 );
                 let mut q = p.clone();
                 q.sort_unstable();
@@ -267,7 +268,7 @@ mod tests {
         }
         assert_eq!(task(8).password, vec![2, 0]);
         assert_eq!(task(8).name, "password 2-0");
-        assert_eq!(task(1).theta_len(), 64);
+        assert_eq!(task(1).theta_len(), 32);
     }
     #[test]
     fn bad_passwords_are_errors() {

@@ -15,7 +15,8 @@
 //!   [`FAILURE_PENALTY`] (below every real value), is counted by reason, and the search goes on.
 //! - **Stopping**: on success (a robustness above `margin`), on the budget (checked before every
 //!   generation, so the call limit is never exceeded), or when the crate's convergence criteria
-//!   end a run and no restart is left ([`Criterion`] says which).
+//!   or stagnation ([`CmaesOptions::patience`]) end a run and no restart is left ([`Criterion`]
+//!   says which).
 //! - **Restarts** ([`Restarts`]): IPOP and BIPOP schedules as the crate defines them (population
 //!   doubled per IPOP run; BIPOP interleaves small-population runs with random smaller step
 //!   sizes), except that every run starts from the start theta, because SOLVE is a local search
@@ -85,6 +86,14 @@ pub struct CmaesOptions {
     pub tol_fun: Option<f64>,
     /// Override of the crate's `tol_x` (default `1e-12 * sigma0`).
     pub tol_x: Option<f64>,
+    /// Stagnation: end a run after this many generations in a row in which the run's best
+    /// robustness did not rise by more than [`CmaesOptions::tol_improve`] (then the next
+    /// restart, if any, begins; the stop is [`Criterion::NoImprovement`]). Default `None`: only
+    /// the crate's criteria end a run.
+    pub patience: Option<u64>,
+    /// The rise of a run's best robustness that counts as an improvement for
+    /// [`CmaesOptions::patience`]. Default 0 (any rise).
+    pub tol_improve: f64,
 }
 
 impl Default for CmaesOptions {
@@ -100,6 +109,8 @@ impl Default for CmaesOptions {
             parallel: true,
             tol_fun: None,
             tol_x: None,
+            patience: None,
+            tol_improve: 0.0,
         }
     }
 }
@@ -358,6 +369,8 @@ impl Cmaes {
                 .build(&f)
                 .map_err(|e| SolveError::Options(format!("cmaes rejected the options: {e:?}")))?;
             let mut run_evals = 0u64;
+            let mut run_best: Option<f64> = None;
+            let mut stale = 0u64;
             let lambda = run.lambda as u64;
             let end = loop {
                 if let Err(e) = meter.allows(lambda) {
@@ -392,6 +405,22 @@ impl Cmaes {
                 }
                 if report.best_rho.is_some_and(|r| r > o.margin) {
                     break Some(StopReason::Success);
+                }
+                let generation_best = cma
+                    .current_best_individual()
+                    .map(|b| b.value)
+                    .filter(|&v| v > FAILURE_PENALTY);
+                match (generation_best, run_best) {
+                    (Some(v), Some(b)) if v <= b + o.tol_improve => stale += 1,
+                    (Some(v), _) => {
+                        run_best = Some(run_best.map_or(v, |b| b.max(v)));
+                        stale = 0;
+                    }
+                    (None, _) => stale += 1,
+                }
+                if o.patience.is_some_and(|p| stale >= p) {
+                    last_end = StopReason::Converged(Criterion::NoImprovement);
+                    break None;
                 }
                 if let Some(t) = term {
                     last_end = if t.reasons.contains(&TerminationReason::MaxGenerations) {

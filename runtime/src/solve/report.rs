@@ -28,7 +28,8 @@ pub enum Criterion {
     /// Gradient ascent: the largest partial derivative is below `tol_grad` (a plateau or an
     /// optimum).
     SmallGradient,
-    /// Gradient ascent: the best robustness did not improve by `tol_improve` in `patience` steps.
+    /// Gradient ascent: the best robustness did not improve by `tol_improve` in `patience` steps;
+    /// CMA-ES: a run's best robustness did not rise by `tol_improve` in `patience` generations.
     NoImprovement,
     /// Gradient ascent: the step (after projection onto the bounds, or after repeated failures)
     /// became smaller than `tol_step`.

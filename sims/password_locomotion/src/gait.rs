@@ -1,9 +1,14 @@
 //! The action parameterisation: from `theta` to the eight joint actions of a step.
 //!
-//! `theta` holds [`LEGS`] numbers per action segment: `theta[4 k + l]` in `[-1, 1]` is the
-//! **stride** of leg `l` in segment `k` (steps `segment_steps * k ..`). Within a segment every
-//! leg follows the same periodic pattern (a trot: legs 0 and 2 in phase, legs 1 and 3 half a
-//! period later), with `phi = 2 pi t dt / gait_period + pi (l mod 2)`:
+//! `theta` holds [`SEGMENT_ACTIONS`] = 2 numbers per action segment: `(u, v) = (theta[2 k],
+//! theta[2 k + 1])` in `[-1, 1]` set the strides of segment `k` (steps `segment_steps * k
+//! ..`): leg `l`'s stride `a_l` is `(u, v, -u, -v)[l]`. Opposite legs (0 and 2, 1 and 3) sweep
+//! in opposite senses about their hips, so each pair pushes the torso the same way along its
+//! diagonal and neither turns it: `u` walks the robot along one diagonal, `v` along the other,
+//! so `(u, v)` is a translation in the ground plane without turning (the trot's translation;
+//! `(1, -1)` walks it about 0.8 m/s). Within a segment every leg follows the same periodic
+//! pattern (a trot: legs 0 and 2 in phase, legs 1 and 3 half a period later), with
+//! `phi = 2 pi t dt / gait_period + pi (l mod 2)`:
 //!
 //! - hip of leg `l`: `a_l sin(phi)` (the stride: its sign sets which way the foot sweeps
 //!   while it is on the ground, its size how far);
@@ -14,11 +19,17 @@
 //!
 //! The actions are in `[-1, 1]`; [`crate::World::set_torques`] scales them by the task's
 //! largest hip and knee torques. A theta of zeros gives no torque at all (the robot sags on
-//! its joint limits and stays where it is). NaN strides count as 0, strides beyond `[-1, 1]`
+//! its joint limits and stays where it is). NaN numbers count as 0, numbers beyond `[-1, 1]`
 //! are clipped.
+//!
+//! (An earlier parameterisation gave each leg its own stride, 4 numbers a segment; it can also
+//! turn the robot, but CMA-ES needed about twice the simulator calls per press with it.)
 
 use crate::task::Task;
 use crate::world::{JOINTS, LEGS, TIMESTEP};
+
+/// Numbers of `theta` per action segment: the translation `(u, v)`.
+pub const SEGMENT_ACTIONS: usize = 2;
 
 /// Clips an action to `[-1, 1]`, NaN as 0.
 fn clip(a: f64) -> f64 {
@@ -30,18 +41,28 @@ fn clip(a: f64) -> f64 {
 ///
 /// # Panics
 ///
-/// If `theta` holds fewer than `LEGS * (task.segment_of(t) + 1)` numbers.
+/// If `theta` holds fewer than `SEGMENT_ACTIONS * (task.segment_of(t) + 1)` numbers.
 pub fn joint_actions(task: &Task, theta: &[f64], t: usize) -> [f64; JOINTS] {
     let k = task.segment_of(t);
-    segment_actions(task, &theta[LEGS * k..LEGS * (k + 1)], t)
+    segment_actions(
+        task,
+        &theta[SEGMENT_ACTIONS * k..SEGMENT_ACTIONS * (k + 1)],
+        t,
+    )
 }
 
-/// The joint actions at step `t` under the strides `strides` (one per leg; missing ones count
-/// as 0): [`joint_actions`] of the segment that holds step `t`.
-pub fn segment_actions(task: &Task, strides: &[f64], t: usize) -> [f64; JOINTS] {
-    let strides: Vec<f64> = (0..LEGS)
-        .map(|l| clip(strides.get(l).copied().unwrap_or(0.0)))
-        .collect();
+/// The strides of the four legs, `(u, v, -u, -v)`, for a segment's numbers `(u, v)`
+/// (clipped to `[-1, 1]`, NaN and missing ones as 0).
+pub fn strides(segment: &[f64]) -> [f64; LEGS] {
+    let u = clip(segment.first().copied().unwrap_or(0.0));
+    let v = clip(segment.get(1).copied().unwrap_or(0.0));
+    [u, v, -u, -v]
+}
+
+/// The joint actions at step `t` under a segment's numbers `segment` (`(u, v)`, see
+/// [`strides`]): [`joint_actions`] of the segment that holds step `t`.
+pub fn segment_actions(task: &Task, segment: &[f64], t: usize) -> [f64; JOINTS] {
+    let strides = strides(segment);
     let s = strides.iter().fold(0.0f64, |m, a| m.max(a.abs()));
     let time = t as f64 * TIMESTEP;
     let mut out = [0.0; JOINTS];

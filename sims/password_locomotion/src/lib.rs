@@ -7,10 +7,10 @@
 //! keypad: the walls around the target are removed as soon as the last `password.len()`
 //! presses equal the password. The task is to reach the target.
 //!
-//! The action is joint torques, produced by a periodic gait whose stride per leg is constant
-//! over segments of [`Task::segment_steps`] steps ([`gait`]): `theta[4k + l]` is leg `l`'s
-//! stride in segment `k`, so `theta` holds `4 * task.segments()` numbers (64 for the built-in
-//! tasks).
+//! The action is joint torques, produced by a periodic trot whose strides are constant over
+//! segments of [`Task::segment_steps`] steps ([`gait`]): `(theta[2k], theta[2k + 1])` is the
+//! translation `(u, v)` of segment `k` (leg strides `(u, v, -u, -v)`), so `theta` holds
+//! `2 * task.segments()` numbers (32 for the built-in tasks).
 //!
 //! This crate knows nothing of tracing. The transpiler copies `src/` and instruments it; the
 //! planner reads the records of the `if`s labelled `button_press` (condition `d < r`: the
@@ -32,6 +32,7 @@ mod sim;
 mod task;
 mod world;
 
+pub use gait::SEGMENT_ACTIONS;
 pub use sim::{Outcome, POSE_EVERY, keypad_matches, simulate};
 pub use task::{BUTTONS, TASK_COUNT, Task, all_passwords, task};
 pub use world::{JOINTS, LEGS, Link, TIMESTEP, World, start_height};

@@ -67,8 +67,8 @@ fn distance(a: [f64; 2], b: [f64; 2]) -> f64 {
 
 /// Runs one episode of `task` with the actions `theta` and reports what happened.
 ///
-/// At step `t` the joint torques of [`crate::gait::joint_actions`] (from the strides of segment
-/// `task.segment_of(t)`, `theta[4k..4k + 4]`) drive the robot's joints; then the physics
+/// At step `t` the joint torques of [`crate::gait::joint_actions`] (from the translation of
+/// segment `k = task.segment_of(t)`, `theta[2k..2k + 2]`) drive the robot's joints; then the physics
 /// steps, the buttons are checked (a press when the torso's centre enters a disc it was not in), the
 /// walls are removed at the press that completes the password, and the target is checked. The
 /// episode always lasts `task.horizon` steps. The same `task` and `theta` always give the same
@@ -141,12 +141,12 @@ pub fn simulate(task: &Task, theta: &[f64]) -> Outcome {
     }
 }
 
-/// Panics with a clear message unless `theta` has one stride per leg and action segment.
+/// Panics with a clear message unless `theta` has a translation `(u, v)` per action segment.
 fn check_theta_len(task: &Task, theta: &[f64]) {
     assert_eq!(
         theta.len(),
         task.theta_len(),
-        "password_locomotion::simulate: theta needs 4 numbers (one stride per leg) per action segment"
+        "password_locomotion::simulate: theta needs 2 numbers (a translation u, v) per action segment"
     );
 }
 
@@ -156,8 +156,8 @@ mod tests {
     use crate::task::{Task, task};
     use crate::world::start_height;
 
-    /// A theta whose every segment has the strides `a`.
-    fn constant(task: &Task, a: [f64; 4]) -> Vec<f64> {
+    /// A theta whose every segment has the translation `a`.
+    fn constant(task: &Task, a: [f64; 2]) -> Vec<f64> {
         a.repeat(task.segments())
     }
 
@@ -174,7 +174,7 @@ mod tests {
     fn a_trot_walks_the_torso_metres_while_no_torque_stays_put() {
         let t = task(1);
         let still = simulate(&t, &vec![0.0; t.theta_len()]);
-        let walk = simulate(&t, &constant(&t, [1.0, -1.0, -1.0, 1.0]));
+        let walk = simulate(&t, &constant(&t, [1.0, -1.0]));
         let moved = |o: &Outcome| {
             let p = o.path.last().unwrap();
             (p[0] - t.start[0]).hypot(p[1] - t.start[1])
@@ -202,7 +202,7 @@ mod tests {
     }
 
     #[test]
-    #[should_panic(expected = "one stride per leg")]
+    #[should_panic(expected = "a translation u, v")]
     fn a_theta_of_the_wrong_length_is_refused() {
         let t = task(1);
         simulate(&t, &[0.0; 3]);

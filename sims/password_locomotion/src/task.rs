@@ -25,7 +25,7 @@ const ENCLOSURE_HALF: f64 = 0.9;
 const WALL_HALF_THICKNESS: f64 = 0.1;
 /// Steps of an episode (16 s at 50 Hz).
 const HORIZON: usize = 800;
-/// Steps per action segment (1 s): 16 segments, `theta` of 64 numbers.
+/// Steps per action segment (1 s): 16 segments, `theta` of 32 numbers.
 const SEGMENT_STEPS: usize = 50;
 /// Period of the gait, in seconds.
 const GAIT_PERIOD: f64 = 0.5;
@@ -117,9 +117,10 @@ impl Task {
         self.horizon.div_ceil(self.segment_steps.max(1))
     }
 
-    /// Length of `theta`: one stride per leg (in `[-1, 1]`) per segment (see [`crate::gait`]).
+    /// Length of `theta`: a translation `(u, v)` (in `[-1, 1]`) per segment (see
+    /// [`crate::gait`]).
     pub fn theta_len(&self) -> usize {
-        crate::LEGS * self.segments()
+        crate::gait::SEGMENT_ACTIONS * self.segments()
     }
 
     /// The segment whose strides act during step `t`.
@@ -179,7 +180,7 @@ mod tests {
         }
         assert_eq!(task(8).password, vec![2, 0]);
         assert_eq!(task(8).name, "password 2-0");
-        assert_eq!(task(1).theta_len(), 64);
+        assert_eq!(task(1).theta_len(), 32);
     }
 
     #[test]

@@ -1,0 +1,349 @@
+//! SOLVE for password locomotion: CMA-ES on the translations of the free action segments, a press
+//! in stages of growing windows, a run ended when it stagnates.
+
+use super::domain::PasswordDomain;
+use super::event::PasswordEvent;
+use pylic::plan::NodeSolver;
+use pylic::solve::{
+    Budget, Cmaes, CmaesOptions, Free, Restarts, SolveError, SolveReport, StopReason,
+};
+use serde::{Deserialize, Serialize};
+use std::time::Instant;
+
+/// Settings of SOLVE (CMA-ES on the translations of the free action segments; a JSON object with
+/// these keys, missing ones at their defaults, an unknown key an error).
+///
+/// The step size and the call cap were set from SOLVE runs of the root's three press events
+/// (the first press, from standing still, on the layout every task shares; `BENCHMARKS.md`,
+/// "Password locomotion on the legged robot"), not from a planner benchmark: calls to success,
+/// two seeds per button, were 183 to 755 (median about 500) at `sigma0` 0.5 and 92 to 157 at
+/// 0.15. The stages and the patience were set on tasks 1 to 5 (passwords 0, 1, 2, 0-1, 0-2)
+/// only (`BENCHMARKS.md`, "Earlier presses and cheaper failures").
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct SolveSettings {
+    /// CMA-ES's initial step size, as a fraction of an action's range `[-1, 1]`.
+    pub sigma0: f64,
+    /// CMA-ES population (`None`: the crate's `4 + 3 ln d` for `d` free coordinates).
+    pub population: Option<usize>,
+    /// IPOP restarts after the first run (of the goal, and of a press's last stage).
+    pub restarts: u32,
+    /// Simulator calls one SOLVE call may spend (all the stages of a press together).
+    pub calls: u64,
+    /// CMA-ES's `tol_fun`: a run ends when the robustness values of recent generations lie
+    /// within this (metres); it ends hopeless runs (a robot walking against a closed wall)
+    /// early.
+    pub tol_fun: f64,
+    /// A press is solved in stages: first with its window cut to this many steps after the
+    /// parent's press, then the next, ..., then the event's whole window (GROW's
+    /// [`super::GrowOptions::window`]), each stage from the previous one's best theta, each
+    /// but the last a single CMA-ES run. A press within a shorter window is a press within
+    /// the whole one (the same records, the same "no other press before" test), so the first
+    /// stage that succeeds solves the node, with an earlier press than the whole window's
+    /// first success (CMA-ES stops at the first positive robustness, which comes near the end
+    /// of whatever window it is given), and leaves the later events more of the episode.
+    /// Empty: the whole window at once.
+    pub stages: Vec<usize>,
+    /// End a CMA-ES run after this many generations without a rise of its best robustness by
+    /// more than [`SolveSettings::tol_improve`] (`None`: only CMA-ES's own criteria, the
+    /// cap and success end it). A stage that cannot succeed (the button too far for its
+    /// window, the target behind closed walls) then costs a few generations, not the cap.
+    pub patience: Option<u64>,
+    /// The rise of the best robustness, in metres, that resets [`SolveSettings::patience`].
+    pub tol_improve: f64,
+    /// Earlier presses: once a press is solved at step `t`, SOLVE asks for the same press by
+    /// step `t - earlier.by` (the same event in a shorter window, from the solution's theta),
+    /// up to `earlier.rounds` times, each round a single CMA-ES run of at most
+    /// `earlier.calls` calls; the first round that fails ends it and the last success stands.
+    /// `None`: the first success stands.
+    pub earlier: Option<Earlier>,
+}
+
+/// How [`SolveSettings::earlier`] asks for earlier presses.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Earlier {
+    /// Steps to gain per round.
+    pub by: usize,
+    /// Most rounds.
+    pub rounds: usize,
+    /// Most simulator calls per round.
+    pub calls: u64,
+}
+
+impl Default for SolveSettings {
+    fn default() -> Self {
+        SolveSettings {
+            sigma0: 0.3,
+            population: None,
+            restarts: 1,
+            calls: 300,
+            tol_fun: 1e-3,
+            stages: vec![150],
+            patience: Some(8),
+            tol_improve: 1e-3,
+            earlier: None,
+        }
+    }
+}
+
+impl SolveSettings {
+    /// Settings from a JSON object: its keys over the defaults (an unknown key is an error).
+    pub fn from_json(text: &str) -> Result<SolveSettings, String> {
+        serde_json::from_str(text).map_err(|e| format!("SOLVE settings: {e}"))
+    }
+}
+
+/// SOLVE of password locomotion: CMA-ES (`pylic::solve::Cmaes`) bounded to `[-1, 1]` per
+/// action, from the parent's theta, on the free coordinates the planner gives; a press in
+/// stages of growing windows ([`SolveSettings::stages`]), the goal in one go.
+#[derive(Clone, Debug)]
+pub struct PasswordSolver {
+    /// A press's last stage and the goal: with the settings' restarts.
+    full: Cmaes,
+    /// A press's earlier stages: one run each.
+    stage: Cmaes,
+    settings: SolveSettings,
+}
+
+impl PasswordSolver {
+    /// The solver of `domain` with `settings`.
+    pub fn new(domain: &PasswordDomain, settings: &SolveSettings) -> PasswordSolver {
+        let make = |restarts| {
+            Cmaes::new(CmaesOptions {
+                sigma0: settings.sigma0,
+                population: settings.population,
+                restarts,
+                budget: Budget::calls(settings.calls),
+                tol_fun: Some(settings.tol_fun),
+                patience: settings.patience,
+                tol_improve: settings.tol_improve,
+                ..Default::default()
+            })
+            .with_bounds(domain.bounds())
+        };
+        PasswordSolver {
+            full: make(Restarts::Ipop {
+                max_restarts: settings.restarts,
+                increase: 2,
+            }),
+            stage: make(Restarts::None),
+            settings: settings.clone(),
+        }
+    }
+
+    /// The settings.
+    pub fn settings(&self) -> &SolveSettings {
+        &self.settings
+    }
+
+    /// The window ends of a press's stages: `from + w - 1` for every stage length `w` that
+    /// ends before `by`, then `by` itself.
+    pub fn stage_ends(&self, from: usize, by: usize) -> Vec<usize> {
+        let mut ends: Vec<usize> = self
+            .settings
+            .stages
+            .iter()
+            .map(|&w| from + w.max(1) - 1)
+            .filter(|&e| e < by)
+            .collect();
+        ends.sort_unstable();
+        ends.push(by);
+        ends.dedup();
+        ends
+    }
+
+    /// SOLVE of a press in stages (see [`SolveSettings::stages`]); the stages share the call
+    /// cap.
+    fn solve_press(
+        &self,
+        domain: &PasswordDomain,
+        event: &PasswordEvent,
+        start: &[f64],
+        limit: &Budget,
+        seed: u64,
+    ) -> Result<SolveReport, SolveError> {
+        let PasswordEvent::Press {
+            button,
+            presses,
+            after,
+            by,
+        } = *event
+        else {
+            unreachable!("solve_press is called for presses");
+        };
+        let started = Instant::now();
+        let limit = limit.min(&Budget::calls(self.settings.calls));
+        let ends = self.stage_ends(after.map_or(0, |s| s + 1), by);
+        let mut theta = start.to_vec();
+        let mut total: Option<SolveReport> = None;
+        for (k, &end) in ends.iter().enumerate() {
+            let last = k + 1 == ends.len();
+            let stage = PasswordEvent::Press {
+                button,
+                presses,
+                after,
+                by: end,
+            };
+            let free = domain.free_of(&stage);
+            let spent = total.as_ref().map_or(0, |t| t.calls);
+            let left = limit.remaining(spent, started.elapsed());
+            let solver = if last { &self.full } else { &self.stage };
+            let report = solver.solve_node(domain, &stage, &theta, &free, &left, seed)?;
+            theta.clone_from(&report.best_theta);
+            let (stop, solved) = (report.stop, report.solved());
+            total = Some(match total {
+                None => report,
+                Some(t) => merge(t, report),
+            });
+            if solved || last || matches!(stop, StopReason::Budget(_)) {
+                break;
+            }
+        }
+        let mut total = total.expect("at least one stage");
+        if let Some(earlier) = self.settings.earlier
+            && total.solved()
+        {
+            total = self.press_earlier(domain, event, total, earlier, &limit, started, seed)?;
+        }
+        total.elapsed_s = started.elapsed().as_secs_f64();
+        Ok(total)
+    }
+
+    /// [`SolveSettings::earlier`]: from `solved`, a solution of the press `event`, the same
+    /// press in windows that end `earlier.by` steps before the solution's press, while a
+    /// round succeeds. Finding the press step is one traced run of the window (counted).
+    #[allow(clippy::too_many_arguments)]
+    fn press_earlier(
+        &self,
+        domain: &PasswordDomain,
+        event: &PasswordEvent,
+        mut solved: SolveReport,
+        earlier: Earlier,
+        limit: &Budget,
+        started: Instant,
+        seed: u64,
+    ) -> Result<SolveReport, SolveError> {
+        let PasswordEvent::Press {
+            button,
+            presses,
+            after,
+            ..
+        } = *event
+        else {
+            return Ok(solved);
+        };
+        let from = after.map_or(0, |s| s + 1);
+        for round in 0..earlier.rounds {
+            let left = limit.remaining(solved.calls, started.elapsed());
+            if left.max_calls.is_some_and(|m| m < 2) || left.max_time.is_some_and(|t| t.is_zero()) {
+                break;
+            }
+            solved.calls += 1;
+            solved.evaluations += 1;
+            let Some(t) = domain.press_step_at(event, &solved.best_theta) else {
+                break;
+            };
+            let Some(end) = t.checked_sub(earlier.by.max(1)).filter(|&e| e >= from) else {
+                break;
+            };
+            let stage = PasswordEvent::Press {
+                button,
+                presses,
+                after,
+                by: end,
+            };
+            let left = limit
+                .remaining(solved.calls, started.elapsed())
+                .min(&Budget::calls(earlier.calls));
+            let free = domain.free_of(&stage);
+            let seed = pylic::solve::derive_seed(seed, &[round as u64 + 1]);
+            let report =
+                self.stage
+                    .solve_node(domain, &stage, &solved.best_theta, &free, &left, seed)?;
+            let better = report.solved();
+            solved.calls += report.calls;
+            solved.evaluations += report.evaluations;
+            solved.iterations += report.iterations;
+            solved.runs += report.runs;
+            solved.failures.merge(&report.failures);
+            if !better {
+                break;
+            }
+            solved.best_rho = report.best_rho;
+            solved.best_theta = report.best_theta;
+        }
+        Ok(solved)
+    }
+}
+
+/// The report of stages `a` then `b`: `b`'s outcome, the calls and iterations of both.
+fn merge(mut a: SolveReport, b: SolveReport) -> SolveReport {
+    a.stop = b.stop;
+    a.best_rho = b.best_rho;
+    a.best_theta = b.best_theta;
+    a.calls += b.calls;
+    a.evaluations += b.evaluations;
+    a.iterations += b.iterations;
+    a.runs += b.runs;
+    a.failures.merge(&b.failures);
+    a
+}
+
+impl NodeSolver<PasswordDomain> for PasswordSolver {
+    fn solve_node(
+        &self,
+        domain: &PasswordDomain,
+        event: &PasswordEvent,
+        start: &[f64],
+        free: &Free,
+        limit: &Budget,
+        seed: u64,
+    ) -> Result<SolveReport, SolveError> {
+        match event {
+            PasswordEvent::Press { .. } => self.solve_press(domain, event, start, limit, seed),
+            PasswordEvent::Goal { .. } => self
+                .full
+                .solve_node(domain, event, start, free, limit, seed),
+        }
+    }
+
+    fn own_budget(&self) -> Budget {
+        Budget::calls(self.settings.calls)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn stages_grow_to_the_whole_window() {
+        let domain = PasswordDomain::new(1);
+        let settings = SolveSettings {
+            stages: vec![200, 100, 400],
+            ..SolveSettings::default()
+        };
+        let solver = PasswordSolver::new(&domain, &settings);
+        // from the start: windows of 100 and 200 steps, then the event's own (300)
+        assert_eq!(solver.stage_ends(0, 299), vec![99, 199, 299]);
+        // after a press at step 450, the window is cut by the horizon
+        assert_eq!(solver.stage_ends(451, 799), vec![550, 650, 799]);
+        let whole = PasswordSolver::new(
+            &domain,
+            &SolveSettings {
+                stages: Vec::new(),
+                ..SolveSettings::default()
+            },
+        );
+        assert_eq!(whole.stage_ends(0, 299), vec![299]);
+    }
+
+    #[test]
+    fn settings_from_json_keep_the_defaults_and_reject_unknown_keys() {
+        let s = SolveSettings::from_json(r#"{"stages": [], "patience": null}"#).unwrap();
+        assert!(s.stages.is_empty() && s.patience.is_none());
+        assert_eq!(s.calls, SolveSettings::default().calls);
+        assert!(SolveSettings::from_json(r#"{"stagez": []}"#).is_err());
+    }
+}
