@@ -194,7 +194,7 @@ impl PasswordSolver {
             let (stop, solved) = (report.stop, report.solved());
             total = Some(match total {
                 None => report,
-                Some(t) => merge(t, report),
+                Some(t) => t.followed_by(report),
             });
             if solved || last || matches!(stop, StopReason::Budget(_)) {
                 break;
@@ -275,19 +275,6 @@ impl PasswordSolver {
         }
         Ok(solved)
     }
-}
-
-/// The report of stages `a` then `b`: `b`'s outcome, the calls and iterations of both.
-fn merge(mut a: SolveReport, b: SolveReport) -> SolveReport {
-    a.stop = b.stop;
-    a.best_rho = b.best_rho;
-    a.best_theta = b.best_theta;
-    a.calls += b.calls;
-    a.evaluations += b.evaluations;
-    a.iterations += b.iterations;
-    a.runs += b.runs;
-    a.failures.merge(&b.failures);
-    a
 }
 
 impl NodeSolver<PasswordDomain> for PasswordSolver {
