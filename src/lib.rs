@@ -1,7 +1,7 @@
 //! The Pylic case studies: for each simulator in `sims/`, the domain knowledge the paper's
 //! planner needs (its meaningful events as trace predicates, GROW and CHOOSE), used by the
-//! planner binaries in `src/bin/`; and the CEM-MPC baseline ([`cem_mpc`]) shared by the case
-//! studies.
+//! planner binaries in `src/bin/`; and the baselines shared by the case studies: the CEM-MPC ([`cem_mpc`]) and
+//! Soft Actor-Critic ([`sac`]).
 
 pub mod cem_mpc;
 pub mod cli;
@@ -11,4 +11,5 @@ pub mod marble_run;
 pub mod output;
 pub mod password_locomotion;
 pub mod progress;
+pub mod sac;
 pub mod timing;

@@ -1,10 +1,11 @@
 //! `marble-maze-bench`: the planner on the 25 benchmark mazes, one fixed budget each, and
-//! optionally the paper's CEM-MPC baseline (`--methods pylic,cem`) with the same budget and
-//! threads.
+//! optionally the paper's baselines, the CEM-MPC and SAC (`--methods pylic,cem,sac`), with the
+//! same budget and seeds (SAC's network math runs on one thread, see `pylic_cases::sac`).
 //!
 //! ```text
 //! cargo run --release --bin marble-maze-bench -- --budget 60 --out results/marble_maze_bench.jsonl
 //! cargo run --release --bin marble-maze-bench -- --budget 30 --methods pylic,cem --out results/marble_maze_cem.jsonl
+//! cargo run --release --bin marble-maze-bench -- --budget 60 --methods sac --out results/marble_maze_sac.jsonl
 //! ```
 //!
 //! Writes one JSON line per maze and method as soon as it is done (a killed run keeps what it
@@ -26,7 +27,7 @@ use pylic::plan::PlanStop;
 use pylic::solve::Budget;
 use pylic_cases::cem_mpc::CemSettings;
 use pylic_cases::cli::{load_average, median, methods, read_json_lines, thread_pool};
-use pylic_cases::marble_maze::{Goal, PlanConfig, Run, mpc, plan, svg};
+use pylic_cases::marble_maze::{Goal, PlanConfig, Run, mpc, plan, sac, svg};
 use pylic_cases::output::append_json_line;
 use pylic_cases::progress::PlanProgress;
 use serde::{Deserialize, Serialize};
@@ -59,8 +60,8 @@ struct Cli {
     /// No progress bar.
     #[arg(long, short)]
     quiet: bool,
-    /// Methods to run, comma-separated: `pylic` (the tree planner) and `cem` (the CEM-MPC
-    /// baseline).
+    /// Methods to run, comma-separated: `pylic` (the tree planner), `cem` (the CEM-MPC
+    /// baseline) and `sac` (Soft Actor-Critic, trained from scratch per maze).
     #[arg(long, value_delimiter = ',', default_value = "pylic")]
     methods: Vec<String>,
     /// Override the CEM-MPC's settings with a JSON object merged into its defaults, e.g.
@@ -72,6 +73,12 @@ struct Cli {
     /// progress along the route at every step, a stronger baseline than the paper's).
     #[arg(long, default_value = "waypoints")]
     cem_reward: String,
+    /// SAC's reward: `waypoints` (the paper's sparse reward; the default) or `route` (dense).
+    #[arg(long, default_value = "waypoints")]
+    sac_reward: String,
+    /// Override SAC's settings (SB3's defaults) with a JSON object, e.g. '{"batch_size": 64}'.
+    #[arg(long)]
+    sac_config: Option<String>,
     /// Override GROW/SOLVE settings with a JSON object merged into the default `PlanConfig`
     /// (for tuning), e.g. '{"grow": {"pace": 2.2}}'.
     #[arg(long)]
@@ -81,7 +88,7 @@ struct Cli {
 /// One maze's outcome: a line of the JSON lines file.
 #[derive(Clone, Debug, Serialize, Deserialize)]
 struct Line {
-    /// `pylic` (the tree planner) or `cem` (the CEM-MPC baseline); lines written before there
+    /// `pylic` (the tree planner), `cem` (the CEM-MPC baseline) or `sac`; lines written before there
     /// were methods are the planner's.
     #[serde(default = "planner")]
     method: String,
@@ -95,14 +102,14 @@ struct Line {
     elapsed_s: f64,
     /// Simulator calls (planner: whole runs, a gradient over `d` free thrusts costs
     /// `ceil(d / 50)`; CEM-MPC: candidate segments of at most `H` steps plus executed
-    /// decisions).
+    /// decisions; SAC: environment steps, training and evaluation).
     calls: u64,
-    /// Simulated steps (CEM-MPC only; divided by the horizon, whole runs' worth).
+    /// Simulated steps (CEM-MPC and SAC; divided by the horizon, whole runs' worth).
     #[serde(default)]
     sim_steps: Option<u64>,
-    /// Nodes in the search tree (CEM-MPC: episodes).
+    /// Nodes in the search tree (CEM-MPC, SAC: episodes).
     nodes: usize,
-    /// SOLVE calls, successes and failures (CEM-MPC: decisions executed).
+    /// SOLVE calls, successes and failures (CEM-MPC: decisions executed; SAC: updates).
     solves: usize,
     /// Events on the path to the solution or to the best node (CEM-MPC: 0).
     events: usize,
@@ -121,6 +128,9 @@ struct Line {
     threads: usize,
     /// The 1-minute load average when the maze started.
     load: Option<f64>,
+    /// SAC only: CPU time, environment steps, updates, evaluation episodes.
+    #[serde(flatten, default)]
+    sac: Option<sac::SacRow>,
 }
 
 fn planner() -> String {
@@ -128,7 +138,7 @@ fn planner() -> String {
 }
 
 /// The methods this binary knows.
-const METHODS: [&str; 2] = ["pylic", "cem"];
+const METHODS: [&str; 3] = ["pylic", "cem", "sac"];
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
@@ -193,6 +203,7 @@ fn run(cli: &Cli) -> Result<(), String> {
             let load = load_average();
             let line = match method {
                 "cem" => pool.install(|| cem_line(cli, seed, reward, &cem, load))?,
+                "sac" => sac_line(cli, seed, load)?,
                 _ => planner_line(cli, &pool, &config, seed, load)?,
             };
             append_json_line(&cli.out, &line)
@@ -264,6 +275,63 @@ fn cem_line(
         budget_s: cli.budget,
         threads: rayon::current_num_threads(),
         load,
+        sac: None,
+    })
+}
+
+/// SAC trained from scratch on maze `seed`, on the plain simulator (one thread).
+fn sac_line(cli: &Cli, seed: u64, load: Option<f64>) -> Result<Line, String> {
+    let reward = match cli.sac_reward.as_str() {
+        "route" => mpc::MazeReward::Route,
+        "waypoints" => mpc::MazeReward::Waypoints,
+        other => {
+            return Err(format!(
+                "unknown --sac-reward {other:?}; rewards are route, waypoints"
+            ));
+        }
+    };
+    let mut settings = pylic_cases::sac::SacSettings {
+        seed: cli.seed,
+        ..Default::default()
+    };
+    if let Some(text) = &cli.sac_config {
+        settings = settings.patched(text)?;
+    }
+    let plain = marble_maze::Maze::generate(seed);
+    let budget = Budget::time(Duration::from_secs_f64(cli.budget));
+    let r = sac::solve(&plain, reward, &settings, &budget).map_err(|e| e.to_string())?;
+    let maze = Maze::generate(seed);
+    let mut theta = r.actions.clone();
+    theta.resize(maze.theta_len(), 0.0);
+    let sim = Run::of(&maze, &theta);
+    if r.solved && sim.goal_at.is_none() {
+        return Err(format!(
+            "maze {seed}: SAC's solution does not reach the goal when replayed"
+        ));
+    }
+    Ok(Line {
+        method: "sac".into(),
+        maze: seed,
+        solved: r.solved,
+        stop: format!("{:?}", r.stop),
+        elapsed_s: r.elapsed_s,
+        calls: r.env_steps + r.eval_steps,
+        sim_steps: Some(r.env_steps + r.eval_steps),
+        nodes: r.episodes as usize,
+        solves: r.updates as usize,
+        events: 0,
+        contacts: svg::contacts(&sim).len(),
+        goal_step: if r.solved { sim.goal_at } else { None },
+        progress: r.progress,
+        progress_series: r
+            .progress_series
+            .iter()
+            .map(|s| (s.elapsed_s, s.progress))
+            .collect(),
+        budget_s: cli.budget,
+        threads: 1,
+        load,
+        sac: Some(sac::SacRow::of(&r, reward)),
     })
 }
 
@@ -318,6 +386,7 @@ fn planner_line(
         budget_s: cli.budget,
         threads: result.threads,
         load,
+        sac: None,
     })
 }
 

@@ -33,7 +33,7 @@
 //!   [`Route`]) that the committed part of the run, up to the node's event, has covered.
 //!
 //! [`plan()`] runs it; [`svg`] draws a run; [`mpc`] is the CEM-MPC baseline on the plain
-//! simulator.
+//! simulator, [`sac`] the SAC baseline on the same environment.
 
 pub mod domain;
 pub mod event;
@@ -43,6 +43,7 @@ pub mod plan;
 pub mod rank;
 pub mod route;
 pub mod run;
+pub mod sac;
 pub mod solver;
 pub mod steer;
 pub mod svg;
