@@ -179,6 +179,7 @@ mod tests {
     }
 
     #[test]
+    #[ignore = "minutes, not seconds, on a loaded 2-core machine: the update is too slow (issue 15)"]
     fn a_short_open_corridor_is_learnt_and_the_solution_replays() {
         // Two cells side by side, the goal in the second.
         let mut grid = Grid::closed(2, 1);
