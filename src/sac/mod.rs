@@ -467,7 +467,10 @@ fn train_here<E: Observe>(
                 }
             }
             if settings.eval_every > 0
-                && run.result.env_steps % settings.eval_every as u64 == 0
+                && run
+                    .result
+                    .env_steps
+                    .is_multiple_of(settings.eval_every as u64)
                 && evaluate(env, &agent, &mut run, &scale, &mut scratch)?
             {
                 return Ok(run.finish(SacStop::Solved));
