@@ -10,7 +10,8 @@ use pylic::solve::{Budget, Free};
 use pylic::trace;
 use pylic_cases::marble_run::baseline::surrogate;
 use pylic_cases::marble_run::{
-    BOX_HIT_ID, MarbleRun, PlanSettings, RunEvent, hit_predicate, hits_in_trace, plan, svg,
+    BOX_HIT_ID, GUIDED_SLACK, MarbleRun, PlanSettings, RunEvent, hit_predicate, hits_in_trace,
+    plan, svg,
 };
 use std::time::Duration;
 
@@ -120,8 +121,9 @@ proptest! {
 #[test]
 fn grow_offers_the_first_row_with_a_box_not_hit() {
     // Task 5 rows: [0, 1], [2, 3]. From the start nothing is hit: the first row, by step
-    // 1.5 * 480 / 4 = 180 (or any step without deadlines).
-    let domain = MarbleRun::new(5);
+    // 1.5 * 480 / 4 = 180 with the guided variant's deadlines, or any step (the paper's GROW,
+    // the default).
+    let domain = MarbleRun::new(5).with_slack(Some(GUIDED_SLACK));
     let tree = Tree::new(domain.start());
     let start = domain.start();
     let by = Some(180);
@@ -129,7 +131,8 @@ fn grow_offers_the_first_row_with_a_box_not_hit() {
         domain.grow(&tree, NodeId::ROOT, &start),
         vec![RunEvent::HitBox { b: 0, by }, RunEvent::HitBox { b: 1, by }]
     );
-    let plain = MarbleRun::new(5).with_slack(None);
+    let plain = MarbleRun::new(5);
+    assert_eq!(plain.slack(), None);
     assert_eq!(
         plain.grow(&tree, NodeId::ROOT, &start),
         vec![
@@ -291,6 +294,10 @@ fn the_cli_rejects_bad_input_with_status_1() {
     assert!(message.contains("unknown node ID"), "{message}");
     let bad_task = marble_run_cli(&["--task", "8"]);
     assert_eq!(bad_task.status.code(), Some(1));
+    let bad_method = marble_run_cli(&["--task", "1", "--method", "guided"]);
+    assert_eq!(bad_method.status.code(), Some(1));
+    let message = String::from_utf8_lossy(&bad_method.stderr);
+    assert!(message.contains("pylic, pylic-guided"), "{message}");
     let short_theta = marble_run_cli(&["--task", "1", "--theta", "1,2,3"]);
     assert_eq!(short_theta.status.code(), Some(1));
     // A scripted solution replays with status 0; a miss with 3.
@@ -298,4 +305,51 @@ fn the_cli_rejects_bad_input_with_status_1() {
     assert_eq!(hit.status.code(), Some(0));
     let miss = marble_run_cli(&["--task", "1", "--quiet", "--theta", "0,8.5,1.5,9,0,0,0.3,0"]);
     assert_eq!(miss.status.code(), Some(3));
+}
+
+#[test]
+fn the_cli_checks_theta_and_output_paths_before_running() {
+    let len = pylic_cases::marble_run::MarbleRun::new(1)
+        .task()
+        .theta_len();
+    let theta = |v: &str| vec![v; len].join(",");
+    let nan = marble_run_cli(&["--task", "1", "--theta", &theta("nan")]);
+    assert_eq!(nan.status.code(), Some(1), "{nan:?}");
+    let err = String::from_utf8_lossy(&nan.stderr);
+    assert!(
+        err.contains("--theta: number 1 is NaN, not a finite number"),
+        "{err}"
+    );
+    let far = marble_run_cli(&["--task", "1", "--theta", &theta("1e9")]);
+    assert_eq!(far.status.code(), Some(1), "{far:?}");
+    let err = String::from_utf8_lossy(&far.stderr);
+    assert!(err.contains("outside task 1's bounds"), "{err}");
+    let inf = marble_run_cli(&["--task", "1", "--budget", "inf"]);
+    let err = String::from_utf8_lossy(&inf.stderr);
+    assert!(err.contains("finite, non-negative"), "{err}");
+
+    // A path under a file is refused before planning (a budget of an hour would otherwise be
+    // spent first), naming the file.
+    let dir = std::env::temp_dir().join(format!("marble-run-paths-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    let file = dir.join("file");
+    std::fs::write(&file, "x").unwrap();
+    let bad = file.join("run.json");
+    let out = marble_run_cli(&[
+        "--task",
+        "1",
+        "--budget",
+        "3600",
+        "--quiet",
+        "--json",
+        bad.to_str().unwrap(),
+    ]);
+    assert_eq!(out.status.code(), Some(1), "{out:?}");
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains(&format!("{} is a file, not a folder", file.display())),
+        "{err}"
+    );
+    std::fs::remove_dir_all(&dir).unwrap();
 }

@@ -5,8 +5,29 @@
 /// source text: `site![v, state.pos]`. With no tape active it evaluates nothing.
 /// `site![on; v]` first tests the boolean `on` (the function's `__pylic_tracing`), which saves
 /// the thread-local read when it is false.
+///
+/// `site![if id; v, ..]` (and `site![on; if id; v, ..]`) opens the site of the `if` labelled
+/// `id`: a tape whose record filter rejects that record before it is made captures nothing and
+/// gives an inactive site (see [`record_if!`]).
 #[macro_export]
 macro_rules! site {
+    (if $id:literal; $($e:expr),* $(,)?) => {
+        if $crate::tracing() {
+            $crate::instrument::cold_path();
+            #[allow(unused_imports)]
+            use $crate::instrument::capture::{CaptureAny as _, CapturePlain as _, CaptureReal as _, CaptureRealRef as _};
+            $crate::instrument::Site::capture_if($id, &[$( (stringify!($e), (&&&&$crate::instrument::Probe(&$e)).captured()) ),*])
+        } else {
+            $crate::instrument::Site::INACTIVE
+        }
+    };
+    ($on:expr; if $id:literal; $($e:expr),* $(,)?) => {
+        if $on {
+            $crate::site![if $id; $($e),*]
+        } else {
+            $crate::instrument::Site::INACTIVE
+        }
+    };
     ($on:expr; $($e:expr),* $(,)?) => {
         if $on {
             $crate::site![$($e),*]
@@ -22,6 +43,40 @@ macro_rules! site {
             $crate::instrument::Site::capture(&[$( (stringify!($e), (&&&&$crate::instrument::Probe(&$e)).captured()) ),*])
         } else {
             $crate::instrument::Site::INACTIVE
+        }
+    };
+}
+
+/// IFTHEN: records the `if` labelled `id`, capturing the variables `[v, ..]`, with the
+/// robustness of `robust` (the condition's `Cond`, built by `lt!`, `gt!`, ..), and yields the
+/// outcome the branch must take. When the tape's record filter rejects the record before it is
+/// made (or no tape is active), nothing is captured and `plain`, the original condition, is
+/// evaluated instead: `record_if!("col", [x], x < 0.0, ::pylic::lt!(x, 0.0))`.
+#[macro_export]
+macro_rules! record_if {
+    ($id:literal, [$($e:expr),* $(,)?], $plain:expr, $robust:expr) => {{
+        let __pylic_site = $crate::site![if $id; $($e),*];
+        if __pylic_site.is_active() {
+            __pylic_site.record_if($id, $robust)
+        } else {
+            $plain
+        }
+    }};
+}
+
+/// FORLOOP: starts an iteration of the loop labelled `id`, capturing its loop variables, when
+/// `on` (the function's `__pylic_tracing`) is true; the [`Iteration`](crate::instrument::Iteration)
+/// guard records the iteration's end when dropped: `let _it = iteration!(on; "id"; i);`.
+#[macro_export]
+macro_rules! iteration {
+    ($on:expr; $id:literal; $($e:expr),* $(,)?) => {
+        if $on {
+            $crate::instrument::cold_path();
+            #[allow(unused_imports)]
+            use $crate::instrument::capture::{CaptureAny as _, CapturePlain as _, CaptureReal as _, CaptureRealRef as _};
+            $crate::instrument::Iteration::begin_with($id, &[$( (stringify!($e), (&&&&$crate::instrument::Probe(&$e)).captured()) ),*])
+        } else {
+            $crate::instrument::Iteration::inactive($id)
         }
     };
 }
@@ -149,5 +204,17 @@ macro_rules! returned {
             $crate::instrument::Site::record_return_now($id, (&&&&$crate::instrument::Probe(&$value)).captured());
             $( $frame.returned(); )?
         }
+    };
+}
+
+/// Runs `body` out of line, in a closure written here (in this crate's edition, 2024), through
+/// [`instrument::traced`](crate::instrument::traced). A closure's captures follow the edition of
+/// the code that spells it: written in an edition-2015 or 2018 crate, `|| self.capacity`
+/// captures all of `self`, which conflicts with a live borrow of another field (E0502); spelt
+/// here it captures only the field, in every edition of the calling crate.
+#[macro_export]
+macro_rules! traced {
+    ($($body:tt)*) => {
+        $crate::instrument::traced(|| { $($body)* })
     };
 }

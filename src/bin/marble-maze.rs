@@ -4,7 +4,11 @@
 //! cargo run --release --bin marble-maze                       # the default maze
 //! cargo run --release --bin marble-maze -- --maze 7 --svg maze7.svg --json maze7.json
 //! cargo run --release --bin marble-maze -- --goal 'if_or(filter(input, id == "goal_reached" && t <= 150))'
+//! cargo run --release --bin marble-maze -- --method pylic-guided --maze 7
 //! ```
+//!
+//! The default method is the paper's Pylic (no route knowledge); `pylic-guided` knows the
+//! corridor route (see `PlanConfig::guided`).
 //!
 //! Exit status: 0 when the goal was reached; 2 when the time budget ran out first; 3 when the
 //! search tree was exhausted without reaching the goal; 1 on errors (bad arguments, an invalid
@@ -15,7 +19,7 @@ use marble_maze_traced::{DEFAULT_SEED, Maze};
 use pylic::plan::{PlanResult, PlanStop, Update};
 use pylic_cases::cli::{plan_summary, thread_pool};
 use pylic_cases::marble_maze::{Goal, MazeEvent, PlanConfig, Run, plan, svg};
-use pylic_cases::output::{write_atomic, write_json};
+use pylic_cases::output_paths::{self, Output};
 use pylic_cases::progress::PlanProgress;
 use serde::Serialize;
 use std::path::PathBuf;
@@ -35,6 +39,14 @@ struct Cli {
     /// Maze seed (the benchmark mazes are seeds 1 to 25; seed 1 is the default maze).
     #[arg(long, default_value_t = DEFAULT_SEED)]
     maze: u64,
+    /// Planner method: `pylic` (the paper's Pylic: GROW offers a hit for every obstacle not hit
+    /// yet, in index order, after the goal; depth-first CHOOSE; gradient SOLVE from the
+    /// parent's theta; no route knowledge) or `pylic-guided` (knows the corridor route, the
+    /// baselines' waypoints: children ranked along it and cut to 4, the goal first only near
+    /// the route's end, nodes behind a pace or sent back pruned, new thrusts started from a
+    /// route-steering controller, walls offered again after another one).
+    #[arg(long, default_value = "pylic")]
+    method: String,
     /// Planner seed: the start theta's small random thrusts.
     #[arg(long, default_value_t = 0)]
     seed: u64,
@@ -57,8 +69,8 @@ struct Cli {
     /// Length in steps of the window after the last event in which the next wall must be hit.
     #[arg(long)]
     window: Option<usize>,
-    /// Override planner settings with a JSON object merged into the defaults (see `PlanConfig`
-    /// in the docs), e.g. '{"grow": {"max_children": 8}, "solve": {"tail": "Keep"}}'.
+    /// Override planner settings with a JSON object merged into the method's (see `PlanConfig`
+    /// in the docs), e.g. '{"grow": {"revisit": true}, "solve": {"tail": "Zero"}}'.
     #[arg(long)]
     config: Option<String>,
     /// No progress bar and no summary (errors are still printed).
@@ -70,6 +82,7 @@ struct Cli {
 #[derive(Serialize)]
 struct Report<'a> {
     maze: u64,
+    method: &'a str,
     goal: String,
     config: &'a PlanConfig,
     result: &'a PlanResult<MazeEvent>,
@@ -89,7 +102,7 @@ fn main() -> ExitCode {
 fn run(cli: &Cli) -> Result<ExitCode, String> {
     if !(cli.budget.is_finite() && cli.budget >= 0.0) {
         return Err(format!(
-            "--budget must be a non-negative number of seconds, got {}",
+            "--budget must be a finite, non-negative number of seconds, got {}",
             cli.budget
         ));
     }
@@ -101,7 +114,7 @@ fn run(cli: &Cli) -> Result<ExitCode, String> {
     let mut config = PlanConfig {
         budget_s: cli.budget,
         seed: cli.seed,
-        ..PlanConfig::default()
+        ..PlanConfig::method(&cli.method)?
     };
     if let Some(patch) = &cli.config {
         config = config.patched(patch)?;
@@ -113,6 +126,11 @@ fn run(cli: &Cli) -> Result<ExitCode, String> {
         config.grow.window = w;
     }
     let pool = thread_pool(cli.threads)?;
+    // Before planning: an unwritable output must not cost the whole budget.
+    output_paths::prepare_all(&[
+        ("--json", cli.json.as_deref()),
+        ("--svg", cli.svg.as_deref()),
+    ])?;
 
     let mut bar = PlanProgress::new(cli.budget, cli.quiet);
     let result = pool
@@ -126,24 +144,36 @@ fn run(cli: &Cli) -> Result<ExitCode, String> {
 
     let theta = result.theta();
     let sim = Run::of(&maze, theta);
+    let mut outputs = Vec::new();
     if let Some(path) = &cli.json {
         let report = Report {
             maze: cli.maze,
+            method: &cli.method,
             goal: goal.text(),
             config: &config,
             result: &result,
         };
-        write_json(path, &report).map_err(|e| format!("writing {}: {e}", path.display()))?;
+        let content = serde_json::to_vec_pretty(&report).map_err(|e| e.to_string());
+        outputs.push(Output {
+            flag: "--json",
+            path,
+            content,
+        });
     }
     if let Some(path) = &cli.svg {
         let caption = caption(cli.maze, &result, &sim, maze.dt);
-        let doc = svg::render(&maze, &sim, &caption)?;
-        write_atomic(path, doc.as_bytes())
-            .map_err(|e| format!("writing {}: {e}", path.display()))?;
+        let content = svg::render(&maze, &sim, &caption).map(String::into_bytes);
+        outputs.push(Output {
+            flag: "--svg",
+            path,
+            content,
+        });
     }
+    let written = output_paths::write_all(outputs);
     if !cli.quiet {
         summary(cli, &result, &sim, &maze);
     }
+    written?;
     Ok(match result.stop {
         PlanStop::Solved => ExitCode::SUCCESS,
         PlanStop::Budget(_) => ExitCode::from(2),

@@ -2,6 +2,7 @@
 //!
 //! ```text
 //! cargo run --release --bin marble-run -- --task 5
+//! cargo run --release --bin marble-run -- --task 7 --method pylic-guided --svg run7.svg
 //! cargo run --release --bin marble-run -- --task 7 --budget 120 --svg run7.svg --json run7.json
 //! cargo run --release --bin marble-run -- --task 4 --goal 'if_or(filter(input, id == "box_hit" && b == 2))'
 //! ```
@@ -9,6 +10,9 @@
 //! Exit status: 0 when the goal was reached; 2 when the budget ran out first; 3 when the search
 //! stopped otherwise without reaching the goal (or the `--theta` given does not reach it); 1 on
 //! errors (bad arguments, an invalid goal predicate, an unwritable output file).
+//!
+//! The default method is the paper's Pylic (GROW's plain "hit box j" events); `pylic-guided`
+//! gives each event a deadline (`--slack`).
 //!
 //! The run is reproducible: the same `--seed` gives the same search as long as the budget does
 //! not cut it short (a wall-time budget stops wherever the clock says; `--max-calls` does not
@@ -20,7 +24,7 @@ use pylic::predicate::{Functions, Predicate};
 use pylic::solve::Budget;
 use pylic_cases::cli::{plan_summary, thread_pool};
 use pylic_cases::marble_run::{MarbleRun, PlanSettings, RunEvent, plan, svg};
-use pylic_cases::output::{write_atomic, write_json};
+use pylic_cases::output_paths::{self, Output};
 use pylic_cases::progress::PlanProgress;
 use serde::Serialize;
 use std::path::PathBuf;
@@ -68,13 +72,14 @@ struct Cli {
     /// one platform per box plus one) and report and draw them.
     #[arg(long, value_delimiter = ',', allow_hyphen_values = true)]
     theta: Option<Vec<f64>>,
-    /// GROW's deadline slack: the next box must be hit within this many times its even share
-    /// of the steps left.
-    #[arg(long, default_value_t = pylic_cases::marble_run::DEFAULT_SLACK)]
+    /// Planner method: `pylic` (the paper's GROW: plain "hit box j" events) or `pylic-guided`
+    /// (each event gets a deadline: the next box must be hit within `--slack` times its even
+    /// share of the steps left).
+    #[arg(long, default_value = "pylic")]
+    method: String,
+    /// `pylic-guided`'s deadline slack.
+    #[arg(long, default_value_t = pylic_cases::marble_run::GUIDED_SLACK)]
     slack: f64,
-    /// No deadlines: GROW's events are the paper's plain "hit box j".
-    #[arg(long)]
-    no_deadline: bool,
     /// No progress bar and no summary (errors are still printed).
     #[arg(long, short)]
     quiet: bool,
@@ -85,6 +90,9 @@ struct Cli {
 struct Report<'a> {
     task: usize,
     name: &'a str,
+    method: &'a str,
+    /// GROW's deadline slack (`None`: the paper's GROW).
+    slack: Option<f64>,
     goal: String,
     settings: &'a PlanSettings,
     result: &'a PlanResult<RunEvent>,
@@ -111,14 +119,22 @@ fn run(cli: &Cli) -> Result<ExitCode, String> {
     }
     if !(cli.budget.is_finite() && cli.budget >= 0.0) {
         return Err(format!(
-            "--budget must be a non-negative number of seconds, got {}",
+            "--budget must be a finite, non-negative number of seconds, got {}",
             cli.budget
         ));
     }
     if !(cli.slack.is_finite() && cli.slack > 0.0) {
         return Err(format!("--slack must be positive, got {}", cli.slack));
     }
-    let slack = (!cli.no_deadline).then_some(cli.slack);
+    let slack = match cli.method.as_str() {
+        "pylic" => None,
+        "pylic-guided" => Some(cli.slack),
+        other => {
+            return Err(format!(
+                "unknown --method {other:?}; methods are pylic, pylic-guided"
+            ));
+        }
+    };
     let mut domain = MarbleRun::new(cli.task).with_slack(slack);
     if let Some(text) = &cli.goal {
         let goal = Predicate::parse(text, &Functions::new()).map_err(|e| format!("--goal: {e}"))?;
@@ -126,6 +142,15 @@ fn run(cli: &Cli) -> Result<ExitCode, String> {
     }
     domain.validate().map_err(|e| e.to_string())?;
     if let Some(theta) = &cli.theta {
+        if cli.json.is_some() {
+            return Err(
+                "--json is written by a planner run; with --theta (a replay) only --svg is \
+                        drawn: drop one of them"
+                    .into(),
+            );
+        }
+        check_theta(cli.task, &domain, theta)?;
+        output_paths::prepare_all(&[("--svg", cli.svg.as_deref())])?;
         return replay(cli, &domain, theta);
     }
     let mut budget = Budget::time(Duration::from_secs_f64(cli.budget));
@@ -138,6 +163,11 @@ fn run(cli: &Cli) -> Result<ExitCode, String> {
         ..PlanSettings::default()
     };
     let pool = thread_pool(cli.threads)?;
+    // Before planning: an unwritable output must not cost the whole budget.
+    output_paths::prepare_all(&[
+        ("--json", cli.json.as_deref()),
+        ("--svg", cli.svg.as_deref()),
+    ])?;
 
     let mut bar = PlanProgress::new(cli.budget, cli.quiet);
     let result = pool
@@ -150,25 +180,38 @@ fn run(cli: &Cli) -> Result<ExitCode, String> {
     bar.finish();
 
     let name = domain.task().name.clone();
+    let mut outputs = Vec::new();
     if let Some(path) = &cli.json {
         let report = Report {
             task: cli.task,
             name: &name,
+            method: &cli.method,
+            slack: domain.slack(),
             goal: domain.goal_predicate().to_string(),
             settings: &settings,
             result: &result,
         };
-        write_json(path, &report).map_err(|e| format!("writing {}: {e}", path.display()))?;
+        let content = serde_json::to_vec_pretty(&report).map_err(|e| e.to_string());
+        outputs.push(Output {
+            flag: "--json",
+            path,
+            content,
+        });
     }
     if let Some(path) = &cli.svg {
         let title = format!("task {} ({name})", cli.task);
-        let doc = svg::render(&domain, result.theta(), &title)?;
-        write_atomic(path, doc.as_bytes())
-            .map_err(|e| format!("writing {}: {e}", path.display()))?;
+        let content = svg::render(&domain, result.theta(), &title).map(String::into_bytes);
+        outputs.push(Output {
+            flag: "--svg",
+            path,
+            content,
+        });
     }
+    let written = output_paths::write_all(outputs);
     if !cli.quiet {
         summary(cli, &domain, &result);
     }
+    written?;
     Ok(match result.stop {
         PlanStop::Solved => ExitCode::SUCCESS,
         PlanStop::Budget(_) => ExitCode::from(2),
@@ -176,27 +219,55 @@ fn run(cli: &Cli) -> Result<ExitCode, String> {
     })
 }
 
-/// `--theta`: simulates the given platforms, prints what happened and draws it.
-fn replay(cli: &Cli, domain: &MarbleRun, theta: &[f64]) -> Result<ExitCode, String> {
+/// `--theta`: the task's length, finite numbers, inside the task's bounds (nothing is clamped
+/// or replaced).
+fn check_theta(task: usize, domain: &MarbleRun, theta: &[f64]) -> Result<(), String> {
     let len = domain.task().theta_len();
     if theta.len() != len {
         return Err(format!(
-            "--theta: task {} needs {len} numbers (4 per platform), got {}",
-            cli.task,
+            "--theta: task {task} needs {len} numbers (4 per platform), got {}",
             theta.len()
         ));
     }
+    let bounds = domain.bounds();
+    for (i, &v) in theta.iter().enumerate() {
+        let (lo, hi) = (bounds.lower()[i], bounds.upper()[i]);
+        if !v.is_finite() {
+            return Err(format!(
+                "--theta: number {} is {v}, not a finite number",
+                i + 1
+            ));
+        }
+        if !(lo..=hi).contains(&v) {
+            return Err(format!(
+                "--theta: number {} (platform {}, coordinate {}) is {v}, outside task {task}'s \
+                 bounds [{lo}, {hi}]",
+                i + 1,
+                i / 4 + 1,
+                i % 4 + 1
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// `--theta`: simulates the given platforms, prints what happened and draws it.
+fn replay(cli: &Cli, domain: &MarbleRun, theta: &[f64]) -> Result<ExitCode, String> {
+    let mut written = Ok(());
     if let Some(path) = &cli.svg {
         let title = format!("task {} ({})", cli.task, domain.task().name);
-        let doc = svg::render(domain, theta, &title)?;
-        write_atomic(path, doc.as_bytes())
-            .map_err(|e| format!("writing {}: {e}", path.display()))?;
+        written = output_paths::write_all(vec![Output {
+            flag: "--svg",
+            path,
+            content: svg::render(domain, theta, &title).map(String::into_bytes),
+        }]);
     }
     let goal = domain.robustness(&RunEvent::Goal, theta);
     if !cli.quiet {
         println!("goal robustness {goal:.4}");
         hits_and_platforms(domain, theta);
     }
+    written?;
     Ok(if goal > 0.0 {
         ExitCode::SUCCESS
     } else {

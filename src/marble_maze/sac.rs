@@ -110,13 +110,20 @@ pub fn solve(
     train(&env, settings, budget)
 }
 
+/// The name of a reward in SAC's rows: `waypoints` (the paper's sparse reward) or `route`
+/// (dense).
+pub fn reward_name(reward: MazeReward) -> &'static str {
+    match reward {
+        MazeReward::Waypoints => "waypoints",
+        MazeReward::Route => "route",
+    }
+}
+
 /// The SAC-specific figures of a bench row (flattened into the bench's JSON line).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct SacRow {
     /// The reward trained on: `waypoints` (the paper's) or `route` (dense).
     pub sac_reward: String,
-    /// CPU seconds of the training thread.
-    pub cpu_s: Option<f64>,
     /// Training environment steps.
     pub env_steps: u64,
     /// Environment steps of the evaluation episodes.
@@ -134,11 +141,7 @@ impl SacRow {
     /// The row's figures of a training result.
     pub fn of(r: &SacResult, reward: MazeReward) -> Self {
         SacRow {
-            sac_reward: match reward {
-                MazeReward::Waypoints => "waypoints".into(),
-                MazeReward::Route => "route".into(),
-            },
-            cpu_s: r.cpu_s,
+            sac_reward: reward_name(reward).into(),
             env_steps: r.env_steps,
             eval_steps: r.eval_steps,
             updates: r.updates,

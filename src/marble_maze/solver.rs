@@ -1,24 +1,32 @@
 //! SOLVE for the marble maze: gradient ascent on the event's robustness (Algorithm 2), with
-//! gradients through the instrumented simulator by chunked forward-mode AD; hits in stages of
-//! growing windows, new thrusts from a steering guess, a step limit per event kind.
+//! gradients through the instrumented simulator by reverse-mode AD (the solver's choice, see
+//! `pylic::solve::Ad`); hits in stages of growing windows, new thrusts from a steering guess, a
+//! step limit per event kind.
 
 use super::domain::MazeDomain;
 use super::event::{Hit, MazeEvent};
 use super::steer::Steer;
 use pylic::plan::NodeSolver;
 use pylic::solve::{
-    Bounds, Budget, Free, GradientAscent, GradientOptions, SolveError, SolveReport, Step,
+    Ad, Bounds, Budget, Free, GradientAscent, GradientOptions, SolveError, SolveReport, Step,
     StopReason,
 };
 use serde::{Deserialize, Serialize};
 use std::time::Instant;
 
-/// Forward-mode directions per simulator pass: 25 steps of thrusts. Measured against 12 to 70
-/// on this problem's gradients (70 to 250 free thrusts, two threads), 50 was the fastest.
+/// Forward-mode directions per simulator pass when forward mode is forced
+/// ([`SolveOptions::ad`]): 25 steps of thrusts. Measured against 12 to 70 on this problem's
+/// gradients (70 to 250 free thrusts, two threads), 50 was the fastest forward chunk.
 pub const CHUNK: usize = 50;
 
 /// Settings of the gradient SOLVE.
+///
+/// The default is the paper's SOLVE: gradient ascent from the parent's theta as it is
+/// ([`Tail::Keep`]). [`SolveOptions::guided`] starts a new window's thrusts from a
+/// route-following controller instead (`pylic-guided`). Settings may be tuned on benchmark
+/// mazes 1 to 8 only.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct SolveOptions {
     /// Adam's learning rate (thrusts are in `[-1, 1]`).
     pub lr: f64,
@@ -41,6 +49,11 @@ pub struct SolveOptions {
     /// whenever it is positive, as in the paper, but a deeper one is a real bounce, not a
     /// graze: it needs a normal speed of at least `hit_margin / dt`).
     pub hit_margin: f64,
+    /// How gradients are computed: `auto` (the solver's choice: reverse mode, or forward mode
+    /// for at most `pylic::solve::FORWARD_MAX_FREE` free thrusts), or `forward`/`reverse` to
+    /// force one for comparisons.
+    #[serde(default)]
+    pub ad: Ad,
 }
 
 impl Default for SolveOptions {
@@ -49,10 +62,22 @@ impl Default for SolveOptions {
             lr: 0.05,
             hit_steps: 20,
             stages: vec![15, 30, 60],
-            tail: Tail::Steer(Steer::default()),
+            tail: Tail::Keep,
             goal_steps: 80,
             patience: 8,
             hit_margin: 0.03,
+            ad: Ad::Auto,
+        }
+    }
+}
+
+impl SolveOptions {
+    /// SOLVE with route knowledge (`pylic-guided`): the default's settings, with each new
+    /// window's thrusts started from the route-steering guess ([`Tail::Steer`]).
+    pub fn guided() -> Self {
+        SolveOptions {
+            tail: Tail::Steer(Steer::default()),
+            ..SolveOptions::default()
         }
     }
 }
@@ -60,10 +85,10 @@ impl Default for SolveOptions {
 /// The initial guess for the thrusts of a hit's window (the parent's solution left them
 /// pushing the marble at the wall it just hit).
 ///
-/// The paper's SOLVE starts from the parent's theta as it is ([`Tail::Keep`]). Starting the new
-/// thrusts from a guess that steers along the route ([`Tail::Steer`], the default) is domain
-/// knowledge of ours: on benchmark mazes 1 to 8 with 60 s each, `Keep` solved 4 and `Steer` 7
-/// (with the other settings of the time). The steering alone, over the whole horizon, reaches
+/// The paper's SOLVE starts from the parent's theta as it is ([`Tail::Keep`], the default).
+/// Starting the new thrusts from a guess that steers along the route ([`Tail::Steer`],
+/// `pylic-guided`) is route knowledge of ours: on benchmark mazes 1 to 8 with 60 s each, `Keep`
+/// solved 4 and `Steer` 7 (with the other guided settings of the time). The steering alone, over the whole horizon, reaches
 /// the goal of 1 of the 25 benchmark mazes.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub enum Tail {
@@ -107,6 +132,7 @@ impl MazeSolver {
                 max_steps,
                 margin,
                 patience: options.patience,
+                ad: options.ad,
                 ..GradientOptions::default()
             })
             .with_bounds(bounds)

@@ -3,7 +3,7 @@
 //! may change.
 
 use super::event::{BUTTON_PRESS, NEW_PRESS, PASSWORD_ENTERED, PasswordEvent};
-use password_locomotion_traced::{Outcome, Task, simulate, task};
+use password_locomotion_traced::{LEGS, Outcome, Task, simulate, task};
 use pylic::Trace;
 use pylic::plan::{Domain, NodeId, Tree};
 use pylic::predicate::{BindError, Evaluator, Schema};
@@ -11,32 +11,41 @@ use pylic::solve::{Bounds, Free};
 use pylic::trace::Tracer;
 use serde::{Deserialize, Serialize};
 use std::cell::RefCell;
+use std::sync::atomic::{AtomicU64, Ordering};
 
 thread_local! {
     /// One tracer and one predicate evaluator per thread, reused between runs.
     static TRACING: RefCell<(Tracer<f64>, Evaluator)> = RefCell::new((Tracer::new(), Evaluator::new()));
 }
 
-/// The tunable domain knowledge of GROW.
+/// Strides (one per leg) of a constant gait that walks the robot over buttons 1, 2 and 0 of
+/// the built-in layout, in that order: [`PasswordDomain::schema`]'s probe.
+pub const PROBE_GAIT: [f64; 4] = [0.5, 0.0, -1.0, -1.0];
+
+/// The tunable domain knowledge of GROW (read from JSON, an unknown key is an error).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct GrowOptions {
     /// Length, in steps, of the window after the parent's press in which the next button must
-    /// be pressed (Listing 2's `0 <= t <= 60` is a window of 61 steps). The default, 240 steps
-    /// (4 s), leaves time to turn round and cross between the two buttons furthest apart, and
-    /// keeps a slow press from eating the time the later events need.
+    /// be pressed (Listing 2's `0 <= t <= 60` is a window of 61 steps). The default, 300 steps
+    /// (6 s at 50 Hz), leaves the walking robot time to cross between the two buttons furthest
+    /// apart (3 m at about 0.8 m/s, with turns), and keeps a slow press from eating the time
+    /// the later events need.
     pub window: usize,
-    /// Offer the goal after every press, as the paper's GROW does. Off by default: the goal is
-    /// offered only once the trace shows the walls open (the `password_entered` branch taken by
-    /// the node's press), because the target is walled in until then (the paper's task
-    /// description), and a SOLVE of the goal against closed walls can only fail.
+    /// Offer the goal after every press, as the paper's GROW does ("a predicate that encodes
+    /// reaching the target position"): on by default. GROW puts the goal first among the
+    /// children when the trace shows the walls open by the node's press (the
+    /// `password_entered` branch taken), last otherwise. Off is the named variant
+    /// **goal-only-when-open**: the goal is offered only once the trace shows the walls open,
+    /// because a SOLVE of the goal against closed walls can only fail.
     pub goal_when_closed: bool,
 }
 
 impl Default for GrowOptions {
     fn default() -> Self {
         GrowOptions {
-            window: 240,
-            goal_when_closed: false,
+            window: 300,
+            goal_when_closed: true,
         }
     }
 }
@@ -50,15 +59,15 @@ pub struct Observation {
     /// `t` and `i`.
     pub presses: Vec<(usize, usize)>,
     /// `(step, button, presses before)` of every `button_press` IfNode that was taken (the
-    /// rover's centre inside a button's disc), in trace order.
+    /// torso's centre above a button's disc), in trace order.
     pub inside: Vec<(usize, usize, usize)>,
     /// The step of the taken `password_entered` IfNode: when the walls opened.
     pub opened_at: Option<usize>,
 }
 
 impl Observation {
-    /// The first step `t` in `(after, by]` at which the rover's centre was inside `button`'s
-    /// disc with `presses` presses before: where [`PasswordEvent::Press`] holds
+    /// The first step `t` in `(after, by]` at which the torso's centre was inside `button`'s
+    /// disc (seen from above) with `presses` presses before: where [`PasswordEvent::Press`] holds
     /// (`after = None`: from step 0).
     pub fn press_step(
         &self,
@@ -103,7 +112,7 @@ fn taken(trace: &Trace<f64>, id: &str) -> Vec<(usize, usize)> {
         .collect()
 }
 
-/// The password-locomotion domain of the paper's Section 4.2, on the 2-D rover.
+/// The password-locomotion domain of the paper's Section 4.2, on the 3-D legged robot.
 ///
 /// - **Events**: [`PasswordEvent::Press`] ("press button `j` after the parent's press, within
 ///   a window") and [`PasswordEvent::Goal`] ("reach the target").
@@ -111,13 +120,18 @@ fn taken(trace: &Trace<f64>, id: &str) -> Vec<(usize, usize)> {
 ///   the opening of the walls off the trace (the `new_press`, `button_press` and
 ///   `password_entered` records). It returns "press `j` next" for every button not pressed
 ///   yet, and the goal: first, once the trace shows the walls open by the node's press;
-///   otherwise not at all, unless [`GrowOptions::goal_when_closed`] (the paper's rule) puts it
-///   last. Because every press event asks for the *next* press, the presses on the trace are
+///   otherwise last (the paper's rule, [`GrowOptions::goal_when_closed`]; the variant
+///   goal-only-when-open leaves it out). Because every press event asks for the *next* press, the presses on the trace are
 ///   exactly the events on the node's path (no stray press in between). The planner is never
 ///   told the password: it sees only the simulator's trace.
-/// - **Free coordinates**: the action segments that start after the parent's press; earlier
+/// - **Free coordinates**: the action segments that start after the parent's press and act
+///   before the end of the event's window (for the goal, to the end of the episode); earlier
 ///   segments stay as the parent left them, so (the simulator being deterministic) every
-///   press up to the parent's happens exactly as before.
+///   press up to the parent's happens exactly as before, and later ones cannot change the
+///   event's robustness. SOLVE starts from the parent's theta (the paper's warm start).
+/// - **Robustness** is read off a run that stops at the end of the event's window: exactly the
+///   robustness on the whole episode (the window's filter reads no later record, and the
+///   simulator is causal), for the window's steps alone.
 /// - **Progress**: the correct password prefix entered by the node's press, over
 ///   `password.len() + 1`: `k / (len + 1)` for the longest `k` such that the presses so far end
 ///   with the password's first `k` buttons (`len / (len + 1)` once the walls are open), and 1
@@ -125,6 +139,10 @@ fn taken(trace: &Trace<f64>, id: &str) -> Vec<(usize, usize)> {
 pub struct PasswordDomain {
     task: Task,
     options: GrowOptions,
+    /// Simulator runs made through this domain (SOLVE's, GROW's and progress's alike).
+    runs: AtomicU64,
+    /// Physics steps those runs simulated (a run of an event's window is a prefix).
+    steps: AtomicU64,
 }
 
 impl PasswordDomain {
@@ -142,6 +160,8 @@ impl PasswordDomain {
         PasswordDomain {
             task,
             options: GrowOptions::default(),
+            runs: AtomicU64::new(0),
+            steps: AtomicU64::new(0),
         }
     }
 
@@ -161,7 +181,44 @@ impl PasswordDomain {
         &self.options
     }
 
-    /// The planner's start theta: no force at all (the rover stays at its start).
+    /// Simulator runs made through this domain so far (every traced run: SOLVE's
+    /// robustness, GROW, progress, the schema's probe). A run for a press event's robustness
+    /// stops at the end of the event's window ([`PasswordDomain::window_end`]); the others
+    /// last `task.horizon` steps.
+    pub fn runs(&self) -> u64 {
+        self.runs.load(Ordering::Relaxed)
+    }
+
+    /// Physics steps simulated through this domain so far (every step of every run counted
+    /// by [`PasswordDomain::runs`]).
+    pub fn physics_steps(&self) -> u64 {
+        self.steps.load(Ordering::Relaxed)
+    }
+
+    /// The last step whose records `event`'s predicate can read: the end of a press's window
+    /// (`by`), the horizon's last step for the goal.
+    pub fn window_end(&self, event: &PasswordEvent) -> usize {
+        let last = self.task.horizon - 1;
+        match event {
+            PasswordEvent::Press { by, .. } => (*by).min(last),
+            PasswordEvent::Goal { .. } => last,
+        }
+    }
+
+    /// The first `steps` steps of this task's episode, as a task of its own: the same task
+    /// with `horizon = steps`, and the length of theta it takes (the segments that act in
+    /// those steps). The simulator is causal and nothing in its step loop reads the horizon,
+    /// so steps `0..steps` of the prefix, and their records on the trace, are those of the
+    /// whole episode bit for bit (a test pins this).
+    pub fn prefix(&self, steps: usize) -> (Task, usize) {
+        let mut task = self.task.clone();
+        task.horizon = steps.clamp(1, self.task.horizon);
+        let len = task.theta_len();
+        (task, len)
+    }
+
+    /// The planner's start theta: all strides 0, no torque at all (the robot stays at its
+    /// start).
     pub fn start(&self) -> Vec<f64> {
         vec![0.0; self.task.theta_len()]
     }
@@ -171,10 +228,10 @@ impl PasswordDomain {
         Bounds::uniform(self.task.theta_len(), -1.0, 1.0).expect("[-1, 1] is an interval")
     }
 
-    /// The IDs and variables of the simulator's traces, from a probe run of a theta that
-    /// drives over button 2 (so that every labelled `if` is recorded).
+    /// The IDs and variables of the simulator's traces, from a probe run of a gait that walks
+    /// over buttons 1, 2 and 0 (so that every labelled `if` is recorded).
     pub fn schema(&self) -> Schema {
-        let theta = [0.0, 0.6].repeat(self.task.segments());
+        let theta = PROBE_GAIT.repeat(self.task.segments());
         self.with_trace(&theta, |_, trace, _| Schema::from_trace(trace))
     }
 
@@ -206,12 +263,33 @@ impl PasswordDomain {
         theta: &[f64],
         f: impl FnOnce(&Outcome, &Trace<f64>, &mut Evaluator) -> R,
     ) -> R {
+        self.with_prefix_trace(&self.task, theta, f)
+    }
+
+    /// [`PasswordDomain::with_trace`] on `task` (this task or one of its prefixes), with
+    /// `theta` cut to the segments `task` has.
+    fn with_prefix_trace<R>(
+        &self,
+        task: &Task,
+        theta: &[f64],
+        f: impl FnOnce(&Outcome, &Trace<f64>, &mut Evaluator) -> R,
+    ) -> R {
+        self.runs.fetch_add(1, Ordering::Relaxed);
+        self.steps.fetch_add(task.horizon as u64, Ordering::Relaxed);
+        let theta = &theta[..task.theta_len().min(theta.len())];
         TRACING.with(|cell| {
             let mut guard = cell.borrow_mut();
             let (tracer, evaluator) = &mut *guard;
-            let outcome = tracer.run(|| simulate(&self.task, theta));
+            let outcome = tracer.run(|| simulate(task, theta));
             f(&outcome, tracer.trace(), evaluator)
         })
+    }
+
+    /// The robustness of `event` on the whole episode of `theta`, however long its window:
+    /// what [`Domain::robustness`] gives from a run of the window alone.
+    pub fn robustness_full(&self, event: &PasswordEvent, theta: &[f64]) -> f64 {
+        let p = event.predicate();
+        self.with_trace(theta, |_, trace, evaluator| evaluator.robustness(&p, trace))
     }
 
     /// One traced run of `theta`: the outcome and what the trace shows.
@@ -254,6 +332,15 @@ impl PasswordDomain {
         s.map_or(0, |s| self.task.segment_of(s) + 1)
     }
 
+    /// The coordinates SOLVE frees for `event`: the strides of the segments from the first one
+    /// after the parent's press to the one that holds the end of the event's window.
+    pub fn free_of(&self, event: &PasswordEvent) -> Free {
+        let segments = self.task.segments();
+        let first = self.first_free_segment(event.after()).min(segments);
+        let last = (self.task.segment_of(self.window_end(event)) + 1).min(segments);
+        Free::Range(LEGS * first..LEGS * last.max(first))
+    }
+
     /// The paper's progress metric for the presses up to step `s` of `o` (see the type's
     /// documentation); the goal's 1 is the planner's.
     pub fn prefix_progress(&self, o: &Observation, s: Option<usize>) -> f64 {
@@ -276,9 +363,17 @@ impl PasswordDomain {
 impl Domain for PasswordDomain {
     type Event = PasswordEvent;
 
+    /// The event's robustness on the trace of a run that stops at the end of the event's
+    /// window ([`PasswordDomain::window_end`]): the records after it cannot pass the event's
+    /// filter (`t <= by`), and the steps before it do not depend on how long the episode goes
+    /// on, so this equals the robustness on the whole episode ([`PasswordDomain::robustness_full`])
+    /// bit for bit, at the cost of the window's steps only.
     fn robustness(&self, event: &PasswordEvent, theta: &[f64]) -> f64 {
         let p = event.predicate();
-        self.with_trace(theta, |_, trace, evaluator| evaluator.robustness(&p, trace))
+        let (task, _) = self.prefix(self.window_end(event) + 1);
+        self.with_prefix_trace(&task, theta, |_, trace, evaluator| {
+            evaluator.robustness(&p, trace)
+        })
     }
 
     fn goal(&self) -> PasswordEvent {
@@ -335,15 +430,31 @@ impl Domain for PasswordDomain {
         self.prefix_progress(&o, s)
     }
 
-    /// The action segments that start after the parent's press (all of them for children of
-    /// the root).
+    /// The action segments that start after the parent's press and act before the end of the
+    /// event's window (all of them for the root): a segment that starts after the window
+    /// cannot change the event's robustness, so SOLVE leaves it at the parent's theta.
     fn free(&self, tree: &Tree<PasswordEvent>, node: NodeId) -> Free {
         let Some(event) = tree.get(node).and_then(|n| n.event.as_ref()) else {
             return Free::All;
         };
-        let k = self
-            .first_free_segment(event.after())
-            .min(self.task.segments());
-        Free::Range(2 * k..self.task.theta_len())
+        self.free_of(event)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn grow_options_from_json_reject_unknown_keys() {
+        let ok: GrowOptions =
+            serde_json::from_str(r#"{"window": 120, "goal_when_closed": false}"#).unwrap();
+        assert_eq!(ok.window, 120);
+        assert!(!ok.goal_when_closed);
+        let err = serde_json::from_str::<GrowOptions>(
+            r#"{"window": 120, "goal_when_closed": false, "windw": 3}"#,
+        )
+        .unwrap_err();
+        assert!(err.to_string().contains("unknown field"), "{err}");
     }
 }

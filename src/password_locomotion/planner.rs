@@ -9,8 +9,11 @@ use pylic::plan::{
 use pylic::solve::{Budget, Cmaes, CmaesOptions, Restarts};
 use serde::Serialize;
 
-/// Settings of SOLVE (CMA-ES on the free action segments); the defaults are the ones the
-/// benchmark measured.
+/// Settings of SOLVE (CMA-ES on the strides of the free action segments). The step size and
+/// the call cap were set from SOLVE runs of the root's three press events (the first press, from
+/// zero strides, on the layout every task shares; `BENCHMARKS.md`, "Password locomotion on the
+/// legged robot"), not from a planner benchmark: calls to success, two seeds per button, were
+/// 183 to 755 (median about 500) at `sigma0` 0.5 and 92 to 157 at 0.15.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct SolveSettings {
     /// CMA-ES's initial step size, as a fraction of an action's range `[-1, 1]`.
@@ -22,7 +25,7 @@ pub struct SolveSettings {
     /// Simulator calls one SOLVE call may spend.
     pub calls: u64,
     /// CMA-ES's `tol_fun`: a run ends when the robustness values of recent generations lie
-    /// within this (metres); it ends hopeless runs (a rover pushing against a closed wall)
+    /// within this (metres); it ends hopeless runs (a robot walking against a closed wall)
     /// early.
     pub tol_fun: f64,
 }
@@ -30,10 +33,10 @@ pub struct SolveSettings {
 impl Default for SolveSettings {
     fn default() -> Self {
         SolveSettings {
-            sigma0: 0.3,
+            sigma0: 0.2,
             population: None,
             restarts: 1,
-            calls: 800,
+            calls: 300,
             tol_fun: 1e-3,
         }
     }
@@ -84,7 +87,7 @@ pub fn solver(domain: &PasswordDomain, settings: &SolveSettings) -> Cmaes {
     .with_bounds(domain.bounds())
 }
 
-/// Runs the tree planner on `domain` from its start theta (no force), reporting to
+/// Runs the tree planner on `domain` from its start theta (no torque), reporting to
 /// `observer`: CHOOSE is depth-first first-unsolved ([`DepthFirstRetry`]: [`DepthFirst`], then
 /// failed nodes again), SOLVE is [`solver`].
 /// Runs on the current rayon pool (CMA-ES evaluates its population there).

@@ -1,6 +1,7 @@
 //! The paper's first baseline (Section 4): Soft Actor-Critic (SAC; Haarnoja et al., 2018) as
 //! Stable-Baselines3 implements it, over a plain simulator seen through the CEM-MPC's
-//! [`Env`] trait plus observations ([`Observe`]).
+//! [`Env`](crate::cem_mpc::Env) trait plus observations ([`Observe`]), or through [`SacEnv`]
+//! directly where the simulator's state cannot be cloned (`env.rs`); the loop is `train.rs`.
 //!
 //! # What it is
 //! - **Networks** ([`net`]): a tanh-squashed diagonal Gaussian actor and twin Q critics, each an
@@ -17,10 +18,13 @@
 //!   log-probabilities on it; the entropy coefficient's loss and step (the coefficient used in
 //!   this update is the value before the step); the target; the critic step; the actor's loss
 //!   with the updated critics; the actor step; the Polyak update of the target critics.
-//! - **Episodes** end when the environment says so ([`Env::done`]). Only success is terminal
+//! - **Episodes** end when the environment says so ([`SacEnv::done`]). Only success is terminal
 //!   (no bootstrap); an episode cut by its time limit is bootstrapped from its last state, as
 //!   SB3's `handle_timeout_termination`.
-//! - **Actions**: the policy acts in `[-1, 1]^A`, rescaled linearly to [`Env::action_bounds`].
+//! - **Actions**: the policy acts in `[-1, 1]^A`, rescaled linearly to
+//!   [`SacEnv::action_bounds`].
+//! - **Network sizes** are settings ([`SacSettings::hidden`]): the case studies use SB3's
+//!   `[256, 256]`; the unit tests' tiny task uses smaller ones so that it learns in seconds.
 //!
 //! # Determinism
 //! Weights (PyTorch's default `U(-1/sqrt(fan_in), 1/sqrt(fan_in))`), the exploration noise,
@@ -37,30 +41,29 @@
 //! `progress_series` is the best progress of any episode so far (training or evaluation, as the
 //! other methods report the best they found), `eval_series` the evaluation episodes' own
 //! progress; the task is solved by the first episode of either kind that succeeds.
+//!
+//! # Multitask
+//! [`train_multitask`] trains one policy on several tasks (the same action and observation
+//! spaces): each training episode is on a task drawn from the seeded stream; at the start and
+//! every `eval_every` environment steps the deterministic policy runs one episode on every
+//! task ([`SacResult::tasks`]: each task's evaluations, best progress over time and first
+//! solving evaluation). A task counts as solved by an evaluation only (the policy solves it),
+//! not by an exploring training episode (recorded beside it); the run stops when every task
+//! has been solved, or on the budget.
 
 mod buffer;
+mod env;
 pub mod net;
+mod train;
 
 pub use buffer::{Batch, ReplayBuffer};
+pub use env::{Observe, SacEnv};
+pub use train::{train, train_multitask};
 
-use crate::cem_mpc::Env;
-use net::Agent;
-use pylic::solve::Budget;
-use rand::{Rng, SeedableRng};
+use rand::Rng;
 use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
 use std::fmt;
-use std::time::Instant;
-
-/// An environment SAC can learn on: the CEM-MPC's [`Env`] plus an observation of a state.
-/// The per-step reward is [`Env::step`]'s return value.
-pub trait Observe: Env {
-    /// Number of observation components (at least 1).
-    fn observation_dim(&self) -> usize;
-
-    /// The observation of `state`, `observation_dim` numbers written into `out` (cleared first).
-    fn observe(&self, state: &Self::State, out: &mut Vec<f64>);
-}
 
 /// SAC's settings; the defaults are SB3's (see the module docs) plus the evaluation period.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -193,6 +196,9 @@ pub enum SacStop {
 /// One point of a series over training time.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct SacSample {
+    /// The task (its index among a multitask run's tasks; 0 in a single-task run).
+    #[serde(default)]
+    pub task: usize,
     /// Seconds since training started.
     pub elapsed_s: f64,
     /// Training environment steps so far.
@@ -205,10 +211,26 @@ pub struct SacSample {
     pub success: bool,
 }
 
+/// One task's record in a run: its evaluation episodes of the deterministic policy.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct TaskRecord {
+    /// Best progress of its evaluation episodes.
+    pub progress: f64,
+    /// Its best evaluation progress over training time: the first evaluation and every
+    /// improvement.
+    pub progress_series: Vec<SacSample>,
+    /// The first evaluation episode that solved it.
+    pub solved_at: Option<SacSample>,
+    /// The end of the first training (exploring) episode that solved it (multitask runs).
+    pub train_solved_at: Option<SacSample>,
+    /// The executed actions (in the environment's bounds, flat) of its best evaluation.
+    pub actions: Vec<f64>,
+}
+
 /// What training did.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct SacResult {
-    /// Whether an episode solved the task.
+    /// Whether an episode solved the task (multitask: evaluations solved every task).
     pub solved: bool,
     /// Why it stopped.
     pub stop: SacStop,
@@ -227,175 +249,26 @@ pub struct SacResult {
     pub episodes: u64,
     /// Steps whose reward was not finite (stored as 0 so learning goes on).
     pub bad_rewards: u64,
-    /// Best progress of any episode.
+    /// Best progress of any episode (multitask: the mean over tasks of their best evaluation
+    /// progress).
     pub progress: f64,
     /// Best progress over time: a sample at the start and at every improvement.
     pub progress_series: Vec<SacSample>,
-    /// Each evaluation episode of the deterministic policy.
+    /// Each evaluation episode of the deterministic policy, in order.
     pub eval_series: Vec<SacSample>,
+    /// Each task's evaluations (one task in a single-task run).
+    pub tasks: Vec<TaskRecord>,
     /// Mean training return of each finished training episode, in order.
     pub returns: Vec<f64>,
-    /// The executed actions (in the environment's bounds, flat) of the best episode.
+    /// The executed actions (in the environment's bounds, flat) of the best episode
+    /// (single-task runs; see [`TaskRecord::actions`] for each task's).
     pub actions: Vec<f64>,
 }
 
-/// A standard normal number (Box-Muller; `1 - u` keeps the logarithm finite).
-pub(crate) fn normal(rng: &mut ChaCha8Rng) -> f64 {
-    let u: f64 = rng.random();
-    let v: f64 = rng.random();
-    (-2.0 * (1.0 - u).ln()).sqrt() * (std::f64::consts::TAU * v).cos()
-}
-
-/// CPU seconds of the calling thread.
-fn thread_cpu_s() -> Option<f64> {
-    std::fs::read_to_string("/proc/thread-self/stat")
-        .ok()
-        .and_then(|s| {
-            let rest = &s[s.rfind(')')? + 2..];
-            let f: Vec<&str> = rest.split_whitespace().collect();
-            let ticks = f.get(11)?.parse::<f64>().ok()? + f.get(12)?.parse::<f64>().ok()?;
-            Some(ticks / 100.0)
-        })
-}
-
-/// The bookkeeping of one run.
-struct Run<'b> {
-    started: Instant,
-    cpu0: Option<f64>,
-    budget: &'b Budget,
-    result: SacResult,
-}
-
-impl Run<'_> {
-    fn exhausted(&self) -> Option<SacStop> {
-        if self
-            .budget
-            .max_time
-            .is_some_and(|t| self.started.elapsed() >= t)
-        {
-            return Some(SacStop::Time);
-        }
-        if self
-            .budget
-            .max_calls
-            .is_some_and(|n| self.result.env_steps >= n)
-        {
-            return Some(SacStop::Steps);
-        }
-        None
-    }
-
-    fn sample(&self, progress: f64, success: bool) -> SacSample {
-        SacSample {
-            elapsed_s: self.started.elapsed().as_secs_f64(),
-            env_steps: self.result.env_steps,
-            updates: self.result.updates,
-            progress,
-            success,
-        }
-    }
-
-    /// Records an episode's progress (and its actions when it is the best so far).
-    fn episode(&mut self, progress: f64, success: bool, actions: &[f64]) {
-        let p = if progress.is_finite() {
-            progress.clamp(0.0, 1.0)
-        } else {
-            0.0
-        };
-        if p > self.result.progress || self.result.progress_series.is_empty() || success {
-            self.result.progress = p.max(self.result.progress);
-            self.result.actions = actions.to_vec();
-            let s = self.sample(self.result.progress, success);
-            self.result.progress_series.push(s);
-        }
-    }
-
-    fn finish(mut self, stop: SacStop) -> SacResult {
-        self.result.stop = stop;
-        self.result.solved = stop == SacStop::Solved;
-        self.result.elapsed_s = self.started.elapsed().as_secs_f64();
-        self.result.cpu_s = match (self.cpu0, thread_cpu_s()) {
-            (Some(a), Some(b)) => Some(b - a),
-            _ => None,
-        };
-        self.result
-    }
-}
-
-/// The environment's observation as the networks' `f32`, checked for its length.
-fn observation<E: Observe>(
-    env: &E,
-    s: &E::State,
-    buf: &mut Vec<f64>,
-) -> Result<Vec<f32>, SacError> {
-    buf.clear();
-    env.observe(s, buf);
-    if buf.len() != env.observation_dim() {
-        return Err(SacError(format!(
-            "the observation has {} components, the environment says {}",
-            buf.len(),
-            env.observation_dim()
-        )));
-    }
-    Ok(buf.iter().map(|&x| x as f32).collect())
-}
-
-/// Trains SAC on `env` within `budget` (wall time, and environment steps as its calls), on a
-/// one-thread rayon pool of its own. Stops at the first successful episode.
-pub fn train<E: Observe>(
-    env: &E,
-    settings: &SacSettings,
-    budget: &Budget,
-) -> Result<SacResult, SacError> {
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(1)
-        .build()
-        .map_err(|e| SacError(format!("cannot start the network thread: {e}")))?;
-    pool.install(|| train_here(env, settings, budget))
-}
-
-fn train_here<E: Observe>(
-    env: &E,
-    settings: &SacSettings,
-    budget: &Budget,
-) -> Result<SacResult, SacError> {
-    settings.validate()?;
-    let (a_dim, o_dim) = (env.action_dim(), env.observation_dim());
-    if a_dim == 0 || o_dim == 0 {
-        return Err(SacError(format!(
-            "action and observation dimensions must be at least 1, got {a_dim} and {o_dim}"
-        )));
-    }
-    let (lo, hi) = env.action_bounds();
-    if lo.len() != a_dim || hi.len() != a_dim {
-        return Err(SacError(format!(
-            "action bounds must have {a_dim} components each, got {} and {}",
-            lo.len(),
-            hi.len()
-        )));
-    }
-    if let Some(j) =
-        (0..a_dim).find(|&j| !(lo[j].is_finite() && hi[j].is_finite() && lo[j] <= hi[j]))
-    {
-        return Err(SacError(format!(
-            "action bound {j} is not a finite interval: [{}, {}]",
-            lo[j], hi[j]
-        )));
-    }
-    let scale = |a: &[f32]| -> Vec<f64> {
-        a.iter()
-            .enumerate()
-            .map(|(j, &x)| lo[j] + 0.5 * (f64::from(x) + 1.0) * (hi[j] - lo[j]))
-            .collect()
-    };
-    let mut rng = ChaCha8Rng::seed_from_u64(settings.seed);
-    let mut agent = Agent::new(o_dim, a_dim, settings, &mut rng)?;
-    let mut buffer = ReplayBuffer::new(settings.buffer_size, o_dim, a_dim);
-    let mut run = Run {
-        started: Instant::now(),
-        cpu0: thread_cpu_s(),
-        budget,
-        result: SacResult {
+impl SacResult {
+    /// The record of a run over `tasks` tasks before it starts.
+    fn empty(tasks: usize) -> SacResult {
+        SacResult {
             solved: false,
             stop: SacStop::Steps,
             elapsed_s: 0.0,
@@ -408,107 +281,25 @@ fn train_here<E: Observe>(
             progress: 0.0,
             progress_series: Vec::new(),
             eval_series: Vec::new(),
+            tasks: vec![TaskRecord::default(); tasks],
             returns: Vec::new(),
             actions: Vec::new(),
-        },
-    };
-    let mut scratch = Vec::new();
-    loop {
-        // One training episode.
-        run.result.episodes += 1;
-        let mut state = env.initial();
-        let mut obs = observation(env, &state, &mut scratch)?;
-        let mut executed: Vec<f64> = Vec::new();
-        let mut total = 0.0;
-        if env.success(&state) {
-            run.episode(1.0, true, &executed);
-            return Ok(run.finish(SacStop::Solved));
         }
-        run.episode(env.progress(&state), false, &executed);
-        while !env.done(&state) {
-            if let Some(stop) = run.exhausted() {
-                return Ok(run.finish(stop));
-            }
-            let action: Vec<f32> = if (run.result.env_steps as usize) < settings.learning_starts {
-                (0..a_dim)
-                    .map(|_| rng.random_range(-1.0f32..=1.0))
-                    .collect()
-            } else {
-                let eps: Vec<f32> = (0..a_dim).map(|_| normal(&mut rng) as f32).collect();
-                agent.act(&obs, Some(&eps))
-            };
-            let scaled = scale(&action);
-            let mut r = env.step(&mut state, &scaled);
-            if !r.is_finite() {
-                run.result.bad_rewards += 1;
-                r = 0.0;
-            }
-            total += r;
-            executed.extend_from_slice(&scaled);
-            run.result.env_steps += 1;
-            let next = observation(env, &state, &mut scratch)?;
-            let success = env.success(&state);
-            buffer.push(&obs, &action, r as f32, &next, success);
-            obs = next;
-            if success {
-                run.episode(1.0, true, &executed);
-                return Ok(run.finish(SacStop::Solved));
-            }
-            if run.result.env_steps as usize > settings.learning_starts {
-                for _ in 0..settings.gradient_steps {
-                    let batch = buffer
-                        .sample(settings.batch_size, &mut rng)
-                        .expect("the buffer holds the steps taken");
-                    let noise: Vec<f32> = (0..2 * settings.batch_size * a_dim)
-                        .map(|_| normal(&mut rng) as f32)
-                        .collect();
-                    agent.update(&batch, &noise);
-                    run.result.updates += 1;
-                }
-            }
-            if settings.eval_every > 0
-                && run
-                    .result
-                    .env_steps
-                    .is_multiple_of(settings.eval_every as u64)
-                && evaluate(env, &agent, &mut run, &scale, &mut scratch)?
-            {
-                return Ok(run.finish(SacStop::Solved));
-            }
-        }
-        run.episode(env.progress(&state), false, &executed);
-        run.result.returns.push(total);
     }
 }
 
-/// One evaluation episode of the deterministic policy; true when it solved the task.
-fn evaluate<E: Observe>(
-    env: &E,
-    agent: &Agent,
-    run: &mut Run<'_>,
-    scale: &dyn Fn(&[f32]) -> Vec<f64>,
-    scratch: &mut Vec<f64>,
-) -> Result<bool, SacError> {
-    let mut state = env.initial();
-    let mut executed = Vec::new();
-    while !env.done(&state) {
-        let obs = observation(env, &state, scratch)?;
-        let a = scale(&agent.act(&obs, None));
-        env.step(&mut state, &a);
-        executed.extend_from_slice(&a);
-        run.result.eval_steps += 1;
-    }
-    let success = env.success(&state);
-    let p = if success { 1.0 } else { env.progress(&state) };
-    let s = run.sample(p, success);
-    run.result.eval_series.push(s);
-    run.episode(p, success, &executed);
-    Ok(success)
+/// A standard normal number (Box-Muller; `1 - u` keeps the logarithm finite).
+pub(crate) fn normal(rng: &mut ChaCha8Rng) -> f64 {
+    let u: f64 = rng.random();
+    let v: f64 = rng.random();
+    (-2.0 * (1.0 - u).ln()).sqrt() * (std::f64::consts::TAU * v).cos()
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::cem_mpc::Env;
+    use pylic::solve::Budget;
 
     /// A point on a line, from 0 to `goal` in at most `steps` moves of at most `speed`; the
     /// reward is the distance gained, the observation the position, the gap and the time.
@@ -578,7 +369,6 @@ mod tests {
     }
 
     #[test]
-    #[ignore = "minutes, not seconds, on a loaded 2-core machine: the update is too slow (issue 15)"]
     fn learns_to_reach_a_point_within_a_fixed_number_of_updates() {
         let r = train(&point(), &small(), &Budget::calls(4_000)).unwrap();
         assert!(

@@ -51,11 +51,10 @@ impl Grid {
                 unvisited.is_empty()
             } else {
                 ::pylic::instrument::traced(|| {
-                    ::pylic::site![unvisited]
-                        .record_if(
-                            "grid::Grid::carve::if@50:13",
-                            ::pylic::Cond::from_bool(unvisited.is_empty()),
-                        )
+                    ::pylic::record_if!(
+                        "grid::Grid::carve::if@50:13", [unvisited], unvisited.is_empty(),
+                        ::pylic::Cond::from_bool(unvisited.is_empty())
+                    )
                 })
             };
             if __pylic_c {
@@ -96,6 +95,7 @@ impl Grid {
     }
     /// The (up to four) grid neighbours of a cell, open or not, in the order west, east, south, north.
     #[allow(unconditional_panic, arithmetic_overflow)]
+    #[allow(clippy::suspicious_else_formatting)]
     pub fn neighbours(&self, cell: Cell) -> Vec<Cell> {
         let __pylic_tracing = ::pylic::tracing();
         let [c, r] = cell;
@@ -104,8 +104,9 @@ impl Grid {
             c > 0
         } else {
             ::pylic::instrument::traced(|| {
-                ::pylic::site![c]
-                    .record_if("grid::Grid::neighbours::if@81:9", ::pylic::gt!(c, 0))
+                ::pylic::record_if!(
+                    "grid::Grid::neighbours::if@81:9", [c], c > 0, ::pylic::gt!(c, 0)
+                )
             })
         };
         if __pylic_c {
@@ -114,13 +115,10 @@ impl Grid {
         let __pylic_c = if !__pylic_tracing {
             c + 1 < self.cols
         } else {
-            ::pylic::instrument::traced(|| {
-                ::pylic::site![c, self.cols]
-                    .record_if(
-                        "grid::Grid::neighbours::if@84:9",
-                        ::pylic::lt!(c + 1, self.cols),
-                    )
-            })
+            ::pylic::traced!(
+                ::pylic::record_if!("grid::Grid::neighbours::if@84:9", [c, self.cols], c
+                + 1 < self.cols, ::pylic::lt!(c + 1, self.cols))
+            )
         };
         if __pylic_c {
             out.push([c + 1, r]);
@@ -129,8 +127,9 @@ impl Grid {
             r > 0
         } else {
             ::pylic::instrument::traced(|| {
-                ::pylic::site![r]
-                    .record_if("grid::Grid::neighbours::if@87:9", ::pylic::gt!(r, 0))
+                ::pylic::record_if!(
+                    "grid::Grid::neighbours::if@87:9", [r], r > 0, ::pylic::gt!(r, 0)
+                )
             })
         };
         if __pylic_c {
@@ -139,13 +138,10 @@ impl Grid {
         let __pylic_c = if !__pylic_tracing {
             r + 1 < self.rows
         } else {
-            ::pylic::instrument::traced(|| {
-                ::pylic::site![r, self.rows]
-                    .record_if(
-                        "grid::Grid::neighbours::if@90:9",
-                        ::pylic::lt!(r + 1, self.rows),
-                    )
-            })
+            ::pylic::traced!(
+                ::pylic::record_if!("grid::Grid::neighbours::if@90:9", [r, self.rows], r
+                + 1 < self.rows, ::pylic::lt!(r + 1, self.rows))
+            )
         };
         if __pylic_c {
             out.push([c, r + 1]);
@@ -206,8 +202,10 @@ impl Grid {
                 cell == to
             } else {
                 ::pylic::instrument::traced(|| {
-                    ::pylic::site![cell, to]
-                        .record_if("grid::Grid::path::if@133:13", ::pylic::eq!(cell, to))
+                    ::pylic::record_if!(
+                        "grid::Grid::path::if@133:13", [cell, to], cell == to,
+                        ::pylic::eq!(cell, to)
+                    )
                 })
             };
             if __pylic_c {
@@ -236,19 +234,18 @@ impl Grid {
                 }
             } else {
                 for n in self.open_neighbours(cell) {
-                    let __pylic_iter = ::pylic::instrument::Iteration::begin(
-                        "grid::Grid::path::for@143:13",
-                        ::pylic::site![__pylic_tracing; n],
+                    let __pylic_iter = ::pylic::iteration!(
+                        __pylic_tracing; "grid::Grid::path::for@143:13"; n
                     );
                     let __pylic_c = if !__pylic_tracing {
                         !seen[self.index(n)]
                     } else {
                         ::pylic::instrument::traced(|| {
-                            ::pylic::site![seen, self, n]
-                                .record_if(
-                                    "grid::Grid::path::if@144:17",
-                                    (::pylic::Cond::from_bool(seen[self.index(n)])).not(),
-                                )
+                            ::pylic::record_if!(
+                                "grid::Grid::path::if@144:17", [seen, self, n], ! seen[self
+                                .index(n)], (::pylic::Cond::from_bool(seen[self.index(n)]))
+                                .not()
+                            )
                         })
                     };
                     if __pylic_c {
@@ -283,19 +280,18 @@ impl Grid {
                 }
             } else {
                 for n in self.open_neighbours(cell) {
-                    let __pylic_iter = ::pylic::instrument::Iteration::begin(
-                        "grid::Grid::distances::for@162:13",
-                        ::pylic::site![__pylic_tracing; n],
+                    let __pylic_iter = ::pylic::iteration!(
+                        __pylic_tracing; "grid::Grid::distances::for@162:13"; n
                     );
                     let __pylic_c = if !__pylic_tracing {
                         dist[self.index(n)].is_none()
                     } else {
                         ::pylic::instrument::traced(|| {
-                            ::pylic::site![dist, self, n]
-                                .record_if(
-                                    "grid::Grid::distances::if@163:17",
-                                    ::pylic::Cond::from_bool(dist[self.index(n)].is_none()),
-                                )
+                            ::pylic::record_if!(
+                                "grid::Grid::distances::if@163:17", [dist, self, n],
+                                dist[self.index(n)].is_none(),
+                                ::pylic::Cond::from_bool(dist[self.index(n)].is_none())
+                            )
                         })
                     };
                     if __pylic_c {
@@ -338,19 +334,18 @@ impl Grid {
                 }
             } else {
                 for n in self.open_neighbours(cell) {
-                    let __pylic_iter = ::pylic::instrument::Iteration::begin(
-                        "grid::Grid::reachable_count::for@185:13",
-                        ::pylic::site![__pylic_tracing; n],
+                    let __pylic_iter = ::pylic::iteration!(
+                        __pylic_tracing; "grid::Grid::reachable_count::for@185:13"; n
                     );
                     let __pylic_c = if !__pylic_tracing {
                         !seen[self.index(n)]
                     } else {
                         ::pylic::instrument::traced(|| {
-                            ::pylic::site![seen, self, n]
-                                .record_if(
-                                    "grid::Grid::reachable_count::if@186:17",
-                                    (::pylic::Cond::from_bool(seen[self.index(n)])).not(),
-                                )
+                            ::pylic::record_if!(
+                                "grid::Grid::reachable_count::if@186:17", [seen, self, n], !
+                                seen[self.index(n)], (::pylic::Cond::from_bool(seen[self
+                                .index(n)])).not()
+                            )
                         })
                     };
                     if __pylic_c {
@@ -382,6 +377,7 @@ impl Grid {
     }
     /// `(is_east_west, slot index)` of the passage between two neighbours.
     #[allow(unconditional_panic, arithmetic_overflow)]
+    #[allow(clippy::suspicious_else_formatting)]
     fn passage_slot(&self, a: Cell, b: Cell) -> Option<(bool, usize)> {
         let __pylic_tracing = ::pylic::tracing();
         let (lo, hi) = {
@@ -389,11 +385,10 @@ impl Grid {
                 (a[1], a[0]) <= (b[1], b[0])
             } else {
                 ::pylic::instrument::traced(|| {
-                    ::pylic::site![a, b]
-                        .record_if(
-                            "grid::Grid::passage_slot::if@206:24",
-                            ::pylic::le!((a[1], a[0]), (b[1], b[0])),
-                        )
+                    ::pylic::record_if!(
+                        "grid::Grid::passage_slot::if@206:24", [a, b], (a[1], a[0]) <=
+                        (b[1], b[0]), ::pylic::le!((a[1], a[0]), (b[1], b[0]))
+                    )
                 })
             };
             if __pylic_c { (a, b) } else { (b, a) }
@@ -402,34 +397,16 @@ impl Grid {
             lo[1] == hi[1] && lo[0] + 1 == hi[0] && hi[0] < self.cols
                 && lo[1] < self.rows
         } else {
-            ::pylic::instrument::traced(|| {
-                ::pylic::site![lo, hi, self.cols, self.rows]
-                    .record_if(
-                        "grid::Grid::passage_slot::if@211:9",
-                        {
-                            let __pylic_a = {
-                                let __pylic_a = {
-                                    let __pylic_a = ::pylic::eq!(lo[1], hi[1]);
-                                    if __pylic_a.taken() {
-                                        __pylic_a.and(::pylic::eq!(lo[0] + 1, hi[0]))
-                                    } else {
-                                        __pylic_a
-                                    }
-                                };
-                                if __pylic_a.taken() {
-                                    __pylic_a.and(::pylic::lt!(hi[0], self.cols))
-                                } else {
-                                    __pylic_a
-                                }
-                            };
-                            if __pylic_a.taken() {
-                                __pylic_a.and(::pylic::lt!(lo[1], self.rows))
-                            } else {
-                                __pylic_a
-                            }
-                        },
-                    )
-            })
+            ::pylic::traced!(
+                ::pylic::record_if!("grid::Grid::passage_slot::if@211:9", [lo, hi, self
+                .cols, self.rows], lo[1] == hi[1] && lo[0] + 1 == hi[0] && hi[0] < self
+                .cols && lo[1] < self.rows, { let __pylic_a = { let __pylic_a = { let
+                __pylic_a = ::pylic::eq!(lo[1], hi[1]); if __pylic_a.taken() { __pylic_a
+                .and(::pylic::eq!(lo[0] + 1, hi[0])) } else { __pylic_a } }; if __pylic_a
+                .taken() { __pylic_a.and(::pylic::lt!(hi[0], self.cols)) } else {
+                __pylic_a } }; if __pylic_a.taken() { __pylic_a.and(::pylic::lt!(lo[1],
+                self.rows)) } else { __pylic_a } })
+            )
         };
         let __pylic_v: Option<(bool, usize)> = if __pylic_c {
             Some((true, lo[1] * (self.cols - 1) + lo[0]))
@@ -438,34 +415,16 @@ impl Grid {
                 lo[0] == hi[0] && lo[1] + 1 == hi[1] && hi[1] < self.rows
                     && lo[0] < self.cols
             } else {
-                ::pylic::instrument::traced(|| {
-                    ::pylic::site![lo, hi, self.rows, self.cols]
-                        .record_if(
-                            "grid::Grid::passage_slot::if@213:16",
-                            {
-                                let __pylic_a = {
-                                    let __pylic_a = {
-                                        let __pylic_a = ::pylic::eq!(lo[0], hi[0]);
-                                        if __pylic_a.taken() {
-                                            __pylic_a.and(::pylic::eq!(lo[1] + 1, hi[1]))
-                                        } else {
-                                            __pylic_a
-                                        }
-                                    };
-                                    if __pylic_a.taken() {
-                                        __pylic_a.and(::pylic::lt!(hi[1], self.rows))
-                                    } else {
-                                        __pylic_a
-                                    }
-                                };
-                                if __pylic_a.taken() {
-                                    __pylic_a.and(::pylic::lt!(lo[0], self.cols))
-                                } else {
-                                    __pylic_a
-                                }
-                            },
-                        )
-                })
+                ::pylic::traced!(
+                    ::pylic::record_if!("grid::Grid::passage_slot::if@213:16", [lo, hi,
+                    self.rows, self.cols], lo[0] == hi[0] && lo[1] + 1 == hi[1] && hi[1]
+                    < self.rows && lo[0] < self.cols, { let __pylic_a = { let __pylic_a =
+                    { let __pylic_a = ::pylic::eq!(lo[0], hi[0]); if __pylic_a.taken() {
+                    __pylic_a.and(::pylic::eq!(lo[1] + 1, hi[1])) } else { __pylic_a } };
+                    if __pylic_a.taken() { __pylic_a.and(::pylic::lt!(hi[1], self.rows))
+                    } else { __pylic_a } }; if __pylic_a.taken() { __pylic_a
+                    .and(::pylic::lt!(lo[0], self.cols)) } else { __pylic_a } })
+                )
             };
             if __pylic_c { Some((false, lo[1] * self.cols + lo[0])) } else { None }
         };
@@ -491,9 +450,9 @@ mod tests {
             }
         } else {
             for seed in 0..50 {
-                let __pylic_iter = ::pylic::instrument::Iteration::begin(
-                    "grid::tests::carved_maze_is_a_spanning_tree::for@227:9",
-                    ::pylic::site![__pylic_tracing; seed],
+                let __pylic_iter = ::pylic::iteration!(
+                    __pylic_tracing;
+                    "grid::tests::carved_maze_is_a_spanning_tree::for@227:9"; seed
                 );
                 let mut rng = SplitMix64::new(seed);
                 let grid = Grid::carve(5, 4, [0, 0], &mut rng);
@@ -517,9 +476,9 @@ mod tests {
             }
         } else {
             for w in path.windows(2) {
-                let __pylic_iter = ::pylic::instrument::Iteration::begin(
-                    "grid::tests::path_follows_open_passages::for@244:9",
-                    ::pylic::site![__pylic_tracing; w],
+                let __pylic_iter = ::pylic::iteration!(
+                    __pylic_tracing;
+                    "grid::tests::path_follows_open_passages::for@244:9"; w
                 );
                 assert!(grid.is_open(w[0], w[1]));
             }

@@ -15,6 +15,7 @@ use crate::physics::{State, clip, get_distance, goal_distance, step_coll, step_n
 #[rustfmt::skip]
 #[allow(unconditional_panic, arithmetic_overflow)]
 #[allow(clippy::collapsible_if, clippy::collapsible_else_if)]
+#[allow(clippy::suspicious_else_formatting)]
 pub fn simulate<S: RealField + Copy>(maze: &Maze, theta: &[S]) -> State<S> {
     let __pylic_tracing = ::pylic::tracing();
     check_theta_len(maze, theta.len());
@@ -37,24 +38,24 @@ pub fn simulate<S: RealField + Copy>(maze: &Maze, theta: &[S]) -> State<S> {
         }
     } else {
         for t in 0..maze.horizon {
-            let __pylic_iter = ::pylic::instrument::Iteration::begin(
-                "sim::simulate::for@23:5",
-                ::pylic::site![__pylic_tracing; t],
+            let __pylic_iter = ::pylic::iteration!(
+                __pylic_tracing; "sim::simulate::for@23:5"; t
             );
             let action = clip(theta[2 * t], theta[2 * t + 1]);
             let mut new_state = step_nocoll(maze, &state, action);
             for i in 0..maze.obstacles.len() {
-                let __pylic_iter = ::pylic::instrument::Iteration::begin(
-                    "sim::simulate::for@26:9",
-                    ::pylic::site![__pylic_tracing; i],
+                let __pylic_iter = ::pylic::iteration!(
+                    __pylic_tracing; "sim::simulate::for@26:9"; i
                 );
                 let v = get_distance(&new_state, &maze.obstacles[i]);
                 let __pylic_c = if !__pylic_tracing {
                     v < S::zero()
                 } else {
                     ::pylic::instrument::traced(|| {
-                        ::pylic::site![v]
-                            .record_if("collision_check", ::pylic::lt!(v, S::zero()))
+                        ::pylic::record_if!(
+                            "collision_check", [v], v < S::zero(), ::pylic::lt!(v,
+                            S::zero())
+                        )
                     })
                 };
                 if __pylic_c {
@@ -65,13 +66,11 @@ pub fn simulate<S: RealField + Copy>(maze: &Maze, theta: &[S]) -> State<S> {
             let __pylic_c = if !__pylic_tracing {
                 g < S::from_subset(&maze.goal_radius)
             } else {
-                ::pylic::instrument::traced(|| {
-                    ::pylic::site![g, maze.goal_radius]
-                        .record_if(
-                            "goal_reached",
-                            ::pylic::lt!(g, S::from_subset(& maze.goal_radius)),
-                        )
-                })
+                ::pylic::traced!(
+                    ::pylic::record_if!("goal_reached", [g, maze.goal_radius], g <
+                    S::from_subset(& maze.goal_radius), ::pylic::lt!(g, S::from_subset(&
+                    maze.goal_radius)))
+                )
             };
             if __pylic_c {
                 new_state.reached = true;
@@ -130,6 +129,7 @@ impl<S: RealField + Copy> Trajectory<S> {
 /// If `theta.len() != maze.theta_len()`.
 #[allow(unconditional_panic, arithmetic_overflow)]
 #[allow(clippy::collapsible_if, clippy::collapsible_else_if)]
+#[allow(clippy::suspicious_else_formatting)]
 pub fn trajectory<S: RealField + Copy>(maze: &Maze, theta: &[S]) -> Trajectory<S> {
     let __pylic_tracing = ::pylic::tracing();
     check_theta_len(maze, theta.len());
@@ -159,29 +159,24 @@ pub fn trajectory<S: RealField + Copy>(maze: &Maze, theta: &[S]) -> Trajectory<S
         }
     } else {
         for t in 0..maze.horizon {
-            let __pylic_iter = ::pylic::instrument::Iteration::begin(
-                "sim::trajectory::for@86:5",
-                ::pylic::site![__pylic_tracing; t],
+            let __pylic_iter = ::pylic::iteration!(
+                __pylic_tracing; "sim::trajectory::for@86:5"; t
             );
             let action = clip(theta[2 * t], theta[2 * t + 1]);
             let mut new_state = step_nocoll(maze, &state, action);
             for i in 0..maze.obstacles.len() {
-                let __pylic_iter = ::pylic::instrument::Iteration::begin(
-                    "sim::trajectory::for@89:9",
-                    ::pylic::site![__pylic_tracing; i],
+                let __pylic_iter = ::pylic::iteration!(
+                    __pylic_tracing; "sim::trajectory::for@89:9"; i
                 );
                 let __pylic_c = if !__pylic_tracing {
                     get_distance(&new_state, &maze.obstacles[i]) < S::zero()
                 } else {
-                    ::pylic::instrument::traced(|| {
-                        ::pylic::site![new_state, maze.obstacles, i]
-                            .record_if(
-                                "sim::trajectory::if@90:13",
-                                ::pylic::lt!(
-                                    get_distance(& new_state, & maze.obstacles[i]), S::zero()
-                                ),
-                            )
-                    })
+                    ::pylic::traced!(
+                        ::pylic::record_if!("sim::trajectory::if@90:13", [new_state, maze
+                        .obstacles, i], get_distance(& new_state, & maze.obstacles[i]) <
+                        S::zero(), ::pylic::lt!(get_distance(& new_state, & maze
+                        .obstacles[i]), S::zero()))
+                    )
                 };
                 if __pylic_c {
                     new_state = step_coll(maze, &new_state, i);
@@ -191,16 +186,12 @@ pub fn trajectory<S: RealField + Copy>(maze: &Maze, theta: &[S]) -> Trajectory<S
             let __pylic_c = if !__pylic_tracing {
                 goal_distance(maze, &new_state) < S::from_subset(&maze.goal_radius)
             } else {
-                ::pylic::instrument::traced(|| {
-                    ::pylic::site![maze, new_state, maze.goal_radius]
-                        .record_if(
-                            "sim::trajectory::if@95:9",
-                            ::pylic::lt!(
-                                goal_distance(maze, & new_state), S::from_subset(& maze
-                                .goal_radius)
-                            ),
-                        )
-                })
+                ::pylic::traced!(
+                    ::pylic::record_if!("sim::trajectory::if@95:9", [maze, new_state,
+                    maze.goal_radius], goal_distance(maze, & new_state) <
+                    S::from_subset(& maze.goal_radius), ::pylic::lt!(goal_distance(maze,
+                    & new_state), S::from_subset(& maze.goal_radius)))
+                )
             };
             if __pylic_c {
                 new_state.reached = true;

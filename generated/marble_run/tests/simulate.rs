@@ -1,5 +1,7 @@
 //! Behaviour of `simulate`: determinism, scripted hits, misses, robustness to any theta, and
 //! scripted solutions of tasks 1-3.
+#[allow(unused_extern_crates)]
+extern crate marble_run_traced as marble_run; // added by pylic-transpiler: the copy's library is renamed
 
 use marble_run::{
     CONTACT_TOLERANCE, Outcome, TASK_COUNT, Task, platform_from_theta, simulate, task,
@@ -218,7 +220,7 @@ fn the_only_label_is_box_hit_on_its_if_line() {
         let path = entry.unwrap().path();
         let text = std::fs::read_to_string(&path).unwrap();
         if text.starts_with("// @generated") {
-            recorded.extend(text.matches(".record_if(\"box_hit\"").map(str::to_string));
+            recorded.extend(text.matches("\"box_hit\", [").map(str::to_string));
             continue;
         }
         for line in text.lines().filter(|l| l.contains("// ID:")) {

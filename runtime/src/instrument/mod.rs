@@ -9,7 +9,7 @@
 //! let __pylic_c = if !__pylic_tracing {
 //!     x < 0
 //! } else {
-//!     ::pylic::instrument::traced(|| ::pylic::site![x].record_if("col", ::pylic::lt!(x, 0)))
+//!     ::pylic::instrument::traced(|| ::pylic::record_if!("col", [x], x < 0, ::pylic::lt!(x, 0)))
 //! };
 //! if __pylic_c { ... }
 //! ```
@@ -23,7 +23,7 @@ pub mod robustness;
 pub use capture::{Capture, Probe};
 pub use robustness::{BOOL_MAGNITUDE, Cmp, Cond, TIE_MARGIN};
 
-use crate::trace::tape::{Captured, Plain, with_tape};
+use crate::trace::tape::{Captured, Mark, Plain, with_tape, with_tape_or};
 use std::cell::Cell;
 
 /// Marks the path it is called on as rarely taken: the recording branches of instrumented
@@ -48,41 +48,49 @@ pub fn traced<R>(f: impl FnOnce() -> R) -> R {
 /// is evaluated, so that a condition that moves a variable cannot invalidate the capture.
 #[derive(Clone, Copy, Debug)]
 pub struct Site {
-    vars: (u32, u32),
-    active: bool,
+    mark: Mark,
 }
 
 impl Site {
     /// The site of instrumented code running with no tape active: records nothing.
     #[doc(hidden)]
-    pub const INACTIVE: Site = Site {
-        vars: (0, 0),
-        active: false,
-    };
+    pub const INACTIVE: Site = Site { mark: Mark::EMPTY };
 
     /// Opens a site on the active tape with these captured variables (inert when no tape is
     /// active).
     #[doc(hidden)]
     #[inline(never)]
     pub fn capture(vars: &[(&'static str, Capture<'_>)]) -> Site {
-        match with_tape(|t| t.open_site(vars)) {
-            Some(vars) => Site { vars, active: true },
-            None => Site::INACTIVE,
+        Site {
+            mark: with_tape_or(Mark::EMPTY, |t| t.open_site(vars)),
+        }
+    }
+
+    /// Opens the site of the `if` (or `while`) labelled `id` on the active tape: like
+    /// [`Site::capture`], but a tape with a record filter that can tell from `id` and the
+    /// variables' values that the record would be dropped captures nothing and gives an
+    /// inactive site (the record still counts against the step limit). Instrumented code then
+    /// evaluates the condition as the original code does.
+    #[doc(hidden)]
+    #[inline(never)]
+    pub fn capture_if(id: &'static str, vars: &[(&'static str, Capture<'_>)]) -> Site {
+        Site {
+            mark: with_tape_or(Mark::EMPTY, |t| t.open_if_site(id, vars)),
         }
     }
 
     /// True when the site records to a tape.
     #[inline]
     pub fn is_active(&self) -> bool {
-        self.active
+        self.mark.active()
     }
 
     /// IFTHEN: records an `IfNode` with the condition's robustness and returns the outcome the
     /// branch must take (the original boolean).
     #[inline]
     pub fn record_if(self, id: &'static str, cond: Cond) -> bool {
-        if self.active {
-            with_tape(|t| t.record_if(id, self.vars, cond.held()));
+        if self.mark.active() {
+            with_tape(|t| t.record_if(id, self.mark, cond.held()));
         }
         cond.taken()
     }
@@ -91,8 +99,8 @@ impl Site {
     #[doc(hidden)]
     #[inline(never)]
     pub fn record_return(self, id: &'static str, value: Capture<'_>) {
-        if self.active {
-            with_tape(|t| t.record_return(id, self.vars, &value.0));
+        if self.mark.active() {
+            with_tape(|t| t.record_return(id, Some(self.mark), &value.0));
         }
     }
 
@@ -100,7 +108,7 @@ impl Site {
     #[doc(hidden)]
     #[inline(never)]
     pub fn record_return_now(id: &'static str, value: Capture<'_>) {
-        with_tape(|t| t.record_return(id, (0, 0), &value.0));
+        with_tape(|t| t.record_return(id, None, &value.0));
     }
 }
 
@@ -119,30 +127,47 @@ impl Iteration {
     /// `site`.
     #[inline]
     pub fn begin(id: &'static str, site: Site) -> Iteration {
-        if !site.active {
-            return Iteration {
-                id,
-                start: 0,
-                active: false,
-            };
+        if !site.mark.active() {
+            return Iteration::inactive(id);
         }
         Iteration::begin_recorded(id, site)
     }
 
-    #[inline(never)]
-    fn begin_recorded(id: &'static str, site: Site) -> Iteration {
-        match with_tape(|t| t.begin_iteration(id, site.vars)) {
+    /// An iteration of loop `id` that records nothing (no tape active).
+    #[doc(hidden)]
+    #[inline(always)]
+    pub fn inactive(id: &'static str) -> Iteration {
+        Iteration {
+            id,
+            start: 0,
+            active: false,
+        }
+    }
+
+    /// The guard of an iteration the tape began at `start` (inactive without a tape).
+    #[inline(always)]
+    fn started(id: &'static str, start: Option<u32>) -> Iteration {
+        match start {
             Some(start) => Iteration {
                 id,
                 start,
                 active: true,
             },
-            None => Iteration {
-                id,
-                start: 0,
-                active: false,
-            },
+            None => Iteration::inactive(id),
         }
+    }
+
+    /// Records the start of an iteration of loop `id` whose loop variables are `vars`: one
+    /// call for [`Iteration::begin`] and the site's capture (what `iteration!` expands to).
+    #[doc(hidden)]
+    #[inline(never)]
+    pub fn begin_with(id: &'static str, vars: &[(&'static str, Capture<'_>)]) -> Iteration {
+        Iteration::started(id, with_tape(|t| t.begin_iteration_with(id, vars)))
+    }
+
+    #[inline(never)]
+    fn begin_recorded(id: &'static str, site: Site) -> Iteration {
+        Iteration::started(id, with_tape(|t| t.begin_iteration(id, site.mark)))
     }
 
     /// Takes the guard's fields by value, not `&self`: a reference passed to an out-of-line call
@@ -232,7 +257,7 @@ impl Drop for Frame {
             && !std::thread::panicking()
             && let Some(id) = self.armed.get()
         {
-            with_tape(|t| t.record_return(id, (0, 0), &Captured::Plain(Plain::Opaque("?"))));
+            with_tape(|t| t.record_return(id, None, &Captured::Plain(Plain::Opaque("?"))));
         }
     }
 }
@@ -242,9 +267,9 @@ impl Drop for Frame {
 #[doc(hidden)]
 #[inline]
 pub fn returned<T>(id: &'static str, site: Site, value: T) -> T {
-    if site.active {
+    if site.mark.active() {
         let name = std::any::type_name::<T>();
-        with_tape(|t| t.record_return(id, site.vars, &Captured::Plain(Plain::Opaque(name))));
+        with_tape(|t| t.record_return(id, Some(site.mark), &Captured::Plain(Plain::Opaque(name))));
     }
     value
 }

@@ -11,12 +11,29 @@
 //! (through [`std::panic::resume_unwind`], so the panic hook prints nothing). A solver recognises
 //! it after `catch_unwind` with [`LimitExceeded::from_panic`], or lets [`Tracer::run_limited`] do
 //! the catching. Only instrumented constructs record, so a loop with no `if`, `while`, `for` or
-//! `return` inside it (nor in what it calls) cannot be stopped this way.
+//! `return` inside it (nor in what it calls) cannot be stopped this way. The limit counts every
+//! record made, also those a record filter drops.
+//!
+//! # Record filter
+//! [`Tracer::with_filter`] makes the tape keep only the records a set of predicates can read
+//! ([`RecordFilter`]). Where the filter's tests are flat conjunctions of simple tests (an ID, a
+//! kind, a variable against a constant: Listing 2's shape), an `if` is judged before anything
+//! of it is captured, from its ID and the values of its prog_state
+//! ([`Site::capture_if`](crate::instrument::Site::capture_if)): a rejected `if` costs one call
+//! and its condition is evaluated as in the original code. Loop iterations are opened lazily:
+//! an iteration's loop variables are captured, but its node is pushed only when a record inside
+//! it is kept (then every pending enclosing iteration is pushed first, in order), and an
+//! iteration in which nothing was kept leaves nothing behind. Other records are made as usual,
+//! tested, and removed again (with the variables and scalars their sites added) when the filter
+//! rejects them. Kept records keep their enclosing iterations, so their prog_state is the same
+//! as on the whole trace.
 
+use super::filter::{RecordFilter, Verdict};
 use super::node::{NO_SCOPE, Node, Stored};
 use super::{Slot, Trace};
-use crate::Scalar;
 use crate::instrument::Capture;
+use crate::predicate::node_test::same_name;
+use crate::{NodeKind, Scalar};
 use std::any::{Any, TypeId};
 use std::cell::Cell;
 use std::marker::PhantomData;
@@ -34,6 +51,75 @@ pub(crate) struct Tape<S> {
     scope: u32,
     /// Most records one run may make (see [`Tracer::with_limit`]).
     limit: Option<usize>,
+    /// Records made in this run, kept or not (what the step limit counts).
+    records: usize,
+    /// What to keep (see [`Tracer::with_filter`]); `None` keeps every record.
+    filter: Option<RecordFilter<S>>,
+    /// With a filter: the loop iterations open now, outermost first. The first `materialized`
+    /// of them have their start node on the trace; the rest are pending (see the module docs).
+    open: Vec<Open>,
+    /// How many of `open` (a prefix) have their start node on the trace.
+    materialized: usize,
+}
+
+/// A loop iteration open on a tape with a record filter.
+#[derive(Clone, Copy, Debug)]
+struct Open {
+    id: &'static str,
+    /// Its loop variables, a range of the trace's variables.
+    vars: (u32, u32),
+    /// Length of the arena of scalars before its variables were captured.
+    reals: u32,
+    /// Its start node, once materialized.
+    node: u32,
+    /// Its loop variable and its value, when it has exactly one (the common case: a lookup
+    /// then reads no arena).
+    single: Option<(&'static str, Option<f64>)>,
+}
+
+/// The lengths of a trace's arenas when a site was opened, and the site's captured variables:
+/// what a record made from the site rolls back to when the record filter drops it.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) struct Mark {
+    /// The site's own variables, a range of the trace's variables.
+    pub(crate) vars: (u32, u32),
+    /// Length of the arena of scalars before the site's variables were captured.
+    pub(crate) reals: u32,
+    /// Number of nodes when the site was opened.
+    pub(crate) nodes: u32,
+    /// [`Mark::KEPT`] and [`Mark::INACTIVE`] (a `u32`, not `bool`s: a mark is returned and
+    /// copied by value on the hot path, and whole-word fields copy without partial loads).
+    pub(crate) flags: u32,
+}
+
+impl Mark {
+    /// The mark of a site of no tape.
+    pub(crate) const EMPTY: Mark = Mark {
+        vars: (0, 0),
+        reals: 0,
+        nodes: 0,
+        flags: Mark::INACTIVE,
+    };
+
+    /// Flag: the record filter already kept the record made from this site (its verdict was
+    /// given before the site was opened).
+    pub(crate) const KEPT: u32 = 1;
+
+    /// Flag: the site records nothing (no tape, or the filter rejected its record before it
+    /// was made).
+    pub(crate) const INACTIVE: u32 = 2;
+
+    /// True when the filter kept the record made from this site before it was made.
+    #[inline(always)]
+    pub(crate) fn kept(&self) -> bool {
+        self.flags & Mark::KEPT != 0
+    }
+
+    /// True when the site records to a tape.
+    #[inline(always)]
+    pub(crate) fn active(&self) -> bool {
+        self.flags & Mark::INACTIVE == 0
+    }
 }
 
 /// The payload a run is stopped with when its trace would exceed the tracer's step limit
@@ -120,16 +206,39 @@ pub(crate) enum Captured<'a> {
     Plain(Plain),
 }
 
+impl Captured<'_> {
+    /// The value as `f64`, as a trace holding it gives it back (`ValueRef::as_f64`).
+    #[inline]
+    pub(crate) fn as_f64(&self) -> Option<f64> {
+        match *self {
+            Captured::Real(_, re) => Some(re),
+            Captured::Plain(Plain::Int(i)) => Some(i as f64),
+            Captured::Plain(Plain::Bool(b)) => Some(if b { 1.0 } else { 0.0 }),
+            Captured::Plain(Plain::Opaque(_)) => None,
+        }
+    }
+}
+
 /// The tape behind a type-erased pointer: instrumented code does not know the scalar type.
 pub(crate) trait ErasedTape {
-    /// Pushes the variables of a new site; returns their range.
-    fn open_site(&mut self, vars: &[(&'static str, Capture<'_>)]) -> (u32, u32);
+    /// Pushes the variables of a new site; returns their range and the arenas' lengths before.
+    fn open_site(&mut self, vars: &[(&'static str, Capture<'_>)]) -> Mark;
+    /// Opens the site of the `if` (or `while`) `id` with these variables, or gives an inactive
+    /// mark (having counted the record) when the record filter rejects it before it is made.
+    fn open_if_site(&mut self, id: &'static str, vars: &[(&'static str, Capture<'_>)]) -> Mark;
     /// Pushes a real atom robustness value (`x` is of the instrumented code's real type `T`;
     /// kept as is when `T` is the tape's scalar, else lifted from `re`). Returns its slot.
     fn push_atom(&mut self, x: ErasedReal<'_>, re: f64) -> u32;
-    fn record_if(&mut self, id: &'static str, vars: (u32, u32), rob: Held);
-    fn record_return(&mut self, id: &'static str, vars: (u32, u32), value: &Captured<'_>);
-    fn begin_iteration(&mut self, id: &'static str, vars: (u32, u32)) -> u32;
+    fn record_if(&mut self, id: &'static str, site: Mark, rob: Held);
+    /// `site` is `None` for a return without captured variables.
+    fn record_return(&mut self, id: &'static str, site: Option<Mark>, value: &Captured<'_>);
+    fn begin_iteration(&mut self, id: &'static str, site: Mark) -> u32;
+    /// `begin_iteration` on a site opened with `vars` (one call instead of two).
+    fn begin_iteration_with(
+        &mut self,
+        id: &'static str,
+        vars: &[(&'static str, Capture<'_>)],
+    ) -> u32;
     fn end_iteration(&mut self, id: &'static str, start: u32);
 }
 
@@ -139,7 +248,130 @@ impl<S: Scalar> Tape<S> {
             trace,
             scope: NO_SCOPE,
             limit: None,
+            records: 0,
+            filter: None,
+            open: Vec::new(),
+            materialized: 0,
         }
+    }
+
+    /// Clears the trace and the run's state, for a new run.
+    fn reset(&mut self) {
+        self.trace.clear();
+        self.scope = NO_SCOPE;
+        self.records = 0;
+        self.open.clear();
+        self.materialized = 0;
+    }
+
+    /// The value of variable `x` as `f64` in the loop variables of the open iterations
+    /// `open[..depth]`: the first binding of `x`, innermost first, as a predicate's lookup of
+    /// a record's prog_state finds it past the record's own variables.
+    #[inline]
+    fn scope_value(&self, depth: usize, x: &str) -> Option<f64> {
+        for e in self.open[..depth].iter().rev() {
+            if let Some((name, v)) = e.single {
+                if same_name(name, x) {
+                    return v;
+                }
+                continue;
+            }
+            for k in e.vars.0..e.vars.1 {
+                let (name, slot) = self.trace.vars[k as usize];
+                if same_name(name, x) {
+                    return slot.get(&self.trace.reals).as_f64();
+                }
+            }
+        }
+        None
+    }
+
+    /// The value of variable `x` as `f64` among the trace variables `vars`: `Some(value)` when
+    /// one of them is named `x` (the value itself `None` when it is not a number).
+    #[inline]
+    fn own_value(&self, vars: (u32, u32), x: &str) -> Option<Option<f64>> {
+        (vars.0..vars.1).find_map(|k| {
+            let (name, slot) = self.trace.vars[k as usize];
+            same_name(name, x).then(|| slot.get(&self.trace.reals).as_f64())
+        })
+    }
+
+    /// Pushes the start nodes of the pending open iterations, outermost first.
+    #[inline(always)]
+    fn materialize(&mut self) {
+        if self.materialized < self.open.len() {
+            self.materialize_pending();
+        }
+    }
+
+    #[inline(never)]
+    fn materialize_pending(&mut self) {
+        while self.materialized < self.open.len() {
+            let e = self.open[self.materialized];
+            let index = self.trace.nodes.len() as u32;
+            self.trace.nodes.push(Node {
+                id: e.id,
+                record: Stored::ForIterStart { reals: e.reals },
+                vars: e.vars.0..e.vars.1,
+                scope: self.scope,
+            });
+            self.scope = index;
+            self.open[self.materialized].node = index;
+            self.materialized += 1;
+        }
+    }
+
+    /// The filter's verdict on the start or end node of the open iteration `open[depth]`.
+    #[inline]
+    fn iteration_verdict(&self, depth: usize, kind: NodeKind) -> Verdict {
+        let Some(filter) = &self.filter else {
+            return Verdict::Keep;
+        };
+        if !filter.may_keep_kind(kind) {
+            return Verdict::Reject;
+        }
+        let e = self.open[depth];
+        filter.verdict(e.id, kind, |x| match self.own_value(e.vars, x) {
+            Some(v) => v,
+            None => self.scope_value(depth, x),
+        })
+    }
+
+    /// The arenas' lengths now, with no variables: the mark of a record without a site.
+    fn here(&self) -> Mark {
+        let vars = self.trace.vars.len() as u32;
+        Mark {
+            vars: (vars, vars),
+            reals: self.trace.reals.len() as u32,
+            nodes: self.trace.nodes.len() as u32,
+            flags: 0,
+        }
+    }
+
+    /// Applies the record filter to the node just pushed, made from a site with mark `site`:
+    /// keeps it, or removes it together with what its site added to the arenas (when nothing
+    /// was kept after the site was opened; otherwise only the node goes).
+    #[inline]
+    fn settle(&mut self, site: Mark) {
+        let Some(filter) = &self.filter else {
+            return;
+        };
+        let index = self.trace.nodes.len() - 1;
+        if filter.keeps(&self.trace, index) {
+            return;
+        }
+        if index == site.nodes as usize {
+            self.rollback(site);
+        } else {
+            self.trace.nodes.pop();
+        }
+    }
+
+    /// Truncates the trace to the lengths of `mark`.
+    fn rollback(&mut self, mark: Mark) {
+        self.trace.nodes.truncate(mark.nodes as usize);
+        self.trace.vars.truncate(mark.vars.0 as usize);
+        self.trace.reals.truncate(mark.reals as usize);
     }
 
     /// Puts a captured real into the trace's arena: cloned straight into place when it is of the
@@ -161,15 +393,41 @@ impl<S: Scalar> Tape<S> {
         (self.trace.reals.len() - 1) as u32
     }
 
-    fn push_node(&mut self, id: &'static str, record: Stored, vars: (u32, u32)) -> u32 {
-        let index = self.trace.nodes.len() as u32;
+    /// Counts a record against the step limit, unwinding when it is exceeded.
+    #[inline]
+    fn count_record(&mut self) {
+        self.records += 1;
         if let Some(limit) = self.limit
-            && self.trace.nodes.len() >= limit
+            && self.records > limit
             && !std::thread::panicking()
         {
             // Unwinds out of the run; `Activation` restores the previous tape on the way.
             std::panic::resume_unwind(Box::new(LimitExceeded { limit }));
         }
+    }
+
+    /// With a record filter, true when a record `id` made from `site` cannot be kept: the
+    /// record is counted and what its site added is removed, so the caller records nothing.
+    #[inline]
+    fn rejects_id(&mut self, id: &'static str, site: Option<Mark>) -> bool {
+        let Some(filter) = &self.filter else {
+            return false;
+        };
+        if filter.may_keep_id(id) {
+            return false;
+        }
+        self.count_record();
+        if let Some(site) = site
+            && self.trace.nodes.len() == site.nodes as usize
+        {
+            self.rollback(site);
+        }
+        true
+    }
+
+    fn push_node(&mut self, id: &'static str, record: Stored, vars: (u32, u32)) -> u32 {
+        let index = self.trace.nodes.len() as u32;
+        self.count_record();
         self.trace.nodes.push(Node {
             id,
             record,
@@ -205,21 +463,59 @@ impl<S: Scalar> Tape<S> {
 }
 
 impl<S: Scalar> ErasedTape for Tape<S> {
-    fn open_site(&mut self, vars: &[(&'static str, Capture<'_>)]) -> (u32, u32) {
+    fn open_site(&mut self, vars: &[(&'static str, Capture<'_>)]) -> Mark {
+        let nodes = self.trace.nodes.len() as u32;
+        let reals = self.trace.reals.len() as u32;
         let start = self.trace.vars.len() as u32;
         for (name, c) in vars {
             let slot = self.slot(&c.0);
             self.trace.vars.push((name, slot));
         }
         let end = self.trace.vars.len() as u32;
-        (start, end)
+        Mark {
+            vars: (start, end),
+            reals,
+            nodes,
+            flags: 0,
+        }
+    }
+
+    fn open_if_site(&mut self, id: &'static str, vars: &[(&'static str, Capture<'_>)]) -> Mark {
+        let Some(filter) = &self.filter else {
+            return self.open_site(vars);
+        };
+        let depth = self.open.len();
+        let verdict = filter.verdict(id, NodeKind::If, |x| {
+            match vars.iter().find(|(name, _)| same_name(name, x)) {
+                Some((_, c)) => c.0.as_f64(),
+                None => self.scope_value(depth, x),
+            }
+        });
+        match verdict {
+            Verdict::Reject => {
+                self.count_record();
+                Mark::EMPTY
+            }
+            Verdict::Keep | Verdict::Unknown => {
+                self.materialize();
+                let mut mark = self.open_site(vars);
+                if verdict == Verdict::Keep {
+                    mark.flags |= Mark::KEPT;
+                }
+                mark
+            }
+        }
     }
 
     fn push_atom(&mut self, x: ErasedReal<'_>, re: f64) -> u32 {
         self.push_lifted(x, re)
     }
 
-    fn record_if(&mut self, id: &'static str, vars: (u32, u32), rob: Held) {
+    fn record_if(&mut self, id: &'static str, site: Mark, rob: Held) {
+        if !site.kept() && self.rejects_id(id, Some(site)) {
+            return;
+        }
+        self.materialize();
         let reals = &self.trace.reals;
         let robustness = match rob {
             Held::Slot { slot, negated } if (slot as usize) < reals.len() => {
@@ -233,36 +529,122 @@ impl<S: Scalar> ErasedTape for Tape<S> {
             Held::Slot { .. } => self.push_real(S::constant(f64::NAN)),
             Held::Const(c) => self.push_real(S::constant(c)),
         };
-        let vars = self.checked(vars);
+        let vars = self.checked(site.vars);
         self.push_node(id, Stored::If { robustness }, vars);
+        if !site.kept() {
+            self.settle(site);
+        }
     }
 
-    fn record_return(&mut self, id: &'static str, vars: (u32, u32), value: &Captured<'_>) {
+    fn record_return(&mut self, id: &'static str, site: Option<Mark>, value: &Captured<'_>) {
+        if self.rejects_id(id, site) {
+            return;
+        }
+        self.materialize();
+        let site = site.unwrap_or_else(|| self.here());
         let value = self.slot(value);
-        let vars = self.checked(vars);
+        let vars = self.checked(site.vars);
         self.push_node(id, Stored::Return { value }, vars);
+        self.settle(site);
     }
 
-    fn begin_iteration(&mut self, id: &'static str, vars: (u32, u32)) -> u32 {
-        let vars = self.checked(vars);
-        let index = self.push_node(id, Stored::ForIterStart, vars);
+    fn begin_iteration(&mut self, id: &'static str, site: Mark) -> u32 {
+        let vars = self.checked(site.vars);
+        if self.filter.is_some() {
+            // Lazily: the start node is pushed when something inside is kept (`materialize`).
+            self.count_record();
+            let single = (vars.1 == vars.0 + 1).then(|| {
+                let (name, slot) = self.trace.vars[vars.0 as usize];
+                (name, slot.get(&self.trace.reals).as_f64())
+            });
+            self.open.push(Open {
+                id,
+                vars,
+                reals: site.reals,
+                node: NO_SCOPE,
+                single,
+            });
+            let depth = self.open.len() - 1;
+            if self.iteration_verdict(depth, NodeKind::ForIterStart) != Verdict::Reject {
+                self.materialize();
+            }
+            return depth as u32;
+        }
+        let index = self.push_node(id, Stored::ForIterStart { reals: site.reals }, vars);
         self.scope = index;
         index
     }
 
+    fn begin_iteration_with(
+        &mut self,
+        id: &'static str,
+        vars: &[(&'static str, Capture<'_>)],
+    ) -> u32 {
+        let site = self.open_site(vars);
+        self.begin_iteration(id, site)
+    }
+
     fn end_iteration(&mut self, id: &'static str, start: u32) {
+        let start = if self.filter.is_some() {
+            // `start` is the iteration's depth in `open`. Guards drop in LIFO order, but check
+            // anyway: a stale guard must not corrupt the tape.
+            let depth = start as usize;
+            match self.open.last() {
+                Some(e) if depth + 1 == self.open.len() && same_name(e.id, id) => {}
+                _ => return,
+            }
+            if depth >= self.materialized {
+                if self.iteration_verdict(depth, NodeKind::ForIterEnd) == Verdict::Reject {
+                    // Nothing inside was kept (it would have materialized this iteration), and
+                    // every record rejected after the iteration began left nothing behind.
+                    let e = self.open.pop().expect("checked above");
+                    self.count_record();
+                    self.trace.vars.truncate(e.vars.0 as usize);
+                    self.trace.reals.truncate(e.reals as usize);
+                    return;
+                }
+                self.materialize();
+            }
+            let e = self.open.pop().expect("checked above");
+            self.materialized = depth;
+            e.node
+        } else {
+            start
+        };
         // Guards drop in LIFO order, but check anyway: a stale guard must not corrupt the tape.
         let Some(node) = self.trace.nodes.get(start as usize) else {
             return;
         };
         // The same literal is almost always the same address: skip the byte comparison then.
         let same_id = std::ptr::eq(node.id, id) || node.id == id;
-        if !same_id || node.record != Stored::ForIterStart {
+        let Stored::ForIterStart { reals } = node.record else {
+            return;
+        };
+        if !same_id {
             return;
         }
         let (vars, parent) = ((node.vars.start, node.vars.end), node.scope);
         self.scope = parent;
         self.push_node(id, Stored::ForIterEnd, vars);
+        let Some(filter) = &self.filter else {
+            return;
+        };
+        let end = self.trace.nodes.len() - 1;
+        if filter.keeps(&self.trace, end) {
+            return;
+        }
+        if end == start as usize + 1 && !filter.keeps(&self.trace, start as usize) {
+            // An iteration that holds no kept record (and whose end is not kept either) is
+            // needed by nothing: drop it whole.
+            self.rollback(Mark {
+                vars,
+                reals,
+                nodes: start,
+                flags: 0,
+            });
+        } else {
+            self.trace.nodes.pop();
+        }
     }
 }
 
@@ -276,6 +658,17 @@ thread_local! {
 #[inline(always)]
 pub fn tracing() -> bool {
     ACTIVE.with(|a| a.get().is_some())
+}
+
+/// Runs `f` on the active tape, or gives `default` when none is active (`f`'s result is
+/// returned in place, with no `Option` around it to copy).
+#[inline]
+pub(crate) fn with_tape_or<R>(default: R, f: impl FnOnce(&mut dyn ErasedTape) -> R) -> R {
+    ACTIVE.with(|a| match a.get() {
+        // SAFETY: as in `with_tape`.
+        Some(mut ptr) => f(unsafe { ptr.as_mut() }),
+        None => default,
+    })
 }
 
 /// Runs `f` on the active tape, if any.
@@ -365,6 +758,31 @@ impl<S: Scalar> Tracer<S> {
         self.tape.limit
     }
 
+    /// This tracer with a record filter: the following runs record only the records `filter`
+    /// keeps (those its predicates can read) and the loop iterations enclosing them, so that
+    /// those predicates have exactly the robustness they have on the whole trace (see
+    /// [`RecordFilter`]).
+    pub fn with_filter(mut self, filter: RecordFilter<S>) -> Self {
+        self.tape.filter = Some(filter);
+        self
+    }
+
+    /// Sets (`Some`) or removes (`None`, the default: every record of Grammar 1) the record
+    /// filter for the following runs.
+    pub fn set_filter(&mut self, filter: Option<RecordFilter<S>>) {
+        self.tape.filter = filter;
+    }
+
+    /// The record filter, if any.
+    pub fn filter(&self) -> Option<&RecordFilter<S>> {
+        self.tape.filter.as_ref()
+    }
+
+    /// Records the last run made, kept or not (with no filter, the trace's length).
+    pub fn records(&self) -> usize {
+        self.tape.records
+    }
+
     /// Like [`Tracer::run`], but a run stopped by the step limit gives `Err(LimitExceeded)`
     /// instead of unwinding; every other panic propagates as it was. The trace keeps the records
     /// made before the limit.
@@ -385,8 +803,7 @@ impl<S: Scalar> Tracer<S> {
     /// Propagates the panics of `f`; with a step limit, unwinds with [`LimitExceeded`] when the
     /// run would exceed it.
     pub fn run<R>(&mut self, f: impl FnOnce() -> R) -> R {
-        self.tape.trace.clear();
-        self.tape.scope = NO_SCOPE;
+        self.tape.reset();
         let _active = Activation::new(&mut self.tape);
         f()
     }
