@@ -54,7 +54,7 @@ fn main() {
         let (mut big, big_buf, big_s, mut rng1) = setup(&[256, 256], 256);
         let (mut tiny, tiny_buf, tiny_s, mut rng2) = setup(&[32, 32], 64);
         let obs = [0.1f32; 8];
-        let mut act_agent = setup(&[256, 256], 256).0;
+        let act_agent = setup(&[256, 256], 256).0;
         let times = compare(
             5,
             10,
@@ -70,6 +70,22 @@ fn main() {
             "SAC on burn Flex, one thread, load {:.2} at the start, {:.2} at the end",
             load.unwrap_or(f64::NAN),
             load_average().unwrap_or(f64::NAN)
+        );
+        // Does an update get slower as updates accumulate? (It did while the Polyak update
+        // kept an autodiff graph of every target parameter's history.)
+        let (mut agent, buf, s, mut rng) = setup(&[256, 256], 256);
+        let mut spans = Vec::new();
+        for _ in 0..6 {
+            let t = std::time::Instant::now();
+            for _ in 0..50 {
+                step(&mut agent, &buf, &s, &mut rng);
+            }
+            spans.push(t.elapsed().as_secs_f64() * 1e3 / 50.0);
+        }
+        let spans: Vec<String> = spans.iter().map(|m| format!("{m:.1}")).collect();
+        println!(
+            "update, [256, 256], batch 256, mean ms over updates 1-50, 51-100, ..., 251-300: {}",
+            spans.join(", ")
         );
         for (name, t) in [
             "update, obs 8, act 2, batch 256, [256, 256]",

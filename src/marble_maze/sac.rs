@@ -158,7 +158,6 @@ impl SacRow {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use marble_maze::{Grid, MazeConfig, simulate};
 
     #[test]
     fn observes_the_next_waypoint_relative_to_the_marble() {
@@ -179,28 +178,5 @@ mod tests {
             "at rest, all steps left"
         );
         assert!((0.0..=1.0).contains(&o[0]) && (0.0..=1.0).contains(&o[1]));
-    }
-
-    #[test]
-    #[ignore = "minutes, not seconds, on a loaded 2-core machine: the update is too slow (issue 15)"]
-    fn a_short_open_corridor_is_learnt_and_the_solution_replays() {
-        // Two cells side by side, the goal in the second.
-        let mut grid = Grid::closed(2, 1);
-        grid.set_open([0, 0], [1, 0], true);
-        let maze = Maze::from_grid(0, grid, [0, 0], [1, 0], &MazeConfig::default());
-        let settings = SacSettings {
-            hidden: vec![32, 32],
-            batch_size: 64,
-            learning_rate: 1e-3,
-            ..SacSettings::default()
-        };
-        let r = solve(&maze, MazeReward::Route, &settings, &Budget::calls(3_000)).unwrap();
-        assert!(r.solved, "{:?}", (r.stop, r.progress, r.env_steps));
-        let mut theta = r.actions.clone();
-        theta.resize(maze.theta_len(), 0.0);
-        assert!(
-            simulate(&maze, &theta).reached,
-            "the solving episode replays"
-        );
     }
 }

@@ -179,13 +179,23 @@ pub fn alpha_loss(log_alpha: Tensor<1>, logp: Tensor<2>, target_entropy: f32) ->
 }
 
 /// Polyak averaging `target = (1 - tau) * target + tau * online` of every parameter.
+///
+/// The new values are detached: without that each target parameter would be the output of
+/// an autodiff operation on its previous value, a graph growing by one node per update that
+/// burn's autodiff keeps alive (and the updates grew slower with it).
 pub fn polyak(target: &mut Critics, online: &Critics, tau: f32) {
     for (t, o) in [(&mut target.q1, &online.q1), (&mut target.q2, &online.q2)] {
         for (tl, ol) in t.layers.iter_mut().zip(&o.layers) {
             let w = ol.weight.val().detach();
-            tl.weight = tl.weight.clone().map(|x| x * (1.0 - tau) + w * tau);
+            tl.weight = tl
+                .weight
+                .clone()
+                .map(|x| (x.detach() * (1.0 - tau) + w * tau).detach());
             let b = ol.bias.val().detach();
-            tl.bias = tl.bias.clone().map(|x| x * (1.0 - tau) + b * tau);
+            tl.bias = tl
+                .bias
+                .clone()
+                .map(|x| (x.detach() * (1.0 - tau) + b * tau).detach());
         }
     }
 }
