@@ -220,18 +220,26 @@ mod tests {
         assert_eq!(a.sac.env_steps, 40);
         assert_eq!(a.sac.updates, 30);
         assert_eq!(a.sac.tasks.len(), 2);
-        // Evaluations at 0, 20 and 40 segments on both tasks.
-        assert_eq!(a.sac.eval_series.len(), 6);
+        // Evaluations at 0 and 20 segments on both tasks (the one due at 40 would exceed the
+        // budget: evaluations stop when it runs out).
         assert_eq!(
-            a.sac.eval_series.iter().map(|s| s.task).collect::<Vec<_>>(),
-            [0, 1, 0, 1, 0, 1]
+            a.sac
+                .eval_series
+                .iter()
+                .map(|s| (s.task, s.env_steps))
+                .collect::<Vec<_>>(),
+            [(0, 0), (1, 0), (0, 20), (1, 20)]
         );
         assert_eq!(a.sac.returns, b.sac.returns);
         assert_eq!(a.physics_steps, b.physics_steps);
         assert!(a.physics_steps >= 40 * 50);
-        assert_eq!(
-            a.sac.tasks[1].progress_series,
-            b.sac.tasks[1].progress_series
-        );
+        let curve = |r: &PwSacResult| -> Vec<(u64, f64)> {
+            r.sac
+                .eval_series
+                .iter()
+                .map(|s| (s.env_steps, s.progress))
+                .collect()
+        };
+        assert_eq!(curve(&a), curve(&b), "the same learning curve");
     }
 }
