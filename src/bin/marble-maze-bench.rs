@@ -1,17 +1,24 @@
 //! `marble-maze-bench`: the planner on the 25 benchmark mazes (or the 25 held-out ones,
 //! `--set heldout`), one fixed budget each, and optionally the guided planner and the paper's
-//! CEM-MPC baseline (`--methods pylic,pylic-guided,cem,cem-dense`) with the same budget, threads
+//! baselines, the CEM-MPC and Soft Actor-Critic
+//! (`--methods pylic,pylic-guided,cem,cem-dense,sac,sac-dense`), with the same budget, threads
 //! and seeds.
 //!
 //! ```text
 //! cargo run --release --bin marble-maze-bench -- --budget 60 --out results/marble_maze_bench.jsonl
 //! cargo run --release --bin marble-maze-bench -- --set heldout --methods pylic,pylic-guided,cem --out results/marble_maze_heldout.jsonl
+//! cargo run --release --bin marble-maze-bench -- --methods sac --seeds 1,2,3 --budget 60 --threads 2 --out results/marble_maze_sac.jsonl
 //! ```
 //!
 //! Methods: `pylic` is the paper's Pylic (no route knowledge); `pylic-guided` knows the
 //! corridor route (see `PlanConfig::guided`); `cem` is the CEM-MPC with the paper's sparse
 //! waypoint reward, `cem-dense` with a dense route reward (both are given the route's
-//! waypoints, as the paper's baselines are).
+//! waypoints, as the paper's baselines are); `sac` is SAC trained from scratch per maze with
+//! the paper's sparse waypoint reward, `sac-dense` with the dense one (both observe the next
+//! waypoint; see `pylic_cases::marble_maze::sac`). SAC is sequential, as SB3's: one
+//! environment, one gradient step per environment step, its network math on one thread of
+//! its own, so its rows say `threads: 1` whatever `--threads` is. A SAC call is one
+//! environment step (one simulator step), training or evaluation.
 //!
 //! The rows (maze x planner seed x budget x method) run through the shared sweep harness
 //! (`pylic_cases::sweep`: `--list`, `--shard K/N`, resuming, one file per shard, `--table`):
@@ -32,8 +39,9 @@
 use clap::Parser;
 use marble_maze_traced::{BENCHMARK_SEEDS, HELDOUT_SEEDS, Maze};
 use pylic_cases::cem_mpc::CemSettings;
-use pylic_cases::marble_maze::{Goal, PlanConfig, Run, mpc, plan_counting, svg};
+use pylic_cases::marble_maze::{Goal, PlanConfig, Run, mpc, plan_counting, sac, svg};
 use pylic_cases::progress::PlanProgress;
+use pylic_cases::sac::SacSettings;
 use pylic_cases::sim_steps::SimSteps;
 use pylic_cases::sweep::{self, BenchLine, Found, Method, Outcome, Record, Row, Sweep, SweepArgs};
 use serde::{Deserialize, Serialize};
@@ -54,7 +62,8 @@ struct Cli {
     /// first only near the route's end, pace and backtrack pruning, new thrusts from a
     /// route-steering controller, walls offered again), `cem` (the CEM-MPC with the paper's
     /// sparse waypoint reward, after Sartoretti et al.) and `cem-dense` (the CEM-MPC with dense
-    /// progress along the route at every step, a stronger baseline than the paper's).
+    /// progress along the route at every step, a stronger baseline than the paper's), `sac`
+    /// and `sac-dense` (Soft Actor-Critic with those two rewards).
     #[arg(long, value_delimiter = ',')]
     seeds: Vec<u64>,
     /// Override the CEM-MPC's settings with a JSON object merged into its defaults, e.g.
@@ -65,6 +74,9 @@ struct Cli {
     /// `PlanConfig` (for tuning, on mazes 1 to 8 only), e.g. '{"grow": {"revisit": true}}'.
     #[arg(long)]
     config: Option<String>,
+    /// Override SAC's settings (SB3's defaults) with a JSON object, e.g. '{"batch_size": 64}'.
+    #[arg(long)]
+    sac_config: Option<String>,
     #[command(flatten)]
     sweep: SweepArgs,
 }
@@ -81,9 +93,9 @@ struct Line {
     /// The maze set, `benchmark` or `heldout` (`None` for `--seeds` outside both).
     #[serde(default)]
     set: Option<String>,
-    /// Nodes in the search tree (CEM-MPC: episodes).
+    /// Nodes in the search tree (CEM-MPC, SAC: episodes).
     nodes: usize,
-    /// SOLVE calls, successes and failures (CEM-MPC: decisions executed).
+    /// SOLVE calls, successes and failures (CEM-MPC: decisions executed; SAC: updates).
     solves: usize,
     /// Events on the path to the solution or to the best node (CEM-MPC: 0).
     events: usize,
@@ -99,6 +111,9 @@ struct Line {
     /// forward chunk of `N`).
     #[serde(default)]
     lane_steps: Option<u64>,
+    /// SAC only: environment steps, updates, episodes, evaluation episodes over training time.
+    #[serde(flatten, default)]
+    sac: Option<sac::SacRow>,
 }
 
 impl BenchLine for Line {
@@ -108,7 +123,24 @@ impl BenchLine for Line {
 }
 
 /// The methods this binary knows.
-const METHODS: [&str; 4] = ["pylic", "pylic-guided", "cem", "cem-dense"];
+const METHODS: [&str; 6] = [
+    "pylic",
+    "pylic-guided",
+    "cem",
+    "cem-dense",
+    "sac",
+    "sac-dense",
+];
+
+/// The reward of SAC method `name`, if it is one: `sac` the paper's sparse waypoint reward,
+/// `sac-dense` the dense route progress.
+fn sac_reward(name: &str) -> Option<mpc::MazeReward> {
+    match name {
+        "sac" => Some(mpc::MazeReward::Waypoints),
+        "sac-dense" => Some(mpc::MazeReward::Route),
+        _ => None,
+    }
+}
 
 /// The seeds of maze set `name`.
 fn maze_set(name: &str) -> Result<&'static [u64], String> {
@@ -148,8 +180,17 @@ fn run(cli: &Cli) -> Result<(), String> {
         cli.seeds.clone()
     };
     cem_settings(cli, 0)?;
+    sac_settings(cli, 0)?;
     let mut methods = Vec::new();
     for name in sweep::chosen_methods(&cli.sweep, &METHODS)? {
+        if let Some(reward) = sac_reward(name) {
+            methods.push(Method {
+                name,
+                settings: json!({"sac": sac_settings(cli, 0).ok(), "reward": sac::reward_name(reward)}),
+                run: Box::new(move |row: &Row, _| sac_line(cli, row, reward)),
+            });
+            continue;
+        }
         methods.push(match mpc::MazeReward::of_method(name) {
             Some(reward) => Method {
                 name,
@@ -187,6 +228,52 @@ fn cem_settings(cli: &Cli, seed: u64) -> Result<CemSettings, String> {
     }
 }
 
+/// SAC's settings: SB3's defaults with `seed` and `--sac-config` applied.
+fn sac_settings(cli: &Cli, seed: u64) -> Result<SacSettings, String> {
+    let settings = SacSettings {
+        seed,
+        ..SacSettings::default()
+    };
+    match &cli.sac_config {
+        Some(text) => settings.patched(text),
+        None => Ok(settings),
+    }
+}
+
+/// SAC trained from scratch on the row's maze, on the plain simulator.
+fn sac_line(cli: &Cli, row: &Row, reward: mpc::MazeReward) -> Result<Outcome<Line>, String> {
+    let seed = row.task;
+    let settings = sac_settings(cli, row.seed)?;
+    let plain = marble_maze::Maze::generate(seed);
+    let r =
+        sac::solve(&plain, reward, &settings, &row.budget.budget()).map_err(|e| e.to_string())?;
+    let maze = Maze::generate(seed);
+    let mut theta = r.actions.clone();
+    theta.resize(maze.theta_len(), 0.0);
+    let sim = Run::of(&maze, &theta);
+    if r.solved && sim.goal_at.is_none() {
+        return Err(format!(
+            "maze {seed}: SAC's solution does not reach the goal when replayed"
+        ));
+    }
+    Ok(Outcome {
+        line: Line {
+            found: Found::of_sac(&r),
+            set: set_of(seed),
+            nodes: r.episodes as usize,
+            solves: r.updates as usize,
+            events: 0,
+            contacts: svg::contacts(&sim).len(),
+            goal_step: if r.solved { sim.goal_at } else { None },
+            ad_steps: Some(0),
+            lane_steps: Some(0),
+            sac: Some(sac::SacRow::of(&r, reward)),
+        },
+        sim_steps: Some(r.env_steps + r.eval_steps),
+        threads: 1,
+    })
+}
+
 /// The CEM-MPC baseline on the row's maze, on the plain simulator.
 fn cem_line(cli: &Cli, row: &Row, reward: mpc::MazeReward) -> Result<Outcome<Line>, String> {
     let seed = row.task;
@@ -214,6 +301,7 @@ fn cem_line(cli: &Cli, row: &Row, reward: mpc::MazeReward) -> Result<Outcome<Lin
             goal_step: if r.solved { sim.goal_at } else { None },
             ad_steps: Some(0),
             lane_steps: Some(0),
+            sac: None,
         },
         sim_steps: Some(r.steps),
         threads: rayon::current_num_threads(),
@@ -257,6 +345,7 @@ fn planner_line(config: &PlanConfig, row: &Row, quiet: bool) -> Result<Outcome<L
             goal_step: if result.solved() { sim.goal_at } else { None },
             ad_steps: Some(steps.ad_steps),
             lane_steps: steps.lane_steps,
+            sac: None,
         },
         sim_steps: Some(steps.steps),
         threads: result.threads,

@@ -29,26 +29,49 @@
 //! simulator run from the start (the committed segments re-simulated) to the end of the
 //! candidate's at most `H` segments, so it is a partial run; the table's "runs' worth" (physics
 //! steps simulated over the 800 of a run) is the figure that compares with the planner's calls.
+//!
+//! SAC (`--methods sac`, `pylic_cases::password_locomotion::sac`) trains **one policy for all
+//! the sweep's tasks** (multitask, a random password per training episode, the paper's shaped
+//! reward), so its rows share one training run per planner seed and budget: the run gets the
+//! per-task budget times the number of tasks (`--budget 60` over 15 tasks: 900 s of training;
+//! `--calls N`: N training segments per task), the deterministic policy is judged on every
+//! task at the start and every 500 training segments, and each task's row reports that task:
+//! solved when an evaluation reached its target, `elapsed_s` the training time of that first
+//! evaluation (so it can exceed the per-task budget: it is time of the shared run), `calls`
+//! the training segments (environment steps) made by then, its progress over training time,
+//! its share of the run's physics steps (`sim_steps`: the run's over the number of tasks) and
+//! the whole run's figures (`sac_run_*`: wall and CPU time, segments, updates, episodes,
+//! physics steps). The harness's `wall_s` and `cpu_s` of the first SAC row hold the whole
+//! training run and those of the others next to nothing; the shared run is made once per
+//! process (a resumed or sharded sweep trains it again in each process, identical only when
+//! it stops on `--calls`). SAC is sequential, as SB3's: its rows say `threads: 1`.
 
 use clap::Parser;
 use pylic::plan::{Observer, Update};
 use pylic_cases::cem_mpc::CemSettings;
 use pylic_cases::password_locomotion::{
     ChooseSettings, GrowOptions, PasswordDomain, PasswordEvent, PlanSettings, SolveSettings, mpc,
-    plan,
+    plan, sac,
 };
 use pylic_cases::progress::PlanProgress;
-use pylic_cases::sweep::{self, BenchLine, Found, Method, Outcome, Record, Row, Sweep, SweepArgs};
+use pylic_cases::sac::SacSettings;
+use pylic_cases::sweep::{
+    self, BenchLine, Found, Method, Outcome, Record, Row, RowBudget, Sweep, SweepArgs,
+};
 use serde::{Deserialize, Serialize};
 use serde_json::json;
+use std::collections::HashMap;
 use std::process::ExitCode;
+use std::sync::{Arc, Mutex};
+use std::time::Instant;
 
 /// Run the password-locomotion planner on the tasks and print a table.
 #[derive(Parser, Debug)]
 #[command(name = "password-locomotion-bench", version, about, long_about = None)]
 struct Cli {
     /// Tasks to run (comma-separated, 1 to 15; default: all). Methods: `pylic` (the tree
-    /// planner) and `cem` (the CEM-MPC baseline, given the password).
+    /// planner), `cem` (the CEM-MPC baseline, given the password) and `sac` (one SAC policy
+    /// trained across these tasks, given the password as waypoints to observe).
     #[arg(long, value_delimiter = ',')]
     tasks: Vec<usize>,
     /// Simulator calls one SOLVE call may spend (default: the planner's).
@@ -75,12 +98,16 @@ struct Cli {
     /// waypoint rewards alone, after Sartoretti et al.).
     #[arg(long, default_value = "shaped")]
     cem_reward: String,
+    /// Override SAC's settings (SB3's defaults, evaluation every 500 segments) with a JSON
+    /// object, e.g. '{"eval_every": 1000}'.
+    #[arg(long)]
+    sac_config: Option<String>,
     #[command(flatten)]
     sweep: SweepArgs,
 }
 
 /// The methods this binary knows.
-const METHODS: [&str; 2] = ["pylic", "cem"];
+const METHODS: [&str; 3] = ["pylic", "cem", "sac"];
 
 /// One task's outcome for one method: the method's part of a results line.
 #[derive(Clone, Debug, Serialize, Deserialize)]
@@ -110,6 +137,51 @@ struct Line {
     goal_when_closed: bool,
     /// Buttons pressed under the result's theta, in order.
     presses: Vec<usize>,
+    /// SAC only: this task in the shared multitask training run, and the run's figures.
+    #[serde(flatten, default)]
+    sac: Option<SacRow>,
+}
+
+/// A SAC row's own figures: the task's evaluations and the shared run's totals.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+struct SacRow {
+    /// Tasks the run trained on (the sweep's tasks).
+    sac_run_tasks: Vec<usize>,
+    /// The run's wall-time budget: the per-task budget times the number of tasks, seconds.
+    sac_run_budget_s: f64,
+    /// Wall seconds the whole run took.
+    sac_run_wall_s: f64,
+    /// Process CPU seconds the whole run took.
+    sac_run_cpu_s: f64,
+    /// Training segments (environment steps) of the whole run.
+    sac_run_env_steps: u64,
+    /// Evaluation segments of the whole run (every task, every evaluation).
+    sac_run_eval_steps: u64,
+    /// Gradient updates of the whole run.
+    sac_run_updates: u64,
+    /// Training episodes of the whole run.
+    sac_run_episodes: u64,
+    /// Physics steps of the whole run, training and evaluation.
+    sac_run_physics_steps: u64,
+    /// Why the run stopped.
+    sac_run_stop: String,
+    /// This task's evaluations, `[seconds, training segments, updates, progress, success]`.
+    sac_eval_series: Vec<(f64, u64, u64, f64, bool)>,
+    /// When a training (exploring) episode first reached this task's target, `[seconds,
+    /// training segments]` (not what `solved` judges: that is the deterministic policy's).
+    sac_train_solved_at: Option<(f64, u64)>,
+}
+
+/// The shared SAC runs of this process, by planner seed and budget key.
+type SacRuns = Mutex<HashMap<(u64, String), Arc<SharedRun>>>;
+
+/// One multitask SAC run and what it cost.
+struct SharedRun {
+    result: sac::PwSacResult,
+    tasks: Vec<usize>,
+    budget_s: f64,
+    wall_s: f64,
+    cpu_s: f64,
 }
 
 impl BenchLine for Line {
@@ -156,9 +228,18 @@ fn run(cli: &Cli) -> Result<(), String> {
         }
     };
     let plan0 = plan_settings(cli, 0, pylic::solve::Budget::UNLIMITED)?;
+    sac_settings(cli, 0)?;
+    let runs: SacRuns = Mutex::new(HashMap::new());
+    let (runs, tasks_ref) = (&runs, &tasks);
     let methods = sweep::chosen_methods(&cli.sweep, &METHODS)?
         .into_iter()
         .map(|name| match name {
+            "sac" => Method {
+                name,
+                settings: json!({"sac": sac_settings(cli, 0).ok(), "reward": "shaped",
+                                 "tasks": tasks_ref}),
+                run: Box::new(move |row: &Row, _| sac_line(cli, row, tasks_ref, runs)),
+            },
             "cem" => Method {
                 name,
                 settings: json!({"cem": cem_settings(cli, 0).ok(), "reward": cli.cem_reward}),
@@ -191,6 +272,137 @@ fn cem_settings(cli: &Cli, seed: u64) -> Result<CemSettings, String> {
     }
 }
 
+/// SAC's settings: the password-locomotion defaults with `seed` and `--sac-config` applied.
+fn sac_settings(cli: &Cli, seed: u64) -> Result<SacSettings, String> {
+    let settings = sac::default_settings(seed);
+    match &cli.sac_config {
+        Some(text) => settings.patched(text),
+        None => Ok(settings),
+    }
+}
+
+/// The shared multitask run of the row's seed and budget, trained on first use.
+fn shared_run(
+    cli: &Cli,
+    row: &Row,
+    tasks: &[usize],
+    runs: &SacRuns,
+) -> Result<Arc<SharedRun>, String> {
+    let key = (row.seed, row.budget.key());
+    let mut runs = runs.lock().map_err(|_| "a SAC run panicked".to_string())?;
+    if let Some(r) = runs.get(&key) {
+        return Ok(r.clone());
+    }
+    let n = tasks.len() as f64;
+    let budget = RowBudget {
+        seconds: row.budget.seconds * n,
+        calls: row.budget.calls.map(|c| c * tasks.len() as u64),
+    };
+    let plain: Vec<_> = tasks
+        .iter()
+        .map(|&k| password_locomotion::task(k))
+        .collect();
+    let settings = sac_settings(cli, row.seed)?;
+    eprintln!(
+        "sac: one multitask run for {} tasks, seed {}, budget {} (the per-task budget {} times {})",
+        tasks.len(),
+        row.seed,
+        budget.key(),
+        row.budget.key(),
+        tasks.len()
+    );
+    let (cpu, clock) = (sweep::usage::cpu_seconds(), Instant::now());
+    let result = sac::train(&plain, mpc::PwReward::Shaped, &settings, &budget.budget())
+        .map_err(|e| e.to_string())?;
+    let run = Arc::new(SharedRun {
+        result,
+        tasks: tasks.to_vec(),
+        budget_s: budget.seconds,
+        wall_s: clock.elapsed().as_secs_f64(),
+        cpu_s: sweep::usage::cpu_seconds() - cpu,
+    });
+    runs.insert(key, run.clone());
+    Ok(run)
+}
+
+/// The row's task in the shared multitask SAC run; its best evaluation is checked by
+/// replaying it on the instrumented simulator.
+fn sac_line(
+    cli: &Cli,
+    row: &Row,
+    tasks: &[usize],
+    runs: &SacRuns,
+) -> Result<Outcome<Line>, String> {
+    let n = row.task as usize;
+    let run = shared_run(cli, row, tasks, runs)?;
+    let k = run
+        .tasks
+        .iter()
+        .position(|&t| t == n)
+        .ok_or_else(|| format!("task {n} is not among the SAC run's tasks"))?;
+    let r = &run.result.sac;
+    let mine = &r.tasks[k];
+    let plain = password_locomotion::task(n);
+    let theta = mpc::theta(&plain, &mine.actions);
+    let outcome = PasswordDomain::new(n).observe(&theta).outcome;
+    if mine.solved_at.is_some() && !outcome.solved() {
+        return Err(format!(
+            "task {n}: SAC's solving evaluation does not reach the target when replayed"
+        ));
+    }
+    let steps = run.result.physics_steps / run.tasks.len() as u64;
+    let found = Found {
+        solved: mine.solved_at.is_some(),
+        stop: match mine.solved_at {
+            Some(_) => "Solved".into(),
+            None => format!("{:?}", r.stop),
+        },
+        elapsed_s: mine.solved_at.map_or(r.elapsed_s, |s| s.elapsed_s),
+        calls: mine.solved_at.map_or(r.env_steps, |s| s.env_steps),
+        progress: mine.progress,
+        progress_series: mine
+            .progress_series
+            .iter()
+            .map(|s| (s.elapsed_s, s.progress))
+            .collect(),
+    };
+    let series = r
+        .eval_series
+        .iter()
+        .filter(|s| s.task == k)
+        .map(|s| (s.elapsed_s, s.env_steps, s.updates, s.progress, s.success))
+        .collect();
+    Ok(Outcome {
+        line: Line {
+            name: plain.name.clone(),
+            password: plain.password.clone(),
+            found,
+            runs_worth: Some(steps as f64 / plain.horizon as f64),
+            cem_reward: None,
+            nodes: r.episodes as usize,
+            failed: 0,
+            goal_when_closed: false,
+            presses: outcome.press_order(),
+            sac: Some(SacRow {
+                sac_run_tasks: run.tasks.clone(),
+                sac_run_budget_s: run.budget_s,
+                sac_run_wall_s: run.wall_s,
+                sac_run_cpu_s: run.cpu_s,
+                sac_run_env_steps: r.env_steps,
+                sac_run_eval_steps: r.eval_steps,
+                sac_run_updates: r.updates,
+                sac_run_episodes: r.episodes,
+                sac_run_physics_steps: run.result.physics_steps,
+                sac_run_stop: format!("{:?}", r.stop),
+                sac_eval_series: series,
+                sac_train_solved_at: mine.train_solved_at.map(|s| (s.elapsed_s, s.env_steps)),
+            }),
+        },
+        sim_steps: Some(steps),
+        threads: 1,
+    })
+}
+
 /// The CEM-MPC baseline on the row's task, on the plain simulator; its solution is checked by
 /// replaying it on the instrumented one.
 fn cem_line(cli: &Cli, row: &Row, reward: mpc::PwReward) -> Result<Outcome<Line>, String> {
@@ -218,6 +430,7 @@ fn cem_line(cli: &Cli, row: &Row, reward: mpc::PwReward) -> Result<Outcome<Line>
             failed: r.mpc.failures as usize,
             goal_when_closed: false,
             presses: outcome.press_order(),
+            sac: None,
         },
         sim_steps: Some(r.physics_steps),
         threads: rayon::current_num_threads(),
@@ -276,6 +489,7 @@ fn planner_line(cli: &Cli, row: &Row, quiet: bool) -> Result<Outcome<Line>, Stri
             failed,
             goal_when_closed: !cli.goal_only_when_open,
             presses: domain.observe(result.theta()).outcome.press_order(),
+            sac: None,
         },
         sim_steps: Some(steps),
         threads: result.threads,

@@ -41,7 +41,7 @@
 //! tuned on.
 //!
 //! [`plan()`] runs it; [`svg`] draws a run; [`mpc`] is the CEM-MPC baseline on the plain
-//! simulator.
+//! simulator, [`sac`] the SAC baseline on the same environment.
 
 pub mod domain;
 pub mod event;
@@ -51,6 +51,7 @@ pub mod plan;
 pub mod rank;
 pub mod route;
 pub mod run;
+pub mod sac;
 pub mod solver;
 pub mod steer;
 pub mod svg;

@@ -34,12 +34,14 @@
 //! - **Progress** is the correct password prefix entered over `len + 1`, and 1 at the goal.
 //!
 //! [`plan`] puts them together; [`svg`] draws a run. [`mpc`] is the paper's CEM-MPC baseline
-//! (given the password as waypoints) on the plain simulator.
+//! (given the password as waypoints) on the plain simulator, [`sac`] the paper's SAC baseline
+//! (one policy trained across the passwords, on the same environment).
 
 mod domain;
 mod event;
 pub mod mpc;
 mod planner;
+pub mod sac;
 mod solver;
 pub mod svg;
 

@@ -107,65 +107,79 @@ struct Episode<'a> {
 }
 
 impl Episode<'_> {
-    /// One segment with the translation `a`: the steps of `simulate`'s loop, in its order.
-    /// Returns the reward of the segment's steps (accumulated only when `score`); stops after
-    /// the step that reaches the target when `stop_at_goal`.
+    /// One segment with the translation `a` ([`PwEnv::segment`]).
     fn segment(&mut self, a: &[f64], score: bool, stop_at_goal: bool) -> f64 {
-        let task = &self.env.task;
-        let end = ((self.s.t / task.segment_steps.max(1) + 1) * task.segment_steps.max(1))
-            .min(task.horizon);
+        self.env
+            .segment(&mut self.world, &mut self.s, a, score, stop_at_goal)
+    }
+}
+
+impl PwEnv {
+    /// One segment with the translation `a` of the episode in `world` whose summary is `s`: the
+    /// steps of `simulate`'s loop, in its order. Returns the reward of the segment's steps
+    /// (accumulated only when `score`); stops after the step that reaches the target when
+    /// `stop_at_goal`. (SAC steps its episodes with it, in one world.)
+    pub(crate) fn segment(
+        &self,
+        world: &mut World,
+        s: &mut Summary,
+        a: &[f64],
+        score: bool,
+        stop_at_goal: bool,
+    ) -> f64 {
+        let task = &self.task;
+        let end =
+            ((s.t / task.segment_steps.max(1) + 1) * task.segment_steps.max(1)).min(task.horizon);
         let mut reward = 0.0;
         let mut simulated = 0;
-        while self.s.t < end {
-            let t = self.s.t;
-            self.world.set_torques(&segment_actions(task, a, t));
-            self.world.step();
+        while s.t < end {
+            let t = s.t;
+            world.set_torques(&segment_actions(task, a, t));
+            world.step();
             simulated += 1;
-            let [x, y, _] = self.world.torso_position();
+            let [x, y, _] = world.torso_position();
             let p = [x, y];
-            self.s.position = p;
+            s.position = p;
             let r = task.button_radius;
             for i in 0..task.buttons.len() {
                 let d = distance(p, task.buttons[i]);
-                let n = self.s.presses.len();
+                let n = s.presses.len();
                 if d < r {
-                    if !self.s.on[i] {
-                        self.s.on[i] = true;
-                        self.s.presses.push((t, i));
+                    if !s.on[i] {
+                        s.on[i] = true;
+                        s.presses.push((t, i));
                         if n + 1 >= task.password.len()
-                            && self.world.walls_closed()
-                            && keypad_matches(&self.s.presses, &task.password)
+                            && world.walls_closed()
+                            && keypad_matches(&s.presses, &task.password)
                         {
-                            self.world.open_walls();
-                            self.s.opened_at = Some(t);
+                            world.open_walls();
+                            s.opened_at = Some(t);
                         }
                     }
                 } else {
-                    self.s.on[i] = false;
+                    s.on[i] = false;
                 }
             }
             let g = distance(p, task.target);
-            if g < task.target_radius && self.s.reached_at.is_none() {
-                self.s.reached_at = Some(t);
+            if g < task.target_radius && s.reached_at.is_none() {
+                s.reached_at = Some(t);
             }
-            self.s.t += 1;
-            let k = self.env.waypoint(&self.s);
+            s.t += 1;
+            let k = self.waypoint(s);
             if score {
                 let per = 1.0 / (task.password.len() + 1) as f64;
-                reward += k.saturating_sub(self.s.best) as f64 * per;
-                if self.env.reward == PwReward::Shaped {
-                    reward -= self.env.to_go(p, k)
-                        / (self.env.start_to_go * task.segment_steps.max(1) as f64);
+                reward += k.saturating_sub(s.best) as f64 * per;
+                if self.reward == PwReward::Shaped {
+                    reward -=
+                        self.to_go(p, k) / (self.start_to_go * task.segment_steps.max(1) as f64);
                 }
             }
-            self.s.best = self.s.best.max(k);
-            if stop_at_goal && self.s.reached_at.is_some() {
+            s.best = s.best.max(k);
+            if stop_at_goal && s.reached_at.is_some() {
                 break;
             }
         }
-        self.env
-            .physics_steps
-            .fetch_add(simulated, Ordering::Relaxed);
+        self.physics_steps.fetch_add(simulated, Ordering::Relaxed);
         reward
     }
 }
@@ -283,7 +297,8 @@ impl PwEnv {
         }
     }
 
-    fn initial_summary(&self) -> Summary {
+    /// The summary of an episode at its start.
+    pub(crate) fn initial_summary(&self) -> Summary {
         Summary {
             t: 0,
             on: vec![false; self.task.buttons.len()],

@@ -1,6 +1,7 @@
 //! What every method reports about a row, whatever the method: flattened into its record.
 
 use crate::cem_mpc::MpcResult;
+use crate::sac::SacResult;
 use pylic::plan::{PlanResult, PlanStop};
 use serde::{Deserialize, Serialize};
 
@@ -49,6 +50,22 @@ impl Found {
             stop: format!("{:?}", r.stop),
             elapsed_s: r.elapsed_s,
             calls: r.calls,
+            progress: r.progress,
+            progress_series: r
+                .progress_series
+                .iter()
+                .map(|s| (s.elapsed_s, s.progress))
+                .collect(),
+        }
+    }
+
+    /// What SAC found (its calls are environment steps, training and evaluation).
+    pub fn of_sac(r: &SacResult) -> Found {
+        Found {
+            solved: r.solved,
+            stop: format!("{:?}", r.stop),
+            elapsed_s: r.elapsed_s,
+            calls: r.env_steps + r.eval_steps,
             progress: r.progress,
             progress_series: r
                 .progress_series

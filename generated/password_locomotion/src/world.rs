@@ -62,6 +62,22 @@ struct Joint {
     child: RigidBodyHandle,
     axis: Vector,
 }
+/// The robot's joint and torso state at one moment ([`World::proprioception`]), in world
+/// coordinates (z up).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Proprioception {
+    /// Each joint's angle from the initial pose, in radians (joint `2 l` is leg `l`'s hip,
+    /// `2 l + 1` its knee).
+    pub joint_angles: [f64; JOINTS],
+    /// Each joint's angular velocity (child relative to parent, about the joint's axis), rad/s.
+    pub joint_velocities: [f64; JOINTS],
+    /// The torso's orientation, a unit quaternion `[x, y, z, w]` (`[0, 0, 0, 1]` at the start).
+    pub torso_rotation: [f64; 4],
+    /// The torso's velocity, m/s.
+    pub torso_velocity: [f64; 3],
+    /// The torso's angular velocity, rad/s.
+    pub torso_angular_velocity: [f64; 3],
+}
 /// A capsule of the robot, for drawing: its end points in world coordinates.
 pub type Link = [[f64; 3]; 2];
 /// One episode's physics: a rapier world with the robot, the ground and the walls.
@@ -85,7 +101,7 @@ fn robot_groups() -> InteractionGroups {
         Group::GROUP_2,
         InteractionTestMode::And,
     );
-    ::pylic::returned!(__pylic_tracing, "world::robot_groups::tail@92:5", __pylic_v);
+    ::pylic::returned!(__pylic_tracing, "world::robot_groups::tail@109:5", __pylic_v);
     __pylic_v
 }
 /// The groups of the ground and the walls: they touch the robot.
@@ -96,14 +112,14 @@ fn scenery_groups() -> InteractionGroups {
         Group::GROUP_1,
         InteractionTestMode::And,
     );
-    ::pylic::returned!(__pylic_tracing, "world::scenery_groups::tail@97:5", __pylic_v);
+    ::pylic::returned!(__pylic_tracing, "world::scenery_groups::tail@114:5", __pylic_v);
     __pylic_v
 }
 /// Torso height at the start: the feet just touch the ground.
 pub fn start_height() -> f64 {
     let __pylic_tracing = ::pylic::tracing();
     let __pylic_v: f64 = f64::from(SHIN_DOWN + LIMB_RADIUS);
-    ::pylic::returned!(__pylic_tracing, "world::start_height::tail@102:5", __pylic_v);
+    ::pylic::returned!(__pylic_tracing, "world::start_height::tail@119:5", __pylic_v);
     __pylic_v
 }
 impl World {
@@ -196,7 +212,7 @@ impl World {
         } else {
             for l in 0..LEGS {
                 let __pylic_iter = ::pylic::iteration!(
-                    __pylic_tracing; "world::World::new::for@127:9"; l
+                    __pylic_tracing; "world::World::new::for@144:9"; l
                 );
                 let a = std::f32::consts::FRAC_PI_4
                     + std::f32::consts::FRAC_PI_2 * l as f32;
@@ -291,7 +307,7 @@ impl World {
             enclosure,
             max_torque: [task.hip_torque as f32, task.knee_torque as f32],
         };
-        ::pylic::returned!(__pylic_tracing, "world::World::new::tail@204:9", __pylic_v);
+        ::pylic::returned!(__pylic_tracing, "world::World::new::tail@221:9", __pylic_v);
         __pylic_v
     }
     /// Sets the joint torques for the next step from actions in `[-1, 1]` (one per joint, in
@@ -309,7 +325,7 @@ impl World {
             } else {
                 ::pylic::instrument::traced(|| {
                     ::pylic::record_if!(
-                        "world::World::set_torques::{closure}::if@220:13", [a], a
+                        "world::World::set_torques::{closure}::if@237:13", [a], a
                         .is_nan(), ::pylic::Cond::from_bool(a.is_nan())
                     )
                 })
@@ -323,7 +339,7 @@ impl World {
         } else {
             for (_, body) in self.physics.bodies.iter_mut() {
                 let __pylic_iter = ::pylic::iteration!(
-                    __pylic_tracing; "world::World::set_torques::for@226:9"; body
+                    __pylic_tracing; "world::World::set_torques::for@243:9"; body
                 );
                 body.reset_torques(true);
             }
@@ -342,7 +358,7 @@ impl World {
         } else {
             for (j, joint) in self.joints.iter().enumerate() {
                 let __pylic_iter = ::pylic::iteration!(
-                    __pylic_tracing; "world::World::set_torques::for@229:9"; j, joint
+                    __pylic_tracing; "world::World::set_torques::for@246:9"; j, joint
                 );
                 let bodies = &self.physics.bodies;
                 let (parent, child) = (&bodies[joint.parent], &bodies[joint.child]);
@@ -370,7 +386,7 @@ impl World {
         } else {
             for h in std::mem::take(&mut self.enclosure) {
                 let __pylic_iter = ::pylic::iteration!(
-                    __pylic_tracing; "world::World::open_walls::for@247:9"; h
+                    __pylic_tracing; "world::World::open_walls::for@264:9"; h
                 );
                 self.physics.remove_collider(h);
             }
@@ -381,7 +397,7 @@ impl World {
         let __pylic_tracing = ::pylic::tracing();
         let __pylic_v: bool = !self.enclosure.is_empty();
         ::pylic::returned!(
-            __pylic_tracing, "world::World::walls_closed::tail@254:9", __pylic_v
+            __pylic_tracing, "world::World::walls_closed::tail@271:9", __pylic_v
         );
         __pylic_v
     }
@@ -391,7 +407,72 @@ impl World {
         let p = self.physics.bodies[self.torso].translation();
         let __pylic_v: [f64; 3] = [f64::from(p.x), f64::from(p.y), f64::from(p.z)];
         ::pylic::returned!(
-            __pylic_tracing, "world::World::torso_position::tail@260:9", __pylic_v
+            __pylic_tracing, "world::World::torso_position::tail@277:9", __pylic_v
+        );
+        __pylic_v
+    }
+    /// The robot's own state, as a learner observes it (the planner reads only the button and
+    /// wall code; see [`Proprioception`]).
+    #[allow(unconditional_panic, arithmetic_overflow)]
+    #[allow(clippy::collapsible_if, clippy::collapsible_else_if)]
+    #[allow(clippy::suspicious_else_formatting)]
+    pub fn proprioception(&self) -> Proprioception {
+        let __pylic_tracing = ::pylic::tracing();
+        let bodies = &self.physics.bodies;
+        let mut joint_angles = [0.0; JOINTS];
+        let mut joint_velocities = [0.0; JOINTS];
+        if !__pylic_tracing {
+            for (j, joint) in self.joints.iter().enumerate() {
+                let (parent, child) = (&bodies[joint.parent], &bodies[joint.child]);
+                let mut q = parent.rotation().inverse() * *child.rotation();
+                if q.w < 0.0 {
+                    q = -q;
+                }
+                let along = Vector::new(q.x, q.y, q.z).dot(joint.axis);
+                joint_angles[j] = f64::from(2.0 * along.atan2(q.w));
+                let axis = *parent.rotation() * joint.axis;
+                joint_velocities[j] = f64::from(
+                    (child.angvel() - parent.angvel()).dot(axis),
+                );
+            }
+        } else {
+            for (j, joint) in self.joints.iter().enumerate() {
+                let __pylic_iter = ::pylic::iteration!(
+                    __pylic_tracing; "world::World::proprioception::for@286:9"; j, joint
+                );
+                let (parent, child) = (&bodies[joint.parent], &bodies[joint.child]);
+                let mut q = parent.rotation().inverse() * *child.rotation();
+                let __pylic_c = if !__pylic_tracing {
+                    q.w < 0.0
+                } else {
+                    ::pylic::traced!(
+                        ::pylic::record_if!("world::World::proprioception::if@291:13", [q
+                        .w], q.w < 0.0, ::pylic::lt!(q.w, 0.0))
+                    )
+                };
+                if __pylic_c {
+                    q = -q;
+                }
+                let along = Vector::new(q.x, q.y, q.z).dot(joint.axis);
+                joint_angles[j] = f64::from(2.0 * along.atan2(q.w));
+                let axis = *parent.rotation() * joint.axis;
+                joint_velocities[j] = f64::from(
+                    (child.angvel() - parent.angvel()).dot(axis),
+                );
+            }
+        }
+        let torso = &bodies[self.torso];
+        let r = torso.rotation();
+        let (v, w) = (torso.linvel(), torso.angvel());
+        let __pylic_v: Proprioception = Proprioception {
+            joint_angles,
+            joint_velocities,
+            torso_rotation: [r.x, r.y, r.z, r.w].map(f64::from),
+            torso_velocity: [v.x, v.y, v.z].map(f64::from),
+            torso_angular_velocity: [w.x, w.y, w.z].map(f64::from),
+        };
+        ::pylic::returned!(
+            __pylic_tracing, "world::World::proprioception::tail@302:9", __pylic_v
         );
         __pylic_v
     }
@@ -412,7 +493,7 @@ impl World {
             })
             .collect();
         ::pylic::returned!(
-            __pylic_tracing, "world::World::links::tail@266:9", __pylic_v
+            __pylic_tracing, "world::World::links::tail@314:9", __pylic_v
         );
         __pylic_v
     }
@@ -427,6 +508,6 @@ fn wall(cx: f64, cy: f64, hx: f64, hy: f64) -> Collider {
         .friction(FRICTION)
         .collision_groups(scenery_groups())
         .build();
-    ::pylic::returned!(__pylic_tracing, "world::wall::tail@284:5", __pylic_v);
+    ::pylic::returned!(__pylic_tracing, "world::wall::tail@332:5", __pylic_v);
     __pylic_v
 }

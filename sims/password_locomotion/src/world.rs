@@ -70,6 +70,23 @@ struct Joint {
     axis: Vector,
 }
 
+/// The robot's joint and torso state at one moment ([`World::proprioception`]), in world
+/// coordinates (z up).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Proprioception {
+    /// Each joint's angle from the initial pose, in radians (joint `2 l` is leg `l`'s hip,
+    /// `2 l + 1` its knee).
+    pub joint_angles: [f64; JOINTS],
+    /// Each joint's angular velocity (child relative to parent, about the joint's axis), rad/s.
+    pub joint_velocities: [f64; JOINTS],
+    /// The torso's orientation, a unit quaternion `[x, y, z, w]` (`[0, 0, 0, 1]` at the start).
+    pub torso_rotation: [f64; 4],
+    /// The torso's velocity, m/s.
+    pub torso_velocity: [f64; 3],
+    /// The torso's angular velocity, rad/s.
+    pub torso_angular_velocity: [f64; 3],
+}
+
 /// A capsule of the robot, for drawing: its end points in world coordinates.
 pub type Link = [[f64; 3]; 2];
 
@@ -258,6 +275,37 @@ impl World {
     pub fn torso_position(&self) -> [f64; 3] {
         let p = self.physics.bodies[self.torso].translation();
         [f64::from(p.x), f64::from(p.y), f64::from(p.z)]
+    }
+
+    /// The robot's own state, as a learner observes it (the planner reads only the button and
+    /// wall code; see [`Proprioception`]).
+    pub fn proprioception(&self) -> Proprioception {
+        let bodies = &self.physics.bodies;
+        let mut joint_angles = [0.0; JOINTS];
+        let mut joint_velocities = [0.0; JOINTS];
+        for (j, joint) in self.joints.iter().enumerate() {
+            let (parent, child) = (&bodies[joint.parent], &bodies[joint.child]);
+            // The child's rotation relative to the parent turns about the joint's axis (in the
+            // parent's frame) by the joint's angle; every body starts unrotated.
+            let mut q = parent.rotation().inverse() * *child.rotation();
+            if q.w < 0.0 {
+                q = -q;
+            }
+            let along = Vector::new(q.x, q.y, q.z).dot(joint.axis);
+            joint_angles[j] = f64::from(2.0 * along.atan2(q.w));
+            let axis = *parent.rotation() * joint.axis;
+            joint_velocities[j] = f64::from((child.angvel() - parent.angvel()).dot(axis));
+        }
+        let torso = &bodies[self.torso];
+        let r = torso.rotation();
+        let (v, w) = (torso.linvel(), torso.angvel());
+        Proprioception {
+            joint_angles,
+            joint_velocities,
+            torso_rotation: [r.x, r.y, r.z, r.w].map(f64::from),
+            torso_velocity: [v.x, v.y, v.z].map(f64::from),
+            torso_angular_velocity: [w.x, w.y, w.z].map(f64::from),
+        }
     }
 
     /// The robot's eight capsules (thigh, then shin, of every leg), end points in world
