@@ -18,7 +18,9 @@ ROWS = [
     ("marble maze, benchmark 1-25", "Pylic-guided (route)", "results/marble_maze_bench.jsonl", "pylic"),
     ("marble maze, benchmark 1-25", "CEM-MPC, the paper's sparse reward", "results/marble_maze_cem_waypoints.jsonl", "cem"),
     ("marble maze, benchmark 1-25", "CEM-MPC, dense route reward", "results/marble_maze_cem.jsonl", "cem"),
-    ("password locomotion, legged robot", "Pylic (the paper's)", "results/password_locomotion_legged_pylic_60s_seed0.jsonl", "pylic"),
+    ("marble maze, mazes 1-2", "SAC, the paper's sparse reward", "results/marble_maze_sac_60s.jsonl", "sac"),
+    ("password locomotion, legged robot", "Pylic (the paper's), 4-stride gait", "results/password_locomotion_legged_pylic_60s_seed0.jsonl", "pylic"),
+    ("password locomotion, legged robot", "Pylic (the paper's), 1000 calls", "results/password_locomotion_legged_pylic_calls1000_seed0.jsonl", "pylic"),
     ("marble run", "Pylic (the paper's)", "results/marble_run_pylic_60s.jsonl", "pylic"),
     ("marble run", "Pylic-guided (deadlines)", "results/marble_run_pylic_60s.jsonl", "pylic-guided"),
     ("marble run", "CMA-ES, whole problem", "results/marble_run_cem.jsonl", "cmaes"),
@@ -35,7 +37,7 @@ def rows_of(path, method):
 
 
 def main():
-    print("| case study | method | solved (task x seed) | seeds | budget (s) | time to solve, median (s) | load | file |")
+    print("| case study | method | solved (task x seed) | seeds | budget | time to solve, median (s) | load | file |")
     print("|---|---|---:|---|---:|---:|---|---|")
     for case, label, path, method in ROWS:
         rows = rows_of(path, method)
@@ -43,7 +45,7 @@ def main():
             continue
         solved = [r for r in rows if r["solved"]]
         seeds = sorted({r.get("seed", 0) if r.get("seed") is not None else 0 for r in rows})
-        budgets = sorted({r["budget_s"] for r in rows})
+        budgets = sorted({r.get("budget") or f"{r['budget_s']:g}s" for r in rows})
         loads = [
             x
             for r in rows
@@ -53,7 +55,7 @@ def main():
         median = statistics.median(r["elapsed_s"] for r in solved) if solved else None
         print(
             f"| {case} | {label} | **{len(solved)}** of {len(rows)} | {','.join(map(str, seeds))} "
-            f"| {'/'.join(f'{b:g}' for b in budgets)} | {'-' if median is None else f'{median:.2f}'} "
+            f"| {'/'.join(budgets)} | {'-' if median is None else f'{median:.2f}'} "
             f"| {f'{min(loads):.1f} to {max(loads):.1f}' if loads else 'not recorded'} | `{path}` |"
         )
 
