@@ -8,7 +8,7 @@
 //! pylic_transpiler::Builder::new().compile("src/sim.rs");
 //! ```
 //!
-//! ```ignore
+//! ```text
 //! // src/main.rs (or lib.rs): the plain simulator, and its instrumented copy.
 //! mod sim;
 //! mod sim_traced {
