@@ -20,6 +20,7 @@ ROWS = [
     ("marble maze, benchmark 1-25", "CEM-MPC, dense route reward", "results/marble_maze_cem.jsonl", "cem"),
     ("marble maze, mazes 1-2", "SAC, the paper's sparse reward", "results/marble_maze_sac_60s.jsonl", "sac"),
     ("password locomotion, legged robot", "Pylic (the paper's), 4-stride gait", "results/password_locomotion_legged_pylic_60s_seed0.jsonl", "pylic"),
+    ("password locomotion, legged robot", "Pylic (the paper's), 2-number gait", "results/password_locomotion_legged_uv_pylic_60s_seed0.jsonl", "pylic"),
     ("password locomotion, legged robot", "Pylic (the paper's), 1000 calls", "results/password_locomotion_legged_pylic_calls1000_seed0.jsonl", "pylic"),
     ("marble run", "Pylic (the paper's)", "results/marble_run_pylic_60s.jsonl", "pylic"),
     ("marble run", "Pylic-guided (deadlines)", "results/marble_run_pylic_60s.jsonl", "pylic-guided"),
