@@ -240,6 +240,21 @@ fn sac_settings(cli: &Cli, seed: u64) -> Result<SacSettings, String> {
     }
 }
 
+/// A baseline's actions replayed through the instrumented simulator of maze `seed` (padded
+/// with zero thrust); an error when `solved` is claimed and the goal is not reached.
+fn replay(seed: u64, actions: &[f64], solved: bool, who: &str) -> Result<Run, String> {
+    let maze = Maze::generate(seed);
+    let mut theta = actions.to_vec();
+    theta.resize(maze.theta_len(), 0.0);
+    let sim = Run::of(&maze, &theta);
+    if solved && sim.goal_at.is_none() {
+        return Err(format!(
+            "maze {seed}: {who} solution does not reach the goal when replayed"
+        ));
+    }
+    Ok(sim)
+}
+
 /// SAC trained from scratch on the row's maze, on the plain simulator.
 fn sac_line(cli: &Cli, row: &Row, reward: mpc::MazeReward) -> Result<Outcome<Line>, String> {
     let seed = row.task;
@@ -247,15 +262,7 @@ fn sac_line(cli: &Cli, row: &Row, reward: mpc::MazeReward) -> Result<Outcome<Lin
     let plain = marble_maze::Maze::generate(seed);
     let r =
         sac::solve(&plain, reward, &settings, &row.budget.budget()).map_err(|e| e.to_string())?;
-    let maze = Maze::generate(seed);
-    let mut theta = r.actions.clone();
-    theta.resize(maze.theta_len(), 0.0);
-    let sim = Run::of(&maze, &theta);
-    if r.solved && sim.goal_at.is_none() {
-        return Err(format!(
-            "maze {seed}: SAC's solution does not reach the goal when replayed"
-        ));
-    }
+    let sim = replay(seed, &r.actions, r.solved, "SAC's")?;
     Ok(Outcome {
         line: Line {
             found: Found::of_sac(&r),
@@ -281,15 +288,7 @@ fn cem_line(cli: &Cli, row: &Row, reward: mpc::MazeReward) -> Result<Outcome<Lin
     let plain = marble_maze::Maze::generate(seed);
     let r = mpc::solve_with(&plain, reward, &settings, &row.budget.budget())
         .map_err(|e| e.to_string())?;
-    let maze = Maze::generate(seed);
-    let mut theta = r.actions.clone();
-    theta.resize(maze.theta_len(), 0.0);
-    let sim = Run::of(&maze, &theta);
-    if r.solved && sim.goal_at.is_none() {
-        return Err(format!(
-            "maze {seed}: the CEM-MPC's solution does not reach the goal when replayed"
-        ));
-    }
+    let sim = replay(seed, &r.actions, r.solved, "the CEM-MPC's")?;
     Ok(Outcome {
         line: Line {
             found: Found::of_mpc(&r),
