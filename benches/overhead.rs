@@ -235,4 +235,80 @@ fn main() {
         rev_records,
         rev_bytes,
     );
+
+    // Password locomotion on the legged robot: the probe walk of task 13 (three presses).
+    let task = password_locomotion::task(13);
+    let traced_task = password_locomotion_traced::task(13);
+    let th = pylic_cases::password_locomotion::probe_theta(&traced_task);
+    let mut tracer = pylic::Tracer::<f64>::new();
+    tracer.run(|| password_locomotion_traced::simulate(&traced_task, &th));
+    let (records, bytes) = (tracer.trace().len(), tracer.trace().memory_bytes());
+    let (reps_pw, inner_pw) = if quick { (3, 1) } else { (11, 3) };
+    let t = compare(
+        reps_pw,
+        inner_pw,
+        &mut [
+            &mut || {
+                black_box(password_locomotion::simulate(
+                    black_box(&task),
+                    black_box(&th),
+                ));
+            },
+            &mut || {
+                black_box(password_locomotion_traced::simulate(
+                    black_box(&traced_task),
+                    black_box(&th),
+                ));
+            },
+            &mut || {
+                black_box(tracer.run(|| {
+                    password_locomotion_traced::simulate(black_box(&traced_task), black_box(&th))
+                }));
+            },
+        ],
+    );
+    row(
+        "password locomotion (task 13, probe walk, 800 steps)",
+        &t,
+        task.horizon,
+        records,
+        bytes,
+    );
+
+    // SOLVE's runs of a later event start from a snapshot of the episode after the parent's
+    // press: a clone and the window's steps, instead of every step from the start.
+    use password_locomotion_traced::{Episode, advance};
+    let half = traced_task.horizon / 2;
+    let saved = advance(&traced_task, &th, Episode::new(&traced_task), half);
+    let mut resumed = pylic::Tracer::<f64>::new();
+    let t = compare(
+        reps_pw,
+        inner_pw,
+        &mut [
+            &mut || {
+                black_box(tracer.run(|| {
+                    password_locomotion_traced::simulate(black_box(&traced_task), black_box(&th))
+                }));
+            },
+            &mut || {
+                let e = black_box(&saved).clone();
+                black_box(
+                    resumed.run(|| advance(&traced_task, black_box(&th), e, traced_task.horizon)),
+                );
+            },
+            &mut || {
+                black_box(black_box(&saved).clone());
+            },
+        ],
+    );
+    let us = |d: Duration| d.as_secs_f64() * 1e6;
+    println!(
+        "\nPassword locomotion, traced: the whole episode {:.0} µs; from a snapshot after step {half} (clone + {} steps) {:.0} µs ({:.3}x); the clone alone {:.1} µs ({:.2} steps' worth)",
+        us(t[0]),
+        traced_task.horizon - half,
+        us(t[1]),
+        us(t[1]) / us(t[0]),
+        us(t[2]),
+        us(t[2]) / (us(t[0]) / traced_task.horizon as f64),
+    );
 }

@@ -49,7 +49,8 @@ proptest! {
 proptest! {
     #![proptest_config(ProptestConfig::with_cases(4))]
 
-    /// SOLVE's robustness runs only the event's window; it must be the whole episode's.
+    /// SOLVE's robustness runs only the event's window, from a snapshot after the parent's
+    /// press; it must be the whole episode's.
     #[test]
     fn a_run_of_the_window_gives_the_whole_episodes_robustness(
         theta in proptest::collection::vec(-1.0f64..1.0, 32),
@@ -67,11 +68,20 @@ proptest! {
         ];
         // The probe gait presses buttons, so records with n > 0 and positive values occur too.
         for theta in [theta, probe(domain.task())] {
-            for e in &events {
+            for (k, e) in events.iter().enumerate() {
+                let end = domain.window_end(e) as u64 + 1;
+                let window = end - from as u64;
                 let (runs, steps) = (domain.runs(), domain.physics_steps());
                 let window_rho = domain.robustness(e, &theta);
                 prop_assert_eq!(domain.runs(), runs + 1);
-                prop_assert_eq!(domain.physics_steps(), steps + domain.window_end(e) as u64 + 1);
+                // The first run after this parent's press simulates the steps before it once
+                // (the snapshot), every later one the window alone.
+                let first = if k == 0 { end } else { window };
+                prop_assert_eq!(domain.physics_steps(), steps + first);
+                let steps = domain.physics_steps();
+                let again = domain.robustness(e, &theta);
+                prop_assert_eq!(domain.physics_steps(), steps + window);
+                prop_assert_eq!(again.to_bits(), window_rho.to_bits());
                 let full = domain.robustness_full(e, &theta);
                 prop_assert_eq!(window_rho.to_bits(), full.to_bits(), "{} {}", e, full);
             }

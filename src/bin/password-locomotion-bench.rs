@@ -15,19 +15,19 @@
 //! `[[seconds, progress], ...]`), wall and CPU time, the load at the start and end of the row
 //! and the host. Then a table (per row: solved, time to solve, simulator calls, nodes, the
 //! presses of the result) and the harness's summary per method. A planner call is one
-//! `simulate` run (a press event's run stops at the end of its window, so "runs' worth", the
-//! physics steps over the 800 of an episode, is the figure that compares). Simulated steps (`sim_steps`) count every physics step any simulator ran for
+//! `simulate` run (a press event's run starts from a snapshot after the parent's press and stops
+//! at the end of its window, so "runs' worth", the physics steps over the 800 of an episode, is
+//! the figure that compares). Simulated steps (`sim_steps`) count every physics step any simulator ran for
 //! the row: for the planner, every run the domain made (SOLVE, GROW, progress); for the
-//! CEM-MPC, every re-simulated prefix and candidate.
+//! CEM-MPC, every candidate and executed segment.
 //!
 //! The CEM-MPC (`pylic_cases::password_locomotion::mpc`) is given the password as waypoints
 //! (its buttons in order, then the target); `--cem-reward shaped` (the default, the paper's:
 //! rewarded as the robot moves towards and traverses the waypoints) rewards each waypoint
 //! reached plus minus the distance still to go along the waypoints at every step,
 //! `--cem-reward sparse` (a named variant) the waypoints alone. A CEM-MPC call is one
-//! candidate evaluated: a
-//! simulator run from the start (the committed segments re-simulated) to the end of the
-//! candidate's at most `H` segments, so it is a partial run; the table's "runs' worth" (physics
+//! candidate evaluated: its
+//! at most `H` segments simulated from a clone of the committed state, so it is a partial run; the table's "runs' worth" (physics
 //! steps simulated over the 800 of a run) is the figure that compares with the planner's calls.
 //!
 //! SAC (`--methods sac`, `pylic_cases::password_locomotion::sac`) trains **one policy for all
@@ -117,12 +117,12 @@ struct Line {
     /// The password.
     password: Vec<usize>,
     /// Solved (the target reached within the budget), stop, time, calls (CEM-MPC: candidates
-    /// evaluated and decisions executed, each a partial run from the start), progress (correct
+    /// evaluated and decisions executed, each a partial run from the committed state), progress (correct
     /// password prefix over `len + 1`, 1 at the target) and its series.
     #[serde(flatten)]
     found: Found,
-    /// Whole simulator runs' worth of physics steps (CEM-MPC only: every re-simulated prefix
-    /// included, over the 800 steps of a run).
+    /// Whole simulator runs' worth of physics steps (CEM-MPC only: every candidate and
+    /// executed segment, over the 800 steps of a run).
     #[serde(default)]
     runs_worth: Option<f64>,
     /// The CEM-MPC's reward (`waypoints` or `dense`; CEM-MPC only).

@@ -3,7 +3,7 @@
 //! may change.
 
 use super::event::{BUTTON_PRESS, NEW_PRESS, PASSWORD_ENTERED, PasswordEvent};
-use password_locomotion_traced::{Outcome, SEGMENT_ACTIONS, Task, simulate, task};
+use password_locomotion_traced::{Episode, Outcome, SEGMENT_ACTIONS, Task, advance, task};
 use pylic::Trace;
 use pylic::plan::{Domain, NodeId, Tree};
 use pylic::predicate::{BindError, Evaluator, Schema};
@@ -11,6 +11,7 @@ use pylic::solve::{Bounds, Free};
 use pylic::trace::Tracer;
 use serde::{Deserialize, Serialize};
 use std::cell::RefCell;
+use std::sync::Mutex;
 use std::sync::atomic::{AtomicU64, Ordering};
 
 thread_local! {
@@ -19,10 +20,10 @@ thread_local! {
 }
 
 /// A walk over buttons 1, 2 and 0 of the built-in layout, in that order (presses at steps
-/// 146, 317 and 445): `(segments, [u, v])` legs of translations, the segments after them
+/// 151, 283 and 415): `(segments, [u, v])` legs of translations, the segments after them
 /// standing still (on button 0). [`PasswordDomain::schema`]'s probe ([`probe_theta`]).
 pub const PROBE_WALK: [(usize, [f64; 2]); 3] =
-    [(3, [0.0, 1.0]), (3, [-1.0, -0.25]), (3, [0.0, -1.0])];
+    [(3, [0.0, 1.0]), (3, [-1.0, -0.05]), (5, [-0.6, -1.0])];
 
 /// [`PROBE_WALK`] as a theta of `task` (cut to its segments, padded with standing still).
 pub fn probe_theta(task: &Task) -> Vec<f64> {
@@ -141,9 +142,12 @@ fn taken(trace: &Trace<f64>, id: &str) -> Vec<(usize, usize)> {
 ///   segments stay as the parent left them, so (the simulator being deterministic) every
 ///   press up to the parent's happens exactly as before, and later ones cannot change the
 ///   event's robustness. SOLVE starts from the parent's theta (the paper's warm start).
-/// - **Robustness** is read off a run that stops at the end of the event's window: exactly the
-///   robustness on the whole episode (the window's filter reads no later record, and the
-///   simulator is causal), for the window's steps alone.
+/// - **Robustness** is read off a run of the event's window alone: it starts from a snapshot
+///   of the episode after the parent's press (saved once per parent theta: every theta SOLVE
+///   tries shares the actions before it) and stops at the end of the window. That is exactly
+///   the robustness on the whole episode (the event's filter reads no record before the
+///   parent's press or after the window, the simulator is causal, and a resumed episode goes
+///   on bit for bit as the original), for the window's steps alone.
 /// - **Progress**: the correct password prefix entered by the node's press, over
 ///   `password.len() + 1`: `k / (len + 1)` for the longest `k` such that the presses so far end
 ///   with the password's first `k` buttons (`len / (len + 1)` once the walls are open), and 1
@@ -153,8 +157,24 @@ pub struct PasswordDomain {
     options: GrowOptions,
     /// Simulator runs made through this domain (SOLVE's, GROW's and progress's alike).
     runs: AtomicU64,
-    /// Physics steps those runs simulated (a run of an event's window is a prefix).
+    /// Physics steps those runs simulated (a run of an event's window is a prefix, and
+    /// starts from a snapshot after the parent's press), the snapshots' own steps included.
     steps: AtomicU64,
+    /// Episodes saved after the parent's press, to start an event's runs from.
+    snapshots: Mutex<Snapshots>,
+}
+
+/// Episodes after their first steps under some theta, most recently used last: a SOLVE call's
+/// runs all share the actions before the parent's press, so one snapshot serves them all.
+#[derive(Default)]
+struct Snapshots {
+    /// `(steps, the bits of theta's numbers that act in them, the episode after them)`.
+    saved: Vec<(usize, Vec<u64>, Episode)>,
+}
+
+impl Snapshots {
+    /// Snapshots kept: the parents of a few SOLVE calls.
+    const KEEP: usize = 8;
 }
 
 impl PasswordDomain {
@@ -174,6 +194,7 @@ impl PasswordDomain {
             options: GrowOptions::default(),
             runs: AtomicU64::new(0),
             steps: AtomicU64::new(0),
+            snapshots: Mutex::new(Snapshots::default()),
         }
     }
 
@@ -215,18 +236,6 @@ impl PasswordDomain {
             PasswordEvent::Press { by, .. } => (*by).min(last),
             PasswordEvent::Goal { .. } => last,
         }
-    }
-
-    /// The first `steps` steps of this task's episode, as a task of its own: the same task
-    /// with `horizon = steps`, and the length of theta it takes (the segments that act in
-    /// those steps). The simulator is causal and nothing in its step loop reads the horizon,
-    /// so steps `0..steps` of the prefix, and their records on the trace, are those of the
-    /// whole episode bit for bit (a test pins this).
-    pub fn prefix(&self, steps: usize) -> (Task, usize) {
-        let mut task = self.task.clone();
-        task.horizon = steps.clamp(1, self.task.horizon);
-        let len = task.theta_len();
-        (task, len)
     }
 
     /// The planner's start theta: all translations 0, no torque at all (the robot stays at its
@@ -275,26 +284,63 @@ impl PasswordDomain {
         theta: &[f64],
         f: impl FnOnce(&Outcome, &Trace<f64>, &mut Evaluator) -> R,
     ) -> R {
-        self.with_prefix_trace(&self.task, theta, f)
+        self.with_window_trace(0, self.task.horizon, theta, f)
     }
 
-    /// [`PasswordDomain::with_trace`] on `task` (this task or one of its prefixes), with
-    /// `theta` cut to the segments `task` has.
-    fn with_prefix_trace<R>(
+    /// [`PasswordDomain::with_trace`] of steps `from..end` alone: the run starts from the
+    /// episode after steps `0..from` under `theta` ([`PasswordDomain::episode_after`]) and stops
+    /// after step `end - 1`. Its trace holds the records of those steps only, which are those of
+    /// the whole episode bit for bit: the simulator is causal, nothing in its step loop reads the
+    /// horizon, and a resumed episode goes on exactly as the original (tests pin both). The
+    /// outcome covers steps `0..end`.
+    fn with_window_trace<R>(
         &self,
-        task: &Task,
+        from: usize,
+        end: usize,
         theta: &[f64],
         f: impl FnOnce(&Outcome, &Trace<f64>, &mut Evaluator) -> R,
     ) -> R {
+        debug_assert_eq!(theta.len(), self.task.theta_len());
+        let end = end.clamp(1, self.task.horizon);
+        let from = from.min(end - 1);
+        let episode = self.episode_after(theta, from);
         self.runs.fetch_add(1, Ordering::Relaxed);
-        self.steps.fetch_add(task.horizon as u64, Ordering::Relaxed);
-        let theta = &theta[..task.theta_len().min(theta.len())];
+        self.steps.fetch_add((end - from) as u64, Ordering::Relaxed);
         TRACING.with(|cell| {
             let mut guard = cell.borrow_mut();
             let (tracer, evaluator) = &mut *guard;
-            let outcome = tracer.run(|| simulate(task, theta));
+            let outcome = tracer.run(|| advance(&self.task, theta, episode, end).outcome());
             f(&outcome, tracer.trace(), evaluator)
         })
+    }
+
+    /// The episode after its first `steps` steps under `theta`: a saved one when a run with
+    /// the same actions in those steps saved it, else simulated (untraced, counted in
+    /// [`PasswordDomain::physics_steps`]) and saved.
+    fn episode_after(&self, theta: &[f64], steps: usize) -> Episode {
+        if steps == 0 {
+            return Episode::new(&self.task);
+        }
+        let acting = SEGMENT_ACTIONS * (self.task.segment_of(steps - 1) + 1);
+        let key: Vec<u64> = theta[..acting.min(theta.len())]
+            .iter()
+            .map(|x| x.to_bits())
+            .collect();
+        let mut snapshots = self.snapshots.lock().unwrap_or_else(|e| e.into_inner());
+        let saved = &mut snapshots.saved;
+        if let Some(k) = saved.iter().position(|(s, b, _)| *s == steps && *b == key) {
+            let hit = saved.remove(k);
+            let episode = hit.2.clone();
+            saved.push(hit);
+            return episode;
+        }
+        let episode = advance(&self.task, theta, Episode::new(&self.task), steps);
+        self.steps.fetch_add(steps as u64, Ordering::Relaxed);
+        if saved.len() >= Snapshots::KEEP {
+            saved.remove(0);
+        }
+        saved.push((steps, key, episode.clone()));
+        episode
     }
 
     /// The robustness of `event` on the whole episode of `theta`, however long its window:
@@ -339,8 +385,8 @@ impl PasswordDomain {
         else {
             return None;
         };
-        let (task, _) = self.prefix(self.window_end(event) + 1);
-        self.with_prefix_trace(&task, theta, |_, trace, _| {
+        let from = after.map_or(0, |s| s + 1);
+        self.with_window_trace(from, self.window_end(event) + 1, theta, |_, trace, _| {
             trace
                 .with_id(BUTTON_PRESS)
                 .filter(|n| n.robustness().is_some_and(|r| *r > 0.0))
@@ -403,17 +449,21 @@ impl PasswordDomain {
 impl Domain for PasswordDomain {
     type Event = PasswordEvent;
 
-    /// The event's robustness on the trace of a run that stops at the end of the event's
-    /// window ([`PasswordDomain::window_end`]): the records after it cannot pass the event's
-    /// filter (`t <= by`), and the steps before it do not depend on how long the episode goes
-    /// on, so this equals the robustness on the whole episode ([`PasswordDomain::robustness_full`])
-    /// bit for bit, at the cost of the window's steps only.
+    /// The event's robustness on the trace of a run from the step after the parent's press
+    /// (resumed from a snapshot) to the end of the event's window
+    /// ([`PasswordDomain::window_end`]): the records outside it cannot pass the event's filter
+    /// (`t > after`, `t <= by`), and the steps in it do not depend on how long the episode goes
+    /// on or on whether it was resumed, so this equals the robustness on the whole episode
+    /// ([`PasswordDomain::robustness_full`]) bit for bit, at the cost of the window's steps only.
     fn robustness(&self, event: &PasswordEvent, theta: &[f64]) -> f64 {
         let p = event.predicate();
-        let (task, _) = self.prefix(self.window_end(event) + 1);
-        self.with_prefix_trace(&task, theta, |_, trace, evaluator| {
-            evaluator.robustness(&p, trace)
-        })
+        let from = event.after().map_or(0, |s| s + 1);
+        self.with_window_trace(
+            from,
+            self.window_end(event) + 1,
+            theta,
+            |_, trace, evaluator| evaluator.robustness(&p, trace),
+        )
     }
 
     fn goal(&self) -> PasswordEvent {

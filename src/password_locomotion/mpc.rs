@@ -6,16 +6,14 @@
 //! - **Decisions**: the 16 action segments; one action is one segment's translation `(u, v)`
 //!   (in `[-1, 1]`; leg strides `(u, v, -u, -v)`), the same parameterisation as the planner's
 //!   theta (`password_locomotion::gait`), applied for `segment_steps` physics steps.
-//! - **State** ([`PwState`]): the committed segments and what they did (presses, the walls'
-//!   opening, the target, the waypoints reached). A rapier world is not `Clone` (in rapier3d
-//!   0.36 the rigid-body, collider, joint and narrow-phase sets are, but the `PhysicsWorld`
-//!   that the simulator holds, with its physics pipeline and CCD solver, is not), so the state
-//!   cannot carry the physics: every evaluation **re-simulates the committed prefix from the
-//!   start** (a fresh [`World`], as `simulate` builds one per episode), then the candidate's
-//!   segments, with the plain simulator's public [`World`] in exactly the order of
+//! - **State** ([`PwState`]): the committed segments, what they did (presses, the walls'
+//!   opening, the target, the waypoints reached) and the physics after them (a clone of the
+//!   rapier world: [`World`] is `Clone`, and a clone steps on bit for bit as the original).
+//!   An evaluation clones the committed state and simulates the candidate's segments alone,
+//!   with the plain simulator's public [`World`] in exactly the order of
 //!   `password_locomotion::simulate` (so the committed segments of a whole episode give
 //!   `simulate`'s outcome bit for bit, pinned by a test). As in [`crate::marble_run::mpc`],
-//!   nothing in the simulator crate changes.
+//!   nothing in the simulator crate is specific to the baseline.
 //! - **Waypoints**: `password[0], ..., password[len - 1]` (button centres), then the target.
 //!   The waypoint index `k` of a moment is the planner's prefix: the longest `k` such that the
 //!   presses so far end with the password's first `k` buttons (`len` once the walls are open,
@@ -37,13 +35,12 @@
 //!   once the walls are open), 1 at the target, best over the committed run so far.
 //!
 //! # What a call is
-//! One call of the controller is one candidate evaluated (see [`crate::cem_mpc`]): one
-//! simulator run from the start up to the end of the candidate's segments (the committed
-//! prefix re-simulated, then at most `H` candidate segments), or one executed decision (the
-//! committed prefix and the new segment). So a call is a partial simulator run; the physics
+//! One call of the controller is one candidate evaluated (see [`crate::cem_mpc`]): the
+//! candidate's segments simulated from the committed state (at most `H` segments), or one
+//! executed decision (the new segment). So a call is a partial simulator run; the physics
 //! steps actually simulated are counted ([`PwEnv::physics_steps`]), and divided by the
 //! horizon (800) they give the whole runs' worth, the figure that compares with the planner's
-//! calls (whole `simulate` runs).
+//! calls (whose runs also start from a saved episode: the step after the parent's press).
 
 use crate::cem_mpc::{CemError, CemSettings, Env, MpcResult};
 use password_locomotion::gait::segment_actions;
@@ -83,13 +80,24 @@ pub struct Summary {
     pub best: usize,
 }
 
-/// The controller's state: the committed segments and what they did.
-#[derive(Clone, Debug, PartialEq)]
+/// The controller's state: the committed segments, what they did and the physics after them.
+#[derive(Clone)]
 pub struct PwState {
     /// The committed actions, flat (a translation `(u, v)` per segment).
     pub committed: Vec<f64>,
     /// What they did.
     pub summary: Summary,
+    /// The rapier world after them.
+    world: World,
+}
+
+impl std::fmt::Debug for PwState {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("PwState")
+            .field("committed", &self.committed)
+            .field("summary", &self.summary)
+            .finish_non_exhaustive()
+    }
 }
 
 impl PwState {
@@ -134,7 +142,7 @@ impl PwEnv {
         let mut simulated = 0;
         while s.t < end {
             let t = s.t;
-            world.set_torques(&segment_actions(task, a, t));
+            world.set_torques(&segment_actions(task, a, t, world.yaw()));
             world.step();
             simulated += 1;
             let [x, y, _] = world.torso_position();
@@ -245,8 +253,8 @@ impl PwEnv {
         &self.waypoints
     }
 
-    /// Physics steps simulated so far by this environment, every re-simulated prefix
-    /// included; over the task's horizon, whole simulator runs' worth.
+    /// Physics steps simulated so far by this environment; over the task's horizon, whole
+    /// simulator runs' worth.
     pub fn physics_steps(&self) -> u64 {
         self.physics_steps.load(Ordering::Relaxed)
     }
@@ -310,13 +318,14 @@ impl PwEnv {
         }
     }
 
-    /// Re-simulates `committed` from the start (no reward), then `actions` (flat, scored,
-    /// stopping at the target); the episode and the reward of `actions`.
-    fn replay(&self, committed: &[f64], actions: &[f64]) -> (Episode<'_>, f64) {
-        let mut e = self.episode();
-        for a in committed.chunks(SEGMENT_ACTIONS) {
-            e.segment(a, false, false);
-        }
+    /// From the committed state `s` (cloned), simulates `actions` (flat, scored, stopping at
+    /// the target); the episode and the reward of `actions`.
+    fn replay(&self, s: &PwState, actions: &[f64]) -> (Episode<'_>, f64) {
+        let mut e = Episode {
+            env: self,
+            world: s.world.clone(),
+            s: s.summary.clone(),
+        };
         let mut total = 0.0;
         for a in actions.chunks(SEGMENT_ACTIONS) {
             if e.s.t >= self.task.horizon || e.s.reached_at.is_some() {
@@ -345,6 +354,7 @@ impl Env for PwEnv {
         PwState {
             committed: Vec::new(),
             summary: self.initial_summary(),
+            world: World::new(&self.task),
         }
     }
 
@@ -360,18 +370,19 @@ impl Env for PwEnv {
         self.task.segments().saturating_sub(s.segments())
     }
 
-    /// Commits the segment `a`: re-simulates the committed prefix and the new segment (one
-    /// call), and returns the new segment's reward.
+    /// Commits the segment `a`: simulates it from the committed state (one call), and
+    /// returns its reward.
     fn step(&self, s: &mut PwState, a: &[f64]) -> f64 {
-        let (e, reward) = self.replay(&s.committed, &a[..SEGMENT_ACTIONS]);
+        let (e, reward) = self.replay(s, &a[..SEGMENT_ACTIONS]);
         s.committed.extend_from_slice(&a[..SEGMENT_ACTIONS]);
         s.summary = e.s;
+        s.world = e.world;
         reward
     }
 
-    /// The reward of `actions` after the committed prefix (re-simulated first).
+    /// The reward of `actions` after the committed state.
     fn segment_reward(&self, s: &PwState, actions: &[f64]) -> f64 {
-        self.replay(&s.committed, actions).1
+        self.replay(s, actions).1
     }
 
     fn success(&self, s: &PwState) -> bool {
@@ -406,7 +417,7 @@ pub struct PwResult {
     /// The controller's result; `actions` are the committed segments of the best episode
     /// (padded with standing still to a whole theta by [`theta`]).
     pub mpc: MpcResult,
-    /// Physics steps simulated (every re-simulated prefix included).
+    /// Physics steps simulated.
     pub physics_steps: u64,
 }
 

@@ -8,9 +8,8 @@
 //!   target is reached.
 //! - **Episodes** are stepped forward segment by segment in one rapier world ([`PwLive`]),
 //!   with [`PwEnv`]'s segment code, in exactly the order of `password_locomotion::simulate`
-//!   (pinned by a test). The CEM-MPC must re-simulate its committed prefix from a fresh world
-//!   because it clones states and a rapier world cannot be cloned; SAC never clones an
-//!   episode, so it does not re-simulate.
+//!   (pinned by a test). SAC never clones an episode (the CEM-MPC clones its committed
+//!   state for every candidate).
 //! - **Observation** (30 numbers, [`OBSERVATION_DIM`]): the eight joint angles (rad) and
 //!   their velocities (over 10 rad/s), the torso's height over its start height, its
 //!   orientation (a quaternion), velocity (m/s) and angular velocity (over 10 rad/s), the
@@ -206,7 +205,9 @@ mod tests {
         sac.observe(&e, &mut o);
         assert!(o.iter().all(|v| v.is_finite()));
         assert!(o[..JOINTS].iter().any(|&v| v != 0.0), "the joints moved");
-        assert!(e.segments * t.segment_steps < cem.physics_steps() as usize);
+        // The CEM-MPC's committed state carries its world: it simulated each step once, too.
+        assert_eq!(sac.env.physics_steps(), cem.physics_steps());
+        assert!(e.segments * t.segment_steps >= cem.physics_steps() as usize);
     }
 
     #[test]

@@ -31,6 +31,6 @@ mod sim;
 mod task;
 mod world;
 pub use gait::SEGMENT_ACTIONS;
-pub use sim::{Outcome, POSE_EVERY, keypad_matches, simulate};
+pub use sim::{Episode, Outcome, POSE_EVERY, advance, keypad_matches, simulate};
 pub use task::{BUTTONS, TASK_COUNT, Task, all_passwords, task};
 pub use world::{JOINTS, LEGS, Link, Proprioception, TIMESTEP, World, start_height};

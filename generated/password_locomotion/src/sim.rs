@@ -77,37 +77,123 @@ fn distance(a: [f64; 2], b: [f64; 2]) -> f64 {
 /// Runs one episode of `task` with the actions `theta` and reports what happened.
 ///
 /// At step `t` the joint torques of [`crate::gait::joint_actions`] (from the translation of
-/// segment `k = task.segment_of(t)`, `theta[2k..2k + 2]`) drive the robot's joints; then the physics
+/// segment `k = task.segment_of(t)`, `theta[2k..2k + 2]`, and the torso's heading) drive the
+/// robot's joints; then the physics
 /// steps, the buttons are checked (a press when the torso's centre enters a disc it was not in), the
 /// walls are removed at the press that completes the password, and the target is checked. The
 /// episode always lasts `task.horizon` steps. The same `task` and `theta` always give the same
-/// `Outcome`, bit for bit.
+/// `Outcome`, bit for bit: [`advance`] from [`Episode::new`] to the horizon.
 ///
 /// # Panics
 ///
 /// If `theta.len() != task.theta_len()`.
+pub fn simulate(task: &Task, theta: &[f64]) -> Outcome {
+    let __pylic_tracing = ::pylic::tracing();
+    check_theta_len(task, theta);
+    let __pylic_v: Outcome = advance(task, theta, Episode::new(task), task.horizon)
+        .outcome();
+    ::pylic::returned!(__pylic_tracing, "sim::simulate::tail@83:5", __pylic_v);
+    __pylic_v
+}
+/// An episode in progress: the physics and everything [`advance`]'s loop has seen, after its
+/// first [`Episode::steps`] steps.
+///
+/// Cloning an episode and advancing the clone gives, bit for bit, what advancing the original
+/// gives (a test pins this): steps `0..k` need not be simulated again for every theta that
+/// shares the actions of those steps.
+#[derive(Clone)]
+pub struct Episode {
+    world: World,
+    t: usize,
+    on: Vec<bool>,
+    presses: Vec<(usize, usize)>,
+    opened_at: Option<usize>,
+    reached_at: Option<usize>,
+    closest_to_target: f64,
+    path: Vec<[f64; 2]>,
+    height: Vec<f64>,
+    poses: Vec<(usize, Vec<Link>)>,
+}
+impl Episode {
+    /// The episode of `task` before its first step: the robot at rest at its start.
+    pub fn new(task: &Task) -> Episode {
+        let __pylic_tracing = ::pylic::tracing();
+        let __pylic_v: Episode = Episode {
+            world: World::new(task),
+            t: 0,
+            on: vec![false; task.buttons.len()],
+            presses: Vec::new(),
+            opened_at: None,
+            reached_at: None,
+            closest_to_target: f64::INFINITY,
+            path: Vec::with_capacity(task.horizon),
+            height: Vec::with_capacity(task.horizon),
+            poses: Vec::new(),
+        };
+        ::pylic::returned!(__pylic_tracing, "sim::Episode::new::tail@109:9", __pylic_v);
+        __pylic_v
+    }
+    /// Steps simulated so far: the next step is step `steps()`.
+    pub fn steps(&self) -> usize {
+        let __pylic_tracing = ::pylic::tracing();
+        let __pylic_v: usize = self.t;
+        ::pylic::returned!(
+            __pylic_tracing, "sim::Episode::steps::tail@125:9", __pylic_v
+        );
+        __pylic_v
+    }
+    /// What happened in the steps simulated so far (the whole episode's [`Outcome`] once
+    /// they are `task.horizon`).
+    pub fn outcome(self) -> Outcome {
+        let __pylic_tracing = ::pylic::tracing();
+        let __pylic_v: Outcome = Outcome {
+            presses: self.presses,
+            opened_at: self.opened_at,
+            reached_at: self.reached_at,
+            path: self.path,
+            height: self.height,
+            poses: self.poses,
+            closest_to_target: self.closest_to_target,
+        };
+        ::pylic::returned!(
+            __pylic_tracing, "sim::Episode::outcome::tail@131:9", __pylic_v
+        );
+        __pylic_v
+    }
+}
+/// Simulates steps `episode.steps()..end` of an episode of `task` under `theta` (see
+/// [`simulate`]) and returns the episode after them; nothing when `end <= episode.steps()`.
+/// `theta` needs the segments that act in those steps (`2 * (task.segment_of(end - 1) + 1)`
+/// numbers).
+///
+/// # Panics
+///
+/// If `theta` is shorter than that.
 #[rustfmt::skip]
 #[allow(clippy::needless_range_loop)]
 #[allow(unconditional_panic, arithmetic_overflow)]
 #[allow(clippy::collapsible_if, clippy::collapsible_else_if)]
 #[allow(clippy::suspicious_else_formatting)]
-pub fn simulate(task: &Task, theta: &[f64]) -> Outcome {
+pub fn advance(task: &Task, theta: &[f64], episode: Episode, end: usize) -> Episode {
     let __pylic_tracing = ::pylic::tracing();
-    check_theta_len(task, theta);
-    let mut world = World::new(task);
+    let Episode {
+        mut world,
+        t: from,
+        mut on,
+        mut presses,
+        mut opened_at,
+        mut reached_at,
+        mut closest_to_target,
+        mut path,
+        mut height,
+        mut poses,
+    } = episode;
     let r = task.button_radius;
     let target_radius = task.target_radius;
-    let mut on = vec![false; task.buttons.len()];
-    let mut presses = Vec::new();
-    let mut opened_at = None;
-    let mut reached_at = None;
-    let mut closest_to_target = f64::INFINITY;
-    let mut path = Vec::with_capacity(task.horizon);
-    let mut height = Vec::with_capacity(task.horizon);
-    let mut poses = Vec::new();
+    let end = end.max(from);
     if !__pylic_tracing {
-        for t in 0..task.horizon {
-            world.set_torques(&joint_actions(task, theta, t));
+        for t in from..end {
+            world.set_torques(&joint_actions(task, theta, t, world.yaw()));
             world.step();
             let [x, y, z] = world.torso_position();
             let p = [x, y];
@@ -143,11 +229,11 @@ pub fn simulate(task: &Task, theta: &[f64]) -> Outcome {
             }
         }
     } else {
-        for t in 0..task.horizon {
+        for t in from..end {
             let __pylic_iter = ::pylic::iteration!(
-                __pylic_tracing; "sim::simulate::for@99:5"; t
+                __pylic_tracing; "sim::advance::for@162:5"; t
             );
-            world.set_torques(&joint_actions(task, theta, t));
+            world.set_torques(&joint_actions(task, theta, t, world.yaw()));
             world.step();
             let [x, y, z] = world.torso_position();
             let p = [x, y];
@@ -158,7 +244,7 @@ pub fn simulate(task: &Task, theta: &[f64]) -> Outcome {
             } else {
                 ::pylic::instrument::traced(|| {
                     ::pylic::record_if!(
-                        "sim::simulate::if@106:9", [t], t % POSE_EVERY == 0,
+                        "sim::advance::if@169:9", [t], t % POSE_EVERY == 0,
                         ::pylic::eq!(t % POSE_EVERY, 0)
                     )
                 })
@@ -168,7 +254,7 @@ pub fn simulate(task: &Task, theta: &[f64]) -> Outcome {
             }
             for i in 0..task.buttons.len() {
                 let __pylic_iter = ::pylic::iteration!(
-                    __pylic_tracing; "sim::simulate::for@109:9"; i
+                    __pylic_tracing; "sim::advance::for@172:9"; i
                 );
                 let d = distance(p, task.buttons[i]);
                 let n = presses.len();
@@ -239,7 +325,7 @@ pub fn simulate(task: &Task, theta: &[f64]) -> Outcome {
                 } else {
                     ::pylic::instrument::traced(|| {
                         ::pylic::record_if!(
-                            "sim::simulate::if@128:13", [reached_at], reached_at
+                            "sim::advance::if@191:13", [reached_at], reached_at
                             .is_none(), ::pylic::Cond::from_bool(reached_at.is_none())
                         )
                     })
@@ -250,16 +336,19 @@ pub fn simulate(task: &Task, theta: &[f64]) -> Outcome {
             }
         }
     }
-    let __pylic_v: Outcome = Outcome {
+    let __pylic_v: Episode = Episode {
+        world,
+        t: end,
+        on,
         presses,
         opened_at,
         reached_at,
+        closest_to_target,
         path,
         height,
         poses,
-        closest_to_target,
     };
-    ::pylic::returned!(__pylic_tracing, "sim::simulate::tail@133:5", __pylic_v);
+    ::pylic::returned!(__pylic_tracing, "sim::advance::tail@196:5", __pylic_v);
     __pylic_v
 }
 /// Panics with a clear message unless `theta` has a translation `(u, v)` per action segment.
@@ -273,13 +362,13 @@ fn check_theta_len(task: &Task, theta: &[f64]) {
 mod tests {
     use super::*;
     use crate::task::{Task, task};
-    use crate::world::start_height;
+    use crate::world::{World, start_height};
     /// A theta whose every segment has the translation `a`.
     fn constant(task: &Task, a: [f64; 2]) -> Vec<f64> {
         let __pylic_tracing = ::pylic::tracing();
         let __pylic_v: Vec<f64> = a.repeat(task.segments());
         ::pylic::returned!(
-            __pylic_tracing, "sim::tests::constant::tail@161:9", __pylic_v
+            __pylic_tracing, "sim::tests::constant::tail@216:9", __pylic_v
         );
         __pylic_v
     }
@@ -309,6 +398,78 @@ mod tests {
         assert_eq!(walk.poses.len(), t.horizon.div_ceil(POSE_EVERY));
         assert_eq!(walk.poses[0].1.len(), crate ::JOINTS);
     }
+    /// Walks of constant `(u, v)` from the start: the largest |yaw| over 8 s and the angle
+    /// between the walk's displacement and the commanded direction, for 8 directions.
+    #[allow(clippy::collapsible_if, clippy::collapsible_else_if)]
+    fn walks(t: &Task) -> Vec<(f64, f64)> {
+        let __pylic_tracing = ::pylic::tracing();
+        let __pylic_v: Vec<(f64, f64)> = (0..8)
+            .map(|k| {
+                let __pylic_tracing = ::pylic::tracing();
+                let a = std::f64::consts::TAU * k as f64 / 8.0;
+                let q = std::f64::consts::FRAC_PI_4;
+                let uv = [(a + q).cos(), (a - q).cos()];
+                let mut w = World::new(t);
+                let mut most = 0.0f64;
+                if !__pylic_tracing {
+                    for step in 0..400 {
+                        w.set_torques(
+                            &crate::gait::segment_actions(t, &uv, step, w.yaw()),
+                        );
+                        w.step();
+                        most = most.max(w.yaw().abs());
+                    }
+                } else {
+                    for step in 0..400 {
+                        let __pylic_iter = ::pylic::iteration!(
+                            __pylic_tracing; "sim::tests::walks::{closure}::for@260:17";
+                            step
+                        );
+                        w.set_torques(
+                            &crate::gait::segment_actions(t, &uv, step, w.yaw()),
+                        );
+                        w.step();
+                        most = most.max(w.yaw().abs());
+                    }
+                }
+                let [x, y, _] = w.torso_position();
+                let off = (y.atan2(x) - a + 3.0 * std::f64::consts::PI)
+                    .rem_euclid(std::f64::consts::TAU) - std::f64::consts::PI;
+                (most, off.abs())
+            })
+            .collect();
+        ::pylic::returned!(__pylic_tracing, "sim::tests::walks::tail@253:9", __pylic_v);
+        __pylic_v
+    }
+    #[test]
+    #[allow(clippy::collapsible_if, clippy::collapsible_else_if)]
+    fn the_heading_hold_keeps_walks_straight() {
+        let __pylic_tracing = ::pylic::tracing();
+        let t = task(1);
+        if !__pylic_tracing {
+            for (k, (yaw, off)) in walks(&t).into_iter().enumerate() {
+                assert!(yaw < 0.35, "direction {k}: yawed {yaw} rad");
+                assert!(off < 0.45, "direction {k}: {} degrees off", off.to_degrees());
+            }
+        } else {
+            for (k, (yaw, off)) in walks(&t).into_iter().enumerate() {
+                let __pylic_iter = ::pylic::iteration!(
+                    __pylic_tracing;
+                    "sim::tests::the_heading_hold_keeps_walks_straight::for@277:9"; k,
+                    yaw, off
+                );
+                assert!(yaw < 0.35, "direction {k}: yawed {yaw} rad");
+                assert!(off < 0.45, "direction {k}: {} degrees off", off.to_degrees());
+            }
+        }
+        let free = Task {
+            heading_gain: 0.0,
+            max_turn: 0.0,
+            ..t
+        };
+        let most = walks(&free).into_iter().map(|w| w.0).fold(0.0, f64::max);
+        assert!(most > 0.6, "yawed at most {most} rad without the hold");
+    }
     #[test]
     fn runs_are_deterministic() {
         let t = task(12);
@@ -316,6 +477,54 @@ mod tests {
             .map(|i| ((i * 7919) % 17) as f64 / 8.0 - 1.0)
             .collect();
         assert_eq!(simulate(& t, & theta), simulate(& t, & theta));
+    }
+    #[test]
+    #[allow(clippy::collapsible_if, clippy::collapsible_else_if)]
+    fn a_cloned_episode_goes_on_exactly_as_the_original() {
+        let __pylic_tracing = ::pylic::tracing();
+        let t = task(12);
+        let legs: [(usize, [f64; 2]); 4] = [
+            (3, [0.0, 1.0]),
+            (3, [-1.0, -0.25]),
+            (3, [0.0, -1.0]),
+            (7, [0.6, 0.9]),
+        ];
+        let theta: Vec<f64> = legs.iter().flat_map(|&(n, uv)| uv.repeat(n)).collect();
+        let whole = simulate(&t, &theta);
+        assert!(whole.presses.len() >= 2, "{:?}", whole.presses);
+        if !__pylic_tracing {
+            for cut in [1, 49, 50, 146, 147, 333, 799] {
+                let head = advance(&t, &theta, Episode::new(&t), cut);
+                assert_eq!(head.steps(), cut);
+                let copy = head.clone();
+                let resumed = advance(&t, &theta, copy, t.horizon).outcome();
+                assert_eq!(resumed, whole, "cut at {cut}");
+                assert_eq!(
+                    advance(& t, & theta, head, t.horizon).outcome(), whole,
+                    "cut at {cut}"
+                );
+            }
+        } else {
+            for cut in [1, 49, 50, 146, 147, 333, 799] {
+                let __pylic_iter = ::pylic::iteration!(
+                    __pylic_tracing;
+                    "sim::tests::a_cloned_episode_goes_on_exactly_as_the_original::for@317:9";
+                    cut
+                );
+                let head = advance(&t, &theta, Episode::new(&t), cut);
+                assert_eq!(head.steps(), cut);
+                let copy = head.clone();
+                let resumed = advance(&t, &theta, copy, t.horizon).outcome();
+                assert_eq!(resumed, whole, "cut at {cut}");
+                assert_eq!(
+                    advance(& t, & theta, head, t.horizon).outcome(), whole,
+                    "cut at {cut}"
+                );
+            }
+        }
+        let head = advance(&t, &theta[..6], Episode::new(&t), 150);
+        assert_eq!(advance(& t, & theta, head.clone(), 100).steps(), 150);
+        assert_eq!(head.outcome().path[..], whole.path[..150]);
     }
     #[test]
     #[should_panic(expected = "a translation u, v")]

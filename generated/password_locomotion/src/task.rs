@@ -31,6 +31,10 @@ const GAIT_PERIOD: f64 = 0.5;
 const KNEE_BIAS: f64 = 0.35;
 /// How far the knee's pattern lags the hip's, in radians.
 const KNEE_LAG: f64 = 0.0;
+/// The heading hold's turn stride per radian of yaw (see [`crate::gait`]).
+const HEADING_GAIN: f64 = 1.0;
+/// The heading hold's largest turn stride.
+const MAX_TURN: f64 = 0.3;
 /// Largest hip torque, in N m.
 const HIP_TORQUE: f64 = 3.0;
 /// Largest knee torque, in N m.
@@ -69,6 +73,10 @@ pub struct Task {
     pub knee_bias: f64,
     /// How far the knee's pattern lags the hip's, in radians (see [`crate::gait`]).
     pub knee_lag: f64,
+    /// The heading hold's turn stride per radian of the torso's yaw (see [`crate::gait`]).
+    pub heading_gain: f64,
+    /// The heading hold's largest turn stride (see [`crate::gait`]).
+    pub max_turn: f64,
     /// Hip torque at an action of 1, in N m.
     pub hip_torque: f64,
     /// Knee torque at an action of 1, in N m.
@@ -87,7 +95,7 @@ impl Task {
         } else {
             ::pylic::instrument::traced(|| {
                 ::pylic::record_if!(
-                    "task::Task::with_password::if@87:9", [password], password
+                    "task::Task::with_password::if@95:9", [password], password
                     .is_empty(), ::pylic::Cond::from_bool(password.is_empty())
                 )
             })
@@ -98,18 +106,18 @@ impl Task {
                     "a password has at least one button".into(),
                 );
                 ::pylic::returned!(
-                    __pylic_tracing, "task::Task::with_password::return@88:13", __pylic_v
+                    __pylic_tracing, "task::Task::with_password::return@96:13", __pylic_v
                 );
                 __pylic_v
             };
         }
         let __pylic_site = ::pylic::site![
-            __pylic_tracing; if "task::Task::with_password::if_let@90:9"; password
+            __pylic_tracing; if "task::Task::with_password::if_let@98:9"; password
         ];
         if let Some(b) = password.iter().find(|&&b| b >= BUTTONS) {
             let _ = __pylic_site
                 .record_if(
-                    "task::Task::with_password::if_let@90:9",
+                    "task::Task::with_password::if_let@98:9",
                     ::pylic::Cond::from_bool(true),
                 );
             return {
@@ -117,14 +125,14 @@ impl Task {
                     format!("no button {b}; buttons are 0 to {}", BUTTONS - 1),
                 );
                 ::pylic::returned!(
-                    __pylic_tracing, "task::Task::with_password::return@91:13", __pylic_v
+                    __pylic_tracing, "task::Task::with_password::return@99:13", __pylic_v
                 );
                 __pylic_v
             };
         } else {
             let _ = __pylic_site
                 .record_if(
-                    "task::Task::with_password::if_let@90:9",
+                    "task::Task::with_password::if_let@98:9",
                     ::pylic::Cond::from_bool(false),
                 );
         }
@@ -145,11 +153,13 @@ impl Task {
             gait_period: GAIT_PERIOD,
             knee_bias: KNEE_BIAS,
             knee_lag: KNEE_LAG,
+            heading_gain: HEADING_GAIN,
+            max_turn: MAX_TURN,
             hip_torque: HIP_TORQUE,
             knee_torque: KNEE_TORQUE,
         });
         ::pylic::returned!(
-            __pylic_tracing, "task::Task::with_password::tail@94:9", __pylic_v
+            __pylic_tracing, "task::Task::with_password::tail@102:9", __pylic_v
         );
         __pylic_v
     }
@@ -158,7 +168,7 @@ impl Task {
         let __pylic_tracing = ::pylic::tracing();
         let __pylic_v: usize = self.horizon.div_ceil(self.segment_steps.max(1));
         ::pylic::returned!(
-            __pylic_tracing, "task::Task::segments::tail@117:9", __pylic_v
+            __pylic_tracing, "task::Task::segments::tail@127:9", __pylic_v
         );
         __pylic_v
     }
@@ -168,7 +178,7 @@ impl Task {
         let __pylic_tracing = ::pylic::tracing();
         let __pylic_v: usize = crate::gait::SEGMENT_ACTIONS * self.segments();
         ::pylic::returned!(
-            __pylic_tracing, "task::Task::theta_len::tail@123:9", __pylic_v
+            __pylic_tracing, "task::Task::theta_len::tail@133:9", __pylic_v
         );
         __pylic_v
     }
@@ -177,7 +187,7 @@ impl Task {
         let __pylic_tracing = ::pylic::tracing();
         let __pylic_v: usize = t / self.segment_steps.max(1);
         ::pylic::returned!(
-            __pylic_tracing, "task::Task::segment_of::tail@128:9", __pylic_v
+            __pylic_tracing, "task::Task::segment_of::tail@138:9", __pylic_v
         );
         __pylic_v
     }
@@ -189,33 +199,33 @@ pub fn all_passwords() -> Vec<Vec<usize>> {
     let mut out: Vec<Vec<usize>> = (0..BUTTONS).map(|a| vec![a]).collect();
     for a in 0..BUTTONS {
         let __pylic_iter = ::pylic::iteration!(
-            __pylic_tracing; "task::all_passwords::for@136:5"; a
+            __pylic_tracing; "task::all_passwords::for@146:5"; a
         );
         for b in (0..BUTTONS).filter(|&b| b != a) {
             let __pylic_iter = ::pylic::iteration!(
-                __pylic_tracing; "task::all_passwords::for@137:9"; b
+                __pylic_tracing; "task::all_passwords::for@147:9"; b
             );
             out.push(vec![a, b]);
         }
     }
     for a in 0..BUTTONS {
         let __pylic_iter = ::pylic::iteration!(
-            __pylic_tracing; "task::all_passwords::for@141:5"; a
+            __pylic_tracing; "task::all_passwords::for@151:5"; a
         );
         for b in (0..BUTTONS).filter(|&b| b != a) {
             let __pylic_iter = ::pylic::iteration!(
-                __pylic_tracing; "task::all_passwords::for@142:9"; b
+                __pylic_tracing; "task::all_passwords::for@152:9"; b
             );
             for c in (0..BUTTONS).filter(|&c| c != a && c != b) {
                 let __pylic_iter = ::pylic::iteration!(
-                    __pylic_tracing; "task::all_passwords::for@143:13"; c
+                    __pylic_tracing; "task::all_passwords::for@153:13"; c
                 );
                 out.push(vec![a, b, c]);
             }
         }
     }
     let __pylic_v: Vec<Vec<usize>> = out;
-    ::pylic::returned!(__pylic_tracing, "task::all_passwords::tail@148:5", __pylic_v);
+    ::pylic::returned!(__pylic_tracing, "task::all_passwords::tail@158:5", __pylic_v);
     __pylic_v
 }
 /// The built-in task `n`, for `n` in `1..=TASK_COUNT`: the `n`-th password of
@@ -233,7 +243,7 @@ pub fn task(n: usize) -> Task {
     let password = &all_passwords()[n - 1];
     let __pylic_v: Task = Task::with_password(password)
         .expect("built-in passwords are valid");
-    ::pylic::returned!(__pylic_tracing, "task::task::tail@163:5", __pylic_v);
+    ::pylic::returned!(__pylic_tracing, "task::task::tail@173:5", __pylic_v);
     __pylic_v
 }
 #[cfg(test)]
@@ -257,7 +267,7 @@ mod tests {
             for (k, p) in all.iter().enumerate() {
                 let __pylic_iter = ::pylic::iteration!(
                     __pylic_tracing;
-                    "task::tests::fifteen_distinct_passwords::for@174:9"; k, p
+                    "task::tests::fifteen_distinct_passwords::for@184:9"; k, p
                 );
                 let mut q = p.clone();
                 q.sort_unstable();

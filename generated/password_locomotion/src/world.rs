@@ -57,6 +57,7 @@ const WALL_HEIGHT: f32 = 0.5;
 /// Half size of the ground's box (it spans `[-G, G]²`, its top face at `z = 0`).
 const GROUND_HALF: f32 = 50.0;
 /// One joint: the parent and child links, the axis in the parent's frame.
+#[derive(Clone, Copy)]
 struct Joint {
     parent: RigidBodyHandle,
     child: RigidBodyHandle,
@@ -93,6 +94,42 @@ pub struct World {
     enclosure: Vec<ColliderHandle>,
     max_torque: [f32; 2],
 }
+impl Clone for World {
+    /// A copy of the scene in its current state: stepping the copy gives, bit for bit, what
+    /// stepping the original gives. rapier's state (bodies, colliders, joints, islands, the
+    /// broad and narrow phases with their contact caches) is cloned; its pipelines and CCD
+    /// solver hold workspace only, rebuilt empty.
+    fn clone(&self) -> World {
+        let __pylic_tracing = ::pylic::tracing();
+        let p = &self.physics;
+        let __pylic_v: World = World {
+            physics: PhysicsWorld {
+                gravity: p.gravity,
+                integration_parameters: p.integration_parameters,
+                physics_pipeline: PhysicsPipeline::new(),
+                collision_pipeline: CollisionPipeline::new(),
+                islands: p.islands.clone(),
+                broad_phase: p.broad_phase.clone(),
+                narrow_phase: p.narrow_phase.clone(),
+                bodies: p.bodies.clone(),
+                colliders: p.colliders.clone(),
+                impulse_joints: p.impulse_joints.clone(),
+                multibody_joints: p.multibody_joints.clone(),
+                soft_bodies: p.soft_bodies.clone(),
+                ccd_solver: CCDSolver::new(),
+            },
+            torso: self.torso,
+            links: self.links.clone(),
+            joints: self.joints.clone(),
+            enclosure: self.enclosure.clone(),
+            max_torque: self.max_torque,
+        };
+        ::pylic::returned!(
+            __pylic_tracing, "world::World::clone::tail@115:9", __pylic_v
+        );
+        __pylic_v
+    }
+}
 /// The groups of the robot's colliders: they touch the scenery, not each other.
 fn robot_groups() -> InteractionGroups {
     let __pylic_tracing = ::pylic::tracing();
@@ -101,7 +138,7 @@ fn robot_groups() -> InteractionGroups {
         Group::GROUP_2,
         InteractionTestMode::And,
     );
-    ::pylic::returned!(__pylic_tracing, "world::robot_groups::tail@109:5", __pylic_v);
+    ::pylic::returned!(__pylic_tracing, "world::robot_groups::tail@142:5", __pylic_v);
     __pylic_v
 }
 /// The groups of the ground and the walls: they touch the robot.
@@ -112,14 +149,14 @@ fn scenery_groups() -> InteractionGroups {
         Group::GROUP_1,
         InteractionTestMode::And,
     );
-    ::pylic::returned!(__pylic_tracing, "world::scenery_groups::tail@114:5", __pylic_v);
+    ::pylic::returned!(__pylic_tracing, "world::scenery_groups::tail@147:5", __pylic_v);
     __pylic_v
 }
 /// Torso height at the start: the feet just touch the ground.
 pub fn start_height() -> f64 {
     let __pylic_tracing = ::pylic::tracing();
     let __pylic_v: f64 = f64::from(SHIN_DOWN + LIMB_RADIUS);
-    ::pylic::returned!(__pylic_tracing, "world::start_height::tail@119:5", __pylic_v);
+    ::pylic::returned!(__pylic_tracing, "world::start_height::tail@152:5", __pylic_v);
     __pylic_v
 }
 impl World {
@@ -212,7 +249,7 @@ impl World {
         } else {
             for l in 0..LEGS {
                 let __pylic_iter = ::pylic::iteration!(
-                    __pylic_tracing; "world::World::new::for@144:9"; l
+                    __pylic_tracing; "world::World::new::for@177:9"; l
                 );
                 let a = std::f32::consts::FRAC_PI_4
                     + std::f32::consts::FRAC_PI_2 * l as f32;
@@ -307,7 +344,7 @@ impl World {
             enclosure,
             max_torque: [task.hip_torque as f32, task.knee_torque as f32],
         };
-        ::pylic::returned!(__pylic_tracing, "world::World::new::tail@221:9", __pylic_v);
+        ::pylic::returned!(__pylic_tracing, "world::World::new::tail@254:9", __pylic_v);
         __pylic_v
     }
     /// Sets the joint torques for the next step from actions in `[-1, 1]` (one per joint, in
@@ -325,7 +362,7 @@ impl World {
             } else {
                 ::pylic::instrument::traced(|| {
                     ::pylic::record_if!(
-                        "world::World::set_torques::{closure}::if@237:13", [a], a
+                        "world::World::set_torques::{closure}::if@270:13", [a], a
                         .is_nan(), ::pylic::Cond::from_bool(a.is_nan())
                     )
                 })
@@ -339,7 +376,7 @@ impl World {
         } else {
             for (_, body) in self.physics.bodies.iter_mut() {
                 let __pylic_iter = ::pylic::iteration!(
-                    __pylic_tracing; "world::World::set_torques::for@243:9"; body
+                    __pylic_tracing; "world::World::set_torques::for@276:9"; body
                 );
                 body.reset_torques(true);
             }
@@ -358,7 +395,7 @@ impl World {
         } else {
             for (j, joint) in self.joints.iter().enumerate() {
                 let __pylic_iter = ::pylic::iteration!(
-                    __pylic_tracing; "world::World::set_torques::for@246:9"; j, joint
+                    __pylic_tracing; "world::World::set_torques::for@279:9"; j, joint
                 );
                 let bodies = &self.physics.bodies;
                 let (parent, child) = (&bodies[joint.parent], &bodies[joint.child]);
@@ -386,7 +423,7 @@ impl World {
         } else {
             for h in std::mem::take(&mut self.enclosure) {
                 let __pylic_iter = ::pylic::iteration!(
-                    __pylic_tracing; "world::World::open_walls::for@264:9"; h
+                    __pylic_tracing; "world::World::open_walls::for@297:9"; h
                 );
                 self.physics.remove_collider(h);
             }
@@ -397,7 +434,7 @@ impl World {
         let __pylic_tracing = ::pylic::tracing();
         let __pylic_v: bool = !self.enclosure.is_empty();
         ::pylic::returned!(
-            __pylic_tracing, "world::World::walls_closed::tail@271:9", __pylic_v
+            __pylic_tracing, "world::World::walls_closed::tail@304:9", __pylic_v
         );
         __pylic_v
     }
@@ -407,8 +444,23 @@ impl World {
         let p = self.physics.bodies[self.torso].translation();
         let __pylic_v: [f64; 3] = [f64::from(p.x), f64::from(p.y), f64::from(p.z)];
         ::pylic::returned!(
-            __pylic_tracing, "world::World::torso_position::tail@277:9", __pylic_v
+            __pylic_tracing, "world::World::torso_position::tail@310:9", __pylic_v
         );
+        __pylic_v
+    }
+    /// The torso's heading: its rotation about the vertical axis since the start, in radians
+    /// in `(-pi, pi]` (counter-clockwise seen from above is positive).
+    pub fn yaw(&self) -> f64 {
+        let __pylic_tracing = ::pylic::tracing();
+        let q = self.physics.bodies[self.torso].rotation();
+        let (x, y, z, w) = (
+            f64::from(q.x),
+            f64::from(q.y),
+            f64::from(q.z),
+            f64::from(q.w),
+        );
+        let __pylic_v: f64 = (2.0 * (w * z + x * y)).atan2(1.0 - 2.0 * (y * y + z * z));
+        ::pylic::returned!(__pylic_tracing, "world::World::yaw::tail@323:9", __pylic_v);
         __pylic_v
     }
     /// The robot's own state, as a learner observes it (the planner reads only the button and
@@ -438,7 +490,7 @@ impl World {
         } else {
             for (j, joint) in self.joints.iter().enumerate() {
                 let __pylic_iter = ::pylic::iteration!(
-                    __pylic_tracing; "world::World::proprioception::for@286:9"; j, joint
+                    __pylic_tracing; "world::World::proprioception::for@332:9"; j, joint
                 );
                 let (parent, child) = (&bodies[joint.parent], &bodies[joint.child]);
                 let mut q = parent.rotation().inverse() * *child.rotation();
@@ -446,7 +498,7 @@ impl World {
                     q.w < 0.0
                 } else {
                     ::pylic::traced!(
-                        ::pylic::record_if!("world::World::proprioception::if@291:13", [q
+                        ::pylic::record_if!("world::World::proprioception::if@337:13", [q
                         .w], q.w < 0.0, ::pylic::lt!(q.w, 0.0))
                     )
                 };
@@ -472,7 +524,7 @@ impl World {
             torso_angular_velocity: [w.x, w.y, w.z].map(f64::from),
         };
         ::pylic::returned!(
-            __pylic_tracing, "world::World::proprioception::tail@302:9", __pylic_v
+            __pylic_tracing, "world::World::proprioception::tail@348:9", __pylic_v
         );
         __pylic_v
     }
@@ -493,7 +545,7 @@ impl World {
             })
             .collect();
         ::pylic::returned!(
-            __pylic_tracing, "world::World::links::tail@314:9", __pylic_v
+            __pylic_tracing, "world::World::links::tail@360:9", __pylic_v
         );
         __pylic_v
     }
@@ -508,6 +560,6 @@ fn wall(cx: f64, cy: f64, hx: f64, hy: f64) -> Collider {
         .friction(FRICTION)
         .collision_groups(scenery_groups())
         .build();
-    ::pylic::returned!(__pylic_tracing, "world::wall::tail@332:5", __pylic_v);
+    ::pylic::returned!(__pylic_tracing, "world::wall::tail@378:5", __pylic_v);
     __pylic_v
 }

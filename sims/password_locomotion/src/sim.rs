@@ -68,36 +68,99 @@ fn distance(a: [f64; 2], b: [f64; 2]) -> f64 {
 /// Runs one episode of `task` with the actions `theta` and reports what happened.
 ///
 /// At step `t` the joint torques of [`crate::gait::joint_actions`] (from the translation of
-/// segment `k = task.segment_of(t)`, `theta[2k..2k + 2]`) drive the robot's joints; then the physics
+/// segment `k = task.segment_of(t)`, `theta[2k..2k + 2]`, and the torso's heading) drive the
+/// robot's joints; then the physics
 /// steps, the buttons are checked (a press when the torso's centre enters a disc it was not in), the
 /// walls are removed at the press that completes the password, and the target is checked. The
 /// episode always lasts `task.horizon` steps. The same `task` and `theta` always give the same
-/// `Outcome`, bit for bit.
+/// `Outcome`, bit for bit: [`advance`] from [`Episode::new`] to the horizon.
 ///
 /// # Panics
 ///
 /// If `theta.len() != task.theta_len()`.
+pub fn simulate(task: &Task, theta: &[f64]) -> Outcome {
+    check_theta_len(task, theta);
+    advance(task, theta, Episode::new(task), task.horizon).outcome()
+}
+
+/// An episode in progress: the physics and everything [`advance`]'s loop has seen, after its
+/// first [`Episode::steps`] steps.
+///
+/// Cloning an episode and advancing the clone gives, bit for bit, what advancing the original
+/// gives (a test pins this): steps `0..k` need not be simulated again for every theta that
+/// shares the actions of those steps.
+#[derive(Clone)]
+pub struct Episode {
+    world: World,
+    t: usize,
+    on: Vec<bool>,
+    presses: Vec<(usize, usize)>,
+    opened_at: Option<usize>,
+    reached_at: Option<usize>,
+    closest_to_target: f64,
+    path: Vec<[f64; 2]>,
+    height: Vec<f64>,
+    poses: Vec<(usize, Vec<Link>)>,
+}
+
+impl Episode {
+    /// The episode of `task` before its first step: the robot at rest at its start.
+    pub fn new(task: &Task) -> Episode {
+        Episode {
+            world: World::new(task),
+            t: 0,
+            on: vec![false; task.buttons.len()],
+            presses: Vec::new(),
+            opened_at: None,
+            reached_at: None,
+            closest_to_target: f64::INFINITY,
+            path: Vec::with_capacity(task.horizon),
+            height: Vec::with_capacity(task.horizon),
+            poses: Vec::new(),
+        }
+    }
+
+    /// Steps simulated so far: the next step is step `steps()`.
+    pub fn steps(&self) -> usize {
+        self.t
+    }
+
+    /// What happened in the steps simulated so far (the whole episode's [`Outcome`] once
+    /// they are `task.horizon`).
+    pub fn outcome(self) -> Outcome {
+        Outcome {
+            presses: self.presses,
+            opened_at: self.opened_at,
+            reached_at: self.reached_at,
+            path: self.path,
+            height: self.height,
+            poses: self.poses,
+            closest_to_target: self.closest_to_target,
+        }
+    }
+}
+
+/// Simulates steps `episode.steps()..end` of an episode of `task` under `theta` (see
+/// [`simulate`]) and returns the episode after them; nothing when `end <= episode.steps()`.
+/// `theta` needs the segments that act in those steps (`2 * (task.segment_of(end - 1) + 1)`
+/// numbers).
+///
+/// # Panics
+///
+/// If `theta` is shorter than that.
 // rustfmt would move the label comments onto the line after their `if`s, but the transpiler
 // reads a label from the line of the node it names, so this function is formatted by hand.
 // The button loop runs over indices on purpose: `i` is the loop variable that the records of
 // `button_press` carry and the planner's predicates filter on (Listing 1's style).
 #[rustfmt::skip]
 #[allow(clippy::needless_range_loop)]
-pub fn simulate(task: &Task, theta: &[f64]) -> Outcome {
-    check_theta_len(task, theta);
-    let mut world = World::new(task);
+pub fn advance(task: &Task, theta: &[f64], episode: Episode, end: usize) -> Episode {
+    let Episode { mut world, t: from, mut on, mut presses, mut opened_at, mut reached_at, mut closest_to_target, mut path, mut height, mut poses } = episode;
     let r = task.button_radius;
     let target_radius = task.target_radius;
-    let mut on = vec![false; task.buttons.len()];
-    let mut presses = Vec::new();
-    let mut opened_at = None;
-    let mut reached_at = None;
-    let mut closest_to_target = f64::INFINITY;
-    let mut path = Vec::with_capacity(task.horizon);
-    let mut height = Vec::with_capacity(task.horizon);
-    let mut poses = Vec::new();
-    for t in 0..task.horizon {
-        world.set_torques(&joint_actions(task, theta, t));
+    let end = end.max(from);
+    for t in from..end {
+        world.set_torques(&joint_actions(task, theta, t, world.yaw()));
         world.step();
         let [x, y, z] = world.torso_position();
         let p = [x, y];
@@ -130,15 +193,7 @@ pub fn simulate(task: &Task, theta: &[f64]) -> Outcome {
             }
         }
     }
-    Outcome {
-        presses,
-        opened_at,
-        reached_at,
-        path,
-        height,
-        poses,
-        closest_to_target,
-    }
+    Episode { world, t: end, on, presses, opened_at, reached_at, closest_to_target, path, height, poses }
 }
 
 /// Panics with a clear message unless `theta` has a translation `(u, v)` per action segment.
@@ -154,7 +209,7 @@ fn check_theta_len(task: &Task, theta: &[f64]) {
 mod tests {
     use super::*;
     use crate::task::{Task, task};
-    use crate::world::start_height;
+    use crate::world::{World, start_height};
 
     /// A theta whose every segment has the translation `a`.
     fn constant(task: &Task, a: [f64; 2]) -> Vec<f64> {
@@ -192,6 +247,51 @@ mod tests {
         assert_eq!(walk.poses[0].1.len(), crate::JOINTS);
     }
 
+    /// Walks of constant `(u, v)` from the start: the largest |yaw| over 8 s and the angle
+    /// between the walk's displacement and the commanded direction, for 8 directions.
+    fn walks(t: &Task) -> Vec<(f64, f64)> {
+        (0..8)
+            .map(|k| {
+                let a = std::f64::consts::TAU * k as f64 / 8.0;
+                let q = std::f64::consts::FRAC_PI_4;
+                let uv = [(a + q).cos(), (a - q).cos()];
+                let mut w = World::new(t);
+                let mut most = 0.0f64;
+                for step in 0..400 {
+                    w.set_torques(&crate::gait::segment_actions(t, &uv, step, w.yaw()));
+                    w.step();
+                    most = most.max(w.yaw().abs());
+                }
+                let [x, y, _] = w.torso_position();
+                let off = (y.atan2(x) - a + 3.0 * std::f64::consts::PI)
+                    .rem_euclid(std::f64::consts::TAU)
+                    - std::f64::consts::PI;
+                (most, off.abs())
+            })
+            .collect()
+    }
+
+    #[test]
+    fn the_heading_hold_keeps_walks_straight() {
+        let t = task(1);
+        for (k, (yaw, off)) in walks(&t).into_iter().enumerate() {
+            assert!(yaw < 0.35, "direction {k}: yawed {yaw} rad");
+            assert!(
+                off < 0.45,
+                "direction {k}: {} degrees off",
+                off.to_degrees()
+            );
+        }
+        // Without it the same walks turn away.
+        let free = Task {
+            heading_gain: 0.0,
+            max_turn: 0.0,
+            ..t
+        };
+        let most = walks(&free).into_iter().map(|w| w.0).fold(0.0, f64::max);
+        assert!(most > 0.6, "yawed at most {most} rad without the hold");
+    }
+
     #[test]
     fn runs_are_deterministic() {
         let t = task(12);
@@ -199,6 +299,38 @@ mod tests {
             .map(|i| ((i * 7919) % 17) as f64 / 8.0 - 1.0)
             .collect();
         assert_eq!(simulate(&t, &theta), simulate(&t, &theta));
+    }
+
+    #[test]
+    fn a_cloned_episode_goes_on_exactly_as_the_original() {
+        // A walk over buttons 1, 2 and 0 (presses, the walls opening, turns), cut anywhere.
+        let t = task(12);
+        let legs: [(usize, [f64; 2]); 4] = [
+            (3, [0.0, 1.0]),
+            (3, [-1.0, -0.25]),
+            (3, [0.0, -1.0]),
+            (7, [0.6, 0.9]),
+        ];
+        let theta: Vec<f64> = legs.iter().flat_map(|&(n, uv)| uv.repeat(n)).collect();
+        let whole = simulate(&t, &theta);
+        assert!(whole.presses.len() >= 2, "{:?}", whole.presses);
+        for cut in [1, 49, 50, 146, 147, 333, 799] {
+            let head = advance(&t, &theta, Episode::new(&t), cut);
+            assert_eq!(head.steps(), cut);
+            let copy = head.clone();
+            let resumed = advance(&t, &theta, copy, t.horizon).outcome();
+            assert_eq!(resumed, whole, "cut at {cut}");
+            // The original was not disturbed by its copy's steps.
+            assert_eq!(
+                advance(&t, &theta, head, t.horizon).outcome(),
+                whole,
+                "cut at {cut}"
+            );
+        }
+        // A short theta suffices for a prefix; nothing happens past `end`.
+        let head = advance(&t, &theta[..6], Episode::new(&t), 150);
+        assert_eq!(advance(&t, &theta, head.clone(), 100).steps(), 150);
+        assert_eq!(head.outcome().path[..], whole.path[..150]);
     }
 
     #[test]

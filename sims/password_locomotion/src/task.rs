@@ -33,6 +33,10 @@ const GAIT_PERIOD: f64 = 0.5;
 const KNEE_BIAS: f64 = 0.35;
 /// How far the knee's pattern lags the hip's, in radians.
 const KNEE_LAG: f64 = 0.0;
+/// The heading hold's turn stride per radian of yaw (see [`crate::gait`]).
+const HEADING_GAIN: f64 = 1.0;
+/// The heading hold's largest turn stride.
+const MAX_TURN: f64 = 0.3;
 /// Largest hip torque, in N m.
 const HIP_TORQUE: f64 = 3.0;
 /// Largest knee torque, in N m.
@@ -72,6 +76,10 @@ pub struct Task {
     pub knee_bias: f64,
     /// How far the knee's pattern lags the hip's, in radians (see [`crate::gait`]).
     pub knee_lag: f64,
+    /// The heading hold's turn stride per radian of the torso's yaw (see [`crate::gait`]).
+    pub heading_gain: f64,
+    /// The heading hold's largest turn stride (see [`crate::gait`]).
+    pub max_turn: f64,
     /// Hip torque at an action of 1, in N m.
     pub hip_torque: f64,
     /// Knee torque at an action of 1, in N m.
@@ -107,6 +115,8 @@ impl Task {
             gait_period: GAIT_PERIOD,
             knee_bias: KNEE_BIAS,
             knee_lag: KNEE_LAG,
+            heading_gain: HEADING_GAIN,
+            max_turn: MAX_TURN,
             hip_torque: HIP_TORQUE,
             knee_torque: KNEE_TORQUE,
         })

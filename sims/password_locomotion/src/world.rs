@@ -64,6 +64,7 @@ const WALL_HEIGHT: f32 = 0.5;
 const GROUND_HALF: f32 = 50.0;
 
 /// One joint: the parent and child links, the axis in the parent's frame.
+#[derive(Clone, Copy)]
 struct Joint {
     parent: RigidBodyHandle,
     child: RigidBodyHandle,
@@ -102,6 +103,38 @@ pub struct World {
     joints: Vec<Joint>,
     enclosure: Vec<ColliderHandle>,
     max_torque: [f32; 2],
+}
+
+impl Clone for World {
+    /// A copy of the scene in its current state: stepping the copy gives, bit for bit, what
+    /// stepping the original gives. rapier's state (bodies, colliders, joints, islands, the
+    /// broad and narrow phases with their contact caches) is cloned; its pipelines and CCD
+    /// solver hold workspace only, rebuilt empty.
+    fn clone(&self) -> World {
+        let p = &self.physics;
+        World {
+            physics: PhysicsWorld {
+                gravity: p.gravity,
+                integration_parameters: p.integration_parameters,
+                physics_pipeline: PhysicsPipeline::new(),
+                collision_pipeline: CollisionPipeline::new(),
+                islands: p.islands.clone(),
+                broad_phase: p.broad_phase.clone(),
+                narrow_phase: p.narrow_phase.clone(),
+                bodies: p.bodies.clone(),
+                colliders: p.colliders.clone(),
+                impulse_joints: p.impulse_joints.clone(),
+                multibody_joints: p.multibody_joints.clone(),
+                soft_bodies: p.soft_bodies.clone(),
+                ccd_solver: CCDSolver::new(),
+            },
+            torso: self.torso,
+            links: self.links.clone(),
+            joints: self.joints.clone(),
+            enclosure: self.enclosure.clone(),
+            max_torque: self.max_torque,
+        }
+    }
 }
 
 /// The groups of the robot's colliders: they touch the scenery, not each other.
@@ -275,6 +308,19 @@ impl World {
     pub fn torso_position(&self) -> [f64; 3] {
         let p = self.physics.bodies[self.torso].translation();
         [f64::from(p.x), f64::from(p.y), f64::from(p.z)]
+    }
+
+    /// The torso's heading: its rotation about the vertical axis since the start, in radians
+    /// in `(-pi, pi]` (counter-clockwise seen from above is positive).
+    pub fn yaw(&self) -> f64 {
+        let q = self.physics.bodies[self.torso].rotation();
+        let (x, y, z, w) = (
+            f64::from(q.x),
+            f64::from(q.y),
+            f64::from(q.z),
+            f64::from(q.w),
+        );
+        (2.0 * (w * z + x * y)).atan2(1.0 - 2.0 * (y * y + z * z))
     }
 
     /// The robot's own state, as a learner observes it (the planner reads only the button and
