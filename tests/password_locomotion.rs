@@ -23,7 +23,7 @@ proptest! {
     #[test]
     fn instrumented_and_plain_simulators_agree(
         n in 1..=traced::TASK_COUNT,
-        theta in proptest::collection::vec(-1.2f64..1.2, 32),
+        theta in proptest::collection::vec(-1.2f64..1.2, 48),
     ) {
         let plain_task = password_locomotion::task(n);
         let task = traced::task(n);
@@ -53,14 +53,14 @@ proptest! {
     /// press; it must be the whole episode's.
     #[test]
     fn a_run_of_the_window_gives_the_whole_episodes_robustness(
-        theta in proptest::collection::vec(-1.0f64..1.0, 32),
+        theta in proptest::collection::vec(-1.0f64..1.0, 48),
         button in 0usize..3,
         after in proptest::option::of(0usize..400),
         window in 1usize..400,
     ) {
         let domain = PasswordDomain::new(13); // password [1, 2, 0]
         let from = after.map_or(0, |s| s + 1);
-        let by = (from + window - 1).min(799);
+        let by = (from + window - 1).min(1199);
         let presses = usize::from(after.is_some());
         let events = [
             PasswordEvent::Press { button, presses, after, by },
@@ -105,7 +105,7 @@ fn solve_frees_the_segments_of_the_window_only() {
     assert_eq!(domain.free_of(&press(Some(120), 420)), Free::Range(6..18));
     assert_eq!(
         domain.free_of(&PasswordEvent::Goal { after: Some(120) }),
-        Free::Range(6..32)
+        Free::Range(6..48)
     );
 }
 
@@ -242,7 +242,7 @@ fn grow_offers_unpressed_buttons_and_the_goal_first_once_open() {
     );
     assert!(domain.robustness(&children[0], &walk) < 0.0, "stops short");
     assert!(domain.runs() > 0);
-    assert!(domain.physics_steps() <= domain.runs() * 800);
+    assert!(domain.physics_steps() <= domain.runs() * 1200);
     // A press's robustness simulates its window (300 steps), not the episode.
     let (runs, steps) = (domain.runs(), domain.physics_steps());
     domain.robustness(&expected[1], &walk);

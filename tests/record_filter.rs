@@ -95,7 +95,7 @@ proptest! {
     #[test]
     fn marble_run_events_are_bit_identical(
         task in 1usize..=7,
-        jitter in prop::collection::vec(-0.3f64..0.3, 32),
+        jitter in prop::collection::vec(-0.3f64..0.3, 48),
         b in 0usize..4,
         by in prop::option::of(0usize..400),
         goal in any::<bool>(),
@@ -122,7 +122,7 @@ proptest! {
     #[test]
     fn password_events_are_bit_identical(
         task in 1usize..=15,
-        strides in prop::collection::vec(-1.0f64..1.0, 32),
+        strides in prop::collection::vec(-1.0f64..1.0, 48),
         button in 0usize..3,
         presses in 0usize..3,
         after in prop::option::of(0usize..600),

@@ -16,7 +16,7 @@
 //! and the host. Then a table (per row: solved, time to solve, simulator calls, nodes, the
 //! presses of the result) and the harness's summary per method. A planner call is one
 //! `simulate` run (a press event's run starts from a snapshot after the parent's press and stops
-//! at the end of its window, so "runs' worth", the physics steps over the 800 of an episode, is
+//! at the end of its window, so "runs' worth", the physics steps over the 1200 of an episode, is
 //! the figure that compares). Simulated steps (`sim_steps`) count every physics step any simulator ran for
 //! the row: for the planner, every run the domain made (SOLVE, GROW, progress); for the
 //! CEM-MPC, every candidate and executed segment.
@@ -28,7 +28,7 @@
 //! `--cem-reward sparse` (a named variant) the waypoints alone. A CEM-MPC call is one
 //! candidate evaluated: its
 //! at most `H` segments simulated from a clone of the committed state, so it is a partial run; the table's "runs' worth" (physics
-//! steps simulated over the 800 of a run) is the figure that compares with the planner's calls.
+//! steps simulated over the 1200 of a run) is the figure that compares with the planner's calls.
 //!
 //! SAC (`--methods sac`, `pylic_cases::password_locomotion::sac`) trains **one policy for all
 //! the sweep's tasks** (multitask, a random password per training episode, the paper's shaped
@@ -122,7 +122,7 @@ struct Line {
     #[serde(flatten)]
     found: Found,
     /// Whole simulator runs' worth of physics steps (CEM-MPC only: every candidate and
-    /// executed segment, over the 800 steps of a run).
+    /// executed segment, over the 1200 steps of a run).
     #[serde(default)]
     runs_worth: Option<f64>,
     /// The CEM-MPC's reward (`waypoints` or `dense`; CEM-MPC only).

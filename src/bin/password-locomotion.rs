@@ -83,7 +83,7 @@ struct Cli {
     #[arg(long)]
     svg: Option<PathBuf>,
     /// Do not plan: simulate these actions (comma-separated theta, a translation u, v in
-    /// [-1, 1] per segment, 32 in all) and report and draw them.
+    /// [-1, 1] per segment, 48 in all) and report and draw them.
     #[arg(long, value_delimiter = ',', allow_hyphen_values = true)]
     theta: Option<Vec<f64>>,
     /// No progress bar and no summary (errors are still printed).

@@ -4,8 +4,8 @@
 //! The simulator is `sims/password_locomotion`, instrumented into
 //! `generated/password_locomotion`. A torso and four two-link legs (eight revolute joints,
 //! driven by torques alone, under gravity, with ground friction) walk by a periodic trot
-//! whose translation `(u, v)` (leg strides `(u, v, -u, -v)`) is constant over 16 segments
-//! of 1 s (`theta`: 32 numbers in `[-1, 1]`, two per segment; 800 steps of 1/50 s; see
+//! whose translation `(u, v)` (leg strides `(u, v, -u, -v)`) is constant over 24 segments
+//! of 1 s (`theta`: 48 numbers in `[-1, 1]`, two per segment; 1200 steps of 1/50 s; see
 //! `password_locomotion::gait`); three
 //! buttons lie on the ground, pressed when the torso comes over them; the target is walled in
 //! until the last presses equal the password, which the planner is not given. The physics is

@@ -39,7 +39,7 @@
 //! candidate's segments simulated from the committed state (at most `H` segments), or one
 //! executed decision (the new segment). So a call is a partial simulator run; the physics
 //! steps actually simulated are counted ([`PwEnv::physics_steps`]), and divided by the
-//! horizon (800) they give the whole runs' worth, the figure that compares with the planner's
+//! horizon (1200) they give the whole runs' worth, the figure that compares with the planner's
 //! calls (whose runs also start from a saved episode: the step after the parent's press).
 
 use crate::cem_mpc::{CemError, CemSettings, Env, MpcResult};

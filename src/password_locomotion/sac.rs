@@ -4,7 +4,7 @@
 //! rewards, its code reused), judged at points of training time on every password.
 //!
 //! - **Action**: one segment's translation `(u, v)` in `[-1, 1]²` (the parameterisation every method
-//!   has, `password_locomotion::gait`); an episode is the task's 16 segments, or fewer when the
+//!   has, `password_locomotion::gait`); an episode is the task's 24 segments, or fewer when the
 //!   target is reached.
 //! - **Episodes** are stepped forward segment by segment in one rapier world ([`PwLive`]),
 //!   with [`PwEnv`]'s segment code, in exactly the order of `password_locomotion::simulate`

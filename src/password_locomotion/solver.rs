@@ -316,6 +316,7 @@ mod tests {
         assert_eq!(solver.stage_ends(0, 299), vec![99, 199, 299]);
         // after a press at step 450, the window is cut by the horizon
         assert_eq!(solver.stage_ends(451, 799), vec![550, 650, 799]);
+        assert_eq!(solver.stage_ends(1051, 1199), vec![1150, 1199]);
         let whole = PasswordSolver::new(
             &domain,
             &SolveSettings {

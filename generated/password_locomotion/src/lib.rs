@@ -11,7 +11,7 @@
 //! The action is joint torques, produced by a periodic trot whose strides are constant over
 //! segments of [`Task::segment_steps`] steps ([`gait`]): `(theta[2k], theta[2k + 1])` is the
 //! translation `(u, v)` of segment `k` (leg strides `(u, v, -u, -v)`), so `theta` holds
-//! `2 * task.segments()` numbers (32 for the built-in tasks).
+//! `2 * task.segments()` numbers (48 for the built-in tasks).
 //!
 //! This crate knows nothing of tracing. The transpiler copies `src/` and instruments it; the
 //! planner reads the records of the `if`s labelled `button_press` (condition `d < r`: the

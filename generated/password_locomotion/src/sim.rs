@@ -489,11 +489,15 @@ mod tests {
             (3, [0.0, -1.0]),
             (7, [0.6, 0.9]),
         ];
-        let theta: Vec<f64> = legs.iter().flat_map(|&(n, uv)| uv.repeat(n)).collect();
+        let mut theta: Vec<f64> = legs
+            .iter()
+            .flat_map(|&(n, uv)| uv.repeat(n))
+            .collect();
+        theta.resize(t.theta_len(), 0.0);
         let whole = simulate(&t, &theta);
         assert!(whole.presses.len() >= 2, "{:?}", whole.presses);
         if !__pylic_tracing {
-            for cut in [1, 49, 50, 146, 147, 333, 799] {
+            for cut in [1, 49, 50, 146, 147, 333, 799, 1199] {
                 let head = advance(&t, &theta, Episode::new(&t), cut);
                 assert_eq!(head.steps(), cut);
                 let copy = head.clone();
@@ -505,10 +509,10 @@ mod tests {
                 );
             }
         } else {
-            for cut in [1, 49, 50, 146, 147, 333, 799] {
+            for cut in [1, 49, 50, 146, 147, 333, 799, 1199] {
                 let __pylic_iter = ::pylic::iteration!(
                     __pylic_tracing;
-                    "sim::tests::a_cloned_episode_goes_on_exactly_as_the_original::for@317:9";
+                    "sim::tests::a_cloned_episode_goes_on_exactly_as_the_original::for@318:9";
                     cut
                 );
                 let head = advance(&t, &theta, Episode::new(&t), cut);

@@ -21,9 +21,12 @@ const TARGET_RADIUS: f64 = 0.4;
 const ENCLOSURE_HALF: f64 = 0.9;
 /// Half thickness of every wall.
 const WALL_HALF_THICKNESS: f64 = 0.1;
-/// Steps of an episode (16 s at 50 Hz).
-const HORIZON: usize = 800;
-/// Steps per action segment (1 s): 16 segments, `theta` of 32 numbers.
+/// Steps of an episode (24 s at 50 Hz). Every password's shortest route (about 9 m for three
+/// buttons, then the target) takes the walking robot (about 0.5 m/s) some 18 s; with 16 s, a
+/// target that depth-first CHOOSE's presses left for the last 8 s was out of reach of every
+/// constant walk (`BENCHMARKS.md`, "The heading hold, resumed runs and a 24 s episode").
+const HORIZON: usize = 1200;
+/// Steps per action segment (1 s): 24 segments, `theta` of 48 numbers.
 const SEGMENT_STEPS: usize = 50;
 /// Period of the gait, in seconds.
 const GAIT_PERIOD: f64 = 0.5;
@@ -95,7 +98,7 @@ impl Task {
         } else {
             ::pylic::instrument::traced(|| {
                 ::pylic::record_if!(
-                    "task::Task::with_password::if@95:9", [password], password
+                    "task::Task::with_password::if@98:9", [password], password
                     .is_empty(), ::pylic::Cond::from_bool(password.is_empty())
                 )
             })
@@ -106,18 +109,18 @@ impl Task {
                     "a password has at least one button".into(),
                 );
                 ::pylic::returned!(
-                    __pylic_tracing, "task::Task::with_password::return@96:13", __pylic_v
+                    __pylic_tracing, "task::Task::with_password::return@99:13", __pylic_v
                 );
                 __pylic_v
             };
         }
         let __pylic_site = ::pylic::site![
-            __pylic_tracing; if "task::Task::with_password::if_let@98:9"; password
+            __pylic_tracing; if "task::Task::with_password::if_let@101:9"; password
         ];
         if let Some(b) = password.iter().find(|&&b| b >= BUTTONS) {
             let _ = __pylic_site
                 .record_if(
-                    "task::Task::with_password::if_let@98:9",
+                    "task::Task::with_password::if_let@101:9",
                     ::pylic::Cond::from_bool(true),
                 );
             return {
@@ -125,14 +128,15 @@ impl Task {
                     format!("no button {b}; buttons are 0 to {}", BUTTONS - 1),
                 );
                 ::pylic::returned!(
-                    __pylic_tracing, "task::Task::with_password::return@99:13", __pylic_v
+                    __pylic_tracing, "task::Task::with_password::return@102:13",
+                    __pylic_v
                 );
                 __pylic_v
             };
         } else {
             let _ = __pylic_site
                 .record_if(
-                    "task::Task::with_password::if_let@98:9",
+                    "task::Task::with_password::if_let@101:9",
                     ::pylic::Cond::from_bool(false),
                 );
         }
@@ -159,7 +163,7 @@ impl Task {
             knee_torque: KNEE_TORQUE,
         });
         ::pylic::returned!(
-            __pylic_tracing, "task::Task::with_password::tail@102:9", __pylic_v
+            __pylic_tracing, "task::Task::with_password::tail@105:9", __pylic_v
         );
         __pylic_v
     }
@@ -168,7 +172,7 @@ impl Task {
         let __pylic_tracing = ::pylic::tracing();
         let __pylic_v: usize = self.horizon.div_ceil(self.segment_steps.max(1));
         ::pylic::returned!(
-            __pylic_tracing, "task::Task::segments::tail@127:9", __pylic_v
+            __pylic_tracing, "task::Task::segments::tail@130:9", __pylic_v
         );
         __pylic_v
     }
@@ -178,7 +182,7 @@ impl Task {
         let __pylic_tracing = ::pylic::tracing();
         let __pylic_v: usize = crate::gait::SEGMENT_ACTIONS * self.segments();
         ::pylic::returned!(
-            __pylic_tracing, "task::Task::theta_len::tail@133:9", __pylic_v
+            __pylic_tracing, "task::Task::theta_len::tail@136:9", __pylic_v
         );
         __pylic_v
     }
@@ -187,7 +191,7 @@ impl Task {
         let __pylic_tracing = ::pylic::tracing();
         let __pylic_v: usize = t / self.segment_steps.max(1);
         ::pylic::returned!(
-            __pylic_tracing, "task::Task::segment_of::tail@138:9", __pylic_v
+            __pylic_tracing, "task::Task::segment_of::tail@141:9", __pylic_v
         );
         __pylic_v
     }
@@ -199,33 +203,33 @@ pub fn all_passwords() -> Vec<Vec<usize>> {
     let mut out: Vec<Vec<usize>> = (0..BUTTONS).map(|a| vec![a]).collect();
     for a in 0..BUTTONS {
         let __pylic_iter = ::pylic::iteration!(
-            __pylic_tracing; "task::all_passwords::for@146:5"; a
+            __pylic_tracing; "task::all_passwords::for@149:5"; a
         );
         for b in (0..BUTTONS).filter(|&b| b != a) {
             let __pylic_iter = ::pylic::iteration!(
-                __pylic_tracing; "task::all_passwords::for@147:9"; b
+                __pylic_tracing; "task::all_passwords::for@150:9"; b
             );
             out.push(vec![a, b]);
         }
     }
     for a in 0..BUTTONS {
         let __pylic_iter = ::pylic::iteration!(
-            __pylic_tracing; "task::all_passwords::for@151:5"; a
+            __pylic_tracing; "task::all_passwords::for@154:5"; a
         );
         for b in (0..BUTTONS).filter(|&b| b != a) {
             let __pylic_iter = ::pylic::iteration!(
-                __pylic_tracing; "task::all_passwords::for@152:9"; b
+                __pylic_tracing; "task::all_passwords::for@155:9"; b
             );
             for c in (0..BUTTONS).filter(|&c| c != a && c != b) {
                 let __pylic_iter = ::pylic::iteration!(
-                    __pylic_tracing; "task::all_passwords::for@153:13"; c
+                    __pylic_tracing; "task::all_passwords::for@156:13"; c
                 );
                 out.push(vec![a, b, c]);
             }
         }
     }
     let __pylic_v: Vec<Vec<usize>> = out;
-    ::pylic::returned!(__pylic_tracing, "task::all_passwords::tail@158:5", __pylic_v);
+    ::pylic::returned!(__pylic_tracing, "task::all_passwords::tail@161:5", __pylic_v);
     __pylic_v
 }
 /// The built-in task `n`, for `n` in `1..=TASK_COUNT`: the `n`-th password of
@@ -243,7 +247,7 @@ pub fn task(n: usize) -> Task {
     let password = &all_passwords()[n - 1];
     let __pylic_v: Task = Task::with_password(password)
         .expect("built-in passwords are valid");
-    ::pylic::returned!(__pylic_tracing, "task::task::tail@173:5", __pylic_v);
+    ::pylic::returned!(__pylic_tracing, "task::task::tail@176:5", __pylic_v);
     __pylic_v
 }
 #[cfg(test)]
@@ -267,7 +271,7 @@ mod tests {
             for (k, p) in all.iter().enumerate() {
                 let __pylic_iter = ::pylic::iteration!(
                     __pylic_tracing;
-                    "task::tests::fifteen_distinct_passwords::for@184:9"; k, p
+                    "task::tests::fifteen_distinct_passwords::for@187:9"; k, p
                 );
                 let mut q = p.clone();
                 q.sort_unstable();
@@ -278,7 +282,7 @@ mod tests {
         }
         assert_eq!(task(8).password, vec![2, 0]);
         assert_eq!(task(8).name, "password 2-0");
-        assert_eq!(task(1).theta_len(), 32);
+        assert_eq!(task(1).theta_len(), 48);
     }
     #[test]
     fn bad_passwords_are_errors() {

@@ -311,10 +311,11 @@ mod tests {
             (3, [0.0, -1.0]),
             (7, [0.6, 0.9]),
         ];
-        let theta: Vec<f64> = legs.iter().flat_map(|&(n, uv)| uv.repeat(n)).collect();
+        let mut theta: Vec<f64> = legs.iter().flat_map(|&(n, uv)| uv.repeat(n)).collect();
+        theta.resize(t.theta_len(), 0.0);
         let whole = simulate(&t, &theta);
         assert!(whole.presses.len() >= 2, "{:?}", whole.presses);
-        for cut in [1, 49, 50, 146, 147, 333, 799] {
+        for cut in [1, 49, 50, 146, 147, 333, 799, 1199] {
             let head = advance(&t, &theta, Episode::new(&t), cut);
             assert_eq!(head.steps(), cut);
             let copy = head.clone();

@@ -23,9 +23,12 @@ const TARGET_RADIUS: f64 = 0.4;
 const ENCLOSURE_HALF: f64 = 0.9;
 /// Half thickness of every wall.
 const WALL_HALF_THICKNESS: f64 = 0.1;
-/// Steps of an episode (16 s at 50 Hz).
-const HORIZON: usize = 800;
-/// Steps per action segment (1 s): 16 segments, `theta` of 32 numbers.
+/// Steps of an episode (24 s at 50 Hz). Every password's shortest route (about 9 m for three
+/// buttons, then the target) takes the walking robot (about 0.5 m/s) some 18 s; with 16 s, a
+/// target that depth-first CHOOSE's presses left for the last 8 s was out of reach of every
+/// constant walk (`BENCHMARKS.md`, "The heading hold, resumed runs and a 24 s episode").
+const HORIZON: usize = 1200;
+/// Steps per action segment (1 s): 24 segments, `theta` of 48 numbers.
 const SEGMENT_STEPS: usize = 50;
 /// Period of the gait, in seconds.
 const GAIT_PERIOD: f64 = 0.5;
@@ -190,7 +193,7 @@ mod tests {
         }
         assert_eq!(task(8).password, vec![2, 0]);
         assert_eq!(task(8).name, "password 2-0");
-        assert_eq!(task(1).theta_len(), 32);
+        assert_eq!(task(1).theta_len(), 48);
     }
 
     #[test]
