@@ -268,7 +268,10 @@ fn main() {
         ],
     );
     row(
-        "password locomotion (task 13, probe walk, 800 steps)",
+        &format!(
+            "password locomotion (task 13, probe walk, {} steps)",
+            task.horizon
+        ),
         &t,
         task.horizon,
         records,

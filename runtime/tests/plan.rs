@@ -593,6 +593,29 @@ fn score_choose_solves_nodes_again_and_grows_from_each_solution() {
     assert_eq!(result.best.progress, 0.5);
 }
 
+#[test]
+fn a_solution_found_with_the_last_calls_of_the_budget_is_kept() {
+    let solver = cmaes();
+    let run = |budget| {
+        Planner::new(&BallTask, &solver)
+            .budget(budget)
+            .seed(1)
+            .run(&START)
+            .unwrap()
+    };
+    let full = run(Budget::calls(BUDGET));
+    assert_eq!(full.stop, PlanStop::Solved);
+    // The last call of the full run was the goal check of the node that solved it: a budget one
+    // call short leaves that check no call, and it is made all the same (counted).
+    let short = run(Budget::calls(full.calls - 1));
+    assert_eq!(short.stop, PlanStop::Solved, "{:?}", short.tree.census());
+    assert_eq!(short.calls, full.calls);
+    assert_eq!(
+        short.solution.as_ref().map(|s| &s.theta),
+        full.solution.as_ref().map(|s| &s.theta)
+    );
+}
+
 /// A SOLVE that claims a robustness the domain does not confirm: as a gradient solver can, when
 /// its dual-number run differs from the f64 run in the last bits and ρ is within rounding of 0.
 struct Overclaiming;

@@ -60,7 +60,9 @@ impl std::error::Error for PlanError {}
 /// simulator evaluations, GROW and progress are caught and counted).
 ///
 /// Calls are counted for SOLVE and for the goal checks (one per success); simulator runs that
-/// the domain makes inside GROW or progress are not counted.
+/// the domain makes inside GROW or progress are not counted. The goal check of a node whose
+/// SOLVE succeeded is made even when that SOLVE spent the budget, so that a solution found within
+/// the budget is never lost: a run stopped on calls may count one call more than its budget.
 pub struct Planner<'a, D: Domain, S, C = DepthFirst, O = Silent> {
     domain: &'a D,
     solver: &'a S,
@@ -244,7 +246,10 @@ impl<'a, D: Domain, S: NodeSolver<D>, C: Choose<D::Event>, O: Observer<D::Event>
             let mut kind = UpdateKind::Failed;
             if solved {
                 kind = UpdateKind::Solved;
-                attempt.goal_rho = run.check_goal(goal, &theta);
+                // ISSOLUTION of the node just solved is made even when that SOLVE spent the
+                // budget (one call more): a solution found within the budget is never lost for
+                // want of the call that confirms it.
+                attempt.goal_rho = run.confirm_goal(goal, &theta);
                 let at_goal = attempt.goal_rho.is_some_and(|r| r > 0.0);
                 let progress = if at_goal {
                     1.0
@@ -335,6 +340,12 @@ impl<D: Domain> Run<'_, D> {
     /// `theta` (one call), `None` when the budget forbids the call or the evaluation fails.
     fn check_goal(&mut self, goal: &D::Event, theta: &[f64]) -> Option<f64> {
         self.meter.allows(1).ok()?;
+        self.confirm_goal(goal, theta)
+    }
+
+    /// [`Run::check_goal`] whatever the budget: the call is made and counted even when the
+    /// budget is spent (so a run's calls can exceed a call budget by one).
+    fn confirm_goal(&mut self, goal: &D::Event, theta: &[f64]) -> Option<f64> {
         self.meter.spend(1);
         let objective = |t: &[f64]| self.domain.robustness(goal, t);
         match evaluate(&objective, theta) {
