@@ -7,7 +7,9 @@ Each row is (case study, label, file, method): the rows of `file` whose `method`
 file written before the sweep harness names no method: its rows are the planner's). Solved is
 over task x planner seed; time is the median time to solve over the solved rows; load is the
 range of the 1-minute load average at the start and end of the rows (older files record one
-`load` per row), as `sweep load` prints it.
+`load` per row), as `sweep load` prints it. Compute is the median over all rows (solved or
+not) of each row's process CPU time and simulated physics steps, so methods compare on work
+done as well as on wall time ("not recorded" where a file predates the field).
 """
 import json
 import statistics
@@ -39,8 +41,8 @@ def rows_of(path, method):
 
 
 def main():
-    print("| case study | method | solved (task x seed) | seeds | budget | time to solve, median (s) | load | file |")
-    print("|---|---|---:|---|---:|---:|---|---|")
+    print("| case study | method | solved (task x seed) | seeds | budget | time to solve, median (s) | CPU per row, median (s) | sim steps per row, median | load | file |")
+    print("|---|---|---:|---|---:|---:|---:|---:|---|---|")
     for case, label, path, method in ROWS:
         rows = rows_of(path, method)
         if not rows:
@@ -55,9 +57,13 @@ def main():
             if isinstance(x, (int, float))
         ]
         median = statistics.median(r["elapsed_s"] for r in solved) if solved else None
+        cpu = [r["cpu_s"] for r in rows if isinstance(r.get("cpu_s"), (int, float))]
+        steps = [r["sim_steps"] for r in rows if isinstance(r.get("sim_steps"), int)]
+        cpu = f"{statistics.median(cpu):.1f}" if len(cpu) == len(rows) else "not recorded"
+        steps = f"{statistics.median(steps):,.0f}" if len(steps) == len(rows) else "not recorded"
         print(
             f"| {case} | {label} | **{len(solved)}** of {len(rows)} | {','.join(map(str, seeds))} "
-            f"| {'/'.join(budgets)} | {'-' if median is None else f'{median:.2f}'} "
+            f"| {'/'.join(budgets)} | {'-' if median is None else f'{median:.2f}'} | {cpu} | {steps} "
             f"| {f'{min(loads):.1f} to {max(loads):.1f}' if loads else 'not recorded'} | `{path}` |"
         )
 

@@ -137,6 +137,13 @@ struct Line {
     goal_when_closed: bool,
     /// Buttons pressed under the result's theta, in order.
     presses: Vec<usize>,
+    /// Under the result's theta: the step at which the walls opened (`None`: never; rows
+    /// written before 2026-12-17 do not record it).
+    #[serde(default)]
+    opened_at: Option<usize>,
+    /// Under the result's theta: the first step on the target (`None`: never reached).
+    #[serde(default)]
+    reached_at: Option<usize>,
     /// SAC only: this task in the shared multitask training run, and the run's figures.
     #[serde(flatten, default)]
     sac: Option<SacRow>,
@@ -383,6 +390,8 @@ fn sac_line(
             failed: 0,
             goal_when_closed: false,
             presses: outcome.press_order(),
+            opened_at: outcome.opened_at,
+            reached_at: outcome.reached_at,
             sac: Some(SacRow {
                 sac_run_tasks: run.tasks.clone(),
                 sac_run_budget_s: run.budget_s,
@@ -430,6 +439,8 @@ fn cem_line(cli: &Cli, row: &Row, reward: mpc::PwReward) -> Result<Outcome<Line>
             failed: r.mpc.failures as usize,
             goal_when_closed: false,
             presses: outcome.press_order(),
+            opened_at: outcome.opened_at,
+            reached_at: outcome.reached_at,
             sac: None,
         },
         sim_steps: Some(r.physics_steps),
@@ -478,6 +489,19 @@ fn planner_line(cli: &Cli, row: &Row, quiet: bool) -> Result<Outcome<Line>, Stri
     // the runs' worth is the physics steps over the horizon, as for the CEM-MPC.
     let steps = domain.physics_steps();
     let runs_worth = steps as f64 / domain.task().horizon as f64;
+    let outcome = domain.observe(result.theta()).outcome;
+    if outcome.reached_at.is_some()
+        && outcome
+            .opened_at
+            .is_none_or(|o| Some(o) > outcome.reached_at)
+    {
+        // The walls make the target unreachable until they open: a simulator bug, not a
+        // solution (the row records both steps).
+        eprintln!(
+            "warning: task {}: the result reaches the target at step {:?} with the walls closed",
+            row.task, outcome.reached_at
+        );
+    }
     Ok(Outcome {
         line: Line {
             name: domain.task().name.clone(),
@@ -488,7 +512,9 @@ fn planner_line(cli: &Cli, row: &Row, quiet: bool) -> Result<Outcome<Line>, Stri
             nodes: result.tree.len(),
             failed,
             goal_when_closed: !cli.goal_only_when_open,
-            presses: domain.observe(result.theta()).outcome.press_order(),
+            presses: outcome.press_order(),
+            opened_at: outcome.opened_at,
+            reached_at: outcome.reached_at,
             sac: None,
         },
         sim_steps: Some(steps),

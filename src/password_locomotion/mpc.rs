@@ -3,9 +3,10 @@
 //! **given the password** as domain knowledge, encoded as a sequence of waypoints: the buttons
 //! of the password in order, then the target (as the paper's baselines are given it).
 //!
-//! - **Decisions**: the 16 action segments; one action is one segment's translation `(u, v)`
-//!   (in `[-1, 1]`; leg strides `(u, v, -u, -v)`), the same parameterisation as the planner's
-//!   theta (`password_locomotion::gait`), applied for `segment_steps` physics steps.
+//! - **Decisions**: the task's action segments (24 of 1 s); one action is one segment's
+//!   translation `(u, v)` (in `[-1, 1]`, turned into the torso's frame by the gait's heading
+//!   hold), the same parameterisation as the planner's theta (`password_locomotion::gait`),
+//!   applied for `segment_steps` physics steps.
 //! - **State** ([`PwState`]): the committed segments, what they did (presses, the walls'
 //!   opening, the target, the waypoints reached) and the physics after them (a clone of the
 //!   rapier world: [`World`] is `Clone`, and a clone steps on bit for bit as the original).
@@ -39,7 +40,7 @@
 //! candidate's segments simulated from the committed state (at most `H` segments), or one
 //! executed decision (the new segment). So a call is a partial simulator run; the physics
 //! steps actually simulated are counted ([`PwEnv::physics_steps`]), and divided by the
-//! horizon (1200) they give the whole runs' worth, the figure that compares with the planner's
+//! episode's length (`Task::horizon`, 1200) they give the whole runs' worth, the figure that compares with the planner's
 //! calls (whose runs also start from a saved episode: the step after the parent's press).
 
 use crate::cem_mpc::{CemError, CemSettings, Env, MpcResult};

@@ -530,6 +530,74 @@ mod tests {
         assert_eq!(advance(& t, & theta, head.clone(), 100).steps(), 150);
         assert_eq!(head.outcome().path[..], whole.path[..150]);
     }
+    /// A theta that CMA-ES found for "reach the target" after pressing 1 (password 1-0, seed
+    /// 0, 2026-12-17), when the walls were 0.5 m high: it presses 1 and 2 (the walls stay), walks
+    /// against the wall south of the target, climbs over it and lies down inside, on the
+    /// target's disc at step 1182.
+    const OVER_THE_WALL: [f64; 48] = [
+        0.23080859723043168,
+        0.9470028603709906,
+        0.292306184365688,
+        0.7837653269246982,
+        0.25099686954159295,
+        0.9182157455608748,
+        0.0,
+        0.0,
+        -0.4854350689170621,
+        0.9089149381923571,
+        0.12053378485381927,
+        0.25524802942771974,
+        -0.9470905452461874,
+        0.09932783335127149,
+        -0.8882214752550144,
+        -0.10650203250236734,
+        0.8707086416216427,
+        -0.22302167362256586,
+        -0.5935691134361855,
+        -0.33998884075122426,
+        0.11399791389259528,
+        -0.3757826863823497,
+        -0.8777555910982053,
+        -0.3522709396914032,
+        0.9653098029656766,
+        0.08381489891285332,
+        0.14172736014125142,
+        0.5141263723050935,
+        -0.6564777235080683,
+        0.026115050845752164,
+        -0.29158665233257564,
+        0.6352673416627956,
+        0.4838791286634807,
+        -0.8206697258187736,
+        0.006480794309934312,
+        0.7472978706223121,
+        -0.43675643562525146,
+        -0.1367292713698296,
+        -0.4627591319793991,
+        0.9018879348659365,
+        -0.8542480641890825,
+        0.9855025419098027,
+        0.44226849490847564,
+        -0.036684861345784414,
+        0.3160560451204599,
+        -0.1971507232656613,
+        -0.5036152349280547,
+        -0.7679556528854184,
+    ];
+    #[test]
+    fn the_walls_keep_a_climbing_robot_out() {
+        let t = task(6);
+        let o = simulate(&t, &OVER_THE_WALL);
+        assert_eq!(o.press_order() [..2], [1, 2], "{:?}", o.presses);
+        assert_eq!(o.opened_at, None, "presses that leave the walls closed");
+        assert!(o.closest_to_target < 1.3, "{}", o.closest_to_target);
+        assert_eq!(o.reached_at, None, "reached the target with the walls closed");
+        let [cx, cy] = t.target;
+        let inside = |p: &[f64; 2]| {
+            (p[0] - cx).abs() < t.enclosure_half && (p[1] - cy).abs() < t.enclosure_half
+        };
+        assert!(! o.path.iter().any(inside), "the torso got inside the walls");
+    }
     #[test]
     #[should_panic(expected = "a translation u, v")]
     fn a_theta_of_the_wrong_length_is_refused() {

@@ -52,8 +52,13 @@ const KNEE_RANGE: [f32; 2] = [-0.7, 0.35];
 const JOINT_DAMPING: f32 = 0.05;
 /// Friction coefficient of every collider.
 const FRICTION: f32 = 1.0;
-/// Height of the walls around the target.
-const WALL_HEIGHT: f32 = 0.5;
+/// Height of the walls around the target. The paper's walls make the target unreachable
+/// until they vanish; at 0.5 m (the torso's height) CMA-ES found walks that climbed over one
+/// (the torso up to 0.88 m on the wall's top, then down inside: a 300 s planner run "solved"
+/// password 1-0 after pressing 1 and 2, 2026-12-17; test
+/// `the_walls_keep_a_climbing_robot_out`). At 2 m the robot, whose feet reach 0.45 m below
+/// its torso, cannot get a foot on the top.
+const WALL_HEIGHT: f32 = 2.0;
 /// Half size of the ground's box (it spans `[-G, G]²`, its top face at `z = 0`).
 const GROUND_HALF: f32 = 50.0;
 /// One joint: the parent and child links, the axis in the parent's frame.
@@ -125,7 +130,7 @@ impl Clone for World {
             max_torque: self.max_torque,
         };
         ::pylic::returned!(
-            __pylic_tracing, "world::World::clone::tail@115:9", __pylic_v
+            __pylic_tracing, "world::World::clone::tail@120:9", __pylic_v
         );
         __pylic_v
     }
@@ -138,7 +143,7 @@ fn robot_groups() -> InteractionGroups {
         Group::GROUP_2,
         InteractionTestMode::And,
     );
-    ::pylic::returned!(__pylic_tracing, "world::robot_groups::tail@142:5", __pylic_v);
+    ::pylic::returned!(__pylic_tracing, "world::robot_groups::tail@147:5", __pylic_v);
     __pylic_v
 }
 /// The groups of the ground and the walls: they touch the robot.
@@ -149,14 +154,14 @@ fn scenery_groups() -> InteractionGroups {
         Group::GROUP_1,
         InteractionTestMode::And,
     );
-    ::pylic::returned!(__pylic_tracing, "world::scenery_groups::tail@147:5", __pylic_v);
+    ::pylic::returned!(__pylic_tracing, "world::scenery_groups::tail@152:5", __pylic_v);
     __pylic_v
 }
 /// Torso height at the start: the feet just touch the ground.
 pub fn start_height() -> f64 {
     let __pylic_tracing = ::pylic::tracing();
     let __pylic_v: f64 = f64::from(SHIN_DOWN + LIMB_RADIUS);
-    ::pylic::returned!(__pylic_tracing, "world::start_height::tail@152:5", __pylic_v);
+    ::pylic::returned!(__pylic_tracing, "world::start_height::tail@157:5", __pylic_v);
     __pylic_v
 }
 impl World {
@@ -249,7 +254,7 @@ impl World {
         } else {
             for l in 0..LEGS {
                 let __pylic_iter = ::pylic::iteration!(
-                    __pylic_tracing; "world::World::new::for@177:9"; l
+                    __pylic_tracing; "world::World::new::for@182:9"; l
                 );
                 let a = std::f32::consts::FRAC_PI_4
                     + std::f32::consts::FRAC_PI_2 * l as f32;
@@ -344,7 +349,7 @@ impl World {
             enclosure,
             max_torque: [task.hip_torque as f32, task.knee_torque as f32],
         };
-        ::pylic::returned!(__pylic_tracing, "world::World::new::tail@254:9", __pylic_v);
+        ::pylic::returned!(__pylic_tracing, "world::World::new::tail@259:9", __pylic_v);
         __pylic_v
     }
     /// Sets the joint torques for the next step from actions in `[-1, 1]` (one per joint, in
@@ -362,7 +367,7 @@ impl World {
             } else {
                 ::pylic::instrument::traced(|| {
                     ::pylic::record_if!(
-                        "world::World::set_torques::{closure}::if@270:13", [a], a
+                        "world::World::set_torques::{closure}::if@275:13", [a], a
                         .is_nan(), ::pylic::Cond::from_bool(a.is_nan())
                     )
                 })
@@ -376,7 +381,7 @@ impl World {
         } else {
             for (_, body) in self.physics.bodies.iter_mut() {
                 let __pylic_iter = ::pylic::iteration!(
-                    __pylic_tracing; "world::World::set_torques::for@276:9"; body
+                    __pylic_tracing; "world::World::set_torques::for@281:9"; body
                 );
                 body.reset_torques(true);
             }
@@ -395,7 +400,7 @@ impl World {
         } else {
             for (j, joint) in self.joints.iter().enumerate() {
                 let __pylic_iter = ::pylic::iteration!(
-                    __pylic_tracing; "world::World::set_torques::for@279:9"; j, joint
+                    __pylic_tracing; "world::World::set_torques::for@284:9"; j, joint
                 );
                 let bodies = &self.physics.bodies;
                 let (parent, child) = (&bodies[joint.parent], &bodies[joint.child]);
@@ -423,7 +428,7 @@ impl World {
         } else {
             for h in std::mem::take(&mut self.enclosure) {
                 let __pylic_iter = ::pylic::iteration!(
-                    __pylic_tracing; "world::World::open_walls::for@297:9"; h
+                    __pylic_tracing; "world::World::open_walls::for@302:9"; h
                 );
                 self.physics.remove_collider(h);
             }
@@ -434,7 +439,7 @@ impl World {
         let __pylic_tracing = ::pylic::tracing();
         let __pylic_v: bool = !self.enclosure.is_empty();
         ::pylic::returned!(
-            __pylic_tracing, "world::World::walls_closed::tail@304:9", __pylic_v
+            __pylic_tracing, "world::World::walls_closed::tail@309:9", __pylic_v
         );
         __pylic_v
     }
@@ -444,7 +449,7 @@ impl World {
         let p = self.physics.bodies[self.torso].translation();
         let __pylic_v: [f64; 3] = [f64::from(p.x), f64::from(p.y), f64::from(p.z)];
         ::pylic::returned!(
-            __pylic_tracing, "world::World::torso_position::tail@310:9", __pylic_v
+            __pylic_tracing, "world::World::torso_position::tail@315:9", __pylic_v
         );
         __pylic_v
     }
@@ -460,7 +465,7 @@ impl World {
             f64::from(q.w),
         );
         let __pylic_v: f64 = (2.0 * (w * z + x * y)).atan2(1.0 - 2.0 * (y * y + z * z));
-        ::pylic::returned!(__pylic_tracing, "world::World::yaw::tail@323:9", __pylic_v);
+        ::pylic::returned!(__pylic_tracing, "world::World::yaw::tail@328:9", __pylic_v);
         __pylic_v
     }
     /// The robot's own state, as a learner observes it (the planner reads only the button and
@@ -490,7 +495,7 @@ impl World {
         } else {
             for (j, joint) in self.joints.iter().enumerate() {
                 let __pylic_iter = ::pylic::iteration!(
-                    __pylic_tracing; "world::World::proprioception::for@332:9"; j, joint
+                    __pylic_tracing; "world::World::proprioception::for@337:9"; j, joint
                 );
                 let (parent, child) = (&bodies[joint.parent], &bodies[joint.child]);
                 let mut q = parent.rotation().inverse() * *child.rotation();
@@ -498,7 +503,7 @@ impl World {
                     q.w < 0.0
                 } else {
                     ::pylic::traced!(
-                        ::pylic::record_if!("world::World::proprioception::if@337:13", [q
+                        ::pylic::record_if!("world::World::proprioception::if@342:13", [q
                         .w], q.w < 0.0, ::pylic::lt!(q.w, 0.0))
                     )
                 };
@@ -524,7 +529,7 @@ impl World {
             torso_angular_velocity: [w.x, w.y, w.z].map(f64::from),
         };
         ::pylic::returned!(
-            __pylic_tracing, "world::World::proprioception::tail@348:9", __pylic_v
+            __pylic_tracing, "world::World::proprioception::tail@353:9", __pylic_v
         );
         __pylic_v
     }
@@ -545,7 +550,7 @@ impl World {
             })
             .collect();
         ::pylic::returned!(
-            __pylic_tracing, "world::World::links::tail@360:9", __pylic_v
+            __pylic_tracing, "world::World::links::tail@365:9", __pylic_v
         );
         __pylic_v
     }
@@ -560,6 +565,6 @@ fn wall(cx: f64, cy: f64, hx: f64, hy: f64) -> Collider {
         .friction(FRICTION)
         .collision_groups(scenery_groups())
         .build();
-    ::pylic::returned!(__pylic_tracing, "world::wall::tail@378:5", __pylic_v);
+    ::pylic::returned!(__pylic_tracing, "world::wall::tail@383:5", __pylic_v);
     __pylic_v
 }

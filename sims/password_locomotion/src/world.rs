@@ -58,8 +58,13 @@ const KNEE_RANGE: [f32; 2] = [-0.7, 0.35];
 const JOINT_DAMPING: f32 = 0.05;
 /// Friction coefficient of every collider.
 const FRICTION: f32 = 1.0;
-/// Height of the walls around the target.
-const WALL_HEIGHT: f32 = 0.5;
+/// Height of the walls around the target. The paper's walls make the target unreachable
+/// until they vanish; at 0.5 m (the torso's height) CMA-ES found walks that climbed over one
+/// (the torso up to 0.88 m on the wall's top, then down inside: a 300 s planner run "solved"
+/// password 1-0 after pressing 1 and 2, 2026-12-17; test
+/// `the_walls_keep_a_climbing_robot_out`). At 2 m the robot, whose feet reach 0.45 m below
+/// its torso, cannot get a foot on the top.
+const WALL_HEIGHT: f32 = 2.0;
 /// Half size of the ground's box (it spans `[-G, G]²`, its top face at `z = 0`).
 const GROUND_HALF: f32 = 50.0;
 
