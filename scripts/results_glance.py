@@ -5,7 +5,8 @@ Usage: python3 scripts/results_glance.py   (from the repository root)
 
 Each row is (case study, label, file, method): the rows of `file` whose `method` matches (a
 file written before the sweep harness names no method: its rows are the planner's). Solved is
-over task x planner seed; time is the median time to solve over the solved rows; load is the
+over task x planner seed (a password row that reached the target past closed walls, a
+simulator bug fixed on 2026-12-17, is not counted); time is the median time to solve over the solved rows; load is the
 range of the 1-minute load average at the start and end of the rows (older files record one
 `load` per row), as `sweep load` prints it. Compute is the median over all rows (solved or
 not) of each row's process CPU time and simulated physics steps, so methods compare on work
@@ -14,6 +15,8 @@ done as well as on wall time ("not recorded" where a file predates the field).
 import json
 import statistics
 
+from rows import walls_closed_at_goal
+
 ROWS = [
     ("marble maze, benchmark 1-25", "Pylic (the paper's)", "results/marble_maze_pylic_benchmark.jsonl", "pylic"),
     ("marble maze, held-out 101-125", "Pylic (the paper's)", "results/marble_maze_pylic_heldout.jsonl", "pylic"),
@@ -21,10 +24,13 @@ ROWS = [
     ("marble maze, benchmark 1-25", "CEM-MPC, the paper's sparse reward", "results/marble_maze_cem_waypoints.jsonl", "cem"),
     ("marble maze, benchmark 1-25", "CEM-MPC, dense route reward", "results/marble_maze_cem.jsonl", "cem"),
     ("marble maze, mazes 1-2", "SAC, the paper's sparse reward", "results/marble_maze_sac_60s.jsonl", "sac"),
-    ("password locomotion, legged robot", "Pylic (the paper's), heading hold, 24 s episode", "results/password_locomotion_legged_pylic_60s.jsonl", "pylic"),
-    ("password locomotion, legged robot", "Pylic (the paper's), heading hold, 24 s, 1500 calls", "results/password_locomotion_legged_pylic_calls1500_seed0.jsonl", "pylic"),
-    ("password locomotion, legged robot", "Pylic (the paper's), heading hold, 16 s, 1500 calls", "results/password_locomotion_legged_hold16s_pylic_calls1500_seed0.jsonl", "pylic"),
-    ("password locomotion, legged robot", "Pylic (the paper's), 2-number gait, no hold, 16 s", "results/password_locomotion_legged_uv_pylic_60s_seed0.jsonl", "pylic"),
+    ("password locomotion, legged robot", "Pylic (the paper's), 2 m walls", "results/password_locomotion_legged_pylic_300s.jsonl", "pylic"),
+    ("password locomotion, legged robot", "CEM-MPC, the paper's shaped reward, 2 m walls", "results/password_locomotion_legged_cem_300s.jsonl", "cem"),
+    ("password locomotion, legged robot", "Pylic (the paper's), 0.5 m walls (climbable)", "results/password_locomotion_legged_lowwalls_pylic_300s.jsonl", "pylic"),
+    ("password locomotion, legged robot", "Pylic (the paper's), 0.5 m walls, heading hold, 24 s episode", "results/password_locomotion_legged_pylic_60s.jsonl", "pylic"),
+    ("password locomotion, legged robot", "Pylic (the paper's), 0.5 m walls, 24 s, 1500 calls", "results/password_locomotion_legged_pylic_calls1500_seed0.jsonl", "pylic"),
+    ("password locomotion, legged robot", "Pylic (the paper's), 0.5 m walls, 16 s, 1500 calls", "results/password_locomotion_legged_hold16s_pylic_calls1500_seed0.jsonl", "pylic"),
+    ("password locomotion, legged robot", "Pylic (the paper's), 0.5 m walls, no hold, 16 s", "results/password_locomotion_legged_uv_pylic_60s_seed0.jsonl", "pylic"),
     ("marble run", "Pylic (the paper's)", "results/marble_run_pylic_60s.jsonl", "pylic"),
     ("marble run", "Pylic-guided (deadlines)", "results/marble_run_pylic_60s.jsonl", "pylic-guided"),
     ("marble run", "CMA-ES, whole problem", "results/marble_run_cem.jsonl", "cmaes"),
@@ -47,7 +53,7 @@ def main():
         rows = rows_of(path, method)
         if not rows:
             continue
-        solved = [r for r in rows if r["solved"]]
+        solved = [r for r in rows if r["solved"] and not walls_closed_at_goal(r)]
         seeds = sorted({r.get("seed", 0) if r.get("seed") is not None else 0 for r in rows})
         budgets = sorted({r.get("budget") or f"{r['budget_s']:g}s" for r in rows})
         loads = [

@@ -5,13 +5,16 @@ Usage: python3 scripts/task_table.py FILE [METHOD]   (from the repository root; 
 defaults to pylic)
 
 One line per task (in task order), one column per seed: the row's time to solve in seconds
-(`elapsed_s`), `-` for a row that did not solve, blank for a row the file does not hold. A
-last line sums each seed's solved rows and gives the seed's total CPU and simulated steps, so
+(`elapsed_s`), `-` for a row that did not solve, blank for a row the file does not hold; a
+password row "solved" with the walls still closed is marked `(walls closed!)` and not counted.
+A last line sums each seed's solved rows and gives the seed's total CPU and simulated steps, so
 compute reads beside the counts. A task's label is its password (password locomotion), its
 maze or its name, whichever the rows carry.
 """
 import json
 import sys
+
+from rows import walls_closed_at_goal
 
 
 def label(row):
@@ -48,15 +51,22 @@ def main():
         values = []
         for s in seeds:
             r = cell.get((t, s))
-            values.append("" if r is None else f"{r['elapsed_s']:.1f}" if r["solved"] else "-")
+            if r is None:
+                values.append("")
+            elif walls_closed_at_goal(r):
+                values.append(f"{r['elapsed_s']:.1f} (walls closed!)")
+            else:
+                values.append(f"{r['elapsed_s']:.1f}" if r["solved"] else "-")
         print(f"| {t} | {label(some)} | " + " | ".join(values) + " |")
     totals = []
     for s in seeds:
         mine = [r for (t, k), r in cell.items() if k == s]
-        solved = sum(r["solved"] for r in mine)
+        closed = sum(walls_closed_at_goal(r) for r in mine)
+        solved = sum(r["solved"] for r in mine) - closed
         cpu = sum(r.get("cpu_s") or 0.0 for r in mine)
         steps = sum(r.get("sim_steps") or 0 for r in mine)
-        totals.append(f"**{solved}** of {len(mine)} (CPU {cpu:.0f} s, {steps / 1e6:.1f} M steps)")
+        past = f", {closed} past closed walls" if closed else ""
+        totals.append(f"**{solved}** of {len(mine)}{past} (CPU {cpu:.0f} s, {steps / 1e6:.1f} M steps)")
     print("| all | | " + " | ".join(totals) + " |")
 
 

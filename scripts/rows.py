@@ -1,0 +1,13 @@
+"""What the result scripts share about a bench row."""
+
+
+def walls_closed_at_goal(row):
+    """A password row solved although its press order never entered the password (or, where
+    recorded, the target reached before the walls opened): the robot got past closed walls,
+    a simulator bug (BENCHMARKS.md, "Walls the robot climbed")."""
+    if not row["solved"] or not isinstance(row.get("password"), list):
+        return False
+    if "opened_at" in row:
+        return row["opened_at"] is None or (row.get("reached_at") or 0) < row["opened_at"]
+    p, w = row.get("presses") or [], row["password"]
+    return not any(p[i : i + len(w)] == w for i in range(len(p) - len(w) + 1))
