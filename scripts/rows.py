@@ -7,6 +7,9 @@ def walls_closed_at_goal(row):
     a simulator bug (BENCHMARKS.md, "Walls the robot climbed")."""
     if not row["solved"] or not isinstance(row.get("password"), list):
         return False
+    if "walls_closed_at_goal" in row:
+        # the simulator's own verdict (Outcome::reached_with_walls_closed)
+        return row["walls_closed_at_goal"]
     if "opened_at" in row:
         return row["opened_at"] is None or (row.get("reached_at") or 0) < row["opened_at"]
     p, w = row.get("presses") or [], row["password"]

@@ -223,8 +223,11 @@ fn grow_offers_unpressed_buttons_and_the_goal_first_once_open() {
     let press1 = tree
         .add_child(NodeId::ROOT, expected[1].clone(), start.clone())
         .unwrap();
-    // Only the segments acting in the window (steps 0..=299: segments 0 to 5) are free.
-    assert_eq!(domain.free(&tree, press1), Free::Range(0..12));
+    // Only the segments acting in the window (steps 0 to window - 1) are free.
+    let window = domain.options().window;
+    let segments = domain.task().segment_of(window - 1) + 1;
+    assert!(segments < domain.task().theta_len() / 2);
+    assert_eq!(domain.free(&tree, press1), Free::Range(0..2 * segments));
     let o = domain.observe(&walk);
     let s = o.presses[0].0;
     let children = domain.grow(&tree, press1, &walk);
@@ -243,11 +246,12 @@ fn grow_offers_unpressed_buttons_and_the_goal_first_once_open() {
     assert!(domain.robustness(&children[0], &walk) < 0.0, "stops short");
     assert!(domain.runs() > 0);
     assert!(domain.physics_steps() <= domain.runs() * 1200);
-    // A press's robustness simulates its window (300 steps), not the episode.
+    // A press's robustness simulates its window, not the episode.
     let (runs, steps) = (domain.runs(), domain.physics_steps());
     domain.robustness(&expected[1], &walk);
     assert_eq!(domain.runs(), runs + 1);
-    assert_eq!(domain.physics_steps(), steps + 300);
+    assert_eq!(domain.physics_steps(), steps + window as u64);
+    assert!(window < domain.task().horizon);
 }
 
 #[test]
@@ -308,6 +312,41 @@ fn the_planner_solves_a_one_button_password_on_a_call_budget() {
         "{}",
         &doc[..200.min(doc.len())]
     );
+}
+
+#[test]
+fn a_goal_solve_spends_at_most_its_own_cap() {
+    use pylic::plan::NodeSolver;
+    use pylic_cases::password_locomotion::{SolveSettings, solver};
+    // From the start the walls are closed: the goal cannot succeed and runs to a cap.
+    let domain = PasswordDomain::for_task(small_task(&[0]));
+    let goal = PasswordEvent::Goal { after: None };
+    let free = domain.free_of(&goal);
+    let solve = |goal_calls| {
+        let settings = SolveSettings {
+            goal_calls,
+            patience: None,
+            tol_fun: 0.0,
+            ..SolveSettings::default()
+        };
+        solver(&domain, &settings)
+            .solve_node(
+                &domain,
+                &goal,
+                &domain.start(),
+                &free,
+                &Budget::calls(100),
+                7,
+            )
+            .unwrap()
+    };
+    let capped = solve(Some(30));
+    assert!(!capped.solved());
+    assert!(capped.calls <= 30, "{} calls", capped.calls);
+    // Without its own cap the goal spends what the planner gives it (here 100 calls).
+    let uncapped = solve(None);
+    assert!(uncapped.calls > 30, "{} calls", uncapped.calls);
+    assert!(uncapped.calls <= 100, "{} calls", uncapped.calls);
 }
 
 #[test]

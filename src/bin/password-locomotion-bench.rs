@@ -85,6 +85,10 @@ struct Cli {
     /// walls open (the paper's GROW, the default, offers it after every press).
     #[arg(long)]
     goal_only_when_open: bool,
+    /// GROW's window: steps after the parent's press in which the next press must happen
+    /// (default: GROW's, 300; part of the config hash only when given).
+    #[arg(long)]
+    window: Option<usize>,
     /// Most SOLVE calls per node (1: the paper's depth-first CHOOSE, which never retries).
     #[arg(long, default_value_t = ChooseSettings::default().max_attempts)]
     max_attempts: usize,
@@ -135,18 +139,52 @@ struct Line {
     /// Whether GROW offered the goal after every press (the paper's rule).
     #[serde(default)]
     goal_when_closed: bool,
-    /// Buttons pressed under the result's theta, in order.
-    presses: Vec<usize>,
-    /// Under the result's theta: the step at which the walls opened (`None`: never; rows
-    /// written before 2026-12-17 do not record it).
-    #[serde(default)]
-    opened_at: Option<usize>,
-    /// Under the result's theta: the first step on the target (`None`: never reached).
-    #[serde(default)]
-    reached_at: Option<usize>,
+    /// What the result's theta does on the instrumented simulator.
+    #[serde(flatten)]
+    replay: Replay,
     /// SAC only: this task in the shared multitask training run, and the run's figures.
     #[serde(flatten, default)]
     sac: Option<SacRow>,
+}
+
+/// What a row's result does when replayed: its presses, the walls, the target.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+struct Replay {
+    /// Buttons pressed under the result's theta, in order.
+    presses: Vec<usize>,
+    /// The step at which the walls opened (`None`: never; rows written before 2026-12-17 do
+    /// not record it).
+    #[serde(default)]
+    opened_at: Option<usize>,
+    /// The first step on the target (`None`: never reached).
+    #[serde(default)]
+    reached_at: Option<usize>,
+    /// The target reached with the walls closed
+    /// ([`password_locomotion_traced::Outcome::reached_with_walls_closed`]): a simulator
+    /// bug, not a solution; the result scripts do not count such a row (rows written before
+    /// 2026-12-17 do not record it).
+    #[serde(default)]
+    walls_closed_at_goal: bool,
+}
+
+impl Replay {
+    /// The replay of `outcome`, the result of `row`; warns when the target was reached with
+    /// the walls closed.
+    fn of(row: &Row, outcome: &password_locomotion_traced::Outcome) -> Replay {
+        let walls_closed_at_goal = outcome.reached_with_walls_closed();
+        if walls_closed_at_goal {
+            eprintln!(
+                "warning: task {}: the result reaches the target at step {:?} with the walls closed",
+                row.task, outcome.reached_at
+            );
+        }
+        Replay {
+            presses: outcome.press_order(),
+            opened_at: outcome.opened_at,
+            reached_at: outcome.reached_at,
+            walls_closed_at_goal,
+        }
+    }
 }
 
 /// A SAC row's own figures: the task's evaluations and the shared run's totals.
@@ -254,8 +292,7 @@ fn run(cli: &Cli) -> Result<(), String> {
             },
             _ => Method {
                 name,
-                settings: json!({"plan": plan0,
-                                 "goal_when_closed": !cli.goal_only_when_open}),
+                settings: planner_settings_key(cli, &plan0),
                 run: Box::new(move |row: &Row, quiet| planner_line(cli, row, quiet)),
             },
         })
@@ -267,6 +304,25 @@ fn run(cli: &Cli) -> Result<(), String> {
         methods,
     };
     sweep::run(&cli.sweep, sweep, &print_table)
+}
+
+/// The planner's part of a row's config hash: its settings and GROW's options (the window
+/// only when `--window` is given, so that rows written before it existed keep their keys).
+fn planner_settings_key(cli: &Cli, plan: &PlanSettings) -> serde_json::Value {
+    let mut key = json!({"plan": plan, "goal_when_closed": !cli.goal_only_when_open});
+    if let Some(w) = cli.window {
+        key["window"] = json!(w);
+    }
+    key
+}
+
+/// GROW's options of the planner rows.
+fn grow_options(cli: &Cli) -> GrowOptions {
+    let default = GrowOptions::default();
+    GrowOptions {
+        goal_when_closed: !cli.goal_only_when_open,
+        window: cli.window.unwrap_or(default.window),
+    }
 }
 
 /// The CEM-MPC settings: the password-locomotion defaults with `seed` and `--cem-config`
@@ -389,9 +445,7 @@ fn sac_line(
             nodes: r.episodes as usize,
             failed: 0,
             goal_when_closed: false,
-            presses: outcome.press_order(),
-            opened_at: outcome.opened_at,
-            reached_at: outcome.reached_at,
+            replay: Replay::of(row, &outcome),
             sac: Some(SacRow {
                 sac_run_tasks: run.tasks.clone(),
                 sac_run_budget_s: run.budget_s,
@@ -438,9 +492,7 @@ fn cem_line(cli: &Cli, row: &Row, reward: mpc::PwReward) -> Result<Outcome<Line>
             nodes: r.mpc.episodes as usize,
             failed: r.mpc.failures as usize,
             goal_when_closed: false,
-            presses: outcome.press_order(),
-            opened_at: outcome.opened_at,
-            reached_at: outcome.reached_at,
+            replay: Replay::of(row, &outcome),
             sac: None,
         },
         sim_steps: Some(r.physics_steps),
@@ -473,10 +525,7 @@ fn plan_settings(
 
 /// The tree planner on the row's task.
 fn planner_line(cli: &Cli, row: &Row, quiet: bool) -> Result<Outcome<Line>, String> {
-    let domain = PasswordDomain::new(row.task as usize).with_options(GrowOptions {
-        goal_when_closed: !cli.goal_only_when_open,
-        ..GrowOptions::default()
-    });
+    let domain = PasswordDomain::new(row.task as usize).with_options(grow_options(cli));
     let settings = plan_settings(cli, row.seed, row.budget.budget())?;
     let mut bar = PlanProgress::new(row.budget.seconds, quiet);
     let result = plan(&domain, &settings, |u: &Update<'_, PasswordEvent>| {
@@ -490,18 +539,6 @@ fn planner_line(cli: &Cli, row: &Row, quiet: bool) -> Result<Outcome<Line>, Stri
     let steps = domain.physics_steps();
     let runs_worth = steps as f64 / domain.task().horizon as f64;
     let outcome = domain.observe(result.theta()).outcome;
-    if outcome.reached_at.is_some()
-        && outcome
-            .opened_at
-            .is_none_or(|o| Some(o) > outcome.reached_at)
-    {
-        // The walls make the target unreachable until they open: a simulator bug, not a
-        // solution (the row records both steps).
-        eprintln!(
-            "warning: task {}: the result reaches the target at step {:?} with the walls closed",
-            row.task, outcome.reached_at
-        );
-    }
     Ok(Outcome {
         line: Line {
             name: domain.task().name.clone(),
@@ -512,9 +549,7 @@ fn planner_line(cli: &Cli, row: &Row, quiet: bool) -> Result<Outcome<Line>, Stri
             nodes: result.tree.len(),
             failed,
             goal_when_closed: !cli.goal_only_when_open,
-            presses: outcome.press_order(),
-            opened_at: outcome.opened_at,
-            reached_at: outcome.reached_at,
+            replay: Replay::of(row, &outcome),
             sac: None,
         },
         sim_steps: Some(steps),
@@ -559,7 +594,7 @@ fn print_table(records: &[Record<Line>]) {
                 .map_or(l.found.calls.to_string(), |w| format!("{w:.0}")),
             l.nodes,
             l.failed,
-            dashed(&l.presses),
+            dashed(&l.replay.presses),
             l.found.progress,
             r.wall_s,
             r.cpu_s,

@@ -40,10 +40,14 @@ pub fn probe_theta(task: &Task) -> Vec<f64> {
 #[serde(deny_unknown_fields)]
 pub struct GrowOptions {
     /// Length, in steps, of the window after the parent's press in which the next button must
-    /// be pressed (Listing 2's `0 <= t <= 60` is a window of 61 steps). The default, 300 steps
-    /// (6 s at 50 Hz), leaves the walking robot time to cross between the two buttons furthest
-    /// apart (3 m at about 0.8 m/s, with turns), and keeps a slow press from eating the time
-    /// the later events need.
+    /// be pressed (Listing 2's `0 <= t <= 60` is a window of 61 steps). The default, 500 steps
+    /// (10 s at 50 Hz), leaves the walking robot (about 0.5 m/s) time to cross between the two
+    /// buttons furthest apart (3 m, with turns). It was set on tasks 1 to 5 only, with the
+    /// goal's call cap ([`super::SolveSettings::goal_calls`]), by the physics steps to solve
+    /// them (seed 0, call budgets; `BENCHMARKS.md`, "A goal cap and a wider press window"):
+    /// 300 steps (the earlier default, chosen for 16 s episodes) 1.73 M, 400 0.93 M, 500
+    /// 0.79 M, 600 1.02 M. A press across 3 m failed in 300 steps (best robustness -0.12 on
+    /// the way from button 0 to 1, -1.0 from 1 to 0).
     pub window: usize,
     /// Offer the goal after every press, as the paper's GROW does ("a predicate that encodes
     /// reaching the target position"): on by default. GROW puts the goal first among the
@@ -57,7 +61,7 @@ pub struct GrowOptions {
 impl Default for GrowOptions {
     fn default() -> Self {
         GrowOptions {
-            window: 300,
+            window: 500,
             goal_when_closed: true,
         }
     }

@@ -30,6 +30,17 @@ pub struct SolveSettings {
     pub restarts: u32,
     /// Simulator calls one SOLVE call may spend (all the stages of a press together).
     pub calls: u64,
+    /// Simulator calls one SOLVE call of the goal may spend (`None`: [`SolveSettings::calls`]).
+    /// A goal behind closed walls cannot succeed, and each of its calls simulates the rest
+    /// of the episode, so its cap is most of what a wrong press costs. The default, 100, was
+    /// set on tasks 1 to 5 only: their goals with the walls open succeeded in 53 to 85
+    /// calls, those behind closed walls ran to the old cap of 300 (286 to 290 calls, two
+    /// thirds of task 4's time); steps to solve tasks 1 to 5, seed 0: 1.73 M at 100 against
+    /// 2.86 M uncapped and 2.00 M at 150 (with GROW's window of 300 steps) (`BENCHMARKS.md`, "A goal cap and a wider press
+    /// window"). (Left out of the JSON when `None`, so that the hash of such settings is what
+    /// it was before this key.)
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub goal_calls: Option<u64>,
     /// CMA-ES's `tol_fun`: a run ends when the robustness values of recent generations lie
     /// within this (metres); it ends hopeless runs (a robot walking against a closed wall)
     /// early.
@@ -78,6 +89,7 @@ impl Default for SolveSettings {
             population: None,
             restarts: 1,
             calls: 300,
+            goal_calls: Some(100),
             tol_fun: 1e-3,
             stages: vec![150],
             patience: Some(8),
@@ -289,9 +301,14 @@ impl NodeSolver<PasswordDomain> for PasswordSolver {
     ) -> Result<SolveReport, SolveError> {
         match event {
             PasswordEvent::Press { .. } => self.solve_press(domain, event, start, limit, seed),
-            PasswordEvent::Goal { .. } => self
-                .full
-                .solve_node(domain, event, start, free, limit, seed),
+            PasswordEvent::Goal { .. } => {
+                let limit = match self.settings.goal_calls {
+                    Some(cap) => limit.min(&Budget::calls(cap)),
+                    None => *limit,
+                };
+                self.full
+                    .solve_node(domain, event, start, free, &limit, seed)
+            }
         }
     }
 

@@ -55,6 +55,22 @@ impl Outcome {
         );
         __pylic_v
     }
+    /// Whether the robot reached the target before the walls opened (or with them never
+    /// opened): the walls make that impossible, so it is a simulator bug (a robot climbing a
+    /// wall), never a solution. Every method's bench row is checked with it.
+    pub fn reached_with_walls_closed(&self) -> bool {
+        let __pylic_tracing = ::pylic::tracing();
+        let __pylic_v: bool = match (self.reached_at, self.opened_at) {
+            (Some(reached), Some(opened)) => reached < opened,
+            (Some(_), None) => true,
+            (None, _) => false,
+        };
+        ::pylic::returned!(
+            __pylic_tracing, "sim::Outcome::reached_with_walls_closed::tail@57:9",
+            __pylic_v
+        );
+        __pylic_v
+    }
 }
 /// Keypad semantics: whether the last `password.len()` presses equal `password`.
 pub fn keypad_matches(presses: &[(usize, usize)], password: &[usize]) -> bool {
@@ -64,14 +80,14 @@ pub fn keypad_matches(presses: &[(usize, usize)], password: &[usize]) -> bool {
             .iter()
             .map(|&(_, b)| b)
             .eq(password.iter().copied());
-    ::pylic::returned!(__pylic_tracing, "sim::keypad_matches::tail@56:5", __pylic_v);
+    ::pylic::returned!(__pylic_tracing, "sim::keypad_matches::tail@67:5", __pylic_v);
     __pylic_v
 }
 /// Euclidean distance between two points.
 fn distance(a: [f64; 2], b: [f64; 2]) -> f64 {
     let __pylic_tracing = ::pylic::tracing();
     let __pylic_v: f64 = (a[0] - b[0]).hypot(a[1] - b[1]);
-    ::pylic::returned!(__pylic_tracing, "sim::distance::tail@65:5", __pylic_v);
+    ::pylic::returned!(__pylic_tracing, "sim::distance::tail@76:5", __pylic_v);
     __pylic_v
 }
 /// Runs one episode of `task` with the actions `theta` and reports what happened.
@@ -92,7 +108,7 @@ pub fn simulate(task: &Task, theta: &[f64]) -> Outcome {
     check_theta_len(task, theta);
     let __pylic_v: Outcome = advance(task, theta, Episode::new(task), task.horizon)
         .outcome();
-    ::pylic::returned!(__pylic_tracing, "sim::simulate::tail@83:5", __pylic_v);
+    ::pylic::returned!(__pylic_tracing, "sim::simulate::tail@94:5", __pylic_v);
     __pylic_v
 }
 /// An episode in progress: the physics and everything [`advance`]'s loop has seen, after its
@@ -130,7 +146,7 @@ impl Episode {
             height: Vec::with_capacity(task.horizon),
             poses: Vec::new(),
         };
-        ::pylic::returned!(__pylic_tracing, "sim::Episode::new::tail@109:9", __pylic_v);
+        ::pylic::returned!(__pylic_tracing, "sim::Episode::new::tail@120:9", __pylic_v);
         __pylic_v
     }
     /// Steps simulated so far: the next step is step `steps()`.
@@ -138,7 +154,7 @@ impl Episode {
         let __pylic_tracing = ::pylic::tracing();
         let __pylic_v: usize = self.t;
         ::pylic::returned!(
-            __pylic_tracing, "sim::Episode::steps::tail@125:9", __pylic_v
+            __pylic_tracing, "sim::Episode::steps::tail@136:9", __pylic_v
         );
         __pylic_v
     }
@@ -156,7 +172,7 @@ impl Episode {
             closest_to_target: self.closest_to_target,
         };
         ::pylic::returned!(
-            __pylic_tracing, "sim::Episode::outcome::tail@131:9", __pylic_v
+            __pylic_tracing, "sim::Episode::outcome::tail@142:9", __pylic_v
         );
         __pylic_v
     }
@@ -231,7 +247,7 @@ pub fn advance(task: &Task, theta: &[f64], episode: Episode, end: usize) -> Epis
     } else {
         for t in from..end {
             let __pylic_iter = ::pylic::iteration!(
-                __pylic_tracing; "sim::advance::for@162:5"; t
+                __pylic_tracing; "sim::advance::for@173:5"; t
             );
             world.set_torques(&joint_actions(task, theta, t, world.yaw()));
             world.step();
@@ -244,7 +260,7 @@ pub fn advance(task: &Task, theta: &[f64], episode: Episode, end: usize) -> Epis
             } else {
                 ::pylic::instrument::traced(|| {
                     ::pylic::record_if!(
-                        "sim::advance::if@169:9", [t], t % POSE_EVERY == 0,
+                        "sim::advance::if@180:9", [t], t % POSE_EVERY == 0,
                         ::pylic::eq!(t % POSE_EVERY, 0)
                     )
                 })
@@ -254,7 +270,7 @@ pub fn advance(task: &Task, theta: &[f64], episode: Episode, end: usize) -> Epis
             }
             for i in 0..task.buttons.len() {
                 let __pylic_iter = ::pylic::iteration!(
-                    __pylic_tracing; "sim::advance::for@172:9"; i
+                    __pylic_tracing; "sim::advance::for@183:9"; i
                 );
                 let d = distance(p, task.buttons[i]);
                 let n = presses.len();
@@ -325,7 +341,7 @@ pub fn advance(task: &Task, theta: &[f64], episode: Episode, end: usize) -> Epis
                 } else {
                     ::pylic::instrument::traced(|| {
                         ::pylic::record_if!(
-                            "sim::advance::if@191:13", [reached_at], reached_at
+                            "sim::advance::if@202:13", [reached_at], reached_at
                             .is_none(), ::pylic::Cond::from_bool(reached_at.is_none())
                         )
                     })
@@ -348,7 +364,7 @@ pub fn advance(task: &Task, theta: &[f64], episode: Episode, end: usize) -> Epis
         height,
         poses,
     };
-    ::pylic::returned!(__pylic_tracing, "sim::advance::tail@196:5", __pylic_v);
+    ::pylic::returned!(__pylic_tracing, "sim::advance::tail@207:5", __pylic_v);
     __pylic_v
 }
 /// Panics with a clear message unless `theta` has a translation `(u, v)` per action segment.
@@ -368,7 +384,7 @@ mod tests {
         let __pylic_tracing = ::pylic::tracing();
         let __pylic_v: Vec<f64> = a.repeat(task.segments());
         ::pylic::returned!(
-            __pylic_tracing, "sim::tests::constant::tail@216:9", __pylic_v
+            __pylic_tracing, "sim::tests::constant::tail@227:9", __pylic_v
         );
         __pylic_v
     }
@@ -422,7 +438,7 @@ mod tests {
                 } else {
                     for step in 0..400 {
                         let __pylic_iter = ::pylic::iteration!(
-                            __pylic_tracing; "sim::tests::walks::{closure}::for@260:17";
+                            __pylic_tracing; "sim::tests::walks::{closure}::for@271:17";
                             step
                         );
                         w.set_torques(
@@ -438,7 +454,7 @@ mod tests {
                 (most, off.abs())
             })
             .collect();
-        ::pylic::returned!(__pylic_tracing, "sim::tests::walks::tail@253:9", __pylic_v);
+        ::pylic::returned!(__pylic_tracing, "sim::tests::walks::tail@264:9", __pylic_v);
         __pylic_v
     }
     #[test]
@@ -455,7 +471,7 @@ mod tests {
             for (k, (yaw, off)) in walks(&t).into_iter().enumerate() {
                 let __pylic_iter = ::pylic::iteration!(
                     __pylic_tracing;
-                    "sim::tests::the_heading_hold_keeps_walks_straight::for@277:9"; k,
+                    "sim::tests::the_heading_hold_keeps_walks_straight::for@288:9"; k,
                     yaw, off
                 );
                 assert!(yaw < 0.35, "direction {k}: yawed {yaw} rad");
@@ -512,7 +528,7 @@ mod tests {
             for cut in [1, 49, 50, 146, 147, 333, 799, 1199] {
                 let __pylic_iter = ::pylic::iteration!(
                     __pylic_tracing;
-                    "sim::tests::a_cloned_episode_goes_on_exactly_as_the_original::for@318:9";
+                    "sim::tests::a_cloned_episode_goes_on_exactly_as_the_original::for@329:9";
                     cut
                 );
                 let head = advance(&t, &theta, Episode::new(&t), cut);
@@ -597,6 +613,24 @@ mod tests {
             (p[0] - cx).abs() < t.enclosure_half && (p[1] - cy).abs() < t.enclosure_half
         };
         assert!(! o.path.iter().any(inside), "the torso got inside the walls");
+    }
+    #[test]
+    fn reaching_the_target_before_the_walls_open_is_flagged() {
+        let at = |reached_at, opened_at| Outcome {
+            presses: Vec::new(),
+            opened_at,
+            reached_at,
+            path: Vec::new(),
+            height: Vec::new(),
+            poses: Vec::new(),
+            closest_to_target: 0.0,
+        };
+        assert!(! at(None, None).reached_with_walls_closed());
+        assert!(! at(None, Some(5)).reached_with_walls_closed());
+        assert!(! at(Some(9), Some(5)).reached_with_walls_closed());
+        assert!(! at(Some(5), Some(5)).reached_with_walls_closed());
+        assert!(at(Some(4), Some(5)).reached_with_walls_closed());
+        assert!(at(Some(4), None).reached_with_walls_closed());
     }
     #[test]
     #[should_panic(expected = "a translation u, v")]

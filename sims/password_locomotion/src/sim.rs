@@ -49,6 +49,17 @@ impl Outcome {
     pub fn press_order(&self) -> Vec<usize> {
         self.presses.iter().map(|&(_, b)| b).collect()
     }
+
+    /// Whether the robot reached the target before the walls opened (or with them never
+    /// opened): the walls make that impossible, so it is a simulator bug (a robot climbing a
+    /// wall), never a solution. Every method's bench row is checked with it.
+    pub fn reached_with_walls_closed(&self) -> bool {
+        match (self.reached_at, self.opened_at) {
+            (Some(reached), Some(opened)) => reached < opened,
+            (Some(_), None) => true,
+            (None, _) => false,
+        }
+    }
 }
 
 /// Keypad semantics: whether the last `password.len()` presses equal `password`.
@@ -407,6 +418,25 @@ mod tests {
             (p[0] - cx).abs() < t.enclosure_half && (p[1] - cy).abs() < t.enclosure_half
         };
         assert!(!o.path.iter().any(inside), "the torso got inside the walls");
+    }
+
+    #[test]
+    fn reaching_the_target_before_the_walls_open_is_flagged() {
+        let at = |reached_at, opened_at| Outcome {
+            presses: Vec::new(),
+            opened_at,
+            reached_at,
+            path: Vec::new(),
+            height: Vec::new(),
+            poses: Vec::new(),
+            closest_to_target: 0.0,
+        };
+        assert!(!at(None, None).reached_with_walls_closed());
+        assert!(!at(None, Some(5)).reached_with_walls_closed());
+        assert!(!at(Some(9), Some(5)).reached_with_walls_closed());
+        assert!(!at(Some(5), Some(5)).reached_with_walls_closed());
+        assert!(at(Some(4), Some(5)).reached_with_walls_closed());
+        assert!(at(Some(4), None).reached_with_walls_closed());
     }
 
     #[test]
