@@ -273,6 +273,7 @@ fn run(cli: &Cli) -> Result<(), String> {
         }
     };
     let plan0 = plan_settings(cli, 0, pylic::solve::Budget::UNLIMITED)?;
+    grow_options(cli)?;
     sac_settings(cli, 0)?;
     let runs: SacRuns = Mutex::new(HashMap::new());
     let (runs, tasks_ref) = (&runs, &tasks);
@@ -316,13 +317,15 @@ fn planner_settings_key(cli: &Cli, plan: &PlanSettings) -> serde_json::Value {
     key
 }
 
-/// GROW's options of the planner rows.
-fn grow_options(cli: &Cli) -> GrowOptions {
-    let default = GrowOptions::default();
-    GrowOptions {
-        goal_when_closed: !cli.goal_only_when_open,
-        window: cli.window.unwrap_or(default.window),
+/// GROW's options of the planner rows (a window of 0 steps is an error).
+fn grow_options(cli: &Cli) -> Result<GrowOptions, String> {
+    if cli.window == Some(0) {
+        return Err("--window must be at least 1 step".into());
     }
+    Ok(GrowOptions {
+        goal_when_closed: !cli.goal_only_when_open,
+        window: cli.window.unwrap_or(GrowOptions::default().window),
+    })
 }
 
 /// The CEM-MPC settings: the password-locomotion defaults with `seed` and `--cem-config`
@@ -525,7 +528,7 @@ fn plan_settings(
 
 /// The tree planner on the row's task.
 fn planner_line(cli: &Cli, row: &Row, quiet: bool) -> Result<Outcome<Line>, String> {
-    let domain = PasswordDomain::new(row.task as usize).with_options(grow_options(cli));
+    let domain = PasswordDomain::new(row.task as usize).with_options(grow_options(cli)?);
     let settings = plan_settings(cli, row.seed, row.budget.budget())?;
     let mut bar = PlanProgress::new(row.budget.seconds, quiet);
     let result = plan(&domain, &settings, |u: &Update<'_, PasswordEvent>| {
