@@ -86,7 +86,8 @@ struct Cli {
     #[arg(long)]
     goal_only_when_open: bool,
     /// GROW's window: steps after the parent's press in which the next press must happen
-    /// (default: GROW's, 300; part of the config hash only when given).
+    /// (default: GROW's own, as `password-locomotion --help` shows it; part of the config
+    /// hash only when given).
     #[arg(long)]
     window: Option<usize>,
     /// Most SOLVE calls per node (1: the paper's depth-first CHOOSE, which never retries).
