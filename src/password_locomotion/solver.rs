@@ -28,7 +28,8 @@ pub struct SolveSettings {
     pub population: Option<usize>,
     /// IPOP restarts after the first run (of the goal, and of a press's last stage).
     pub restarts: u32,
-    /// Simulator calls one SOLVE call may spend (all the stages of a press together).
+    /// Simulator calls one SOLVE call of a press may spend (all its stages together), and
+    /// of the goal when [`SolveSettings::goal_calls`] is `None`.
     pub calls: u64,
     /// Simulator calls one SOLVE call of the goal may spend (`None`: [`SolveSettings::calls`]).
     /// A goal behind closed walls cannot succeed, and each of its calls simulates the rest
@@ -36,8 +37,8 @@ pub struct SolveSettings {
     /// set on tasks 1 to 5 only: their goals with the walls open succeeded in 53 to 85
     /// calls, those behind closed walls ran to the old cap of 300 (286 to 290 calls, two
     /// thirds of task 4's time); steps to solve tasks 1 to 5, seed 0: 1.73 M at 100 against
-    /// 2.86 M uncapped and 2.00 M at 150 (with GROW's window of 300 steps) (`BENCHMARKS.md`, "A goal cap and a wider press
-    /// window"). (Left out of the JSON when `None`, so that the hash of such settings is what
+    /// 2.86 M uncapped and 2.00 M at 150, all with GROW's window of 300 steps
+    /// (`BENCHMARKS.md`, "A goal cap and a wider press window"). (Left out of the JSON when `None`, so that the hash of such settings is what
     /// it was before this key.)
     #[serde(skip_serializing_if = "Option::is_none")]
     pub goal_calls: Option<u64>,
