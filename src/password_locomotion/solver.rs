@@ -38,8 +38,8 @@ pub struct SolveSettings {
     /// calls, those behind closed walls ran to the old cap of 300 (286 to 290 calls, two
     /// thirds of task 4's time); steps to solve tasks 1 to 5, seed 0: 1.73 M at 100 against
     /// 2.86 M uncapped and 2.00 M at 150, all with GROW's window of 300 steps
-    /// (`BENCHMARKS.md`, "A goal cap and a wider press window"). (Left out of the JSON when `None`, so that the hash of such settings is what
-    /// it was before this key.)
+    /// (`BENCHMARKS.md`, "A goal cap and a wider press window"). (Left out of the JSON
+    /// when `None`, so that the hash of such settings is what it was before this key.)
     #[serde(skip_serializing_if = "Option::is_none")]
     pub goal_calls: Option<u64>,
     /// CMA-ES's `tol_fun`: a run ends when the robustness values of recent generations lie
