@@ -20,22 +20,19 @@ from rows import walls_closed_at_goal
 ROWS = [
     ("marble maze, benchmark 1-25", "Pylic (the paper's)", "results/marble_maze_pylic_benchmark.jsonl", "pylic"),
     ("marble maze, held-out 101-125", "Pylic (the paper's)", "results/marble_maze_pylic_heldout.jsonl", "pylic"),
-    ("marble maze, benchmark 1-25", "Pylic-guided (route)", "results/marble_maze_bench.jsonl", "pylic"),
+    ("marble maze, benchmark 1-25", "Pylic-guided (route)", "results/marble_maze_guided_dense_benchmark.jsonl", "pylic-guided"),
+    ("marble maze, held-out 101-125", "Pylic-guided (route)", "results/marble_maze_guided_dense_heldout.jsonl", "pylic-guided"),
     ("marble maze, benchmark 1-25", "CEM-MPC, the paper's sparse reward", "results/marble_maze_cem_waypoints.jsonl", "cem"),
-    ("marble maze, benchmark 1-25", "CEM-MPC, dense route reward", "results/marble_maze_cem.jsonl", "cem"),
+    ("marble maze, benchmark 1-25", "CEM-MPC, dense route reward", "results/marble_maze_guided_dense_benchmark.jsonl", "cem-dense"),
+    ("marble maze, held-out 101-125", "CEM-MPC, dense route reward", "results/marble_maze_guided_dense_heldout.jsonl", "cem-dense"),
     ("marble maze, mazes 1-2", "SAC, the paper's sparse reward", "results/marble_maze_sac_60s.jsonl", "sac"),
     ("password locomotion, legged robot", "Pylic (the paper's), 2 m walls", "results/password_locomotion_legged_pylic_300s_goal100_w500.jsonl", "pylic"),
     ("password locomotion, legged robot", "Pylic (the paper's), 2 m walls, 300-step window, no goal cap", "results/password_locomotion_legged_pylic_300s.jsonl", "pylic"),
     ("password locomotion, legged robot", "CEM-MPC, the paper's shaped reward, 2 m walls", "results/password_locomotion_legged_cem_300s.jsonl", "cem"),
-    ("password locomotion, legged robot", "Pylic (the paper's), 0.5 m walls (climbable)", "results/password_locomotion_legged_lowwalls_pylic_300s.jsonl", "pylic"),
-    ("password locomotion, legged robot", "Pylic (the paper's), 0.5 m walls, heading hold, 24 s episode", "results/password_locomotion_legged_pylic_60s.jsonl", "pylic"),
-    ("password locomotion, legged robot", "Pylic (the paper's), 0.5 m walls, 24 s, 1500 calls", "results/password_locomotion_legged_pylic_calls1500_seed0.jsonl", "pylic"),
-    ("password locomotion, legged robot", "Pylic (the paper's), 0.5 m walls, 16 s, 1500 calls", "results/password_locomotion_legged_hold16s_pylic_calls1500_seed0.jsonl", "pylic"),
-    ("password locomotion, legged robot", "Pylic (the paper's), 0.5 m walls, no hold, 16 s", "results/password_locomotion_legged_uv_pylic_60s_seed0.jsonl", "pylic"),
     ("marble run", "Pylic (the paper's)", "results/marble_run_pylic_60s.jsonl", "pylic"),
     ("marble run", "Pylic-guided (deadlines)", "results/marble_run_pylic_60s.jsonl", "pylic-guided"),
-    ("marble run", "CMA-ES, whole problem", "results/marble_run_cem.jsonl", "cmaes"),
-    ("marble run", "CEM-MPC", "results/marble_run_cem.jsonl", "cem"),
+    ("marble run", "CMA-ES, whole problem", "results/marble_run_baselines_60s.jsonl", "cmaes"),
+    ("marble run", "CEM-MPC", "results/marble_run_baselines_60s.jsonl", "cem"),
 ]
 
 
