@@ -64,7 +64,7 @@ proptest! {
         let presses = usize::from(after.is_some());
         let events = [
             PasswordEvent::Press { button, presses, after, by },
-            PasswordEvent::Goal { after },
+            PasswordEvent::Goal { after, open: false },
         ];
         // The probe gait presses buttons, so records with n > 0 and positive values occur too.
         for theta in [theta, probe(domain.task())] {
@@ -104,7 +104,10 @@ fn solve_frees_the_segments_of_the_window_only() {
     // A press at step 120 (segment 2): segments 3.. to the one holding step 420 (segment 8).
     assert_eq!(domain.free_of(&press(Some(120), 420)), Free::Range(6..18));
     assert_eq!(
-        domain.free_of(&PasswordEvent::Goal { after: Some(120) }),
+        domain.free_of(&PasswordEvent::Goal {
+            after: Some(120),
+            open: false,
+        }),
         Free::Range(6..48)
     );
 }
@@ -231,7 +234,14 @@ fn grow_offers_unpressed_buttons_and_the_goal_first_once_open() {
     let o = domain.observe(&walk);
     let s = o.presses[0].0;
     let children = domain.grow(&tree, press1, &walk);
-    assert_eq!(children[0], PasswordEvent::Goal { after: Some(s) });
+    // The walls opened at the node's press: GROW offers the goal first and says so.
+    assert_eq!(
+        children[0],
+        PasswordEvent::Goal {
+            after: Some(s),
+            open: true
+        }
+    );
     assert_eq!(children.len(), 3);
     assert!(children[1..].iter().all(|e| e.button() != Some(1)));
     assert_eq!(domain.progress(&tree, press1, &walk), 0.5);
@@ -320,11 +330,15 @@ fn a_goal_solve_spends_at_most_its_own_cap() {
     use pylic_cases::password_locomotion::{SolveSettings, solver};
     // From the start the walls are closed: the goal cannot succeed and runs to a cap.
     let domain = PasswordDomain::for_task(small_task(&[0]));
-    let goal = PasswordEvent::Goal { after: None };
-    let free = domain.free_of(&goal);
-    let solve = |goal_calls| {
+    let closed = PasswordEvent::Goal {
+        after: None,
+        open: false,
+    };
+    let free = domain.free_of(&closed);
+    let solve = |goal: &PasswordEvent, goal_calls, open_goal_calls| {
         let settings = SolveSettings {
             goal_calls,
+            open_goal_calls,
             patience: None,
             tol_fun: 0.0,
             ..SolveSettings::default()
@@ -332,7 +346,7 @@ fn a_goal_solve_spends_at_most_its_own_cap() {
         solver(&domain, &settings)
             .solve_node(
                 &domain,
-                &goal,
+                goal,
                 &domain.start(),
                 &free,
                 &Budget::calls(100),
@@ -340,13 +354,28 @@ fn a_goal_solve_spends_at_most_its_own_cap() {
             )
             .unwrap()
     };
-    let capped = solve(Some(30));
+    let capped = solve(&closed, Some(30), Some(60));
     assert!(!capped.solved());
     assert!(capped.calls <= 30, "{} calls", capped.calls);
     // Without its own cap the goal spends what the planner gives it (here 100 calls).
-    let uncapped = solve(None);
+    let uncapped = solve(&closed, None, None);
     assert!(uncapped.calls > 30, "{} calls", uncapped.calls);
     assert!(uncapped.calls <= 100, "{} calls", uncapped.calls);
+    // A goal GROW offered with the walls open has the open-wall cap, or the goal cap without
+    // one. The flag changes only the cap: the same seed's first 30 calls are the capped
+    // run's, which did not succeed, so it spends more than 30 (and here, pressing button 0,
+    // the password, on its way, it may succeed within the 60).
+    let open = PasswordEvent::Goal {
+        after: None,
+        open: true,
+    };
+    let open_capped = solve(&open, Some(30), Some(60));
+    assert!(
+        open_capped.calls > 30 && open_capped.calls <= 60,
+        "{} calls",
+        open_capped.calls
+    );
+    assert!(solve(&open, Some(30), None).calls <= 30);
 }
 
 #[test]

@@ -130,7 +130,7 @@ proptest! {
     ) {
         let domain = PasswordDomain::new(task);
         let event = if goal {
-            PasswordEvent::Goal { after }
+            PasswordEvent::Goal { after, open: false }
         } else {
             PasswordEvent::Press { button, presses, after, by: after.unwrap_or(0) + 200 }
         };

@@ -275,9 +275,12 @@ impl PasswordDomain {
                 e.predicate().check(&schema)?;
             }
         }
-        PasswordEvent::Goal { after: Some(0) }
-            .predicate()
-            .check(&schema)?;
+        PasswordEvent::Goal {
+            after: Some(0),
+            open: false,
+        }
+        .predicate()
+        .check(&schema)?;
         PasswordEvent::GOAL.predicate().check(&schema)
     }
 
@@ -502,8 +505,8 @@ impl Domain for PasswordDomain {
                 after: s,
                 by,
             });
-        let goal = PasswordEvent::Goal { after: s };
         let open = o.opened_at.is_some_and(|t| s.is_some_and(|s| t <= s));
+        let goal = PasswordEvent::Goal { after: s, open };
         if open {
             std::iter::once(goal).chain(presses).collect()
         } else if self.options.goal_when_closed {

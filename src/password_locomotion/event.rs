@@ -53,17 +53,27 @@ pub enum PasswordEvent {
     Goal {
         /// The step of the parent's press (`None`: the start).
         after: Option<usize>,
+        /// Whether GROW read the walls open by the parent's press off the parent's trace (the
+        /// `password_entered` branch taken). The predicate does not read it; GROW orders the
+        /// children by it and SOLVE may give such a goal its own call cap
+        /// ([`SolveSettings::open_goal_calls`](super::SolveSettings::open_goal_calls)).
+        /// Absent in JSON written before it: false.
+        #[serde(default)]
+        open: bool,
     },
 }
 
 impl PasswordEvent {
     /// The task's goal, ISSOLUTION's predicate: the target reached at any step.
-    pub const GOAL: PasswordEvent = PasswordEvent::Goal { after: None };
+    pub const GOAL: PasswordEvent = PasswordEvent::Goal {
+        after: None,
+        open: false,
+    };
 
     /// The step of the parent's press that this event comes after (`None`: the start).
     pub fn after(&self) -> Option<usize> {
         match self {
-            PasswordEvent::Press { after, .. } | PasswordEvent::Goal { after } => *after,
+            PasswordEvent::Press { after, .. } | PasswordEvent::Goal { after, .. } => *after,
         }
     }
 
@@ -84,7 +94,7 @@ impl PasswordEvent {
                 after,
                 by,
             } => press_predicate(*button, *presses, *after, *by),
-            PasswordEvent::Goal { after } => goal_predicate(*after),
+            PasswordEvent::Goal { after, .. } => goal_predicate(*after),
         }
     }
 }
@@ -137,10 +147,17 @@ impl fmt::Display for PasswordEvent {
                 "press button {button} next (press {}) by step {by}",
                 presses + 1
             ),
-            PasswordEvent::Goal { after: Some(s) } => {
-                write!(f, "reach the target after step {s}")
+            PasswordEvent::Goal {
+                after: Some(s),
+                open,
+            } => {
+                write!(f, "reach the target after step {s}")?;
+                if *open {
+                    f.write_str(" (the walls open)")?;
+                }
+                Ok(())
             }
-            PasswordEvent::Goal { after: None } => f.write_str("reach the target"),
+            PasswordEvent::Goal { after: None, .. } => f.write_str("reach the target"),
         }
     }
 }

@@ -42,6 +42,17 @@ pub struct SolveSettings {
     /// when `None`, so that the hash of such settings is what it was before this key.)
     #[serde(skip_serializing_if = "Option::is_none")]
     pub goal_calls: Option<u64>,
+    /// Simulator calls one SOLVE call of a goal that GROW offered with the walls open may
+    /// spend (`PasswordEvent::Goal { open: true, .. }`; `None`: the same cap as every goal,
+    /// [`SolveSettings::goal_calls`]). The goal cap is there for goals behind closed walls;
+    /// a goal with the walls open can succeed, and when they opened late in the episode it
+    /// may need more calls than the goals of tasks 1 to 5 did (at most 85, so this setting
+    /// changes nothing there): on task 14 (2-0-1), seed 0, the one open-wall goal failed at
+    /// 100 calls (best robustness -1.72, the walls open at step 840 of 1200) and succeeded
+    /// in 188 with a cap of 300 (`BENCHMARKS.md`, "Where the password planner's time goes").
+    /// Default `None` until a 300 s sweep has measured it. (Left out of the JSON when `None`.)
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub open_goal_calls: Option<u64>,
     /// CMA-ES's `tol_fun`: a run ends when the robustness values of recent generations lie
     /// within this (metres); it ends hopeless runs (a robot walking against a closed wall)
     /// early.
@@ -91,6 +102,7 @@ impl Default for SolveSettings {
             restarts: 1,
             calls: 300,
             goal_calls: Some(100),
+            open_goal_calls: None,
             tol_fun: 1e-3,
             stages: vec![150],
             patience: Some(8),
@@ -302,8 +314,13 @@ impl NodeSolver<PasswordDomain> for PasswordSolver {
     ) -> Result<SolveReport, SolveError> {
         match event {
             PasswordEvent::Press { .. } => self.solve_press(domain, event, start, limit, seed),
-            PasswordEvent::Goal { .. } => {
-                let limit = match self.settings.goal_calls {
+            PasswordEvent::Goal { open, .. } => {
+                let cap = if *open {
+                    self.settings.open_goal_calls.or(self.settings.goal_calls)
+                } else {
+                    self.settings.goal_calls
+                };
+                let limit = match cap {
                     Some(cap) => limit.min(&Budget::calls(cap)),
                     None => *limit,
                 };
