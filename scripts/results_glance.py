@@ -27,7 +27,7 @@ ROWS = [
     ("marble maze, held-out 101-125", "CEM-MPC, dense route reward", "results/marble_maze_guided_dense_heldout.jsonl", "cem-dense"),
     ("marble maze, benchmark 1-25", "SAC, the paper's sparse reward", "results/marble_maze_sac_60s_quiet.jsonl", "sac"),
     ("password locomotion, legged robot", "Pylic (the paper's), 2 m walls", "results/password_locomotion_legged_pylic_300s_goal100_w500.jsonl", "pylic"),
-    ("password locomotion, legged robot", "Pylic (the paper's), 2 m walls, open-wall goal cap 300 (a setting; tasks 1-5, 14, 15 only)", "results/password_locomotion_legged_pylic_300s_opengoal300.jsonl", "pylic"),
+    ("password locomotion, legged robot", "Pylic (the paper's), 2 m walls, open-wall goal cap 300 (a setting, not yet the default)", "results/password_locomotion_legged_pylic_300s_opengoal300.jsonl", "pylic"),
     ("password locomotion, legged robot", "Pylic (the paper's), 2 m walls, 300-step window, no goal cap", "results/password_locomotion_legged_pylic_300s.jsonl", "pylic"),
     ("password locomotion, legged robot", "CEM-MPC, the paper's shaped reward, 2 m walls", "results/password_locomotion_legged_cem_300s.jsonl", "cem"),
     ("marble run", "Pylic (the paper's)", "results/marble_run_pylic_60s.jsonl", "pylic"),
