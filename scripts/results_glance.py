@@ -11,6 +11,10 @@ range of the 1-minute load average at the start and end of the rows (older files
 `load` per row), as `sweep load` prints it. Compute is the median over all rows (solved or
 not) of each row's process CPU time and simulated physics steps, so methods compare on work
 done as well as on wall time ("not recorded" where a file predates the field).
+
+Every count, median and load range is followed by its claim marker (an HTML comment naming the
+file and method), so `cargo test` (tests/doc_claims.rs) fails when the README's table is not
+what the files hold; `sweep claims --fix README.md` rewrites such figures in place.
 """
 import json
 import statistics
@@ -26,8 +30,8 @@ ROWS = [
     ("marble maze, benchmark 1-25", "CEM-MPC, dense route reward", "results/marble_maze_guided_dense_benchmark.jsonl", "cem-dense"),
     ("marble maze, held-out 101-125", "CEM-MPC, dense route reward", "results/marble_maze_guided_dense_heldout.jsonl", "cem-dense"),
     ("marble maze, benchmark 1-25", "SAC, the paper's sparse reward", "results/marble_maze_sac_60s_quiet.jsonl", "sac"),
-    ("password locomotion, legged robot", "Pylic (the paper's), 2 m walls", "results/password_locomotion_legged_pylic_300s_goal100_w500.jsonl", "pylic"),
-    ("password locomotion, legged robot", "Pylic (the paper's), 2 m walls, open-wall goal cap 300 (a setting, not yet the default)", "results/password_locomotion_legged_pylic_300s_opengoal300.jsonl", "pylic"),
+    ("password locomotion, legged robot", "Pylic (the paper's), 2 m walls", "results/password_locomotion_legged_pylic_300s_opengoal300.jsonl", "pylic"),
+    ("password locomotion, legged robot", "Pylic (the paper's), 2 m walls, every goal capped at 100 calls (the default until 2026-12-17)", "results/password_locomotion_legged_pylic_300s_goal100_w500.jsonl", "pylic"),
     ("password locomotion, legged robot", "Pylic (the paper's), 2 m walls, 300-step window, no goal cap", "results/password_locomotion_legged_pylic_300s.jsonl", "pylic"),
     ("password locomotion, legged robot", "CEM-MPC, the paper's shaped reward, 2 m walls", "results/password_locomotion_legged_cem_300s.jsonl", "cem"),
     ("marble run", "Pylic (the paper's)", "results/marble_run_pylic_60s.jsonl", "pylic"),
@@ -66,10 +70,13 @@ def main():
         steps = [r["sim_steps"] for r in rows if isinstance(r.get("sim_steps"), int)]
         cpu = f"{statistics.median(cpu):.1f}" if len(cpu) == len(rows) else "not recorded"
         steps = f"{statistics.median(steps):,.0f}" if len(steps) == len(rows) else "not recorded"
+        # each figure carries its claim marker, which `cargo test` checks (tests/doc_claims.rs)
+        cite = f"{path} method={method} -->"
+        median = "-" if median is None else f"{median:.2f}<!-- median {cite}"
+        loads = f"{min(loads):.1f} to {max(loads):.1f}<!-- load {cite}" if loads else "not recorded"
         print(
-            f"| {case} | {label} | **{len(solved)}** of {len(rows)} | {','.join(map(str, seeds))} "
-            f"| {'/'.join(budgets)} | {'-' if median is None else f'{median:.2f}'} | {cpu} | {steps} "
-            f"| {f'{min(loads):.1f} to {max(loads):.1f}' if loads else 'not recorded'} | `{path}` |"
+            f"| {case} | {label} | **{len(solved)}** of {len(rows)}<!-- solved {cite} | {','.join(map(str, seeds))} "
+            f"| {'/'.join(budgets)} | {median} | {cpu} | {steps} | {loads} | `{path}` |"
         )
 
 

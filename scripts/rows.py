@@ -4,7 +4,8 @@
 def walls_closed_at_goal(row):
     """A password row solved although its press order never entered the password (or, where
     recorded, the target reached before the walls opened): the robot got past closed walls,
-    a simulator bug (BENCHMARKS.md, "Walls the robot climbed")."""
+    a simulator bug (BENCHMARKS.md, "Walls the robot climbed"). The docs' claim checker
+    applies the same rule (`walls_closed_at_goal` in src/sweep/claims.rs): change both."""
     if not row["solved"] or not isinstance(row.get("password"), list):
         return False
     if "walls_closed_at_goal" in row:

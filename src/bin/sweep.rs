@@ -5,6 +5,7 @@
 //! sweep merge --rows rows.txt --out results/marble_maze_bench.jsonl results/marble_maze_bench.*-of-8.jsonl
 //! marble-maze-bench --budget 60 --planner-seeds 0,1,2 --out results/marble_maze_bench.jsonl --table
 //! sweep load results/marble_maze_bench.jsonl
+//! sweep claims README.md BENCHMARKS.md
 //! ```
 //!
 //! `merge` combines shard files: a row present twice with the same result (all but where,
@@ -12,9 +13,11 @@
 //! nothing is written; with `--rows` (a bench binary's `--list`) the output follows the sweep's
 //! row order and the rows no file has are listed (exit status 2); the output is written
 //! atomically. `load` prints the range of the load averages a results file records, for the
-//! README.
+//! README. `claims` checks the figures a doc ties to result files
+//! ([`pylic_cases::sweep::claims`]) and with `--fix` rewrites the wrong ones from the files.
 
 use clap::{Parser, Subcommand};
+use pylic_cases::sweep::claims::check;
 use pylic_cases::sweep::merge::{merge, read_row_list};
 use pylic_cases::sweep::summary::{load_range, loads_of_line};
 use std::path::PathBuf;
@@ -48,6 +51,19 @@ enum Command {
         /// Results files (JSON lines of the bench binaries).
         #[arg(required = true)]
         files: Vec<PathBuf>,
+    },
+    /// Check the figures docs tie to result files (`<!-- solved results/x.jsonl ... -->` after
+    /// "N of M"); exit status 1 when one is not what its file holds.
+    Claims {
+        /// Rewrite every wrong figure from its file (the doc is written in place).
+        #[arg(long)]
+        fix: bool,
+        /// The repository root the result files are named from.
+        #[arg(long, default_value = ".")]
+        root: PathBuf,
+        /// Markdown docs.
+        #[arg(required = true)]
+        docs: Vec<PathBuf>,
     },
 }
 
@@ -113,6 +129,39 @@ fn run(cli: Cli) -> Result<ExitCode, String> {
                 println!("all: load average {a:.2} to {b:.2}");
             }
             Ok(ExitCode::SUCCESS)
+        }
+        Command::Claims { fix, root, docs } => {
+            let mut wrong = 0;
+            for doc in &docs {
+                let text = std::fs::read_to_string(doc)
+                    .map_err(|e| format!("reading {}: {e}", doc.display()))?;
+                let report = check(&text, &root).map_err(|e| format!("{}:{e}", doc.display()))?;
+                for m in &report.wrong {
+                    println!("{}:{m}", doc.display());
+                }
+                println!(
+                    "{}: {} claims, {} not what their files hold{}",
+                    doc.display(),
+                    report.claims,
+                    report.wrong.len(),
+                    if fix && !report.wrong.is_empty() {
+                        " (rewritten)"
+                    } else {
+                        ""
+                    }
+                );
+                if fix && !report.wrong.is_empty() {
+                    std::fs::write(doc, &report.fixed)
+                        .map_err(|e| format!("writing {}: {e}", doc.display()))?;
+                } else {
+                    wrong += report.wrong.len();
+                }
+            }
+            Ok(if wrong == 0 {
+                ExitCode::SUCCESS
+            } else {
+                ExitCode::FAILURE
+            })
         }
     }
 }

@@ -46,11 +46,13 @@ pub struct SolveSettings {
     /// spend (`PasswordEvent::Goal { open: true, .. }`; `None`: the same cap as every goal,
     /// [`SolveSettings::goal_calls`]). The goal cap is there for goals behind closed walls;
     /// a goal with the walls open can succeed, and when they opened late in the episode it
-    /// may need more calls than the goals of tasks 1 to 5 did (at most 85, so this setting
-    /// changes nothing there): on task 14 (2-0-1), seed 0, the one open-wall goal failed at
-    /// 100 calls (best robustness -1.72, the walls open at step 840 of 1200) and succeeded
-    /// in 188 with a cap of 300 (`BENCHMARKS.md`, "Where the password planner's time goes").
-    /// Default `None` until a 300 s sweep has measured it. (Left out of the JSON when `None`.)
+    /// may need more calls than the goals of tasks 1 to 5 did on seed 0 (at most 85). The
+    /// default, 300, is a press's cap ([`SolveSettings::calls`]), not a tuned value; the
+    /// setting was found from a trace outside the tuning split (task 14, 2-0-1, seed 0: its
+    /// one open-wall goal failed at 100 calls, best robustness -1.72 with the walls open at
+    /// step 840 of 1200, and succeeded in 188 at 300). The 300 s sweep on seeds 0 to 2 with
+    /// it: 40 of 45 rows against 32 of 45 with `None`, in 75% of the CPU (`BENCHMARKS.md`,
+    /// "The open-wall goal cap, on three seeds"). (Left out of the JSON when `None`.)
     #[serde(skip_serializing_if = "Option::is_none")]
     pub open_goal_calls: Option<u64>,
     /// CMA-ES's `tol_fun`: a run ends when the robustness values of recent generations lie
@@ -102,7 +104,7 @@ impl Default for SolveSettings {
             restarts: 1,
             calls: 300,
             goal_calls: Some(100),
-            open_goal_calls: None,
+            open_goal_calls: Some(300),
             tol_fun: 1e-3,
             stages: vec![150],
             patience: Some(8),

@@ -5,13 +5,14 @@
 //! runs again (a killed or pre-empted job loses at most the row it was running; a half-written
 //! last line is cut off and its row redone), and records with every row where and under what
 //! load it ran and what it cost ([`record`], [`usage`]). `sweep merge` ([`merge`]) combines
-//! the shard files.
+//! the shard files; [`claims`] checks the figures the docs read from result files.
 //!
 //! A method is a plug-in ([`Method`]): its name, its configuration (hashed into the row key)
 //! and a function that runs one row and returns its record; a bench binary lists its methods
 //! and its tasks and hands them to [`run`].
 
 pub mod args;
+pub mod claims;
 pub mod file;
 pub mod found;
 pub mod merge;
