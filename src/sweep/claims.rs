@@ -112,6 +112,8 @@ pub struct Report {
 }
 
 const OPEN: &str = "<!--";
+/// The row filters a claim may name (see [`selected`]).
+const FILTERS: [&str; 4] = ["method", "seed", "task", "budget"];
 const CLOSE: &str = "-->";
 
 /// Finds the claims of `doc`. An HTML comment whose first word is not a claim kind is not a
@@ -143,9 +145,9 @@ pub fn parse(doc: &str) -> Result<Vec<Claim>, String> {
             for w in words {
                 let (k, v) = w
                     .split_once('=')
-                    .filter(|(k, _)| ["method", "seed", "task", "budget"].contains(k))
+                    .filter(|(k, _)| FILTERS.contains(k))
                     .ok_or_else(|| {
-                        format!("{here}: `{w}` is not a filter (method=, seed=, task=, budget=)")
+                        format!("{here}: `{w}` is not a filter ({}=)", FILTERS.join("=, "))
                     })?;
                 filters.push((k.to_string(), v.to_string()));
             }
@@ -247,6 +249,9 @@ pub fn walls_closed_at_goal(row: &Value) -> bool {
         .any(|w| w == password.as_slice())
 }
 
+/// Whether `row` passes every filter. Not [`super::RowKey::of_line`]: claims also cite files
+/// written before the sweep harness, whose lines lack its fields (no `method`: the planner's;
+/// no `seed`: 0; a maze's `maze` for `task`; `budget_s` for `budget`).
 fn selected(row: &Value, filters: &[(String, String)]) -> bool {
     filters.iter().all(|(k, v)| {
         let field = match k.as_str() {
