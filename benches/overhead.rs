@@ -56,6 +56,16 @@ fn main() {
         .with_filter(pylic::RecordFilter::of([&predicate]).expect("no user functions"));
     filtered.run(|| marble_maze_traced::simulate::<f64>(&traced_maze, &th));
     let (f_records, f_bytes) = (filtered.trace().len(), filtered.trace().memory_bytes());
+    // The same filter with every iteration traced (no iteration skipped): the same records.
+    let mut every = pylic::Tracer::<f64>::new()
+        .with_filter(pylic::RecordFilter::of([&predicate]).expect("no user functions"))
+        .with_skipping(false);
+    every.run(|| marble_maze_traced::simulate::<f64>(&traced_maze, &th));
+    assert_eq!(
+        every.trace().len(),
+        f_records,
+        "skipping keeps the same records"
+    );
     let t = compare(
         reps,
         if quick { 20 } else { 200 },
@@ -82,6 +92,11 @@ fn main() {
                     marble_maze_traced::simulate::<f64>(black_box(&traced_maze), black_box(&th))
                 }));
             },
+            &mut || {
+                black_box(every.run(|| {
+                    marble_maze_traced::simulate::<f64>(black_box(&traced_maze), black_box(&th))
+                }));
+            },
         ],
     );
     row(
@@ -94,6 +109,13 @@ fn main() {
     row(
         "marble maze, tape with the record filter of `hit obstacle 4 in steps 0..=99`",
         &[t[0], t[1], t[3]],
+        maze.horizon,
+        f_records,
+        f_bytes,
+    );
+    row(
+        "marble maze, the same filter, every iteration traced (`with_skipping(false)`)",
+        &[t[0], t[1], t[4]],
         maze.horizon,
         f_records,
         f_bytes,

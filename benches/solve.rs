@@ -53,6 +53,13 @@ fn gradient_table(quick: bool) {
         domain: &domain,
         event: &event,
     };
+    // The same with every iteration traced: what the gradient cost before loops skipped the
+    // iterations the record filter keeps nothing of.
+    let every_domain = MazeDomain::new(Maze::default_case()).with_iteration_skipping(false);
+    let every = EventObjective {
+        domain: &every_domain,
+        event: &event,
+    };
     let th = theta(plain_maze.theta_len(), 3);
     let free: Vec<usize> = (0..th.len()).collect();
     let (one, two) = (pool(1), pool(2));
@@ -63,6 +70,11 @@ fn gradient_table(quick: bool) {
         )
     };
     let rev = gradient_reverse(&objective, &th, &free).expect("reverse gradient");
+    let rev_every = gradient_reverse(&every, &th, &free).expect("reverse gradient");
+    assert_eq!(
+        rev.grad, rev_every.grad,
+        "skipping iterations changes no gradient"
+    );
     let g1 = one.install(|| gradient::<CHUNK, _>(&objective, &th, &free).expect("gradient"));
     let g2 = two.install(|| gradient::<CHUNK, _>(&objective, &th, &free).expect("gradient"));
     assert_eq!(g1, g2, "the gradient does not depend on the thread count");
@@ -108,6 +120,17 @@ fn gradient_table(quick: bool) {
                 two.install(|| black_box(gradient::<CHUNK, _>(&objective, black_box(&th), &free)))
                     .ok();
             },
+            &mut || {
+                for _ in 0..10 {
+                    black_box(every_domain.robustness(&event, black_box(&th)));
+                }
+            },
+            &mut || {
+                for _ in 0..10 {
+                    one.install(|| black_box(gradient_reverse(&every, black_box(&th), &free)))
+                        .ok();
+                }
+            },
         ],
     );
     let plain = t[0] / 100;
@@ -130,6 +153,10 @@ fn gradient_table(quick: bool) {
     row("plain simulation (f64)", plain);
     row("robustness: traced simulation + predicate (f64)", traced);
     row(
+        "robustness, every iteration traced (`with_iteration_skipping(false)`)",
+        t[6] / 10,
+    );
+    row(
         "gradient, reverse mode (`pylic::reverse::Rev`), 1 thread",
         t[2] / 10,
     );
@@ -139,6 +166,10 @@ fn gradient_table(quick: bool) {
     );
     row("gradient, forward mode (num-dual), 1 thread", t[4]);
     row("gradient, forward mode (num-dual), 2 threads", t[5]);
+    row(
+        "gradient, reverse mode, 1 thread, every iteration traced",
+        t[7] / 10,
+    );
     println!();
     small_free_table(quick, &objective, &th);
 }

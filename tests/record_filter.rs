@@ -170,3 +170,44 @@ fn filtered_maze_trace_is_small() {
     assert!(filtered <= 300, "{filtered} records kept");
     assert!(whole > 10_000, "{whole} records in the whole trace");
 }
+
+#[test]
+fn maze_iterations_the_filter_keeps_nothing_of_are_skipped() {
+    // The generated `simulate` skips the steps after the event's window and, inside it, the
+    // obstacles other than the event's: the same records, the same robustness, and most
+    // records never made.
+    let domain = MazeDomain::new(Maze::default_case());
+    let event = maze_event(4, 0, 99, None);
+    let p = event.predicate::<f64>(domain.goal_spec());
+    let filter = RecordFilter::of([&p]).expect("no user fns");
+    let theta: Vec<f64> = (0..400)
+        .map(|k| ((k * 37) % 19) as f64 / 9.0 - 1.0)
+        .collect();
+    let mut skipping = Tracer::<f64>::new().with_filter(filter.clone());
+    let mut every = Tracer::<f64>::new()
+        .with_filter(filter)
+        .with_skipping(false);
+    let a = skipping.run(|| simulate(domain.maze(), &theta));
+    let b = every.run(|| simulate(domain.maze(), &theta));
+    assert_eq!(a, b);
+    let describe = |t: &pylic::Trace<f64>| {
+        (0..t.len())
+            .map(|k| {
+                let n = t.node(k);
+                let vars: Vec<String> = n.prog_state().map(|(x, v)| format!("{x}={v:?}")).collect();
+                format!("{} {:?} {}", n.id(), n.kind(), vars.join(","))
+            })
+            .collect::<Vec<_>>()
+    };
+    assert_eq!(describe(skipping.trace()), describe(every.trace()));
+    assert_eq!(
+        p.robustness(skipping.trace()).to_bits(),
+        p.robustness(every.trace()).to_bits()
+    );
+    assert!(
+        skipping.records() * 2 < every.records(),
+        "{} records made with skipping, {} without",
+        skipping.records(),
+        every.records()
+    );
+}

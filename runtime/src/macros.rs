@@ -65,8 +65,25 @@ macro_rules! record_if {
 /// FORLOOP: starts an iteration of the loop labelled `id`, capturing its loop variables, when
 /// `on` (the function's `__pylic_tracing`) is true; the [`Iteration`](crate::instrument::Iteration)
 /// guard records the iteration's end when dropped: `let _it = iteration!(on; "id"; i);`.
+///
+/// `iteration!(on; "id"; i; skip ids ["a", ..] names ["v", ..])` begins it with the summary of
+/// what the loop's body may record ([`Body`](crate::instrument::Body)), so that the guard's
+/// `skips()` tells whether the record filter keeps nothing made inside this iteration.
 #[macro_export]
 macro_rules! iteration {
+    ($on:expr; $id:literal; $($e:expr),*; skip ids [$($ids:literal),* $(,)?] names [$($names:literal),* $(,)?]) => {
+        if $on {
+            $crate::instrument::cold_path();
+            $crate::__use_capture!();
+            $crate::instrument::Iteration::begin_skipping(
+                $id,
+                &$crate::__vars![$($e),*],
+                &$crate::instrument::Body { ids: &[$($ids),*], names: &[$($names),*] },
+            )
+        } else {
+            $crate::instrument::Iteration::inactive($id)
+        }
+    };
     ($on:expr; $id:literal; $($e:expr),* $(,)?) => {
         if $on {
             $crate::instrument::cold_path();

@@ -131,6 +131,9 @@ pub struct MazeDomain {
     steps: SimSteps,
     /// The last [`MazeDomain::run`], by theta: GROW and progress read the same node's run.
     last_run: Arc<Mutex<Option<LastRun>>>,
+    /// Whether robustness traces skip the iterations their filter keeps nothing of
+    /// ([`pylic::Tracer::with_skipping`]; the default).
+    skip_iterations: bool,
 }
 
 impl MazeDomain {
@@ -151,7 +154,16 @@ impl MazeDomain {
             options,
             steps: SimSteps::new(),
             last_run: Arc::default(),
+            skip_iterations: true,
         }
+    }
+
+    /// The same domain with robustness traces that skip iterations their record filter keeps
+    /// nothing of (`true`, the default) or trace every iteration (`false`): the robustness is
+    /// the same bit for bit, only the time differs (benchmarks compare the two).
+    pub fn with_iteration_skipping(mut self, yes: bool) -> Self {
+        self.skip_iterations = yes;
+        self
     }
 
     /// The same domain counting its simulated steps into `steps` (every run it makes: GROW's,
@@ -351,6 +363,7 @@ impl DifferentiableDomain for MazeDomain {
         self.steps.add::<S>(self.maze.horizon as u64);
         with_tracer::<S, _>(|tracer| {
             tracer.set_filter(filter);
+            tracer.set_skipping(self.skip_iterations);
             tracer.run(|| simulate(&self.maze, theta));
             predicate.robustness(tracer.trace())
         })

@@ -216,6 +216,7 @@ impl State {
             &file.display().to_string(),
             module,
             false,
+            None,
         ) {
             Ok(o) => o,
             Err(e) => {

@@ -16,6 +16,7 @@
 use crate::error::Error;
 use crate::manifest::{self, Edit, Layout, absolute};
 pub use crate::manifest::{Dependency, Refresh, Runtime};
+use crate::reach::CrateIndex;
 use crate::rules::Site;
 use rayon::prelude::*;
 use std::collections::{BTreeMap, BTreeSet};
@@ -189,21 +190,39 @@ impl Transpiler {
             }
         }
         let has_lib = input.join("src/lib.rs").is_file();
+        let transpile = |path: &PathBuf, index: Option<&CrateIndex>| {
+            let rel = path.strip_prefix(&input).unwrap_or(path).to_path_buf();
+            let shown = self.input.join(&rel);
+            let done = self.one_file(
+                path,
+                &rel,
+                &shown,
+                (&input, &output),
+                has_lib,
+                &roots_2015,
+                &layout,
+                index,
+            );
+            (rel, shown, done)
+        };
+        let first: Vec<(PathBuf, PathBuf, Result<Done, Error>)> = entries
+            .par_iter()
+            .map(|path| transpile(path, None))
+            .collect();
+        // Phase two: with what every function of the crate calls and records known, the files
+        // with loops again, so that their loops may skip iterations (see `reach`).
+        let index = CrateIndex::new(first.iter().filter_map(|(_, _, done)| match done {
+            Ok(Done::Rust { out: Ok(o), .. }) => Some((&*o.facts, o.sites.as_slice())),
+            _ => None,
+        }));
         let results: Vec<(PathBuf, PathBuf, Result<Done, Error>)> = entries
             .par_iter()
-            .map(|path| {
-                let rel = path.strip_prefix(&input).unwrap_or(path).to_path_buf();
-                let shown = self.input.join(&rel);
-                let done = self.one_file(
-                    path,
-                    &rel,
-                    &shown,
-                    (&input, &output),
-                    has_lib,
-                    &roots_2015,
-                    &layout,
-                );
-                (rel, shown, done)
+            .zip(first)
+            .map(|(path, done)| match &done.2 {
+                Ok(Done::Rust { out: Ok(o), .. }) if crate::file::has_loops(o) => {
+                    transpile(path, Some(&index))
+                }
+                _ => done,
             })
             .collect();
         for (rel, shown, done) in results {
@@ -293,6 +312,7 @@ impl Transpiler {
         has_lib: bool,
         roots_2015: &[PathBuf],
         layout: &Layout,
+        index: Option<&CrateIndex>,
     ) -> Result<Done, Error> {
         let bytes = std::fs::read(path).map_err(|e| Error::io(shown, e))?;
         // The crate roots of binaries, examples, tests and benches name the library by its
@@ -337,6 +357,7 @@ impl Transpiler {
                 &origin,
                 &module_path(rel),
                 extern_runtime,
+                index,
             );
             let out = match (out, alias) {
                 (Ok(mut o), Some(alias)) => with_alias(&o.text, &alias, shown).map(|text| {

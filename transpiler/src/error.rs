@@ -21,6 +21,15 @@ impl Position {
             column: lc.column + 1,
         }
     }
+
+    /// The end of a span (the position just past its last character).
+    pub fn end_of(span: proc_macro2::Span) -> Position {
+        let lc = span.end();
+        Position {
+            line: lc.line,
+            column: lc.column + 1,
+        }
+    }
 }
 
 /// Everything that can go wrong while transpiling.

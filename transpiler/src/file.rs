@@ -3,6 +3,7 @@
 use crate::error::{Error, Position};
 use crate::labels;
 use crate::pass_through::PassThrough;
+use crate::reach::{CrateIndex, FileFacts};
 use crate::rules::{Mode, Rewriter, Site};
 use proc_macro2::TokenStream;
 use std::collections::BTreeMap;
@@ -20,13 +21,64 @@ pub struct FileOutput {
     pub labels: Vec<(String, Position)>,
     /// What was copied through uninstrumented.
     pub passed_through: PassThrough,
+    /// How many `for` loops may skip iterations a record filter keeps nothing of (only when
+    /// the file was transpiled with its crate's index, see [`crate::reach`]).
+    pub skippable_loops: usize,
+    /// What the file contributes to its crate's index.
+    pub(crate) facts: Box<FileFacts>,
 }
 
 /// Transpiles one file's source. `file` names it in errors and in the generated header;
 /// `module` is its module path in the crate (`""` for the crate root), used in position-based
 /// IDs.
+///
+/// A file alone does not show what its functions call in other files, so no loop of it skips
+/// iterations; [`transpile_sources`] and the crate transpiler read the whole crate first.
 pub fn transpile_source(source: &str, file: &Path, module: &str) -> Result<FileOutput, Error> {
-    transpile_file(source, file, &file.display().to_string(), module, false)
+    transpile_file(
+        source,
+        file,
+        &file.display().to_string(),
+        module,
+        false,
+        None,
+    )
+}
+
+/// Transpiles the files of one crate, given as `(file, module path, source)`: each as
+/// [`transpile_source`] does, and then, with what the whole crate's functions call and record
+/// known ([`crate::reach`]), the files with loops again, so that their loops may skip the
+/// iterations a record filter keeps nothing of. The crate transpiler does the same with the
+/// files it reads.
+pub fn transpile_sources(files: &[(&Path, &str, &str)]) -> Result<Vec<FileOutput>, Error> {
+    let first = files
+        .iter()
+        .map(|(file, module, source)| transpile_source(source, file, module))
+        .collect::<Result<Vec<_>, Error>>()?;
+    let index = CrateIndex::new(first.iter().map(|o| (&*o.facts, o.sites.as_slice())));
+    files
+        .iter()
+        .zip(first)
+        .map(|((file, module, source), out)| {
+            if has_loops(&out) {
+                transpile_file(
+                    source,
+                    file,
+                    &file.display().to_string(),
+                    module,
+                    false,
+                    Some(&index),
+                )
+            } else {
+                Ok(out)
+            }
+        })
+        .collect()
+}
+
+/// True when the instrumented text holds a loop record: only then can a crate index change it.
+pub(crate) fn has_loops(out: &FileOutput) -> bool {
+    out.text.contains("::pylic::iteration!(")
 }
 
 /// [`transpile_source`], naming the source as `origin` in the generated header (errors name
@@ -38,6 +90,7 @@ pub(crate) fn transpile_file(
     origin: &str,
     module: &str,
     extern_runtime: bool,
+    index: Option<&CrateIndex>,
 ) -> Result<FileOutput, Error> {
     let mut ast =
         syn::parse_file(source).map_err(|e| match crate::delimiters::find_problem(source) {
@@ -72,7 +125,9 @@ pub(crate) fn transpile_file(
         })?
     };
 
+    let facts = Box::new(FileFacts::of(&ast, module));
     let mut rewrite = Rewriter::new(module, Mode::Rewrite(&attached));
+    rewrite.index = index;
     rewrite.visit_file_mut(&mut ast);
     if extern_runtime {
         ast.items.insert(
@@ -104,6 +159,8 @@ pub(crate) fn transpile_file(
         sites: rewrite.sites,
         labels: label_names,
         passed_through: rewrite.passed,
+        skippable_loops: rewrite.skippable_loops,
+        facts,
     })
 }
 

@@ -79,13 +79,14 @@ mod labels;
 mod manifest;
 mod pass_through;
 mod printing;
+mod reach;
 pub mod refresh;
 mod rules;
 
 pub use builder::{Builder, compile};
 pub use crate_copy::{Dependency, Refresh, Report, Runtime, Transpiler};
 pub use error::{Error, Position};
-pub use file::{FileOutput, transpile_source};
+pub use file::{FileOutput, transpile_source, transpile_sources};
 pub use labels::Kind;
 pub use pass_through::PassThrough;
 pub use rules::Site;

@@ -2,7 +2,7 @@
 //! Stored under the workspace's `snapshots/`; review changes with `cargo insta review` or by
 //! reading the `.snap.new` files.
 
-use pylic_transpiler::transpile_source;
+use pylic_transpiler::{transpile_source, transpile_sources};
 use std::path::Path;
 
 fn check(name: &str, source: &str) {
@@ -19,6 +19,89 @@ fn check(name: &str, source: &str) {
     }, {
         insta::assert_snapshot!(name, out.text);
     });
+}
+
+/// A whole crate (`(module, source)` per file), transpiled with its index so that loops may
+/// skip iterations: the files' outputs, each under a `// file:` line.
+fn check_crate(name: &str, files: &[(&str, &str)]) {
+    let paths: Vec<String> = files.iter().map(|(m, _)| format!("{m}.rs")).collect();
+    let input: Vec<(&Path, &str, &str)> = files
+        .iter()
+        .zip(&paths)
+        .map(|((m, src), p)| (Path::new(p.as_str()), *m, *src))
+        .collect();
+    let out = transpile_sources(&input).unwrap_or_else(|e| panic!("{name}: {e}"));
+    let again = transpile_sources(&input).unwrap();
+    let mut text = String::new();
+    for ((o, a), p) in out.iter().zip(&again).zip(&paths) {
+        syn::parse_file(&o.text).unwrap_or_else(|e| panic!("{name}: {p} does not re-parse: {e}"));
+        assert_eq!(o.text, a.text, "{name}: {p} is not deterministic");
+        text.push_str(&format!("// file: {p}\n{}\n", o.text));
+    }
+    let description: String = files
+        .iter()
+        .map(|(m, src)| format!("// file: {m}.rs\n{src}"))
+        .collect();
+    insta::with_settings!({
+        snapshot_path => "../../snapshots",
+        prepend_module_to_snapshot => false,
+        omit_expression => true,
+        description => description,
+    }, {
+        insta::assert_snapshot!(name, text);
+    });
+}
+
+/// Listing 1 as a crate of two files: with the crate read first, both loops keep the source's
+/// body for the iterations a record filter keeps nothing of, with the IDs and names that the
+/// body's records (its own `if`s and those of the physics functions it calls) may have.
+/// `step_coll`'s `if` reads its parameter `i`, so both summaries bind `i`: a filter's `i == k`
+/// cannot skip an obstacle here (the project's maze simulator reads no `i` in its callees).
+#[test]
+fn listing1_marble_crate() {
+    check_crate(
+        "listing1_marble_crate",
+        &[
+            (
+                "physics",
+                r#"
+pub fn get_distance(state: &State, obstacle: &Obstacle) -> f64 {
+    let d = obstacle.distance(state.pos);
+    if d < state.radius { d - state.radius } else { d }
+}
+
+pub fn step_coll(state: &State, i: usize) -> State {
+    let mut next = *state;
+    if next.vel.dot(&NORMALS[i]) < 0.0 {
+        next.vel = -next.vel;
+    }
+    next
+}
+"#,
+            ),
+            (
+                "sim",
+                r#"
+use crate::physics::{get_distance, step_coll};
+
+pub fn simulation(maze: &Maze, theta: &[f64]) -> State {
+    let mut state = maze.s0();
+    for t in 0..theta.len() / 2 {
+        let mut new_state = state.step(theta[2 * t], theta[2 * t + 1]);
+        for i in 0..maze.obstacles.len() {
+            let v = get_distance(&new_state, &maze.obstacles[i]);
+            if v < 0.0 { // ID: collision_check
+                new_state = step_coll(&new_state, i);
+            }
+        }
+        state = new_state;
+    }
+    state
+}
+"#,
+            ),
+        ],
+    );
 }
 
 /// Listing 3 of the paper (compare with Listing 4).

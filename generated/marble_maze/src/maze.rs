@@ -170,12 +170,27 @@ impl Maze {
         } else {
             for cell in [start_cell, goal_cell] {
                 let __pylic_iter = ::pylic::iteration!(
-                    __pylic_tracing; "maze::Maze::from_grid::for@154:9"; cell
+                    __pylic_tracing; "maze::Maze::from_grid::for@154:9"; cell; skip
+                    ids["grid::Grid::cell::tail@174:9", "grid::Grid::is_open::tail@98:9",
+                    "grid::Grid::passage_slot::if@206:24",
+                    "grid::Grid::passage_slot::if@211:9",
+                    "grid::Grid::passage_slot::if@213:16",
+                    "grid::Grid::passage_slot::tail@211:9",
+                    "maze::MazeConfig::default::tail@42:9"] names["a", "b", "hi", "lo",
+                    "self.cols", "self.rows"]
                 );
-                assert!(
-                    cell[0] < grid.cols && cell[1] < grid.rows,
-                    "cell {cell:?} is outside the {}x{} grid", grid.cols, grid.rows
-                );
+                if __pylic_iter.skips() {
+                    let __pylic_untraced = ::pylic::instrument::untraced();
+                    assert!(
+                        cell[0] < grid.cols && cell[1] < grid.rows,
+                        "cell {cell:?} is outside the {}x{} grid", grid.cols, grid.rows
+                    );
+                } else {
+                    assert!(
+                        cell[0] < grid.cols && cell[1] < grid.rows,
+                        "cell {cell:?} is outside the {}x{} grid", grid.cols, grid.rows
+                    );
+                }
             }
         }
         let obstacles = wall_boxes(&grid, config.cell_size, config.wall_thickness);

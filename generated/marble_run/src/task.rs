@@ -96,21 +96,48 @@ impl Task {
         } else {
             for row in rows {
                 let __pylic_iter = ::pylic::iteration!(
-                    __pylic_tracing; "task::Task::from_rows::for@82:9"; row
+                    __pylic_tracing; "task::Task::from_rows::for@82:9"; row; skip
+                    ids["task::Bounds::center::tail@31:9",
+                    "task::Task::from_rows::for@84:13"] names["center"]
                 );
-                let mut indices = Vec::new();
-                for center in row.iter() {
-                    let __pylic_iter = ::pylic::iteration!(
-                        __pylic_tracing; "task::Task::from_rows::for@84:13"; center
-                    );
-                    indices.push(boxes.len());
-                    boxes
-                        .push(BoxSpec {
-                            center: *center,
-                            half_extents: BOX_HALF_EXTENTS,
-                        });
+                if __pylic_iter.skips() {
+                    let __pylic_untraced = ::pylic::instrument::untraced();
+                    let mut indices = Vec::new();
+                    for center in row.iter() {
+                        indices.push(boxes.len());
+                        boxes
+                            .push(BoxSpec {
+                                center: *center,
+                                half_extents: BOX_HALF_EXTENTS,
+                            });
+                    }
+                    row_indices.push(indices);
+                } else {
+                    let mut indices = Vec::new();
+                    for center in row.iter() {
+                        let __pylic_iter = ::pylic::iteration!(
+                            __pylic_tracing; "task::Task::from_rows::for@84:13"; center;
+                            skip ids["task::Bounds::center::tail@31:9"] names[]
+                        );
+                        if __pylic_iter.skips() {
+                            let __pylic_untraced = ::pylic::instrument::untraced();
+                            indices.push(boxes.len());
+                            boxes
+                                .push(BoxSpec {
+                                    center: *center,
+                                    half_extents: BOX_HALF_EXTENTS,
+                                });
+                        } else {
+                            indices.push(boxes.len());
+                            boxes
+                                .push(BoxSpec {
+                                    center: *center,
+                                    half_extents: BOX_HALF_EXTENTS,
+                                });
+                        }
+                    }
+                    row_indices.push(indices);
                 }
-                row_indices.push(indices);
             }
         }
         let __pylic_v: Task = Task {

@@ -69,15 +69,27 @@ impl<'a> World<'a> {
         } else {
             for spec in &task.boxes {
                 let __pylic_iter = ::pylic::iteration!(
-                    __pylic_tracing; "world::World::new::for@63:9"; spec
+                    __pylic_tracing; "world::World::new::for@63:9"; spec; skip
+                    ids["task::Bounds::center::tail@31:9"] names[]
                 );
-                let [cx, cy] = spec.center;
-                let [hx, hy] = spec.half_extents;
-                let collider = ColliderBuilder::cuboid(hx as f32, hy as f32)
-                    .translation(Vector::new(cx as f32, cy as f32))
-                    .friction(BOX_FRICTION)
-                    .restitution(BOX_RESTITUTION);
-                boxes.push(physics.insert_collider(collider, None));
+                if __pylic_iter.skips() {
+                    let __pylic_untraced = ::pylic::instrument::untraced();
+                    let [cx, cy] = spec.center;
+                    let [hx, hy] = spec.half_extents;
+                    let collider = ColliderBuilder::cuboid(hx as f32, hy as f32)
+                        .translation(Vector::new(cx as f32, cy as f32))
+                        .friction(BOX_FRICTION)
+                        .restitution(BOX_RESTITUTION);
+                    boxes.push(physics.insert_collider(collider, None));
+                } else {
+                    let [cx, cy] = spec.center;
+                    let [hx, hy] = spec.half_extents;
+                    let collider = ColliderBuilder::cuboid(hx as f32, hy as f32)
+                        .translation(Vector::new(cx as f32, cy as f32))
+                        .friction(BOX_FRICTION)
+                        .restitution(BOX_RESTITUTION);
+                    boxes.push(physics.insert_collider(collider, None));
+                }
             }
         }
         let __pylic_v: World<'a> = World {
@@ -226,25 +238,69 @@ mod tests {
             for _ in 0..120 {
                 let __pylic_iter = ::pylic::iteration!(
                     __pylic_tracing;
-                    "world::tests::distance_follows_the_marble_after_each_step::for@168:9";
+                    "world::tests::distance_follows_the_marble_after_each_step::for@168:9";;
+                    skip ids["task::Bounds::center::tail@31:9",
+                    "world::World::marble_box_distance::tail@121:9",
+                    "world::World::marble_position::tail@130:9",
+                    "world::tests::analytic_distance::tail@159:9",
+                    "world::tests::distance_follows_the_marble_after_each_step::for@171:13"]
+                    names["b", "spec"]
                 );
-                world.step();
-                let p = world.marble_position();
-                for (b, spec) in t.boxes.iter().enumerate() {
-                    let __pylic_iter = ::pylic::iteration!(
-                        __pylic_tracing;
-                        "world::tests::distance_follows_the_marble_after_each_step::for@171:13";
-                        b, spec
-                    );
-                    let expected = analytic_distance(
-                        p,
-                        spec.center,
-                        spec.half_extents,
-                        t.marble_radius,
-                    );
-                    let d = world.marble_box_distance(b);
-                    assert!((d - expected).abs() < 1e-4, "box {b}: {d} vs {expected}");
-                    touched |= d < 0.01;
+                if __pylic_iter.skips() {
+                    let __pylic_untraced = ::pylic::instrument::untraced();
+                    world.step();
+                    let p = world.marble_position();
+                    for (b, spec) in t.boxes.iter().enumerate() {
+                        let expected = analytic_distance(
+                            p,
+                            spec.center,
+                            spec.half_extents,
+                            t.marble_radius,
+                        );
+                        let d = world.marble_box_distance(b);
+                        assert!(
+                            (d - expected).abs() < 1e-4, "box {b}: {d} vs {expected}"
+                        );
+                        touched |= d < 0.01;
+                    }
+                } else {
+                    world.step();
+                    let p = world.marble_position();
+                    for (b, spec) in t.boxes.iter().enumerate() {
+                        let __pylic_iter = ::pylic::iteration!(
+                            __pylic_tracing;
+                            "world::tests::distance_follows_the_marble_after_each_step::for@171:13";
+                            b, spec; skip ids["task::Bounds::center::tail@31:9",
+                            "world::World::marble_box_distance::tail@121:9",
+                            "world::tests::analytic_distance::tail@159:9"] names[]
+                        );
+                        if __pylic_iter.skips() {
+                            let __pylic_untraced = ::pylic::instrument::untraced();
+                            let expected = analytic_distance(
+                                p,
+                                spec.center,
+                                spec.half_extents,
+                                t.marble_radius,
+                            );
+                            let d = world.marble_box_distance(b);
+                            assert!(
+                                (d - expected).abs() < 1e-4, "box {b}: {d} vs {expected}"
+                            );
+                            touched |= d < 0.01;
+                        } else {
+                            let expected = analytic_distance(
+                                p,
+                                spec.center,
+                                spec.half_extents,
+                                t.marble_radius,
+                            );
+                            let d = world.marble_box_distance(b);
+                            assert!(
+                                (d - expected).abs() < 1e-4, "box {b}: {d} vs {expected}"
+                            );
+                            touched |= d < 0.01;
+                        }
+                    }
                 }
             }
         }

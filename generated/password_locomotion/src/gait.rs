@@ -137,14 +137,36 @@ pub fn segment_actions(
     } else {
         for (l, &a) in strides.iter().enumerate() {
             let __pylic_iter = ::pylic::iteration!(
-                __pylic_tracing; "gait::segment_actions::for@93:5"; l, a
+                __pylic_tracing; "gait::segment_actions::for@93:5"; l, a; skip
+                ids["task::Task::with_password::if@98:9",
+                "task::Task::with_password::if_let@101:9",
+                "task::Task::with_password::return@102:13",
+                "task::Task::with_password::return@99:13",
+                "task::Task::with_password::tail@105:9",
+                "task::all_passwords::for@149:5", "task::all_passwords::for@150:9",
+                "task::all_passwords::for@154:5", "task::all_passwords::for@155:9",
+                "task::all_passwords::for@156:13", "task::all_passwords::tail@161:5",
+                "task::task::tail@176:5", "world::World::clone::tail@120:9",
+                "world::World::links::tail@365:9",
+                "world::World::set_torques::{closure}::if@275:13"] names["a", "b", "c",
+                "password"]
             );
-            let phi = std::f64::consts::TAU * time / task.gait_period
-                + std::f64::consts::PI * (l % 2) as f64;
-            out[2 * l] = a * phi.sin();
-            out[2 * l + 1] = s
-                * (task.knee_bias
-                    + (1.0 - task.knee_bias) * (phi - task.knee_lag).sin());
+            if __pylic_iter.skips() {
+                let __pylic_untraced = ::pylic::instrument::untraced();
+                let phi = std::f64::consts::TAU * time / task.gait_period
+                    + std::f64::consts::PI * (l % 2) as f64;
+                out[2 * l] = a * phi.sin();
+                out[2 * l + 1] = s
+                    * (task.knee_bias
+                        + (1.0 - task.knee_bias) * (phi - task.knee_lag).sin());
+            } else {
+                let phi = std::f64::consts::TAU * time / task.gait_period
+                    + std::f64::consts::PI * (l % 2) as f64;
+                out[2 * l] = a * phi.sin();
+                out[2 * l + 1] = s
+                    * (task.knee_bias
+                        + (1.0 - task.knee_bias) * (phi - task.knee_lag).sin());
+            }
         }
     }
     let __pylic_v: [f64; JOINTS] = out;

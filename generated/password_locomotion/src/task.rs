@@ -207,9 +207,16 @@ pub fn all_passwords() -> Vec<Vec<usize>> {
         );
         for b in (0..BUTTONS).filter(|&b| b != a) {
             let __pylic_iter = ::pylic::iteration!(
-                __pylic_tracing; "task::all_passwords::for@150:9"; b
+                __pylic_tracing; "task::all_passwords::for@150:9"; b; skip
+                ids["world::World::clone::tail@120:9", "world::World::links::tail@365:9",
+                "world::World::set_torques::{closure}::if@275:13"] names["a"]
             );
-            out.push(vec![a, b]);
+            if __pylic_iter.skips() {
+                let __pylic_untraced = ::pylic::instrument::untraced();
+                out.push(vec![a, b]);
+            } else {
+                out.push(vec![a, b]);
+            }
         }
     }
     for a in 0..BUTTONS {
@@ -222,9 +229,17 @@ pub fn all_passwords() -> Vec<Vec<usize>> {
             );
             for c in (0..BUTTONS).filter(|&c| c != a && c != b) {
                 let __pylic_iter = ::pylic::iteration!(
-                    __pylic_tracing; "task::all_passwords::for@156:13"; c
+                    __pylic_tracing; "task::all_passwords::for@156:13"; c; skip
+                    ids["world::World::clone::tail@120:9",
+                    "world::World::links::tail@365:9",
+                    "world::World::set_torques::{closure}::if@275:13"] names["a"]
                 );
-                out.push(vec![a, b, c]);
+                if __pylic_iter.skips() {
+                    let __pylic_untraced = ::pylic::instrument::untraced();
+                    out.push(vec![a, b, c]);
+                } else {
+                    out.push(vec![a, b, c]);
+                }
             }
         }
     }
@@ -271,13 +286,25 @@ mod tests {
             for (k, p) in all.iter().enumerate() {
                 let __pylic_iter = ::pylic::iteration!(
                     __pylic_tracing;
-                    "task::tests::fifteen_distinct_passwords::for@187:9"; k, p
+                    "task::tests::fifteen_distinct_passwords::for@187:9"; k, p; skip
+                    ids["world::World::clone::tail@120:9",
+                    "world::World::links::tail@365:9",
+                    "world::World::set_torques::{closure}::if@275:13"] names["a"]
                 );
-                let mut q = p.clone();
-                q.sort_unstable();
-                q.dedup();
-                assert_eq!(q.len(), p.len(), "task {}", k + 1);
-                assert!(all[..k].iter().all(| o | o != p));
+                if __pylic_iter.skips() {
+                    let __pylic_untraced = ::pylic::instrument::untraced();
+                    let mut q = p.clone();
+                    q.sort_unstable();
+                    q.dedup();
+                    assert_eq!(q.len(), p.len(), "task {}", k + 1);
+                    assert!(all[..k].iter().all(| o | o != p));
+                } else {
+                    let mut q = p.clone();
+                    q.sort_unstable();
+                    q.dedup();
+                    assert_eq!(q.len(), p.len(), "task {}", k + 1);
+                    assert!(all[..k].iter().all(| o | o != p));
+                }
             }
         }
         assert_eq!(task(8).password, vec![2, 0]);

@@ -23,7 +23,8 @@ pub mod robustness;
 pub use capture::{Capture, Probe};
 pub use robustness::{BOOL_MAGNITUDE, Cmp, Cond, TIE_MARGIN};
 
-use crate::trace::tape::{Captured, Mark, Plain, with_tape, with_tape_or};
+pub use crate::trace::filter::Body;
+use crate::trace::tape::{Captured, Mark, Pause, Plain, SKIPPED_WHOLE, with_tape, with_tape_or};
 use std::cell::Cell;
 
 /// Marks the path it is called on as rarely taken: the recording branches of instrumented
@@ -120,6 +121,9 @@ pub struct Iteration {
     id: &'static str,
     start: u32,
     active: bool,
+    /// The record filter keeps nothing made inside this iteration (see
+    /// [`Iteration::begin_skipping`]).
+    skip: bool,
 }
 
 impl Iteration {
@@ -141,6 +145,7 @@ impl Iteration {
             id,
             start: 0,
             active: false,
+            skip: false,
         }
     }
 
@@ -152,6 +157,7 @@ impl Iteration {
                 id,
                 start,
                 active: true,
+                skip: false,
             },
             None => Iteration::inactive(id),
         }
@@ -163,6 +169,43 @@ impl Iteration {
     #[inline(never)]
     pub fn begin_with(id: &'static str, vars: &[(&'static str, Capture<'_>)]) -> Iteration {
         Iteration::started(id, with_tape(|t| t.begin_iteration_with(id, vars)))
+    }
+
+    /// [`Iteration::begin_with`] for a loop whose body the transpiler summarised in `body`:
+    /// the guard also tells ([`Iteration::skips`]) whether the tape's record filter keeps
+    /// nothing made inside this iteration, whatever the body does. Generated code then runs
+    /// the body as the source has it, with tracing paused ([`untraced`]): the iteration's
+    /// records are neither made nor counted against the step limit, and every robustness
+    /// value the filter's predicates read is the same, bit for bit.
+    #[doc(hidden)]
+    #[inline(never)]
+    pub fn begin_skipping(
+        id: &'static str,
+        vars: &[(&'static str, Capture<'_>)],
+        body: &'static Body,
+    ) -> Iteration {
+        match with_tape(|t| t.begin_iteration_skipping(id, vars, body)) {
+            Some((SKIPPED_WHOLE, _)) => Iteration {
+                id,
+                start: 0,
+                active: false,
+                skip: true,
+            },
+            Some((start, skip)) => Iteration {
+                id,
+                start,
+                active: true,
+                skip,
+            },
+            None => Iteration::inactive(id),
+        }
+    }
+
+    /// True when the record filter keeps nothing made inside this iteration (only an
+    /// iteration begun by [`Iteration::begin_skipping`] can say so).
+    #[inline(always)]
+    pub fn skips(&self) -> bool {
+        self.skip
     }
 
     #[inline(never)]
@@ -187,6 +230,23 @@ impl Drop for Iteration {
         if self.active {
             Iteration::end_recorded(self.id, self.start);
         }
+    }
+}
+
+/// Pauses tracing on this thread until dropped: instrumented code run meanwhile takes its
+/// untraced path and records nothing. Generated code holds one while it runs the source's body
+/// of an iteration that [`Iteration::skips`].
+#[must_use = "tracing resumes when this guard is dropped"]
+pub struct Untraced {
+    _pause: Pause,
+}
+
+/// Pauses tracing until the returned guard is dropped (also when unwinding).
+#[doc(hidden)]
+#[inline]
+pub fn untraced() -> Untraced {
+    Untraced {
+        _pause: Pause::new(),
     }
 }
 

@@ -292,6 +292,98 @@ impl<S: Scalar> RecordFilter<S> {
     }
 }
 
+/// What the transpiler found that the records made while one iteration of a loop's body runs
+/// can be, in the whole crate (the body itself, every crate function it may call, every
+/// closure): the IDs they may have and the variable names they may bind (their sites'
+/// captures and the loop variables of loops inside). Generated code passes one per loop to
+/// [`Iteration::begin_skipping`](crate::instrument::Iteration::begin_skipping).
+#[derive(Debug)]
+pub struct Body {
+    /// Every ID a record made inside the body may have.
+    pub ids: &'static [&'static str],
+    /// Every variable name a record made inside the body may bind, or that a loop inside it
+    /// binds (what shadows an enclosing iteration's variable in a prog_state lookup).
+    pub names: &'static [&'static str],
+}
+
+/// When a record filter keeps nothing made inside an iteration of a loop ([`Body`]): a test
+/// of the filter keeps nothing inside when it requires an ID no record inside has, or when one
+/// of its `variable <op> constant` conjuncts, on a variable nothing inside binds, fails for the
+/// value the iteration's records would read (the iteration's own or an enclosing one's).
+#[derive(Clone, Debug, PartialEq)]
+pub(crate) enum BodyPlan {
+    /// Some test may keep a record inside whatever the variables' values are.
+    Never,
+    /// The guards of each test that may keep a record inside: the iteration keeps nothing
+    /// when every test has a guard that fails.
+    Guards(Vec<Vec<(NodeComparison, Name, f64)>>),
+}
+
+impl BodyPlan {
+    /// True when no test can keep a record made inside the iteration, given a lookup of the
+    /// variables its records read past their own (as a record's lookup finds them).
+    #[inline]
+    pub(crate) fn rejects(&self, lookup: impl Fn(&str) -> Option<f64>) -> bool {
+        match self {
+            BodyPlan::Never => false,
+            BodyPlan::Guards(tests) => tests.iter().all(|guards| {
+                guards
+                    .iter()
+                    .any(|(op, x, c)| !lookup(x).is_some_and(|v| op.holds(v, *c)))
+            }),
+        }
+    }
+}
+
+/// True when `x` is an identifier (letters, digits, `_`; not starting with a digit).
+fn plain_name(x: &str) -> bool {
+    !x.is_empty()
+        && !x.starts_with(|c: char| c.is_ascii_digit())
+        && x.chars().all(|c| c.is_alphanumeric() || c == '_')
+}
+
+impl<S: Scalar> RecordFilter<S> {
+    /// The plan of this filter for a loop whose body is summarised by `body`.
+    pub(crate) fn body_plan(&self, body: &Body) -> BodyPlan {
+        let inside = |id: &str| body.ids.iter().any(|b| same_name(b, id));
+        let mut tests = Vec::new();
+        for k in 0..self.tests.len() {
+            if self.ids[k].as_ref().is_some_and(|r| !inside(r)) {
+                continue;
+            }
+            let Some(atoms) = &self.flat[k] else {
+                return BodyPlan::Never;
+            };
+            let impossible = atoms.iter().any(|a| match a {
+                Simple::Id(id) => !inside(id),
+                Simple::Const(b) => !*b,
+                _ => false,
+            });
+            if impossible {
+                continue;
+            }
+            let guards: Vec<_> = atoms
+                .iter()
+                .filter_map(|a| match a {
+                    // A capture is named by its expression's text, a loop variable by its
+                    // name: only a plain name is surely not bound under another spelling.
+                    Simple::VarConst(op, x, c)
+                        if plain_name(x) && !body.names.iter().any(|n| same_name(n, x)) =>
+                    {
+                        Some((*op, x.clone(), *c))
+                    }
+                    _ => None,
+                })
+                .collect();
+            if guards.is_empty() {
+                return BodyPlan::Never;
+            }
+            tests.push(guards);
+        }
+        BodyPlan::Guards(tests)
+    }
+}
+
 /// Adds to `out` the tests of the trace expressions `p` uses; false when `p` may read every
 /// record.
 fn predicate_uses<S: Scalar>(p: &Predicate<S>, out: &mut Vec<Filter<S>>) -> bool {

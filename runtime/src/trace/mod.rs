@@ -1,6 +1,6 @@
 //! Execution traces (Grammar 1) and the thread's active tape.
 
-mod filter;
+pub(crate) mod filter;
 mod node;
 pub(crate) mod tape;
 mod value;

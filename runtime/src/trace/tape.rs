@@ -12,7 +12,8 @@
 //! it after `catch_unwind` with [`LimitExceeded::from_panic`], or lets [`Tracer::run_limited`] do
 //! the catching. Only instrumented constructs record, so a loop with no `if`, `while`, `for` or
 //! `return` inside it (nor in what it calls) cannot be stopped this way. The limit counts every
-//! record made, also those a record filter drops.
+//! record made, also those a record filter drops, but not those of an iteration skipped whole
+//! (below): the transpiler summarises only loop bodies that cannot run without end.
 //!
 //! # Record filter
 //! [`Tracer::with_filter`] makes the tape keep only the records a set of predicates can read
@@ -27,8 +28,14 @@
 //! tested, and removed again (with the variables and scalars their sites added) when the filter
 //! rejects them. Kept records keep their enclosing iterations, so their prog_state is the same
 //! as on the whole trace.
+//!
+//! A loop the transpiler summarised (the IDs and names the records inside its body may have,
+//! [`Body`]) asks at the start of each iteration whether the filter keeps anything made inside
+//! it ([`BodyPlan`], computed once per loop and filter); when it keeps nothing, the generated
+//! code runs the source's body with tracing paused ([`Pause`]): its records are not made, nor
+//! counted against the step limit.
 
-use super::filter::{RecordFilter, Verdict};
+use super::filter::{Body, BodyPlan, RecordFilter, Verdict};
 use super::node::{NO_SCOPE, Node, Stored};
 use super::{Slot, Trace};
 use crate::instrument::Capture;
@@ -62,7 +69,17 @@ pub(crate) struct Tape<S> {
     materialized: usize,
     /// The filter's [`RecordFilter::id_mask`] of the IDs seen, by address.
     id_masks: IdMasks,
+    /// The filter's [`RecordFilter::body_plan`] of the loop bodies seen, by the address of
+    /// their [`Body`] (a handful of loops: searched in order).
+    body_plans: Vec<(usize, BodyPlan)>,
+    /// Whether iterations the filter keeps nothing of may run untraced (see
+    /// [`Tracer::with_skipping`]).
+    skipping: bool,
 }
+
+/// What [`ErasedTape::begin_iteration_skipping`] gives for an iteration it did not open (its
+/// guard then records nothing when dropped).
+pub(crate) const SKIPPED_WHOLE: u32 = u32::MAX;
 
 /// Slots of [`IdMasks`].
 const ID_MASK_SLOTS: usize = 64;
@@ -265,6 +282,14 @@ pub(crate) trait ErasedTape {
         id: &'static str,
         vars: &[(&'static str, Capture<'_>)],
     ) -> u32;
+    /// `begin_iteration_with`, and whether the record filter keeps nothing made inside this
+    /// iteration of a loop whose body is `body` (the caller then runs the body untraced).
+    fn begin_iteration_skipping(
+        &mut self,
+        id: &'static str,
+        vars: &[(&'static str, Capture<'_>)],
+        body: &'static Body,
+    ) -> (u32, bool);
     fn end_iteration(&mut self, id: &'static str, start: u32);
 }
 
@@ -279,6 +304,8 @@ impl<S: Scalar> Tape<S> {
             open: Vec::new(),
             materialized: 0,
             id_masks: IdMasks::EMPTY,
+            body_plans: Vec::new(),
+            skipping: true,
         }
     }
 
@@ -286,6 +313,53 @@ impl<S: Scalar> Tape<S> {
     fn set_filter(&mut self, filter: Option<RecordFilter<S>>) {
         self.filter = filter;
         self.id_masks = IdMasks::EMPTY;
+        self.body_plans.clear();
+    }
+
+    /// The index in `body_plans` of the record filter's plan for a loop whose body is `body`
+    /// (computed on first use); `None` without a filter or with skipping off.
+    #[inline]
+    fn body_plan_at(&mut self, body: &'static Body) -> Option<usize> {
+        let filter = self.filter.as_ref()?;
+        if !self.skipping {
+            return None;
+        }
+        let address = body as *const Body as usize;
+        Some(
+            match self.body_plans.iter().position(|(a, _)| *a == address) {
+                Some(at) => at,
+                None => {
+                    let plan = filter.body_plan(body);
+                    self.body_plans.push((address, plan));
+                    self.body_plans.len() - 1
+                }
+            },
+        )
+    }
+
+    /// True when the record filter rejects both the start and the end node of an iteration
+    /// of loop `id` not begun yet, whose variables `lookup` finds (its own, then the open
+    /// iterations').
+    #[inline]
+    fn rejects_iteration_nodes(
+        &self,
+        mask: Option<u64>,
+        id: &'static str,
+        lookup: &impl Fn(&str) -> Option<f64>,
+    ) -> bool {
+        let Some(filter) = &self.filter else {
+            return false;
+        };
+        [NodeKind::ForIterStart, NodeKind::ForIterEnd]
+            .into_iter()
+            .all(|kind| {
+                !filter.may_keep_kind(kind)
+                    || match mask {
+                        Some(0) => true,
+                        Some(mask) => filter.verdict_masked(mask, kind, lookup) == Verdict::Reject,
+                        None => filter.verdict(id, kind, lookup) == Verdict::Reject,
+                    }
+            })
     }
 
     /// The filter's [`RecordFilter::id_mask`] of `id`, cached by the ID's address; `None`
@@ -650,6 +724,36 @@ impl<S: Scalar> ErasedTape for Tape<S> {
         self.begin_iteration(id, site)
     }
 
+    fn begin_iteration_skipping(
+        &mut self,
+        id: &'static str,
+        vars: &[(&'static str, Capture<'_>)],
+        body: &'static Body,
+    ) -> (u32, bool) {
+        let Some(at) = self.body_plan_at(body) else {
+            return (self.begin_iteration_with(id, vars), false);
+        };
+        // Judged before anything of the iteration is captured: its variables are read from
+        // `vars`, the enclosing ones from the open iterations.
+        let depth = self.open.len();
+        let mask = self.id_mask(id);
+        let lookup = |x: &str| match vars.iter().find(|(name, _)| same_name(name, x)) {
+            Some((_, c)) => c.0.as_f64(),
+            None => self.scope_value(depth, x),
+        };
+        if !self.body_plans[at].1.rejects(lookup) {
+            return (self.begin_iteration_with(id, vars), false);
+        }
+        if self.rejects_iteration_nodes(mask, id, &lookup) {
+            // Nothing of the iteration is kept, not even its own nodes: it is not opened. Its
+            // start and end still count, as they do when an iteration is opened and dropped.
+            self.count_record();
+            self.count_record();
+            return (SKIPPED_WHOLE, true);
+        }
+        (self.begin_iteration_with(id, vars), true)
+    }
+
     fn end_iteration(&mut self, id: &'static str, start: u32) {
         let start = if self.filter.is_some() {
             // `start` is the iteration's depth in `open`. Guards drop in LIFO order, but check
@@ -724,6 +828,29 @@ thread_local! {
 #[inline(always)]
 pub fn tracing() -> bool {
     ACTIVE.with(|a| a.get().is_some())
+}
+
+/// Makes no tape active on this thread for its lifetime, restoring the active one on drop (also
+/// when unwinding): instrumented code run meanwhile takes its untraced path.
+#[must_use = "tracing resumes when this guard is dropped"]
+pub(crate) struct Pause {
+    tape: Option<NonNull<dyn ErasedTape>>,
+}
+
+impl Pause {
+    #[inline]
+    pub(crate) fn new() -> Pause {
+        Pause {
+            tape: ACTIVE.with(|a| a.replace(None)),
+        }
+    }
+}
+
+impl Drop for Pause {
+    #[inline]
+    fn drop(&mut self) {
+        ACTIVE.with(|a| a.set(self.tape));
+    }
 }
 
 /// Runs `f` on the active tape, or gives `default` when none is active (`f`'s result is
@@ -839,12 +966,33 @@ impl<S: Scalar> Tracer<S> {
         self.tape.set_filter(filter);
     }
 
+    /// Whether an iteration of a loop the transpiler summarised runs untraced when the record
+    /// filter keeps nothing made inside it (the default: `true`). The robustness of the
+    /// filter's predicates is the same either way, bit for bit; only the records of skipped
+    /// iterations go unmade and uncounted against the step limit. `false` traces every
+    /// iteration, to compare or to count every record.
+    pub fn with_skipping(mut self, yes: bool) -> Self {
+        self.tape.skipping = yes;
+        self
+    }
+
+    /// Sets whether iterations may be skipped (see [`Tracer::with_skipping`]).
+    pub fn set_skipping(&mut self, yes: bool) {
+        self.tape.skipping = yes;
+    }
+
+    /// Whether iterations may be skipped (see [`Tracer::with_skipping`]).
+    pub fn skipping(&self) -> bool {
+        self.tape.skipping
+    }
+
     /// The record filter, if any.
     pub fn filter(&self) -> Option<&RecordFilter<S>> {
         self.tape.filter.as_ref()
     }
 
-    /// Records the last run made, kept or not (with no filter, the trace's length).
+    /// Records the last run made, kept or not (with no filter, the trace's length; the records
+    /// of iterations skipped whole, see [`Tracer::with_skipping`], are not made and not counted).
     pub fn records(&self) -> usize {
         self.tape.records
     }

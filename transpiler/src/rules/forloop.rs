@@ -39,6 +39,33 @@
 //! async block (created with no tape active, it could be called later under one, and would
 //! then record nothing).
 //!
+//! # Skipped iterations
+//!
+//! When the whole crate was read first (the crate transpiler and [`crate::transpile_sources`]
+//! do that), a loop whose body may be emitted twice, and whose body the crate index can
+//! summarise ([`crate::reach`]: every ID a record made inside may have, every name it may
+//! bind, and nothing inside that could run without end or call a value), also keeps the
+//! body as the source has it, inside the instrumented loop:
+//!
+//! ```text
+//! for i in 0..n {
+//!     let __pylic_iter = ::pylic::iteration!(__pylic_tracing; "id"; i; skip ids [..] names [..]);
+//!     if __pylic_iter.skips() {
+//!         let __pylic_untraced = ::pylic::instrument::untraced();
+//!         body                                   // as in the source
+//!     } else {
+//!         body'                                  // instrumented
+//!     }
+//! }
+//! ```
+//!
+//! The runtime says `skips()` when the tape's record filter would keep nothing made inside
+//! this iteration (no test can match an ID inside, or a test's `variable <op> constant`
+//! conjunct on a variable nothing inside binds fails for this iteration's value). The body
+//! then runs untraced, so functions it calls take their untraced paths too: the records it
+//! would have made and dropped are not made at all, and do not count against the step limit.
+//! Without a filter, or when the filter may keep something inside, the instrumented body runs.
+//!
 //! The loop variables (every name the pattern binds, plus label captures) are captured once, at
 //! the start, and shared by both records and by every record inside the iteration (the
 //! runtime's loop scopes), so a body that moves a loop variable still compiles.
@@ -47,8 +74,9 @@ use super::Rewriter;
 use super::prog_state;
 use crate::error::Position;
 use crate::labels::Kind;
+use crate::reach::{BodySummary, Uses};
 use syn::visit::{self, Visit};
-use syn::{Block, Expr, ExprForLoop, Stmt};
+use syn::{Block, Expr, ExprForLoop, LitStr, Stmt};
 
 /// Macros that may stand in statement position in a versioned loop: std macros that expand to
 /// an expression, never to an item. Matched on the last path segment, for a path of one
@@ -175,18 +203,92 @@ impl Rewriter<'_> {
         });
     }
 
-    pub(super) fn rule_for(&mut self, f: &mut ExprForLoop) {
+    /// Whether the loop about to be rewritten may skip iterations (see the module docs): the
+    /// crate was read first, the loop is in a function and its body may be emitted twice. When
+    /// it may, returns the body to keep as it is, taken before anything in it is rewritten.
+    pub(super) fn begin_skippable(&mut self, f: &ExprForLoop) -> Option<Skippable> {
+        self.index?;
+        self.current()?;
+        if !matches!(self.mode, super::Mode::Rewrite(_)) {
+            return None;
+        }
+        let mut d = Duplicable(true);
+        d.visit_block(&f.body);
+        if !d.0 {
+            return None;
+        }
+        Some(Skippable {
+            uses: Uses::of(quote::ToTokens::to_token_stream(&f.body)),
+            body: f.body.clone(),
+        })
+    }
+
+    /// The original body and the summary of what its records may be, once the body was
+    /// rewritten (its sites are `self.sites[first_site..]`); `None` when the crate index finds
+    /// that the body may not run untraced.
+    pub(super) fn end_skippable(
+        &mut self,
+        s: Skippable,
+        first_site: usize,
+    ) -> Option<(Block, BodySummary)> {
+        let summary = self.index?.summary(&s.uses, &self.sites[first_site..])?;
+        self.skippable_loops += 1;
+        Some((s.body, summary))
+    }
+
+    pub(super) fn rule_for(&mut self, f: &mut ExprForLoop, skip: Option<(Block, BodySummary)>) {
         let pos = Position::of(f.for_token.span);
         let vars = self.typed_only(prog_state::bindings(&f.pat));
         let (id, vars) = self.id_for(pos, Kind::For, &vars);
         let flag = self.flag();
-        f.body.stmts.insert(
-            0,
+        let Some((original, summary)) = skip else {
+            f.body.stmts.insert(
+                0,
+                syn::parse_quote!(
+                    let __pylic_iter = ::pylic::iteration!(#flag; #id; #(#vars),*);
+                ),
+            );
+            return;
+        };
+        let lit = |s: &String| LitStr::new(s, proc_macro2::Span::call_site());
+        let ids = summary.ids.iter().map(lit);
+        let names = summary.names.iter().map(lit);
+        let mut untraced: Vec<Stmt> = vec![syn::parse_quote!(
+            let __pylic_untraced = ::pylic::instrument::untraced();
+        )];
+        untraced.extend(original.stmts);
+        let instrumented = std::mem::take(&mut f.body.stmts);
+        f.body.stmts = vec![
             syn::parse_quote!(
-                let __pylic_iter = ::pylic::iteration!(#flag; #id; #(#vars),*);
+                let __pylic_iter = ::pylic::iteration!(
+                    #flag; #id; #(#vars),*; skip ids [#(#ids),*] names [#(#names),*]
+                );
             ),
-        );
+            Stmt::Expr(
+                Expr::If(syn::ExprIf {
+                    attrs: Vec::new(),
+                    if_token: Default::default(),
+                    cond: Box::new(syn::parse_quote!(__pylic_iter.skips())),
+                    then_branch: Block {
+                        brace_token: Default::default(),
+                        stmts: untraced,
+                    },
+                    else_branch: Some((
+                        Default::default(),
+                        Box::new(super::block_expr(instrumented)),
+                    )),
+                }),
+                None,
+            ),
+        ];
     }
+}
+
+/// A loop body kept as the source has it, for the iterations a record filter skips, and what
+/// it may call (see [`crate::reach`]).
+pub(super) struct Skippable {
+    body: Block,
+    uses: Uses,
 }
 
 #[cfg(test)]
@@ -317,6 +419,127 @@ mod tests {
         assert!(ids.contains(&"each") && ids.contains(&"neg"), "{ids:?}");
         assert_eq!(out.text.matches("\"neg\"").count(), 1);
         assert_eq!(out.text.matches("\"each\"").count(), 1);
+    }
+
+    /// The crate of `files` (`(module, source)`), transpiled with its index: each file's text.
+    fn crate_texts(files: &[(&str, &str)]) -> Vec<String> {
+        let paths: Vec<std::path::PathBuf> = files
+            .iter()
+            .map(|(m, _)| std::path::PathBuf::from(format!("{m}.rs")))
+            .collect();
+        let input: Vec<(&Path, &str, &str)> = files
+            .iter()
+            .zip(&paths)
+            .map(|((m, src), p)| (p.as_path(), *m, *src))
+            .collect();
+        crate::transpile_sources(&input)
+            .unwrap()
+            .into_iter()
+            .map(|o| o.text)
+            .collect()
+    }
+
+    /// The `skip ids [..] names [..]` summaries in `text`, in order, as written.
+    fn summaries(text: &str) -> Vec<String> {
+        let text = text.split_whitespace().collect::<Vec<_>>().join(" ");
+        text.match_indices("skip ids")
+            .map(|(at, _)| {
+                let end = text[at..].find(')').unwrap();
+                text[at..at + end]
+                    .split_whitespace()
+                    .collect::<Vec<_>>()
+                    .join(" ")
+            })
+            .collect()
+    }
+
+    const PHYSICS: &str = "pub fn push(x: f64, k: usize) -> f64 {\n\
+        if x < 0.0 { // ID: wall\n\
+        return -x;\n}\n\
+        helper(x) + k as f64\n}\n\
+        fn helper(y: f64) -> f64 { if y > 9.0 { 9.0 } else { y } }\n\
+        pub fn unused(z: f64) -> f64 { let mut n = z; while n > 1.0 { n -= 1.0; } n }\n";
+
+    #[test]
+    fn a_loop_body_gets_the_ids_and_names_of_what_it_calls_in_other_files() {
+        let sim = "use crate::physics::push;\n\
+            pub fn run(v: &[f64]) -> f64 { let mut s = 0.0;\n\
+            for t in 0..v.len() {\n\
+            for i in 0..3 { let d = v[t] - i as f64;\n\
+            if d < s { // ID: hit\n\
+            s = push(d, i); } }\n\
+            }\n s }\n";
+        let texts = crate_texts(&[("physics", PHYSICS), ("sim", sim)]);
+        let found = summaries(&texts[1]);
+        assert_eq!(found.len(), 2, "{}", texts[1]);
+        // Inner loop: its own `if` (captures `d`, `s`), `push` and what `push` calls, never the
+        // unreached `unused`; no name of the loop variables.
+        let inner = &found[1];
+        for want in [
+            "\"hit\"",
+            "\"wall\"",
+            "\"physics::push::tail@",
+            "\"physics::helper::if@",
+        ] {
+            assert!(inner.contains(want), "{want} in {inner}");
+        }
+        assert!(!inner.contains("unused"), "{inner}");
+        assert!(
+            inner.contains("names[\"d\", \"s\", \"x\", \"y\"]"),
+            "{inner}"
+        );
+        // Outer loop: the inner loop's variable is bound inside it.
+        assert!(found[0].contains("\"i\""), "{}", found[0]);
+        assert!(!found[0].contains("\"t\""), "{}", found[0]);
+        // The skipped body is the source's, paused.
+        assert_eq!(
+            texts[1].matches("::pylic::instrument::untraced()").count(),
+            2
+        );
+        assert!(texts[1].contains("if __pylic_iter.skips() {"));
+    }
+
+    #[test]
+    fn loops_that_may_not_end_or_call_values_never_skip() {
+        for body in [
+            // The body or a function it calls may loop without end.
+            "let mut n = x; while n > 1.0 { n -= 1.0; } s += n;",
+            "s += physics::unused(x);",
+            // A call of a value the index cannot see into.
+            "s += f(x);",
+            "s += (g)(x);",
+        ] {
+            let sim = format!(
+                "pub fn run(v: &[f64], f: fn(f64) -> f64, g: fn(f64) -> f64) -> f64 {{ \
+                 let mut s = 0.0; for &x in v {{ if x < 0.0 {{ s += 1.0; }} {body} }} s }}"
+            );
+            let texts = crate_texts(&[("physics", PHYSICS), ("sim", &sim)]);
+            assert!(summaries(&texts[1]).is_empty(), "{body}: {}", texts[1]);
+        }
+        // A file transpiled alone does not know its calls: no loop skips.
+        let alone = run(
+            "fn f(v: &[f64]) -> f64 { let mut s = 0.0; for &x in v { if x < s { s = x; } } s }",
+        );
+        assert!(summaries(&alone.text).is_empty());
+        assert_eq!(alone.skippable_loops, 0);
+    }
+
+    #[test]
+    fn trait_impls_and_free_closures_are_reached_from_every_body() {
+        let other = "pub struct P(pub f64);\n\
+            impl Clone for P { fn clone(&self) -> P { if self.0 < 0.0 { P(0.0) } else { P(self.0) } } }\n\
+            pub fn make() -> impl Fn(f64) -> f64 { |q: f64| { if q > 1.0 { return 1.0; } q } }\n";
+        let sim = "pub fn run(v: &[f64]) -> f64 { let mut s = 0.0; for &x in v { if x < s { s = x; } } s }";
+        let texts = crate_texts(&[("other", other), ("sim", sim)]);
+        let found = summaries(&texts[1]);
+        assert_eq!(found.len(), 1, "{}", texts[1]);
+        assert!(found[0].contains("\"other::P::clone::if@"), "{}", found[0]);
+        assert!(
+            found[0].contains("\"other::make::{closure}::if@"),
+            "{}",
+            found[0]
+        );
+        assert!(found[0].contains("\"q\""), "{}", found[0]);
     }
 
     #[test]

@@ -40,6 +40,9 @@ pub struct Site {
     /// The expressions captured into prog_state at this record (besides the runtime's loop
     /// scopes and, for returns, the returned value).
     pub captures: Vec<String>,
+    /// The names of the items enclosing it (inline modules, impl type or trait, functions, the
+    /// function itself; closures add none), as in its position-based ID.
+    pub item: Vec<String>,
 }
 
 pub(crate) enum Mode<'a> {
@@ -85,6 +88,9 @@ impl FnCtx {
 pub(crate) struct Rewriter<'a> {
     /// Module path of the file (for position-based IDs).
     module: String,
+    /// The crate's functions and closures, when the whole crate was read first: loops then get
+    /// the summary of their bodies that lets the runtime skip an iteration (see `forloop`).
+    pub(crate) index: Option<&'a crate::reach::CrateIndex>,
     /// Names of the enclosing items (module, impl, function, closure).
     names: Vec<String>,
     pub(crate) mode: Mode<'a>,
@@ -102,6 +108,8 @@ pub(crate) struct Rewriter<'a> {
     pub(crate) conditions: usize,
     /// Number of `for` loops versioned so far (see `forloop`), in either mode.
     pub(crate) versioned_loops: usize,
+    /// Number of `for` loops that may skip iterations (see `forloop`), in rewrite mode.
+    pub(crate) skippable_loops: usize,
     /// Number of records spelt by the runtime's `traced!` macro so far (see `ifthen`).
     pub(crate) macro_records: usize,
 }
@@ -110,6 +118,7 @@ impl<'a> Rewriter<'a> {
     pub(crate) fn new(module: &str, mode: Mode<'a>) -> Self {
         Rewriter {
             module: module.to_string(),
+            index: None,
             names: Vec::new(),
             mode,
             fns: Vec::new(),
@@ -119,6 +128,7 @@ impl<'a> Rewriter<'a> {
             inferred: Vec::new(),
             conditions: 0,
             versioned_loops: 0,
+            skippable_loops: 0,
             macro_records: 0,
         }
     }
@@ -165,6 +175,7 @@ impl<'a> Rewriter<'a> {
                     .iter()
                     .map(|e| e.to_token_stream().to_string().replace(' ', ""))
                     .collect(),
+                item: self.names.clone(),
             });
         }
         (LitStr::new(&id, proc_macro2::Span::call_site()), all)
@@ -271,7 +282,8 @@ fn splice(stmt: &Stmt) -> Option<&Block> {
     }
 }
 
-fn type_name(ty: &Type) -> String {
+/// The name an impl's self type gives its items' paths (the last segment of a path type).
+pub(crate) fn type_name(ty: &Type) -> String {
     match ty {
         Type::Path(p) => p
             .path
@@ -400,10 +412,13 @@ impl VisitMut for Rewriter<'_> {
                     self.inferred.extend(bound);
                 }
                 // The original copy of a versioned loop is taken before anything in it is
-                // rewritten.
+                // rewritten, and so is the original body of a loop that may skip iterations.
                 let original = self.begin_versioned(f);
+                let skippable = self.begin_skippable(f);
+                let first_site = self.sites.len();
                 visit_mut::visit_expr_for_loop_mut(self, f);
-                self.rule_for(f);
+                let skip = skippable.and_then(|s| self.end_skippable(s, first_site));
+                self.rule_for(f, skip);
                 self.untyped.truncate(scope.0);
                 self.inferred.truncate(scope.1);
                 if let Some(original) = original {

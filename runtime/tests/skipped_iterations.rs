@@ -1,0 +1,314 @@
+//! Iterations a record filter keeps nothing of run untraced (`Iteration::begin_skipping`):
+//! every predicate's robustness stays the same bit for bit, the filtered trace holds the same
+//! records as without skipping, and only the records of skipped iterations go uncounted.
+//!
+//! `sim` is the transpiler's output shape, with skipping, for this plain source (the summaries
+//! are what the crate index gives it: every ID and bound name the records inside may have):
+//!
+//! ```ignore
+//! fn sim(xs: &[f64]) -> f64 {
+//!     let mut x = 0.0;
+//!     for t in 0..xs.len() {
+//!         x += xs[t];
+//!         for i in 0..3usize {
+//!             let v = x - i as f64;
+//!             if v < 0.0 { // ID: hit
+//!                 x += 0.5;
+//!             }
+//!         }
+//!         if bump(x) > 2.0 { // ID: far
+//!             x = 2.0;
+//!         }
+//!     }
+//!     x
+//! }
+//!
+//! fn bump(x: f64) -> f64 {
+//!     if x > 1.0 { // ID: inner
+//!         return x + 0.25;
+//!     }
+//!     x
+//! }
+//! ```
+
+use pylic::predicate::Predicate;
+use pylic::{RecordFilter, Trace, Tracer};
+
+fn bump(x: f64) -> f64 {
+    let tracing = ::pylic::tracing();
+    let c = if !tracing {
+        x > 1.0
+    } else {
+        ::pylic::instrument::traced(|| {
+            ::pylic::record_if!("inner", [x], x > 1.0, ::pylic::gt!(x, 1.0))
+        })
+    };
+    if c {
+        return ::pylic::ret!("bump::return", x + 0.25);
+    }
+    ::pylic::ret!("bump::tail", x)
+}
+
+fn plain_bump(x: f64) -> f64 {
+    if x > 1.0 { x + 0.25 } else { x }
+}
+
+/// The plain body of the inner loop, and the instrumented one (the source's body).
+fn step_i(x: &mut f64, i: usize, tracing: bool) {
+    let v = *x - i as f64;
+    let c = if !tracing {
+        v < 0.0
+    } else {
+        ::pylic::instrument::traced(|| {
+            ::pylic::record_if!("hit", [v], v < 0.0, ::pylic::lt!(v, 0.0))
+        })
+    };
+    if c {
+        *x += 0.5;
+    }
+}
+
+/// The outer body's summary: every ID its records may have and every name they may bind.
+static OUTER: pylic::instrument::Body = pylic::instrument::Body {
+    ids: &[
+        "sim::for_i",
+        "hit",
+        "far",
+        "inner",
+        "bump::return",
+        "bump::tail",
+    ],
+    names: &["i", "v", "x"],
+};
+
+/// The same, as if the body also bound `t` (no iteration may then be skipped on `t`).
+static OUTER_BINDING_T: pylic::instrument::Body = pylic::instrument::Body {
+    ids: &[
+        "sim::for_i",
+        "hit",
+        "far",
+        "inner",
+        "bump::return",
+        "bump::tail",
+    ],
+    names: &["i", "v", "x", "t"],
+};
+
+/// `sim` with skipping; `outer` is the outer loop's body summary.
+#[allow(clippy::needless_range_loop)]
+fn sim_with(xs: &[f64], outer: &'static pylic::instrument::Body) -> f64 {
+    let tracing = ::pylic::tracing();
+    let mut x = 0.0;
+    for t in 0..xs.len() {
+        let step = if tracing {
+            pylic::__use_capture!();
+            pylic::instrument::Iteration::begin_skipping("sim::for_t", &pylic::__vars![t], outer)
+        } else {
+            pylic::instrument::Iteration::inactive("sim::for_t")
+        };
+        if step.skips() {
+            let _untraced = pylic::instrument::untraced();
+            assert!(!pylic::tracing(), "a skipped body runs untraced");
+            x += xs[t];
+            for i in 0..3usize {
+                step_i(&mut x, i, false);
+            }
+            if plain_bump(x) > 2.0 {
+                x = 2.0;
+            }
+        } else {
+            x += xs[t];
+            for i in 0..3usize {
+                let it =
+                    ::pylic::iteration!(tracing; "sim::for_i"; i; skip ids ["hit"] names ["v"]);
+                if it.skips() {
+                    let _untraced = pylic::instrument::untraced();
+                    step_i(&mut x, i, pylic::tracing());
+                } else {
+                    step_i(&mut x, i, tracing);
+                }
+            }
+            let c = if !tracing {
+                bump(x) > 2.0
+            } else {
+                ::pylic::instrument::traced(|| {
+                    ::pylic::record_if!("far", [x], bump(x) > 2.0, ::pylic::gt!(bump(x), 2.0))
+                })
+            };
+            if c {
+                x = 2.0;
+            }
+        }
+    }
+    ::pylic::ret!("sim::tail", x)
+}
+
+fn sim(xs: &[f64]) -> f64 {
+    sim_with(xs, &OUTER)
+}
+
+const XS: [f64; 12] = [
+    -0.7, 0.4, 0.9, -1.3, 0.2, 0.6, -0.1, 1.4, -2.0, 0.3, 0.8, -0.5,
+];
+
+const PREDICATES: [&str; 12] = [
+    r#"if_or(filter(input, id == "hit" && t >= 3 && t <= 7 && i == 1))"#,
+    r#"if_or(filter(input, id == "hit" && i == 2)) && if_or(filter(input, id == "far" && t == 5))"#,
+    r#"if_or(filter(input, id == "hit" && v < -0.5))"#,
+    r#"if_or(filter(input, id == "inner" && t == 9))"#,
+    r#"if_or(filter(input, (id == "hit" || id == "far") && t == 4))"#,
+    r#"if_or(filter(input, id == "hit" && !(i == 0)))"#,
+    r#"count(filter(input, kind == "for_start" && i == 2)) > 3"#,
+    r#"count(filter(input, kind == "for_end" && t == 2)) >= 1"#,
+    r#"last(filter(input, id == "sim::tail"), value) > 0"#,
+    r#"max_of(filter(input, id == "bump::return" && t >= 2), value) > 1.5"#,
+    r#"if_or(filter(input, id == "hit" && t == 6)) || if_or(filter(input, id == "far"))"#,
+    r#"count(filter(input, id == "hit")) > 10"#,
+];
+
+fn describe(t: &Trace<f64>) -> Vec<(String, String)> {
+    (0..t.len())
+        .map(|k| {
+            let n = t.node(k);
+            let vars: Vec<String> = n.prog_state().map(|(x, v)| format!("{x}={v:?}")).collect();
+            (format!("{} {:?}", n.id(), n.kind()), vars.join(","))
+        })
+        .collect()
+}
+
+/// A filtered run without skipping: the trace without a filter, filtered by the tape's record
+/// filter alone, is what `sim` on a plain `Tracer` with the filter gives with every body
+/// traced; here, with summaries that bind every variable the predicates test and every ID.
+#[allow(clippy::needless_range_loop)]
+fn no_skipping(xs: &[f64]) -> f64 {
+    static ALL: pylic::instrument::Body = pylic::instrument::Body {
+        ids: &[
+            "sim::for_i",
+            "hit",
+            "far",
+            "inner",
+            "bump::return",
+            "bump::tail",
+            "sim::tail",
+        ],
+        names: &["i", "v", "x", "t"],
+    };
+    let tracing = ::pylic::tracing();
+    let mut x = 0.0;
+    for t in 0..xs.len() {
+        let step = if tracing {
+            pylic::__use_capture!();
+            pylic::instrument::Iteration::begin_skipping("sim::for_t", &pylic::__vars![t], &ALL)
+        } else {
+            pylic::instrument::Iteration::inactive("sim::for_t")
+        };
+        assert!(!step.skips());
+        x += xs[t];
+        for i in 0..3usize {
+            let _it = ::pylic::iteration!(tracing; "sim::for_i"; i);
+            step_i(&mut x, i, tracing);
+        }
+        let c = if !tracing {
+            bump(x) > 2.0
+        } else {
+            ::pylic::instrument::traced(|| {
+                ::pylic::record_if!("far", [x], bump(x) > 2.0, ::pylic::gt!(bump(x), 2.0))
+            })
+        };
+        if c {
+            x = 2.0;
+        }
+    }
+    ::pylic::ret!("sim::tail", x)
+}
+
+#[test]
+fn skipped_iterations_change_no_robustness_and_no_kept_record() {
+    let mut whole = Tracer::<f64>::new();
+    whole.run(|| sim(&XS));
+    let whole = whole.trace().clone();
+    let mut skipped_somewhere = 0;
+    for text in PREDICATES {
+        let p: Predicate<f64> = text.parse().expect(text);
+        let filter = RecordFilter::of([&p]).expect("no user functions");
+        let mut skipping = Tracer::new().with_filter(filter.clone());
+        let x = skipping.run(|| sim(&XS));
+        assert_eq!(x.to_bits(), sim(&XS).to_bits(), "{text}: the run changed");
+        let mut reference = Tracer::new().with_filter(filter);
+        reference.run(|| no_skipping(&XS));
+        assert_eq!(
+            p.robustness(skipping.trace()).to_bits(),
+            p.robustness(&whole).to_bits(),
+            "{text}"
+        );
+        assert_eq!(
+            describe(skipping.trace()),
+            describe(reference.trace()),
+            "{text}"
+        );
+        // Without skipping every record is counted; skipped iterations' records are not made.
+        assert_eq!(reference.records(), whole.len(), "{text}");
+        assert!(skipping.records() <= whole.len(), "{text}");
+        if skipping.records() < whole.len() {
+            skipped_somewhere += 1;
+        }
+    }
+    // Guards on `t`, on `i` and IDs absent from a body all skip; `v` and bare IDs do not.
+    assert!(
+        skipped_somewhere >= 8,
+        "{skipped_somewhere} predicates skipped"
+    );
+}
+
+#[test]
+fn an_iteration_is_skipped_only_on_what_its_body_cannot_rebind() {
+    let p: Predicate<f64> = PREDICATES[0].parse().unwrap();
+    let filter = RecordFilter::of([&p]).unwrap();
+    let count = |outer: &'static pylic::instrument::Body| {
+        let mut tracer = Tracer::<f64>::new().with_filter(filter.clone());
+        tracer.run(|| sim_with(&XS, outer));
+        tracer.records()
+    };
+    let mut whole = Tracer::<f64>::new();
+    whole.run(|| sim(&XS));
+    // `t` is tested: when the outer body may bind `t`, its iterations all run traced (only the
+    // inner loop skips, on `i`); when it may not, those with `t` outside 3..=7 are skipped.
+    let t_bound = count(&OUTER_BINDING_T);
+    let t_free = count(&OUTER);
+    assert!(t_free < t_bound, "{t_free} vs {t_bound}");
+    assert!(t_bound < whole.trace().len());
+}
+
+#[test]
+fn without_a_filter_nothing_is_skipped() {
+    let mut whole = Tracer::<f64>::new();
+    let x = whole.run(|| sim(&XS));
+    assert_eq!(x.to_bits(), sim(&XS).to_bits());
+    let mut reference = Tracer::<f64>::new();
+    reference.run(|| no_skipping(&XS));
+    assert_eq!(describe(whole.trace()), describe(reference.trace()));
+    assert_eq!(whole.records(), whole.trace().len());
+}
+
+#[test]
+fn tracing_resumes_after_a_panic_in_a_skipped_body() {
+    let p: Predicate<f64> = r#"if_or(filter(input, id == "hit" && i == 7))"#.parse().unwrap();
+    let mut tracer = Tracer::<f64>::new().with_filter(RecordFilter::of([&p]).unwrap());
+    let after = tracer.run(|| {
+        let caught = std::panic::catch_unwind(|| {
+            for i in 0..3usize {
+                let it = ::pylic::iteration!(true; "loop"; i; skip ids ["hit"] names []);
+                assert!(it.skips(), "no `i == 7`");
+                let _untraced = pylic::instrument::untraced();
+                assert!(!pylic::tracing());
+                if i == 1 {
+                    panic!("inside a skipped body");
+                }
+            }
+        });
+        assert!(caught.is_err());
+        pylic::tracing()
+    });
+    assert!(after, "the tape is active again after the unwind");
+    assert!(!pylic::tracing());
+}
