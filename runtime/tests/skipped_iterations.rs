@@ -31,23 +31,11 @@
 //! }
 //! ```
 
+mod common;
+
+use common::{PREDICATES, XS, bump};
 use pylic::predicate::Predicate;
 use pylic::{RecordFilter, Trace, Tracer};
-
-fn bump(x: f64) -> f64 {
-    let tracing = ::pylic::tracing();
-    let c = if !tracing {
-        x > 1.0
-    } else {
-        ::pylic::instrument::traced(|| {
-            ::pylic::record_if!("inner", [x], x > 1.0, ::pylic::gt!(x, 1.0))
-        })
-    };
-    if c {
-        return ::pylic::ret!("bump::return", x + 0.25);
-    }
-    ::pylic::ret!("bump::tail", x)
-}
 
 fn plain_bump(x: f64) -> f64 {
     if x > 1.0 { x + 0.25 } else { x }
@@ -147,25 +135,6 @@ fn sim(xs: &[f64]) -> f64 {
     sim_with(xs, &OUTER)
 }
 
-const XS: [f64; 12] = [
-    -0.7, 0.4, 0.9, -1.3, 0.2, 0.6, -0.1, 1.4, -2.0, 0.3, 0.8, -0.5,
-];
-
-const PREDICATES: [&str; 12] = [
-    r#"if_or(filter(input, id == "hit" && t >= 3 && t <= 7 && i == 1))"#,
-    r#"if_or(filter(input, id == "hit" && i == 2)) && if_or(filter(input, id == "far" && t == 5))"#,
-    r#"if_or(filter(input, id == "hit" && v < -0.5))"#,
-    r#"if_or(filter(input, id == "inner" && t == 9))"#,
-    r#"if_or(filter(input, (id == "hit" || id == "far") && t == 4))"#,
-    r#"if_or(filter(input, id == "hit" && !(i == 0)))"#,
-    r#"count(filter(input, kind == "for_start" && i == 2)) > 3"#,
-    r#"count(filter(input, kind == "for_end" && t == 2)) >= 1"#,
-    r#"last(filter(input, id == "sim::tail"), value) > 0"#,
-    r#"max_of(filter(input, id == "bump::return" && t >= 2), value) > 1.5"#,
-    r#"if_or(filter(input, id == "hit" && t == 6)) || if_or(filter(input, id == "far"))"#,
-    r#"count(filter(input, id == "hit")) > 10"#,
-];
-
 fn describe(t: &Trace<f64>) -> Vec<(String, String)> {
     (0..t.len())
         .map(|k| {
@@ -174,52 +143,6 @@ fn describe(t: &Trace<f64>) -> Vec<(String, String)> {
             (format!("{} {:?}", n.id(), n.kind()), vars.join(","))
         })
         .collect()
-}
-
-/// A filtered run without skipping: the trace without a filter, filtered by the tape's record
-/// filter alone, is what `sim` on a plain `Tracer` with the filter gives with every body
-/// traced; here, with summaries that bind every variable the predicates test and every ID.
-#[allow(clippy::needless_range_loop)]
-fn no_skipping(xs: &[f64]) -> f64 {
-    static ALL: pylic::instrument::Body = pylic::instrument::Body {
-        ids: &[
-            "sim::for_i",
-            "hit",
-            "far",
-            "inner",
-            "bump::return",
-            "bump::tail",
-            "sim::tail",
-        ],
-        names: &["i", "v", "x", "t"],
-    };
-    let tracing = ::pylic::tracing();
-    let mut x = 0.0;
-    for t in 0..xs.len() {
-        let step = if tracing {
-            pylic::__use_capture!();
-            pylic::instrument::Iteration::begin_skipping("sim::for_t", &pylic::__vars![t], &ALL)
-        } else {
-            pylic::instrument::Iteration::inactive("sim::for_t")
-        };
-        assert!(!step.skips());
-        x += xs[t];
-        for i in 0..3usize {
-            let _it = ::pylic::iteration!(tracing; "sim::for_i"; i);
-            step_i(&mut x, i, tracing);
-        }
-        let c = if !tracing {
-            bump(x) > 2.0
-        } else {
-            ::pylic::instrument::traced(|| {
-                ::pylic::record_if!("far", [x], bump(x) > 2.0, ::pylic::gt!(bump(x), 2.0))
-            })
-        };
-        if c {
-            x = 2.0;
-        }
-    }
-    ::pylic::ret!("sim::tail", x)
 }
 
 #[test]
@@ -234,8 +157,8 @@ fn skipped_iterations_change_no_robustness_and_no_kept_record() {
         let mut skipping = Tracer::new().with_filter(filter.clone());
         let x = skipping.run(|| sim(&XS));
         assert_eq!(x.to_bits(), sim(&XS).to_bits(), "{text}: the run changed");
-        let mut reference = Tracer::new().with_filter(filter);
-        reference.run(|| no_skipping(&XS));
+        let mut reference = Tracer::new().with_filter(filter).with_skipping(false);
+        reference.run(|| sim(&XS));
         assert_eq!(
             p.robustness(skipping.trace()).to_bits(),
             p.robustness(&whole).to_bits(),
@@ -284,8 +207,8 @@ fn without_a_filter_nothing_is_skipped() {
     let mut whole = Tracer::<f64>::new();
     let x = whole.run(|| sim(&XS));
     assert_eq!(x.to_bits(), sim(&XS).to_bits());
-    let mut reference = Tracer::<f64>::new();
-    reference.run(|| no_skipping(&XS));
+    let mut reference = Tracer::<f64>::new().with_skipping(false);
+    reference.run(|| sim(&XS));
     assert_eq!(describe(whole.trace()), describe(reference.trace()));
     assert_eq!(whole.records(), whole.trace().len());
 }
