@@ -32,8 +32,10 @@
 //!
 //! What this cannot see: code outside the crate that calls back into it while the body runs
 //! other than through the crate's trait impls and closures (a foreign trait implemented
-//! outside the crate, whose method calls instrumented functions). Simulators do not do that;
-//! the differential tests compare filtered against whole traces on every case study.
+//! outside the crate, whose method calls instrumented functions), and a local value that
+//! shadows a crate function of the same name and is called (`f(x)` with a parameter `f` while
+//! the crate also has a `fn f`: taken for the function). Simulators do not do that; the
+//! differential tests compare filtered against whole traces on every case study.
 
 use crate::error::Position;
 use crate::rules::Site;
@@ -336,6 +338,11 @@ impl BodySummary {
     }
 }
 
+/// The most IDs, and the most names, a loop's summary may hold: a body that reaches more (much
+/// of a large crate) is always traced, which bounds the generated code and the transpiler's
+/// time (every loop's summary is a walk over what it reaches).
+pub(crate) const MAX_SUMMARY: usize = 64;
+
 /// A crate function (or a closure), with what its own sites record.
 #[derive(Clone, Debug)]
 struct Entry {
@@ -355,6 +362,8 @@ pub struct CrateIndex {
     always: Vec<Entry>,
     /// Owners that may stand for any owner (`Self`, aliases).
     wildcards: BTreeSet<String>,
+    /// What every body reaches ([`CrateIndex::reached_by_all`]), computed once.
+    base: Option<(Vec<bool>, BodySummary)>,
 }
 
 impl CrateIndex {
@@ -428,25 +437,46 @@ impl CrateIndex {
                 });
             }
         }
+        index.base = index.reached_by_all();
         index
     }
 
     /// The summary of a loop body that uses `uses` and holds the sites `direct`, or `None`
-    /// when the body may not be run untraced (see the module docs).
+    /// when the body may not be run untraced (see the module docs) or its summary would hold
+    /// more than [`MAX_SUMMARY`] IDs or names.
     pub(crate) fn summary(&self, uses: &Uses, direct: &[Site]) -> Option<BodySummary> {
-        let mut out = BodySummary::default();
+        let (reached, mut out) = self.base.clone()?;
         for s in direct {
             out.add(s);
         }
-        let mut reached = vec![false; self.fns.len()];
-        let mut pending: Vec<&Uses> = vec![uses];
+        self.close(reached, out, vec![uses]).map(|(_, out)| out)
+    }
+
+    /// What every body reaches: the trait-impl functions and free closures, with everything
+    /// they may call (`None` when one of them may loop without end or calls a value).
+    fn reached_by_all(&self) -> Option<(Vec<bool>, BodySummary)> {
+        let mut out = BodySummary::default();
         for e in &self.always {
             out.ids.extend(e.records.ids.iter().cloned());
             out.names.extend(e.records.names.iter().cloned());
-            pending.push(&e.uses);
         }
+        let pending = self.always.iter().map(|e| &e.uses).collect();
+        self.close(vec![false; self.fns.len()], out, pending)
+    }
+
+    /// Adds to `out` the records of every function `pending` may call, transitively, that
+    /// `reached` does not hold yet.
+    fn close<'s>(
+        &'s self,
+        mut reached: Vec<bool>,
+        mut out: BodySummary,
+        mut pending: Vec<&'s Uses>,
+    ) -> Option<(Vec<bool>, BodySummary)> {
         while let Some(u) = pending.pop() {
             if u.loops || u.opaque || u.called.iter().any(|c| !self.by_name.contains_key(c)) {
+                return None;
+            }
+            if out.ids.len() > MAX_SUMMARY || out.names.len() > MAX_SUMMARY {
                 return None;
             }
             let named = u.free.iter().chain(&u.methods).map(|n| (None, n));
@@ -467,7 +497,7 @@ impl CrateIndex {
                 }
             }
         }
-        Some(out)
+        (out.ids.len() <= MAX_SUMMARY && out.names.len() <= MAX_SUMMARY).then_some((reached, out))
     }
 }
 
