@@ -216,7 +216,6 @@ impl State {
             &file.display().to_string(),
             module,
             false,
-            None,
         ) {
             Ok(o) => o,
             Err(e) => {

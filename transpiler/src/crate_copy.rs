@@ -14,6 +14,7 @@
 //! names the first failing file) do not depend on the number of threads.
 
 use crate::error::Error;
+use crate::file::FirstPass;
 use crate::manifest::{self, Edit, Layout, absolute};
 pub use crate::manifest::{Dependency, Refresh, Runtime};
 use crate::reach::CrateIndex;
@@ -70,10 +71,13 @@ enum Done {
     Failed(Error),
     /// These bytes (a rewritten manifest, or a file copied as it is).
     Copy(Vec<u8>),
-    /// A Rust file of `src/`: its line count and its transpiled text (or why not).
+    /// A Rust file of `src/`: its line count, its transpiled text (or why not; a file with
+    /// loops is only printed once the crate's index is known) and, for a crate root of a
+    /// target other than the library, the line that names the renamed library.
     Rust {
         lines: usize,
-        out: Result<crate::FileOutput, Error>,
+        out: Result<FirstPass, Error>,
+        alias: Option<String>,
     },
 }
 
@@ -190,39 +194,47 @@ impl Transpiler {
             }
         }
         let has_lib = input.join("src/lib.rs").is_file();
-        let transpile = |path: &PathBuf, index: Option<&CrateIndex>| {
-            let rel = path.strip_prefix(&input).unwrap_or(path).to_path_buf();
-            let shown = self.input.join(&rel);
-            let done = self.one_file(
-                path,
-                &rel,
-                &shown,
-                (&input, &output),
-                has_lib,
-                &roots_2015,
-                &layout,
-                index,
-            );
-            (rel, shown, done)
-        };
         let first: Vec<(PathBuf, PathBuf, Result<Done, Error>)> = entries
             .par_iter()
-            .map(|path| transpile(path, None))
+            .map(|path| {
+                let rel = path.strip_prefix(&input).unwrap_or(path).to_path_buf();
+                let shown = self.input.join(&rel);
+                let done = self.one_file(
+                    path,
+                    &rel,
+                    &shown,
+                    (&input, &output),
+                    has_lib,
+                    &roots_2015,
+                    &layout,
+                );
+                (rel, shown, done)
+            })
             .collect();
         // Phase two: with what every function of the crate calls and records known, the files
-        // with loops again, so that their loops may skip iterations (see `reach`).
+        // with loops are rewritten again, so that their loops may skip iterations (see
+        // `reach`), and printed.
         let index = CrateIndex::new(first.iter().filter_map(|(_, _, done)| match done {
-            Ok(Done::Rust { out: Ok(o), .. }) => Some((&*o.facts, o.sites.as_slice())),
+            Ok(Done::Rust { out: Ok(f), .. }) => Some((&*f.out.facts, f.out.sites.as_slice())),
             _ => None,
         }));
-        let results: Vec<(PathBuf, PathBuf, Result<Done, Error>)> = entries
-            .par_iter()
-            .zip(first)
-            .map(|(path, done)| match &done.2 {
-                Ok(Done::Rust { out: Ok(o), .. }) if crate::file::has_loops(o) => {
-                    transpile(path, Some(&index))
-                }
-                _ => done,
+        let results: Vec<(PathBuf, PathBuf, Result<Done, Error>)> = first
+            .into_par_iter()
+            .map(|(rel, shown, done)| {
+                let done = match done {
+                    Ok(Done::Rust { lines, out, alias }) => {
+                        let out = out.and_then(|f| {
+                            let mut o = f.finish(&index)?;
+                            if let Some(alias) = &alias {
+                                o.text = with_alias(&o.text, alias, &shown)?;
+                            }
+                            Ok(FirstPass::from(o))
+                        });
+                        Ok(Done::Rust { lines, out, alias })
+                    }
+                    other => other,
+                };
+                (rel, shown, done)
             })
             .collect();
         for (rel, shown, done) in results {
@@ -234,11 +246,11 @@ impl Transpiler {
                 Ok(Done::Copy(bytes)) => {
                     files.insert(rel, bytes);
                 }
-                Ok(Done::Rust { lines, out }) => {
+                Ok(Done::Rust { lines, out, .. }) => {
                     report.rust_files += 1;
                     report.lines += lines;
                     match out {
-                        Ok(out) => {
+                        Ok(FirstPass { out, .. }) => {
                             for (name, pos) in out.labels {
                                 labels.entry(name).or_default().push((shown.clone(), pos));
                             }
@@ -312,7 +324,6 @@ impl Transpiler {
         has_lib: bool,
         roots_2015: &[PathBuf],
         layout: &Layout,
-        index: Option<&CrateIndex>,
     ) -> Result<Done, Error> {
         let bytes = std::fs::read(path).map_err(|e| Error::io(shown, e))?;
         // The crate roots of binaries, examples, tests and benches name the library by its
@@ -351,24 +362,12 @@ impl Transpiler {
             // The header names the source relative to the copy, so that the copy is the
             // same wherever the workspace is checked out.
             let origin = manifest::relative(output, &input.join(rel));
-            let out = crate::file::transpile_file(
-                &source,
-                shown,
-                &origin,
-                &module_path(rel),
-                extern_runtime,
-                index,
-            );
-            let out = match (out, alias) {
-                (Ok(mut o), Some(alias)) => with_alias(&o.text, &alias, shown).map(|text| {
-                    o.text = text;
-                    o
-                }),
-                (out, _) => out,
-            };
+            let out =
+                crate::file::first_pass(&source, shown, &origin, &module_path(rel), extern_runtime);
             Ok(Done::Rust {
                 lines: source.lines().count(),
                 out,
+                alias,
             })
         } else if let Some(alias) = alias {
             let Ok(source) = String::from_utf8(bytes) else {

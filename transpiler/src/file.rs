@@ -35,14 +35,7 @@ pub struct FileOutput {
 /// A file alone does not show what its functions call in other files, so no loop of it skips
 /// iterations; [`transpile_sources`] and the crate transpiler read the whole crate first.
 pub fn transpile_source(source: &str, file: &Path, module: &str) -> Result<FileOutput, Error> {
-    transpile_file(
-        source,
-        file,
-        &file.display().to_string(),
-        module,
-        false,
-        None,
-    )
+    transpile_file(source, file, &file.display().to_string(), module, false)
 }
 
 /// Transpiles the files of one crate, given as `(file, module path, source)`: each as
@@ -53,46 +46,123 @@ pub fn transpile_source(source: &str, file: &Path, module: &str) -> Result<FileO
 pub fn transpile_sources(files: &[(&Path, &str, &str)]) -> Result<Vec<FileOutput>, Error> {
     let first = files
         .iter()
-        .map(|(file, module, source)| transpile_source(source, file, module))
-        .collect::<Result<Vec<_>, Error>>()?;
-    let index = CrateIndex::new(first.iter().map(|o| (&*o.facts, o.sites.as_slice())));
-    files
-        .iter()
-        .zip(first)
-        .map(|((file, module, source), out)| {
-            if has_loops(&out) {
-                transpile_file(
-                    source,
-                    file,
-                    &file.display().to_string(),
-                    module,
-                    false,
-                    Some(&index),
-                )
-            } else {
-                Ok(out)
-            }
+        .map(|(file, module, source)| {
+            first_pass(source, file, &file.display().to_string(), module, false)
         })
-        .collect()
+        .collect::<Result<Vec<_>, Error>>()?;
+    let index = CrateIndex::new(
+        first
+            .iter()
+            .map(|f| (&*f.out.facts, f.out.sites.as_slice())),
+    );
+    first.into_iter().map(|f| f.finish(&index)).collect()
 }
 
-/// True when the instrumented text holds a loop record: only then can a crate index change it.
-pub(crate) fn has_loops(out: &FileOutput) -> bool {
-    out.text.contains("::pylic::iteration!(")
+/// A file transpiled without its crate's index, and what a second pass with the index needs:
+/// only a file with loops can change (loops are the only construct the index changes), and only
+/// when some loop body of the crate may skip at all ([`CrateIndex::may_skip`]: in big crates
+/// some trait impl usually loops without end, and then nothing does). The parsed tree cannot be
+/// kept for that pass: syn's trees are bound to the thread that parsed them (spans index a
+/// per-thread source map), and the second pass may run on another thread.
+pub(crate) struct FirstPass {
+    /// The file's output without the index.
+    pub(crate) out: FileOutput,
+    again: Option<Box<Again>>,
+}
+
+/// What the second pass over a file needs: its source and how it is named and printed.
+struct Again {
+    source: String,
+    file: std::path::PathBuf,
+    origin: String,
+    module: String,
+    extern_runtime: bool,
+}
+
+impl From<FileOutput> for FirstPass {
+    fn from(out: FileOutput) -> Self {
+        FirstPass { out, again: None }
+    }
+}
+
+impl FirstPass {
+    /// The final output: transpiled again with the crate's index when that can change it.
+    pub(crate) fn finish(self, index: &CrateIndex) -> Result<FileOutput, Error> {
+        let Some(a) = self.again.filter(|_| index.may_skip()) else {
+            return Ok(self.out);
+        };
+        let (ast, attached, _, _) = parse(&a.source, &a.file, &a.module, false)?;
+        let (text, rewrite) = emit(
+            ast,
+            &attached,
+            &a.module,
+            a.extern_runtime,
+            &a.origin,
+            Some(index),
+        );
+        Ok(FileOutput {
+            text,
+            sites: rewrite.sites,
+            passed_through: rewrite.passed,
+            skippable_loops: rewrite.skippable_loops,
+            ..self.out
+        })
+    }
 }
 
 /// [`transpile_source`], naming the source as `origin` in the generated header (errors name
 /// `file`), and for a crate root of an edition-2015 crate when `extern_runtime` is set: there
 /// `::pylic::..` names an item of the crate root, so the root gets `extern crate pylic;`.
+/// Its loops never skip iterations (no crate index).
 pub(crate) fn transpile_file(
     source: &str,
     file: &Path,
     origin: &str,
     module: &str,
     extern_runtime: bool,
-    index: Option<&CrateIndex>,
 ) -> Result<FileOutput, Error> {
-    let mut ast =
+    let (ast, attached, labels, facts) = parse(source, file, module, false)?;
+    let (text, rewrite) = emit(ast, &attached, module, extern_runtime, origin, None);
+    Ok(output(text, rewrite, labels, facts))
+}
+
+/// The first pass of a file of a crate read whole (see [`FirstPass`]); errors as
+/// [`transpile_file`].
+pub(crate) fn first_pass(
+    source: &str,
+    file: &Path,
+    origin: &str,
+    module: &str,
+    extern_runtime: bool,
+) -> Result<FirstPass, Error> {
+    let (ast, attached, labels, facts) = parse(source, file, module, true)?;
+    let (text, rewrite) = emit(ast, &attached, module, extern_runtime, origin, None);
+    let again = (rewrite.loops > 0).then(|| {
+        Box::new(Again {
+            source: source.to_string(),
+            file: file.to_path_buf(),
+            origin: origin.to_string(),
+            module: module.to_string(),
+            extern_runtime,
+        })
+    });
+    Ok(FirstPass {
+        out: output(text, rewrite, labels, facts),
+        again,
+    })
+}
+
+type Parsed = (
+    syn::File,
+    BTreeMap<Position, labels::Attached>,
+    Vec<(String, Position)>,
+    Box<FileFacts>,
+);
+
+/// Parses a file, reads its labels and attaches them to constructs, and (with `facts`) collects
+/// what the file contributes to its crate's index.
+fn parse(source: &str, file: &Path, module: &str, facts: bool) -> Result<Parsed, Error> {
+    let ast =
         syn::parse_file(source).map_err(|e| match crate::delimiters::find_problem(source) {
             Some((position, message)) => Error::source(file, position, message),
             None => Error::from_syn(file, &e),
@@ -124,11 +194,48 @@ pub(crate) fn transpile_file(
             }
         })?
     };
+    let facts = Box::new(if facts {
+        FileFacts::of(&ast, module)
+    } else {
+        FileFacts::default()
+    });
+    Ok((ast, attached, label_names, facts))
+}
 
-    let facts = Box::new(FileFacts::of(&ast, module));
-    let mut rewrite = Rewriter::new(module, Mode::Rewrite(&attached));
+/// Applies the rules to a parsed file (with the crate's index, when there is one) and prints
+/// it.
+fn emit<'a>(
+    mut ast: syn::File,
+    attached: &'a BTreeMap<Position, labels::Attached>,
+    module: &str,
+    extern_runtime: bool,
+    origin: &str,
+    index: Option<&'a CrateIndex>,
+) -> (String, Rewriter<'a>) {
+    let mut rewrite = Rewriter::new(module, Mode::Rewrite(attached));
     rewrite.index = index;
     rewrite.visit_file_mut(&mut ast);
+    (print(ast, extern_runtime, origin), rewrite)
+}
+
+fn output(
+    text: String,
+    rewrite: Rewriter<'_>,
+    labels: Vec<(String, Position)>,
+    facts: Box<FileFacts>,
+) -> FileOutput {
+    FileOutput {
+        text,
+        sites: rewrite.sites,
+        labels,
+        passed_through: rewrite.passed,
+        skippable_loops: rewrite.skippable_loops,
+        facts,
+    }
+}
+
+/// Prints a rewritten file under the generated header.
+fn print(mut ast: syn::File, extern_runtime: bool, origin: &str) -> String {
     if extern_runtime {
         ast.items.insert(
             0,
@@ -151,17 +258,9 @@ pub(crate) fn transpile_file(
         String::new()
     };
     let body = crate::printing::unparse(ast);
-    let text = format!(
+    format!(
         "{prefix}// @generated by pylic-transpiler from {origin}. Do not edit: edit the source and rebuild.\n{body}"
-    );
-    Ok(FileOutput {
-        text,
-        sites: rewrite.sites,
-        labels: label_names,
-        passed_through: rewrite.passed,
-        skippable_loops: rewrite.skippable_loops,
-        facts,
-    })
+    )
 }
 
 /// The token stream of a file, for locating string literals; empty when the text is not a

@@ -441,6 +441,13 @@ impl CrateIndex {
         index
     }
 
+    /// False when no loop body of the crate can get a summary: what every body reaches (its
+    /// trait-impl functions and free closures) may loop without end, calls a value, or records
+    /// too much. A file's loops then never skip, and a second pass over it changes nothing.
+    pub(crate) fn may_skip(&self) -> bool {
+        self.base.is_some()
+    }
+
     /// The summary of a loop body that uses `uses` and holds the sites `direct`, or `None`
     /// when the body may not be run untraced (see the module docs) or its summary would hold
     /// more than [`MAX_SUMMARY`] IDs or names.

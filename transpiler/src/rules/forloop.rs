@@ -241,6 +241,7 @@ impl Rewriter<'_> {
         let vars = self.typed_only(prog_state::bindings(&f.pat));
         let (id, vars) = self.id_for(pos, Kind::For, &vars);
         let flag = self.flag();
+        self.loops += 1;
         let Some((original, summary)) = skip else {
             f.body.stmts.insert(
                 0,
@@ -497,6 +498,26 @@ mod tests {
             2
         );
         assert!(texts[1].contains("if __pylic_iter.skips() {"));
+    }
+
+    #[test]
+    fn a_trait_impl_that_may_not_end_stops_every_loop_of_the_crate_from_skipping() {
+        // Every body may reach a trait-impl function: one that may loop without end leaves no
+        // loop of the crate a summary, and the first pass's text is final (no second pass).
+        let sim = "pub fn run(v: &[f64]) -> f64 { let mut s = 0.0; \
+            for &x in v { if x < 0.0 { s += 1.0; } } s }\n";
+        let looping = "pub struct W;\n\
+            impl Iterator for W { type Item = u8; fn next(&mut self) -> Option<u8> { \
+            let mut n = 3u8; while n > 1 { n -= 1; } Some(n) } }\n";
+        let alone = transpile_source(sim, Path::new("sim.rs"), "sim")
+            .unwrap()
+            .text;
+        let ends = looping.replace("while n > 1 { n -= 1; }", "n -= 1;");
+        let with_index = crate_texts(&[("w", &ends), ("sim", sim)]);
+        assert_eq!(summaries(&with_index[1]).len(), 1, "{}", with_index[1]);
+        let texts = crate_texts(&[("w", looping), ("sim", sim)]);
+        assert!(summaries(&texts[1]).is_empty(), "{}", texts[1]);
+        assert_eq!(texts[1], alone);
     }
 
     #[test]

@@ -110,6 +110,8 @@ pub(crate) struct Rewriter<'a> {
     pub(crate) versioned_loops: usize,
     /// Number of `for` loops that may skip iterations (see `forloop`), in rewrite mode.
     pub(crate) skippable_loops: usize,
+    /// Number of `for` loops instrumented so far, in either mode.
+    pub(crate) loops: usize,
     /// Number of records spelt by the runtime's `traced!` macro so far (see `ifthen`).
     pub(crate) macro_records: usize,
 }
@@ -129,6 +131,7 @@ impl<'a> Rewriter<'a> {
             conditions: 0,
             versioned_loops: 0,
             skippable_loops: 0,
+            loops: 0,
             macro_records: 0,
         }
     }
