@@ -6,7 +6,8 @@
 //! ```text
 //! solves **32 of 45**<!-- solved results/x.jsonl method=pylic --> rows
 //! seed 1: 7 of 15<!-- solved results/x.jsonl method=pylic seed=1 -->
-//! median 1.08 s<!-- median results/x.jsonl method=pylic -->
+//! median 1.08 s<!-- median results/x.jsonl method=pylic -->, max 9.5 s<!-- max results/x.jsonl -->
+//! CPU 166.0 s<!-- cpu results/x.jsonl -->, 120.5 M<!-- steps results/x.jsonl --> physics steps
 //! (load 0.6 to 1.1<!-- load results/x.jsonl -->)
 //! ```
 //!
@@ -16,9 +17,17 @@
 //!   of `scripts/rows.py`.
 //! - `median` states one number (an optional ` s` after it): the median time to solve
 //!   (`elapsed_s`) of the selected rows that solved.
+//! - `max` states one number (an optional ` s`): the longest time to solve of the selected rows
+//!   that solved.
+//! - `cpu` states one number (an optional ` s`): the process CPU seconds (`cpu_s`) of all the
+//!   selected rows, summed.
+//! - `steps` states one number: the simulated physics steps (`sim_steps`) of all the selected
+//!   rows, summed, written whole (`697800` or `697,800`) or in millions with a ` M` after it
+//!   (`120.5 M`).
 //! - `load` states "A to B": the smallest and largest load average the selected rows record.
 //!
-//! A number is compared as written: a median or a load to as many decimals as the doc gives it.
+//! A number is compared as written: a median, a maximum, a CPU time, millions of steps or a
+//! load to as many decimals as the doc gives it.
 //! Filters `method=`, `seed=`, `task=` (a maze row's `maze`) and `budget=` (as the row's key
 //! writes it, `60s` or `15000calls`) select rows; a row without `method` is the planner's
 //! (`pylic`), a row without `seed` is seed 0. `sweep claims DOC...` checks every claim of the
@@ -43,6 +52,12 @@ pub enum Kind {
     Median,
     /// "A to B": the load range the selected rows record.
     Load,
+    /// The longest time to solve of the selected rows that solved.
+    Max,
+    /// The process CPU seconds of all selected rows, summed.
+    Cpu,
+    /// The simulated physics steps of all selected rows, summed.
+    Steps,
 }
 
 impl Kind {
@@ -51,6 +66,9 @@ impl Kind {
             "solved" => Some(Kind::Solved),
             "median" => Some(Kind::Median),
             "load" => Some(Kind::Load),
+            "max" => Some(Kind::Max),
+            "cpu" => Some(Kind::Cpu),
+            "steps" => Some(Kind::Steps),
             _ => None,
         }
     }
@@ -70,7 +88,7 @@ pub struct Claim {
     /// `(key, value)` row filters, as written.
     pub filters: Vec<(String, String)>,
     /// Byte ranges in the doc of the figure's numbers (two for `solved` and `load`, one for
-    /// `median`), in order.
+    /// the others; a `steps` figure's range includes its ` M`), in order.
     pub numbers: Vec<Range<usize>>,
 }
 
@@ -156,7 +174,8 @@ pub fn parse(doc: &str) -> Result<Vec<Claim>, String> {
                     "{here}: the claim follows no figure of its kind ({})",
                     match kind {
                         Kind::Solved => "`N of M`",
-                        Kind::Median => "a number",
+                        Kind::Median | Kind::Max | Kind::Cpu => "a number",
+                        Kind::Steps => "a whole number, or millions with ` M`",
                         Kind::Load => "`A to B`",
                     }
                 )
@@ -185,11 +204,14 @@ fn figure_before(text: &str, kind: Kind) -> Option<Vec<Range<usize>>> {
     let decoration = |c: char| c == '*' || c == ' ';
     let decimals = kind != Kind::Solved;
     let mut end = text.trim_end_matches(decoration).len();
-    if kind == Kind::Median {
+    if matches!(kind, Kind::Median | Kind::Max | Kind::Cpu) {
         if let Some(s) = text[..end].strip_suffix(" s") {
             end = s.trim_end_matches(decoration).len();
         }
         return Some(vec![number_ending_at(text, end, decimals)?]);
+    }
+    if kind == Kind::Steps {
+        return Some(vec![steps_ending_at(text, end)?]);
     }
     let second = number_ending_at(text, end, decimals)?;
     let word = if kind == Kind::Solved { "of" } else { "to" };
@@ -218,6 +240,49 @@ fn number_ending_at(text: &str, end: usize, decimals: bool) -> Option<Range<usiz
     let n = &text[start..end];
     (n.starts_with(|c: char| c.is_ascii_digit()) && n.ends_with(|c: char| c.is_ascii_digit()))
         .then_some(start..end)
+}
+
+/// The range of a step count ending at `end`: a whole number (digits, with `,` between groups
+/// of three allowed) or millions (`120.5 M`, the range taking in the ` M`).
+fn steps_ending_at(text: &str, end: usize) -> Option<Range<usize>> {
+    if let Some(m) = text[..end].strip_suffix(" M") {
+        let r = number_ending_at(text, m.len(), true)?;
+        return Some(r.start..end);
+    }
+    let bytes = text.as_bytes();
+    let mut start = end;
+    while start > 0 && (bytes[start - 1].is_ascii_digit() || bytes[start - 1] == b',') {
+        start -= 1;
+    }
+    let n = &text[start..end];
+    let mut groups = n.split(',');
+    let first = groups.next()?;
+    let grouped = groups.all(|g| g.len() == 3);
+    (grouped
+        && !first.is_empty()
+        && first.len() <= if n.contains(',') { 3 } else { usize::MAX }
+        && n.ends_with(|c: char| c.is_ascii_digit()))
+    .then_some(start..end)
+}
+
+/// `steps` written as `like` writes a step count: in millions with as many decimals, grouped by
+/// commas, or plain.
+fn format_steps(steps: u64, like: &str) -> String {
+    if let Some(m) = like.strip_suffix(" M") {
+        return format!("{:.*} M", decimals_of(m), steps as f64 / 1e6);
+    }
+    let plain = steps.to_string();
+    if !like.contains(',') {
+        return plain;
+    }
+    let mut out = String::new();
+    for (k, c) in plain.chars().enumerate() {
+        if k > 0 && (plain.len() - k).is_multiple_of(3) {
+            out.push(',');
+        }
+        out.push(c);
+    }
+    out
 }
 
 /// A password row solved although the robot reached the target with the walls closed (the
@@ -356,6 +421,40 @@ impl Files {
                 t.sort_by(f64::total_cmp);
                 vec![format!("{:.*}", decimals_of(&written[0]), median(&t))]
             }
+            Kind::Max => {
+                let t = solved
+                    .iter()
+                    .map(|r| r.get("elapsed_s").and_then(Value::as_f64))
+                    .collect::<Option<Vec<f64>>>()
+                    .filter(|t| !t.is_empty())
+                    .ok_or_else(|| {
+                        format!("{where_}: no solved row, or one without a time to solve")
+                    })?;
+                let max = t.into_iter().fold(f64::NEG_INFINITY, f64::max);
+                vec![format!("{:.*}", decimals_of(&written[0]), max)]
+            }
+            Kind::Cpu => {
+                let cpu = rows
+                    .iter()
+                    .map(|(n, r)| {
+                        r.get("cpu_s").and_then(Value::as_f64).ok_or_else(|| {
+                            format!("{}:{n}: the row records no `cpu_s`", claim.source)
+                        })
+                    })
+                    .sum::<Result<f64, String>>()?;
+                vec![format!("{:.*}", decimals_of(&written[0]), cpu)]
+            }
+            Kind::Steps => {
+                let steps = rows
+                    .iter()
+                    .map(|(n, r)| {
+                        r.get("sim_steps").and_then(Value::as_u64).ok_or_else(|| {
+                            format!("{}:{n}: the row records no `sim_steps`", claim.source)
+                        })
+                    })
+                    .sum::<Result<u64, String>>()?;
+                vec![format_steps(steps, &written[0])]
+            }
             Kind::Load => {
                 let (a, b) = load_range(rows.iter().flat_map(|(_, r)| loads_of_line(r)))
                     .ok_or_else(|| format!("{where_}: the rows record no load"))?;
@@ -482,6 +581,66 @@ mod tests {
         assert!(r.fixed.contains("load 0.3 to 2.0<!--"), "{}", r.fixed);
         let again = check(&r.fixed, &root).unwrap();
         assert!(again.wrong.is_empty(), "{:?}", again.wrong);
+        std::fs::remove_dir_all(root).unwrap();
+    }
+
+    #[test]
+    fn maxima_cpu_and_steps_are_read_and_fixed_in_their_forms() {
+        let mut lines = rows();
+        for (k, l) in lines.iter_mut().enumerate() {
+            let o = l.as_object_mut().unwrap();
+            o.insert("cpu_s".into(), json!(1.25 * (k + 1) as f64));
+            o.insert("sim_steps".into(), json!(400_000 * (k as u64 + 1)));
+        }
+        let root = scratch("sums", &lines);
+        let doc = "max 4.0 s<!-- max results/r.jsonl -->, | 9.5<!-- max results/r.jsonl seed=0 --> |\n\
+                   CPU 18.8 s<!-- cpu results/r.jsonl -->, **3.75**<!-- cpu results/r.jsonl seed=1 -->\n\
+                   6.0 M<!-- steps results/r.jsonl --> steps, | 2,000,000<!-- steps results/r.jsonl seed=1 --> |, \
+                   400000<!-- steps results/r.jsonl seed=0 method=pylic -->\n";
+        let claims = parse(doc).unwrap();
+        let text: Vec<Vec<&str>> = claims.iter().map(|c| numbers(doc, c)).collect();
+        assert_eq!(
+            text,
+            [
+                vec!["4.0"],
+                vec!["9.5"],
+                vec!["18.8"],
+                vec!["3.75"],
+                vec!["6.0 M"],
+                vec!["2,000,000"],
+                vec!["400000"]
+            ]
+        );
+        let r = check(doc, &root).unwrap();
+        // seed 0 solved in 2.0 s at most; all rows: 1.25 * 15 = 18.75 s CPU, 6 M steps; seed 1
+        // (rows 2 and 3): 2.5 + 3.75 s, 800,000 + 1,200,000 steps.
+        let wrong: Vec<(&[String], &[String])> = r
+            .wrong
+            .iter()
+            .map(|m| (m.written.as_slice(), m.actual.as_slice()))
+            .collect();
+        assert_eq!(
+            wrong,
+            [
+                (&["9.5".to_string()][..], &["2.0".to_string()][..]),
+                (&["3.75".to_string()][..], &["6.25".to_string()][..]),
+            ]
+        );
+        assert!(r.fixed.contains("| 2.0<!-- max"), "{}", r.fixed);
+        assert!(check(&r.fixed, &root).unwrap().wrong.is_empty());
+        // Written otherwise, the same sums.
+        assert_eq!(format_steps(123_456_789, "1,000"), "123,456,789");
+        assert_eq!(format_steps(123_456_789, "0.00 M"), "123.46 M");
+        assert_eq!(format_steps(999, "1,000"), "999");
+        // A row without the field is an error, not a zero.
+        let e = check(
+            "1.0 s<!-- cpu results/r.jsonl -->",
+            &scratch("nocpu", &rows()),
+        )
+        .unwrap_err();
+        assert!(e.contains("records no `cpu_s`"), "{e}");
+        // A number grouped wrongly is not a step count.
+        assert!(parse("12,34<!-- steps results/r.jsonl -->").is_err());
         std::fs::remove_dir_all(root).unwrap();
     }
 
