@@ -28,8 +28,21 @@
 //! instrumented copy, and is an error. The root file's inner attributes cannot be carried by an
 //! `include!`: its inner doc comments are dropped, any other inner attribute is an error (put
 //! it on the `mod` item that includes the copy).
+//!
+//! The whole tree is read before the copy is written, as the crate transpiler reads a crate:
+//! every file is first transpiled alone, then one index of what the tree's functions call and
+//! record (the transpiler's `reach` module) is built from all of them, and the files with loops
+//! are transpiled again with it (when some loop body can be summarised at all). So a loop whose
+//! body can be summarised, through what it calls in any file of the tree, skips the iterations
+//! a record filter keeps nothing of, as in the crate transpiler ("Skipped iterations" in the
+//! FORLOOP docs). Calls out of the tree (into the rest of the crate, or other crates) reach
+//! nothing instrumented; a trait impl or a free closure of the tree that may loop without end
+//! keeps every loop of the tree traced. Module paths, and so position-based IDs, are as
+//! without the index.
 
 use crate::error::{Error, Position};
+use crate::file::FirstPass;
+use crate::reach::CrateIndex;
 use proc_macro2::{TokenStream, TokenTree};
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
@@ -95,9 +108,10 @@ impl Builder {
             files: Vec::new(),
             labels: BTreeMap::new(),
             errors: Vec::new(),
+            nodes: Vec::new(),
         };
         let dir = child_dir(root, None);
-        let body = state.inline(root, &name, &dir, true);
+        let read = state.read(root, &name, &dir, true);
         if self
             .rerun_if_changed
             .unwrap_or_else(|| std::env::var_os("OUT_DIR").is_some())
@@ -121,6 +135,14 @@ impl Builder {
                 ));
             }
         }
+        // Only a tree read without problems is finished: the output is written whole or not.
+        let body = match read {
+            Some(_) if state.errors.is_empty() => {
+                let index = state.index();
+                state.finish(&index)
+            }
+            _ => None,
+        };
         Error::collect(state.errors)?;
         let text = body.unwrap_or_default();
         let out = out_dir.join(format!("{name}.rs"));
@@ -185,11 +207,64 @@ struct State {
     files: Vec<PathBuf>,
     labels: BTreeMap<String, Vec<(PathBuf, Position)>>,
     errors: Vec<Error>,
+    /// The files of the tree after the first pass, each after its children (the root last).
+    nodes: Vec<Node>,
 }
 
-/// A `mod name;` of an instrumented file: where its `;` is, and which file holds it.
+/// A file of the module tree transpiled without the crate index, and what splicing its final
+/// text needs.
+struct Node {
+    /// The file (for errors).
+    file: PathBuf,
+    pass: FirstPass,
+    /// The first pass's layout (reused when the second pass leaves the text as it is).
+    layout: Layout,
+    /// The root file (whose inner attributes are removed from the copy).
+    root: bool,
+    /// The nodes of its `mod name;` items, in order.
+    children: Vec<usize>,
+}
+
+/// Where an instrumented file's `mod name;` items end (their `;`, in order), and which lines
+/// hold its inner attributes when it is the root file (an `include!` cannot carry them).
+struct Layout {
+    semis: Vec<Position>,
+    remove_lines: Vec<(usize, usize)>,
+}
+
+impl Layout {
+    /// The layout of a parsed instrumented file.
+    fn of(parsed: &syn::File, root: bool) -> Layout {
+        let mut semis = Vec::new();
+        mod_semis(&parsed.items, &mut semis);
+        let remove_lines = if root {
+            let lines = |a: &syn::Attribute| (a.span().start().line, a.span().end().line);
+            parsed.attrs.iter().map(lines).collect()
+        } else {
+            Vec::new()
+        };
+        Layout {
+            semis,
+            remove_lines,
+        }
+    }
+}
+
+/// The `;` of every `mod name;` in `items` and in their inline modules, in the order
+/// [`collect_children`] finds them.
+fn mod_semis(items: &[syn::Item], out: &mut Vec<Position>) {
+    for item in items {
+        let syn::Item::Mod(m) = item else { continue };
+        match (&m.content, &m.semi) {
+            (Some((_, inner)), _) => mod_semis(inner, out),
+            (None, Some(semi)) => out.push(Position::of(semi.span)),
+            (None, None) => {}
+        }
+    }
+}
+
+/// A `mod name;` of an instrumented file: which file holds it.
 struct Child {
-    semi: Position,
     /// Where the `mod` item is in the source (for errors).
     declared: Position,
     file: PathBuf,
@@ -198,9 +273,10 @@ struct Child {
 }
 
 impl State {
-    /// The instrumented text of the module in `file` with its children inlined; `None` after
-    /// an error (recorded in `self.errors`).
-    fn inline(&mut self, file: &Path, module: &str, dir: &Path, root: bool) -> Option<String> {
+    /// Phase one: transpiles the module in `file` and, depth first, its children, each without
+    /// the crate index (`file::first_pass`), and records them in `self.nodes`. Returns the
+    /// module's node; `None` after an error (recorded in `self.errors`).
+    fn read(&mut self, file: &Path, module: &str, dir: &Path, root: bool) -> Option<usize> {
         self.files.push(file.to_path_buf());
         let source = match std::fs::read_to_string(file) {
             Ok(s) => s,
@@ -210,61 +286,33 @@ impl State {
             }
         };
         self.check_crate_paths(file, &source);
-        let out = match crate::file::transpile_file(
-            &source,
-            file,
-            &file.display().to_string(),
-            module,
-            false,
-        ) {
-            Ok(o) => o,
+        let origin = file.display().to_string();
+        let pass = match crate::file::first_pass(&source, file, &origin, module, false) {
+            Ok(p) => p,
             Err(e) => {
                 self.errors.push(e);
                 return None;
             }
         };
-        for (name, pos) in out.labels {
+        for (name, pos) in &pass.out.labels {
             self.labels
-                .entry(name)
+                .entry(name.clone())
                 .or_default()
-                .push((file.to_path_buf(), pos));
+                .push((file.to_path_buf(), *pos));
         }
-        let parsed = match syn::parse_file(&out.text) {
+        let parsed = match syn::parse_file(&pass.out.text) {
             Ok(f) => f,
             Err(e) => {
                 self.errors.push(Error::from_syn(file, &e));
                 return None;
             }
         };
-        let mut remove_lines = Vec::new();
+        let src = syn::parse_file(&source).ok();
         if root {
-            if let Ok(src) = syn::parse_file(&source) {
-                for a in src.attrs.iter().filter(|a| !a.path().is_ident("doc")) {
-                    self.errors.push(Error::source(
-                        file,
-                        Position::of(a.span()),
-                        "an inner attribute of the module's root file cannot be carried into the included copy: put it on the `mod` item that includes the copy",
-                    ));
-                }
-            }
-            for a in &parsed.attrs {
-                remove_lines.push((a.span().start().line, a.span().end().line));
-            }
+            self.check_inner_attributes(file, src.as_ref());
         }
-        // `mod` items are copied as they are, in order: the source's and the copy's lists match
-        // one to one (the source gives positions for errors, the copy where to splice).
-        let mut children = Vec::new();
-        collect_children(&parsed.items, file, dir, module, true, &mut children);
-        if let Ok(src) = syn::parse_file(&source) {
-            let mut in_source = Vec::new();
-            collect_children(&src.items, file, dir, module, true, &mut in_source);
-            if in_source.len() == children.len() {
-                for (c, s) in children.iter_mut().zip(in_source) {
-                    c.declared = s.declared;
-                }
-            }
-        }
-        let mut splices: Vec<(usize, String)> = Vec::new();
+        let children = children_of(&parsed, src.as_ref(), file, dir, module);
+        let mut nodes = Vec::new();
         let mut failed = false;
         for c in children {
             if !c.file.is_file() {
@@ -280,36 +328,106 @@ impl State {
                 failed = true;
                 continue;
             }
-            let (Some(text), Some(at)) = (
-                self.inline(&c.file, &c.module, &c.dir, false),
-                offset(&out.text, c.semi),
-            ) else {
-                failed = true;
-                continue;
-            };
-            splices.push((at, format!(" {{\n{text}}}")));
+            match self.read(&c.file, &c.module, &c.dir, false) {
+                Some(k) => nodes.push(k),
+                None => failed = true,
+            }
         }
         if failed {
             return None;
         }
-        let mut text = out.text.clone();
-        splices.sort_by_key(|s| std::cmp::Reverse(s.0));
-        for (at, with) in splices {
-            text.replace_range(at..at + 1, &with);
+        self.nodes.push(Node {
+            file: file.to_path_buf(),
+            layout: Layout::of(&parsed, root),
+            pass,
+            root,
+            children: nodes,
+        });
+        Some(self.nodes.len() - 1)
+    }
+
+    /// The crate index of every file read (what a loop body of the tree may reach).
+    fn index(&self) -> CrateIndex {
+        CrateIndex::new(
+            self.nodes
+                .iter()
+                .map(|n| (&*n.pass.out.facts, n.pass.out.sites.as_slice())),
+        )
+    }
+
+    /// Phase two: every file finished with the crate index (`FirstPass::finish`), children
+    /// spliced into their parents; the root's text, or `None` after an error (recorded).
+    fn finish(&mut self, index: &CrateIndex) -> Option<String> {
+        let nodes = std::mem::take(&mut self.nodes);
+        let mut texts: Vec<Option<String>> = Vec::with_capacity(nodes.len());
+        for node in nodes {
+            let text = self.splice(node, index, &mut texts);
+            texts.push(text);
         }
-        if !remove_lines.is_empty() {
-            text = text
-                .split_inclusive('\n')
-                .enumerate()
-                .filter(|(i, _)| {
-                    !remove_lines
-                        .iter()
-                        .any(|(a, b)| (*a..=*b).contains(&(i + 1)))
-                })
-                .map(|(_, l)| l)
-                .collect();
+        texts.pop().flatten()
+    }
+
+    /// The final text of `node` with its children's final texts (in `texts`, finished before
+    /// it) inlined into its `mod name;` items.
+    fn splice(
+        &mut self,
+        node: Node,
+        index: &CrateIndex,
+        texts: &mut [Option<String>],
+    ) -> Option<String> {
+        let first = node.pass.out.text.clone();
+        let out = match node.pass.finish(index) {
+            Ok(o) => o,
+            Err(e) => {
+                self.errors.push(e);
+                return None;
+            }
+        };
+        let layout = if out.text == first {
+            node.layout
+        } else {
+            match syn::parse_file(&out.text) {
+                Ok(parsed) => Layout::of(&parsed, node.root),
+                Err(e) => {
+                    self.errors.push(Error::from_syn(&node.file, &e));
+                    return None;
+                }
+            }
+        };
+        if layout.semis.len() != node.children.len() {
+            self.errors.push(Error::source(
+                &node.file,
+                Position { line: 1, column: 1 },
+                "the instrumented copy lost or gained a `mod` item: please report this",
+            ));
+            return None;
         }
-        Some(text)
+        let mut splices: Vec<(usize, String)> = Vec::new();
+        for (semi, &k) in layout.semis.iter().zip(&node.children) {
+            let text = texts[k].take()?;
+            let Some(at) = offset(&out.text, *semi) else {
+                self.errors.push(Error::source(
+                    &node.file,
+                    *semi,
+                    "no `;` of a `mod` item at this place of the instrumented copy: please report this",
+                ));
+                return None;
+            };
+            splices.push((at, format!(" {{\n{text}}}")));
+        }
+        Some(assemble(out.text, splices, &layout.remove_lines))
+    }
+
+    /// The root file's inner attributes other than doc comments: an error each.
+    fn check_inner_attributes(&mut self, file: &Path, source: Option<&syn::File>) {
+        let Some(src) = source else { return };
+        for a in src.attrs.iter().filter(|a| !a.path().is_ident("doc")) {
+            self.errors.push(Error::source(
+                file,
+                Position::of(a.span()),
+                "an inner attribute of the module's root file cannot be carried into the included copy: put it on the `mod` item that includes the copy",
+            ));
+        }
     }
 
     /// `crate::<root module>` in the source: from inside the copy it names the plain module.
@@ -354,6 +472,55 @@ fn scan_crate_paths(tokens: TokenStream, module: &str, found: &mut Vec<Position>
     }
 }
 
+/// The `mod name;` items of the instrumented file `parsed`, with the files they load and
+/// where the source (when it parses) declares them. `mod` items are copied as they are, in
+/// order: the source's and the copy's lists match one to one.
+fn children_of(
+    parsed: &syn::File,
+    source: Option<&syn::File>,
+    file: &Path,
+    dir: &Path,
+    module: &str,
+) -> Vec<Child> {
+    let mut children = Vec::new();
+    collect_children(&parsed.items, file, dir, module, true, &mut children);
+    if let Some(src) = source {
+        let mut in_source = Vec::new();
+        collect_children(&src.items, file, dir, module, true, &mut in_source);
+        if in_source.len() == children.len() {
+            for (c, s) in children.iter_mut().zip(in_source) {
+                c.declared = s.declared;
+            }
+        }
+    }
+    children
+}
+
+/// `text` with each splice (the byte offset of a `;`, and what replaces it) applied, and the
+/// lines in `remove_lines` (1-based, inclusive ranges) dropped.
+fn assemble(
+    mut text: String,
+    mut splices: Vec<(usize, String)>,
+    remove_lines: &[(usize, usize)],
+) -> String {
+    splices.sort_by_key(|s| std::cmp::Reverse(s.0));
+    for (at, with) in splices {
+        text.replace_range(at..at + 1, &with);
+    }
+    if remove_lines.is_empty() {
+        return text;
+    }
+    text.split_inclusive('\n')
+        .enumerate()
+        .filter(|(i, _)| {
+            !remove_lines
+                .iter()
+                .any(|(a, b)| (*a..=*b).contains(&(i + 1)))
+        })
+        .map(|(_, l)| l)
+        .collect()
+}
+
 /// The `mod name;` items of `items` (and of their inline modules), with the files they load.
 fn collect_children(
     items: &[syn::Item],
@@ -389,7 +556,7 @@ fn collect_children(
                 };
                 collect_children(inner, file, &d, &sub, false, out);
             }
-            (None, Some(semi)) => {
+            (None, Some(_)) => {
                 let (child, attr) = match &path_attr {
                     // A `#[path]` outside inline modules is relative to the directory of the
                     // file that holds it; inside them, to the inline modules' directory.
@@ -405,7 +572,6 @@ fn collect_children(
                     }
                 };
                 out.push(Child {
-                    semi: Position::of(semi.span),
                     declared: Position::of(m.mod_token.span),
                     dir: child_dir(&child, attr),
                     file: child,

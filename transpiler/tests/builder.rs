@@ -98,3 +98,74 @@ fn problems_name_file_line_and_column() {
     }
     assert!(!dir.join("out/sim.rs").exists());
 }
+
+/// The `skip ids [..] names [..]` summaries of `text`, whitespace removed, in order.
+fn summaries(text: &str) -> Vec<String> {
+    let text: String = text.split_whitespace().collect();
+    text.match_indices("skipids")
+        .map(|(at, _)| {
+            let end = text[at..].find(')').unwrap_or(text.len() - at);
+            text[at..at + end].to_string()
+        })
+        .collect()
+}
+
+/// Instruments the tree rooted at `dir/src/sim.rs` into `dir/out`, and returns the copy.
+fn build(dir: &Path) -> String {
+    let out = Builder::new()
+        .out_dir(dir.join("out"))
+        .emit_rerun_if_changed(false)
+        .instrument(dir.join("src/sim.rs"))
+        .unwrap();
+    std::fs::read_to_string(out).unwrap()
+}
+
+const ROOT: &str = "mod physics;\n\npub fn run(v: &[f64]) -> f64 {\n    let mut s = 0.0;\n    for &x in v {\n        s += physics::push(x);\n    }\n    s\n}\n";
+
+const PHYSICS: &str = "pub fn push(x: f64) -> f64 {\n    // ID: wall\n    if x < 0.0 {\n        return -x;\n    }\n    clamp(x)\n}\n\nfn clamp(y: f64) -> f64 {\n    if y > 9.0 { 9.0 } else { y }\n}\n";
+
+#[test]
+fn loops_reach_what_they_call_in_other_files_of_the_tree_and_skip() {
+    let dir = scratch("skip");
+    write(&dir.join("src/sim.rs"), ROOT);
+    write(&dir.join("src/sim/physics.rs"), PHYSICS);
+    let text = build(&dir);
+    let found = summaries(&text);
+    assert_eq!(found.len(), 1, "{text}");
+    // The child's label, and (through what it calls) position-based IDs under the tree's
+    // module paths.
+    for want in [
+        "\"wall\"",
+        "\"sim::physics::push::tail@",
+        "\"sim::physics::clamp::if@",
+    ] {
+        assert!(found[0].contains(want), "{want} in {}", found[0]);
+    }
+    assert!(found[0].contains("names[\"x\",\"y\"]"), "{}", found[0]);
+    assert!(text.contains("if __pylic_iter.skips() {"), "{text}");
+    assert_eq!(text.matches("::pylic::instrument::untraced()").count(), 1);
+    // Still one file, the child inlined, the IDs it had before.
+    assert!(text.contains("mod physics {") && !text.contains("mod physics;"));
+    assert!(syn::parse_file(&text).is_ok());
+}
+
+#[test]
+fn a_trait_impl_that_may_not_end_keeps_every_loop_of_the_tree_traced() {
+    let dir = scratch("no_skip");
+    let looping = format!(
+        "{PHYSICS}pub struct W;\nimpl Iterator for W {{\n    type Item = u8;\n    fn next(&mut self) -> Option<u8> {{\n        let mut n = 3u8;\n        while n > 1 {{ n -= 1; }}\n        Some(n)\n    }}\n}}\n"
+    );
+    write(&dir.join("src/sim.rs"), ROOT);
+    write(&dir.join("src/sim/physics.rs"), &looping);
+    let text = build(&dir);
+    assert!(summaries(&text).is_empty(), "{text}");
+    assert!(!text.contains("__pylic_iter.skips()"), "{text}");
+    assert!(text.contains("::pylic::iteration!"), "{text}");
+    // The same impl without its `while`: the loop skips again.
+    write(
+        &dir.join("src/sim/physics.rs"),
+        &looping.replace("while n > 1 { n -= 1; }", "n -= 1;"),
+    );
+    let text = build(&dir);
+    assert_eq!(summaries(&text).len(), 1, "{text}");
+}
