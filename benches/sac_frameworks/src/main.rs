@@ -181,7 +181,7 @@ mod ca {
         let ls = out.narrow(1, ACT, ACT).unwrap().clamp(-20f32, 2f32).unwrap();
         let u = (mu + (ls.exp().unwrap() * eps).unwrap()).unwrap();
         let a = u.tanh().unwrap();
-        let corr = ((a.sqr().unwrap().neg().unwrap() + 1.0 + 1e-6).unwrap()).log().unwrap();
+        let corr = a.sqr().unwrap().affine(-1.0, 1.0 + 1e-6).unwrap().log().unwrap();
         let lp = (((eps.sqr().unwrap() * -0.5).unwrap() - ls).unwrap() - 0.5 * std::f64::consts::TAU.ln()).unwrap();
         let lp = (lp - corr).unwrap().sum_keepdim(D::Minus1).unwrap();
         (a, lp)
