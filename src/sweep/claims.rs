@@ -434,25 +434,11 @@ impl Files {
                 vec![format!("{:.*}", decimals_of(&written[0]), max)]
             }
             Kind::Cpu => {
-                let cpu = rows
-                    .iter()
-                    .map(|(n, r)| {
-                        r.get("cpu_s").and_then(Value::as_f64).ok_or_else(|| {
-                            format!("{}:{n}: the row records no `cpu_s`", claim.source)
-                        })
-                    })
-                    .sum::<Result<f64, String>>()?;
+                let cpu: f64 = field_sum(&rows, &claim.source, "cpu_s", Value::as_f64)?;
                 vec![format!("{:.*}", decimals_of(&written[0]), cpu)]
             }
             Kind::Steps => {
-                let steps = rows
-                    .iter()
-                    .map(|(n, r)| {
-                        r.get("sim_steps").and_then(Value::as_u64).ok_or_else(|| {
-                            format!("{}:{n}: the row records no `sim_steps`", claim.source)
-                        })
-                    })
-                    .sum::<Result<u64, String>>()?;
+                let steps: u64 = field_sum(&rows, &claim.source, "sim_steps", Value::as_u64)?;
                 vec![format_steps(steps, &written[0])]
             }
             Kind::Load => {
@@ -465,6 +451,23 @@ impl Files {
             }
         })
     }
+}
+
+/// The sum of field `key` over `rows` of file `source`; a row without it is an error naming
+/// its line, not a zero.
+fn field_sum<T: std::iter::Sum<T>>(
+    rows: &[&(usize, Value)],
+    source: &str,
+    key: &str,
+    get: fn(&Value) -> Option<T>,
+) -> Result<T, String> {
+    rows.iter()
+        .map(|(n, r)| {
+            r.get(key)
+                .and_then(get)
+                .ok_or_else(|| format!("{source}:{n}: the row records no `{key}`"))
+        })
+        .sum()
 }
 
 /// Checks every claim of `doc` against the files under `root`; errors (a bad marker, a missing

@@ -35,7 +35,10 @@ pub struct FileOutput {
 /// A file alone does not show what its functions call in other files, so no loop of it skips
 /// iterations; [`transpile_sources`] and the crate transpiler read the whole crate first.
 pub fn transpile_source(source: &str, file: &Path, module: &str) -> Result<FileOutput, Error> {
-    transpile_file(source, file, &file.display().to_string(), module, false)
+    let (ast, attached, labels, facts) = parse(source, file, module, false)?;
+    let origin = file.display().to_string();
+    let (text, rewrite) = emit(ast, &attached, module, false, &origin, None);
+    Ok(output(text, rewrite, labels, facts))
 }
 
 /// Transpiles the files of one crate, given as `(file, module path, source)`: each as
@@ -110,24 +113,10 @@ impl FirstPass {
     }
 }
 
-/// [`transpile_source`], naming the source as `origin` in the generated header (errors name
-/// `file`), and for a crate root of an edition-2015 crate when `extern_runtime` is set: there
-/// `::pylic::..` names an item of the crate root, so the root gets `extern crate pylic;`.
-/// Its loops never skip iterations (no crate index).
-pub(crate) fn transpile_file(
-    source: &str,
-    file: &Path,
-    origin: &str,
-    module: &str,
-    extern_runtime: bool,
-) -> Result<FileOutput, Error> {
-    let (ast, attached, labels, facts) = parse(source, file, module, false)?;
-    let (text, rewrite) = emit(ast, &attached, module, extern_runtime, origin, None);
-    Ok(output(text, rewrite, labels, facts))
-}
-
-/// The first pass of a file of a crate read whole (see [`FirstPass`]); errors as
-/// [`transpile_file`].
+/// The first pass of a file of a crate read whole (see [`FirstPass`]), naming the source as
+/// `origin` in the generated header (errors name `file`), and for a crate root of an
+/// edition-2015 crate when `extern_runtime` is set: there `::pylic::..` names an item of the
+/// crate root, so the root gets `extern crate pylic;`. Errors as [`transpile_source`].
 pub(crate) fn first_pass(
     source: &str,
     file: &Path,
