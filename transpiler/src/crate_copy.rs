@@ -71,9 +71,9 @@ enum Done {
     Failed(Error),
     /// These bytes (a rewritten manifest, or a file copied as it is).
     Copy(Vec<u8>),
-    /// A Rust file of `src/`: its line count, its transpiled text (or why not; a file with
-    /// loops is only printed once the crate's index is known) and, for a crate root of a
-    /// target other than the library, the line that names the renamed library.
+    /// A Rust file of `src/`: its line count, its transpiled text (or why not; after phase
+    /// one, without the crate's index) and, for a crate root of a target other than the
+    /// library, the line that names the renamed library (added once the text is final).
     Rust {
         lines: usize,
         out: Result<FirstPass, Error>,
@@ -212,8 +212,8 @@ impl Transpiler {
             })
             .collect();
         // Phase two: with what every function of the crate calls and records known, the files
-        // with loops are rewritten again, so that their loops may skip iterations (see
-        // `reach`), and printed.
+        // with loops are transpiled again when some loop can skip iterations at all (see
+        // `reach` and `FirstPass::finish`).
         let index = CrateIndex::new(first.iter().filter_map(|(_, _, done)| match done {
             Ok(Done::Rust { out: Ok(f), .. }) => Some((&*f.out.facts, f.out.sites.as_slice())),
             _ => None,
