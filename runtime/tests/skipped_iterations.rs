@@ -235,3 +235,60 @@ fn tracing_resumes_after_a_panic_in_a_skipped_body() {
     assert!(after, "the tape is active again after the unwind");
     assert!(!pylic::tracing());
 }
+
+/// One summary for two loops (identical summaries may share an address): the plan made at the
+/// first loop remembers where `i` sits among its own variables; the second loop captures them
+/// in another order.
+static SHARED: pylic::instrument::Body = pylic::instrument::Body {
+    ids: &["hit"],
+    names: &["v"],
+};
+
+/// Two loops with the same summary, capturing `(a, i)` and `(i, a)`; `a = 10 + i`.
+fn two_loops(skip: bool) -> f64 {
+    let mut x = 0.0;
+    for order in 0..2 {
+        for i in 0..3usize {
+            let a = 10 + i;
+            pylic::__use_capture!();
+            let it = if order == 0 {
+                pylic::instrument::Iteration::begin_skipping("a_i", &pylic::__vars![a, i], &SHARED)
+            } else {
+                pylic::instrument::Iteration::begin_skipping("i_a", &pylic::__vars![i, a], &SHARED)
+            };
+            assert!(skip || !it.skips());
+            if it.skips() {
+                let _untraced = pylic::instrument::untraced();
+                step_i(&mut x, i, false);
+            } else {
+                step_i(&mut x, i, true);
+            }
+        }
+    }
+    x
+}
+
+#[test]
+fn loops_sharing_a_summary_judge_their_own_variables() {
+    let p: Predicate<f64> = r#"if_or(filter(input, id == "hit" && i == 1))"#.parse().unwrap();
+    let filter = RecordFilter::of([&p]).unwrap();
+    let mut skipping = Tracer::<f64>::new().with_filter(filter.clone());
+    skipping.run(|| two_loops(true));
+    let mut reference = Tracer::<f64>::new()
+        .with_filter(filter)
+        .with_skipping(false);
+    reference.run(|| two_loops(false));
+    // Both loops keep their `i == 1` iteration (reading `a == 11` there would skip it) and
+    // skip the others.
+    assert_eq!(describe(skipping.trace()), describe(reference.trace()));
+    let hits = describe(skipping.trace())
+        .iter()
+        .filter(|(id, _)| id.starts_with("hit"))
+        .count();
+    assert_eq!(hits, 2);
+    assert_eq!(
+        p.robustness(skipping.trace()).to_bits(),
+        p.robustness(reference.trace()).to_bits()
+    );
+    assert!(skipping.records() < reference.records());
+}

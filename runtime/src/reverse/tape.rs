@@ -85,10 +85,22 @@ impl AdTape {
     }
 
     /// `f(x)` with derivative `d` with respect to a recorded `x`.
+    ///
+    /// With `d == 1` (`x + c`, `x - c`, `x * 1`, ...) nothing is pushed: the result shares
+    /// `x`'s entry, since an adjoint that would flow into `x` through an entry of partial 1
+    /// is the same adjoint added to `x`'s entry directly. The gradient is the same up to the
+    /// order of floating-point additions into `x`'s adjoint.
     #[inline(always)]
     pub(crate) fn unary(&mut self, x: Rev, value: f64, d: f64) -> Rev {
         if x.generation != self.generation {
             stale(x.generation, self.generation);
+        }
+        if d == 1.0 {
+            return Rev {
+                value,
+                index: x.index,
+                generation: self.generation,
+            };
         }
         let index = self.push(Entry {
             a: x.index,

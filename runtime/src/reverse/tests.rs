@@ -152,3 +152,20 @@ fn is_a_scalar_of_the_tape() {
     assert_eq!(crate::Scalar::value(&takes(Rev::constant(1.5))), 3.0);
     assert_eq!(std::mem::size_of::<Rev>(), 16);
 }
+
+#[test]
+fn adding_a_constant_records_nothing_and_keeps_the_gradient() {
+    let x = [0.7, -0.3];
+    // `+ c`, `- c` and `* 1` share their operand's entry: only the product is pushed.
+    let f = |v: &[Rev]| {
+        ((v[0] + Rev::constant(2.0)) - Rev::constant(0.5)) * (v[1] * Rev::constant(1.0))
+    };
+    let (y, g, entries) = gradient(&x, &[0, 1], f);
+    assert_eq!(entries, 1 + 2 + 1, "the sink, two inputs and one product");
+    assert_eq!(y, (0.7 + 2.0 - 0.5) * -0.3);
+    assert_eq!(g, vec![-0.3, 0.7 + 2.0 - 0.5]);
+    check(&x, f);
+    // An input plus a constant is still that input's derivative, also as the output itself.
+    let (_, g, _) = gradient(&x, &[0, 1], |v| v[1] + Rev::constant(3.0));
+    assert_eq!(g, vec![0.0, 1.0]);
+}

@@ -315,22 +315,60 @@ pub(crate) enum BodyPlan {
     /// Some test may keep a record inside whatever the variables' values are.
     Never,
     /// The guards of each test that may keep a record inside: the iteration keeps nothing
-    /// when every test has a guard that fails.
-    Guards(Vec<Vec<(NodeComparison, Name, f64)>>),
+    /// when every test has a guard that fails. Each test's guards on the loop's own variables
+    /// come first, so that the common rejection (`i == 4` on obstacle 7) reads no enclosing
+    /// iteration.
+    Guards(Vec<Vec<Guard>>),
+}
+
+/// One `variable <op> constant` conjunct of a [`BodyPlan`], with where the loop's own
+/// variables held that variable when the plan was made (judging an iteration then compares no
+/// names in the common case).
+#[derive(Clone, Debug, PartialEq)]
+pub(crate) struct Guard {
+    op: NodeComparison,
+    name: Name,
+    c: f64,
+    /// The index of the first of the loop's own variables named `name`, at the site the plan
+    /// was made for (checked again on every use: sites may share a summary).
+    own: Option<usize>,
+}
+
+impl Guard {
+    /// False when the guard fails for the value `lookup` finds (none: fails), the loop's own
+    /// variables `own` tried first at the remembered index.
+    #[inline]
+    fn holds<V>(
+        &self,
+        own: &[(&'static str, V)],
+        value: impl Fn(&V) -> Option<f64>,
+        lookup: &impl Fn(&str) -> Option<f64>,
+    ) -> bool {
+        let v = match self.own.and_then(|k| own.get(k)) {
+            Some((n, v)) if same_name(n, &self.name) => value(v),
+            _ => lookup(&self.name),
+        };
+        v.is_some_and(|v| self.op.holds(v, self.c))
+    }
 }
 
 impl BodyPlan {
-    /// True when no test can keep a record made inside the iteration, given a lookup of the
-    /// variables its records read past their own (as a record's lookup finds them).
+    /// True when no test can keep a record made inside the iteration, given the loop's own
+    /// variables `own` (read as numbers by `value`) and a lookup of the variables its records
+    /// read past their own (as a record's lookup finds them: `own` first, then the enclosing
+    /// iterations'; `own` is only a shortcut to the same values).
     #[inline]
-    pub(crate) fn rejects(&self, lookup: impl Fn(&str) -> Option<f64>) -> bool {
+    pub(crate) fn rejects<V>(
+        &self,
+        own: &[(&'static str, V)],
+        value: impl Fn(&V) -> Option<f64> + Copy,
+        lookup: impl Fn(&str) -> Option<f64>,
+    ) -> bool {
         match self {
             BodyPlan::Never => false,
-            BodyPlan::Guards(tests) => tests.iter().all(|guards| {
-                guards
-                    .iter()
-                    .any(|(op, x, c)| !lookup(x).is_some_and(|v| op.holds(v, *c)))
-            }),
+            BodyPlan::Guards(tests) => tests
+                .iter()
+                .all(|guards| guards.iter().any(|g| !g.holds(own, value, &lookup))),
         }
     }
 }
@@ -343,8 +381,9 @@ fn plain_name(x: &str) -> bool {
 }
 
 impl<S: Scalar> RecordFilter<S> {
-    /// The plan of this filter for a loop whose body is summarised by `body`.
-    pub(crate) fn body_plan(&self, body: &Body) -> BodyPlan {
+    /// The plan of this filter for a loop whose body is summarised by `body` and whose own
+    /// variables are named `own` (in the order the site captures them).
+    pub(crate) fn body_plan(&self, body: &Body, own: &[&str]) -> BodyPlan {
         let inside = |id: &str| body.ids.iter().any(|b| same_name(b, id));
         let mut tests = Vec::new();
         for k in 0..self.tests.len() {
@@ -362,7 +401,7 @@ impl<S: Scalar> RecordFilter<S> {
             if impossible {
                 continue;
             }
-            let guards: Vec<_> = atoms
+            let mut guards: Vec<_> = atoms
                 .iter()
                 .filter_map(|a| match a {
                     // A capture is named by its expression's text, a loop variable by its
@@ -370,7 +409,12 @@ impl<S: Scalar> RecordFilter<S> {
                     Simple::VarConst(op, x, c)
                         if plain_name(x) && !body.names.iter().any(|n| same_name(n, x)) =>
                     {
-                        Some((*op, x.clone(), *c))
+                        Some(Guard {
+                            op: *op,
+                            name: x.clone(),
+                            c: *c,
+                            own: own.iter().position(|n| same_name(n, x)),
+                        })
                     }
                     _ => None,
                 })
@@ -378,6 +422,8 @@ impl<S: Scalar> RecordFilter<S> {
             if guards.is_empty() {
                 return BodyPlan::Never;
             }
+            // A conjunction: any order gives the same verdict; the loop's own first is cheaper.
+            guards.sort_by_key(|g| g.own.is_none());
             tests.push(guards);
         }
         BodyPlan::Guards(tests)

@@ -319,47 +319,82 @@ impl<S: Scalar> Tape<S> {
     /// The index in `body_plans` of the record filter's plan for a loop whose body is `body`
     /// (computed on first use); `None` without a filter or with skipping off.
     #[inline]
-    fn body_plan_at(&mut self, body: &'static Body) -> Option<usize> {
-        let filter = self.filter.as_ref()?;
-        if !self.skipping {
+    fn body_plan_at(
+        &mut self,
+        body: &'static Body,
+        vars: &[(&'static str, Capture<'_>)],
+    ) -> Option<usize> {
+        if self.filter.is_none() || !self.skipping {
             return None;
         }
         let address = body as *const Body as usize;
         Some(
             match self.body_plans.iter().position(|(a, _)| *a == address) {
                 Some(at) => at,
-                None => {
-                    let plan = filter.body_plan(body);
-                    self.body_plans.push((address, plan));
-                    self.body_plans.len() - 1
-                }
+                None => self.add_body_plan(body, vars),
             },
         )
     }
 
+    /// Computes and keeps the record filter's plan for a loop whose body is `body` (once per
+    /// loop and filter, kept out of line); its index in `body_plans`.
+    #[cold]
+    #[inline(never)]
+    fn add_body_plan(
+        &mut self,
+        body: &'static Body,
+        vars: &[(&'static str, Capture<'_>)],
+    ) -> usize {
+        let own: Vec<&str> = vars.iter().map(|(name, _)| *name).collect();
+        let plan = match &self.filter {
+            Some(filter) => filter.body_plan(body, &own),
+            None => BodyPlan::Never,
+        };
+        self.body_plans.push((body as *const Body as usize, plan));
+        self.body_plans.len() - 1
+    }
+
+    /// `begin_iteration_with` out of line, for `begin_iteration_skipping`: the judging of an
+    /// iteration that is skipped (the common case inside a predicate's window) then saves and
+    /// restores only the registers it needs itself.
+    #[inline(never)]
+    fn begin_kept_iteration(
+        &mut self,
+        id: &'static str,
+        vars: &[(&'static str, Capture<'_>)],
+    ) -> u32 {
+        self.begin_iteration_with(id, vars)
+    }
+
     /// True when the record filter rejects both the start and the end node of an iteration
-    /// of loop `id` not begun yet, whose variables `lookup` finds (its own, then the open
-    /// iterations').
+    /// of loop `id` not begun yet, at depth `depth`, whose own variables are `vars`.
     #[inline]
     fn rejects_iteration_nodes(
-        &self,
-        mask: Option<u64>,
+        &mut self,
         id: &'static str,
-        lookup: &impl Fn(&str) -> Option<f64>,
+        depth: usize,
+        vars: &[(&'static str, Capture<'_>)],
     ) -> bool {
+        const KINDS: [NodeKind; 2] = [NodeKind::ForIterStart, NodeKind::ForIterEnd];
         let Some(filter) = &self.filter else {
             return false;
         };
-        [NodeKind::ForIterStart, NodeKind::ForIterEnd]
-            .into_iter()
-            .all(|kind| {
-                !filter.may_keep_kind(kind)
-                    || match mask {
-                        Some(0) => true,
-                        Some(mask) => filter.verdict_masked(mask, kind, lookup) == Verdict::Reject,
-                        None => filter.verdict(id, kind, lookup) == Verdict::Reject,
-                    }
-            })
+        if KINDS.iter().all(|&kind| !filter.may_keep_kind(kind)) {
+            return true;
+        }
+        let mask = self.id_mask(id);
+        let Some(filter) = &self.filter else {
+            unreachable!("the filter was checked above");
+        };
+        let lookup = |x: &str| self.site_value(depth, vars, x);
+        KINDS.into_iter().all(|kind| {
+            !filter.may_keep_kind(kind)
+                || match mask {
+                    Some(0) => true,
+                    Some(mask) => filter.verdict_masked(mask, kind, lookup) == Verdict::Reject,
+                    None => filter.verdict(id, kind, lookup) == Verdict::Reject,
+                }
+        })
     }
 
     /// The filter's [`RecordFilter::id_mask`] of `id`, cached by the ID's address; `None`
@@ -405,6 +440,21 @@ impl<S: Scalar> Tape<S> {
             }
         }
         None
+    }
+
+    /// The value of variable `x` as `f64` for a record not made yet at depth `depth` whose
+    /// own variables are `vars`: theirs first, then the open iterations' (as `scope_value`).
+    #[inline]
+    fn site_value(
+        &self,
+        depth: usize,
+        vars: &[(&'static str, Capture<'_>)],
+        x: &str,
+    ) -> Option<f64> {
+        match vars.iter().find(|(name, _)| same_name(name, x)) {
+            Some((_, c)) => c.0.as_f64(),
+            None => self.scope_value(depth, x),
+        }
     }
 
     /// The value of variable `x` as `f64` among the trace variables `vars`: `Some(value)` when
@@ -622,10 +672,7 @@ impl<S: Scalar> ErasedTape for Tape<S> {
         let Some(filter) = &self.filter else {
             unreachable!("the filter was checked above");
         };
-        let lookup = |x: &str| match vars.iter().find(|(name, _)| same_name(name, x)) {
-            Some((_, c)) => c.0.as_f64(),
-            None => self.scope_value(depth, x),
-        };
+        let lookup = |x: &str| self.site_value(depth, vars, x);
         let verdict = match mask {
             Some(0) => Verdict::Reject,
             Some(mask) => filter.verdict_masked(mask, NodeKind::If, lookup),
@@ -730,28 +777,27 @@ impl<S: Scalar> ErasedTape for Tape<S> {
         vars: &[(&'static str, Capture<'_>)],
         body: &'static Body,
     ) -> (u32, bool) {
-        let Some(at) = self.body_plan_at(body) else {
-            return (self.begin_iteration_with(id, vars), false);
+        let Some(at) = self.body_plan_at(body, vars) else {
+            return (self.begin_kept_iteration(id, vars), false);
         };
         // Judged before anything of the iteration is captured: its variables are read from
         // `vars`, the enclosing ones from the open iterations.
         let depth = self.open.len();
-        let mask = self.id_mask(id);
-        let lookup = |x: &str| match vars.iter().find(|(name, _)| same_name(name, x)) {
-            Some((_, c)) => c.0.as_f64(),
-            None => self.scope_value(depth, x),
-        };
-        if !self.body_plans[at].1.rejects(lookup) {
-            return (self.begin_iteration_with(id, vars), false);
+        if !self.body_plans[at].1.rejects(
+            vars,
+            |c: &Capture<'_>| c.0.as_f64(),
+            |x| self.site_value(depth, vars, x),
+        ) {
+            return (self.begin_kept_iteration(id, vars), false);
         }
-        if self.rejects_iteration_nodes(mask, id, &lookup) {
+        if self.rejects_iteration_nodes(id, depth, vars) {
             // Nothing of the iteration is kept, not even its own nodes: it is not opened. Its
             // start and end still count, as they do when an iteration is opened and dropped.
             self.count_record();
             self.count_record();
             return (SKIPPED_WHOLE, true);
         }
-        (self.begin_iteration_with(id, vars), true)
+        (self.begin_kept_iteration(id, vars), true)
     }
 
     fn end_iteration(&mut self, id: &'static str, start: u32) {
