@@ -30,6 +30,7 @@ ROWS = [
     ("marble maze, benchmark 1-25", "CEM-MPC, dense route reward", "results/marble_maze_guided_dense_benchmark.jsonl", "cem-dense"),
     ("marble maze, held-out 101-125", "CEM-MPC, dense route reward", "results/marble_maze_guided_dense_heldout.jsonl", "cem-dense"),
     ("marble maze, benchmark 1-25", "SAC, the paper's sparse reward", "results/marble_maze_sac_60s_quiet.jsonl", "sac"),
+    ("marble maze, held-out 101-125", "SAC, the paper's sparse reward", "results/marble_maze_sac_heldout_60s.jsonl", "sac"),
     ("password locomotion, legged robot", "Pylic (the paper's), 2 m walls", "results/password_locomotion_legged_pylic_300s_opengoal300.jsonl", "pylic"),
     ("password locomotion, legged robot", "Pylic (the paper's), 2 m walls, every goal capped at 100 calls (the default until 2026-12-17)", "results/password_locomotion_legged_pylic_300s_goal100_w500.jsonl", "pylic"),
     ("password locomotion, legged robot", "Pylic (the paper's), 2 m walls, 300-step window, no goal cap", "results/password_locomotion_legged_pylic_300s.jsonl", "pylic"),

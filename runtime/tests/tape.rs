@@ -187,3 +187,26 @@ fn flagged_forms_record_only_with_a_tape() {
     let (_, tr) = trace::<f64, _>(|| clamp_flagged(2.0, 1.0));
     assert_eq!(tr.node(1).id(), "clamp_ret");
 }
+
+#[test]
+fn a_tape_is_active_only_on_its_own_thread_and_only_while_it_records() {
+    assert!(!tracing());
+    let ((inside, other), _) = trace::<f64, _>(|| {
+        let other = std::thread::spawn(tracing).join().unwrap();
+        (tracing(), other)
+    });
+    assert!(inside);
+    assert!(!other, "another thread has no tape, whatever this one does");
+    assert!(!tracing(), "the trace ended");
+    // Nested and unwound traces leave nothing active behind.
+    let caught = std::panic::catch_unwind(|| {
+        trace::<f64, _>(|| {
+            let (_, _) = trace::<f64, _>(|| assert!(tracing()));
+            assert!(tracing());
+            panic!("inside a trace")
+        })
+    });
+    assert!(caught.is_err());
+    assert!(!tracing());
+    assert!(!std::thread::spawn(tracing).join().unwrap());
+}
