@@ -93,6 +93,11 @@ struct Cli {
     /// Most SOLVE calls per node (1: the paper's depth-first CHOOSE, which never retries).
     #[arg(long, default_value_t = ChooseSettings::default().max_attempts)]
     max_attempts: usize,
+    /// The named CHOOSE variant keep-retrying: once every failed node has had --max-attempts
+    /// attempts, go on retrying them (fewest attempts first) while the budget lasts, instead of
+    /// stopping with the tree exhausted.
+    #[arg(long)]
+    keep_retrying: bool,
     /// Override the CEM-MPC's settings with a JSON object merged into its defaults, e.g.
     /// '{"horizon": 8, "population": 96}'.
     #[arg(long)]
@@ -523,6 +528,7 @@ fn plan_settings(
         solve,
         choose: ChooseSettings {
             max_attempts: cli.max_attempts,
+            keep_retrying: cli.keep_retrying,
         },
     })
 }

@@ -71,6 +71,11 @@ struct Cli {
     /// this many times in all (1: the paper's depth-first CHOOSE, which never retries).
     #[arg(long, default_value_t = ChooseSettings::default().max_attempts)]
     max_attempts: usize,
+    /// The named CHOOSE variant keep-retrying: once every failed node has had --max-attempts
+    /// attempts, go on retrying them (fewest attempts first) while the budget lasts, instead of
+    /// stopping with the tree exhausted.
+    #[arg(long)]
+    keep_retrying: bool,
     /// Override SOLVE's settings with a JSON object over its defaults, e.g.
     /// '{"stages": [], "patience": null}' (the SOLVE before stages and stagnation stops).
     #[arg(long)]
@@ -185,6 +190,7 @@ fn run(cli: &Cli) -> Result<ExitCode, String> {
         },
         choose: ChooseSettings {
             max_attempts: cli.max_attempts,
+            keep_retrying: cli.keep_retrying,
         },
     };
     let pool = thread_pool(cli.threads)?;

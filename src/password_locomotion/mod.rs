@@ -24,7 +24,8 @@
 //! - **CHOOSE** is depth-first first-unsolved ([`pylic::plan::DepthFirst`]); once no node is
 //!   unexplored, failed nodes (still unsolved) are tried again with new seeds, up to three
 //!   attempts each ([`DepthFirstRetry`]), instead of stopping; `max_attempts: 1` is plain
-//!   [`pylic::plan::DepthFirst`].
+//!   [`pylic::plan::DepthFirst`]; the named variant `keep_retrying` goes on retrying them,
+//!   fewest attempts first, while the budget lasts instead of stopping with the tree exhausted.
 //! - **SOLVE** is CMA-ES ([`pylic::solve::Cmaes`]) on the translations of the action segments
 //!   after the parent's press that act within the event's window, from the parent's theta
 //!   ([`PasswordSolver`]); a press's robustness is read off a run that stops at the window's

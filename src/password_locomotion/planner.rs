@@ -28,12 +28,20 @@ pub struct PlanSettings {
 pub struct ChooseSettings {
     /// Most SOLVE calls per node (1: the paper's depth-first CHOOSE, which never retries).
     pub max_attempts: usize,
+    /// The named variant `keep-retrying`: once every failed node has had `max_attempts`
+    /// attempts, go on retrying them while the budget lasts instead of stopping with the tree
+    /// exhausted ([`DepthFirstRetry::keep_retrying`]). Off by default, and left out of the
+    /// settings' serialisation when off, so the default's config hash is the one of before.
+    #[serde(skip_serializing_if = "std::ops::Not::not")]
+    pub keep_retrying: bool,
 }
 
 impl Default for ChooseSettings {
     fn default() -> Self {
+        let choose = DepthFirstRetry::default();
         ChooseSettings {
-            max_attempts: DepthFirstRetry::default().max_attempts,
+            max_attempts: choose.max_attempts,
+            keep_retrying: choose.keep_retrying,
         }
     }
 }
@@ -57,6 +65,7 @@ pub fn plan<O: Observer<PasswordEvent>>(
     Planner::new(domain, &solver)
         .choose(DepthFirstRetry {
             max_attempts: settings.choose.max_attempts.max(1),
+            keep_retrying: settings.choose.keep_retrying,
         })
         .observe(observer)
         .budget(settings.budget)
@@ -72,11 +81,20 @@ pub fn plan<O: Observer<PasswordEvent>>(
 pub struct DepthFirstRetry {
     /// Most SOLVE calls per node (1: never retry, exactly [`DepthFirst`]).
     pub max_attempts: usize,
+    /// When no node is unexplored and every failed one has had `max_attempts` attempts: the
+    /// failed node with the fewest attempts (the first in depth-first order among those) is
+    /// tried again, while the budget lasts, instead of ending the run with the tree exhausted.
+    /// Until then every choice is the one without it, so a run that never exhausts its tree
+    /// is the same run either way.
+    pub keep_retrying: bool,
 }
 
 impl Default for DepthFirstRetry {
     fn default() -> Self {
-        DepthFirstRetry { max_attempts: 3 }
+        DepthFirstRetry {
+            max_attempts: 3,
+            keep_retrying: false,
+        }
     }
 }
 
@@ -85,10 +103,118 @@ impl<E> Choose<E> for DepthFirstRetry {
         if let Some(id) = DepthFirst.choose(tree, dataset) {
             return Some(id);
         }
-        tree.depth_first().into_iter().find(|&id| {
-            tree.get(id).is_some_and(|n| {
-                !n.is_root() && n.status() == Status::Failed && n.attempts.len() < self.max_attempts
+        let failed: Vec<(NodeId, usize)> = tree
+            .depth_first()
+            .into_iter()
+            .filter_map(|id| {
+                let n = tree.get(id)?;
+                (!n.is_root() && n.status() == Status::Failed).then_some((id, n.attempts.len()))
             })
-        })
+            .collect();
+        if let Some(&(id, _)) = failed.iter().find(|&&(_, a)| a < self.max_attempts) {
+            return Some(id);
+        }
+        if !self.keep_retrying {
+            return None;
+        }
+        // `min_by_key` keeps the first of equal keys: depth-first order among the fewest.
+        failed.iter().min_by_key(|&&(_, a)| a).map(|&(id, _)| id)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use pylic::plan::Attempt;
+    use pylic::solve::{FailureCounts, SolveReport, StopReason};
+
+    fn failed_attempt() -> Attempt {
+        Attempt {
+            seed: 0,
+            report: SolveReport {
+                stop: StopReason::IterationLimit,
+                best_rho: Some(-1.0),
+                best_theta: vec![0.0],
+                calls: 1,
+                evaluations: 1,
+                iterations: 1,
+                runs: 1,
+                failures: FailureCounts::default(),
+                elapsed_s: 0.0,
+            },
+            goal_rho: None,
+            progress: None,
+            children: Vec::new(),
+        }
+    }
+
+    /// The root with one child per entry, child `i` failed `attempts[i]` times (0: unexplored).
+    fn tree(attempts: &[usize]) -> Tree<u8> {
+        let mut tree = Tree::new(vec![0.0]);
+        for i in 0..attempts.len() {
+            tree.add_child(NodeId::ROOT, i as u8, vec![0.0]).unwrap();
+        }
+        let mut value = serde_json::to_value(&tree).unwrap();
+        for (i, &a) in attempts.iter().enumerate() {
+            value["nodes"][i + 1]["attempts"] =
+                serde_json::to_value(vec![failed_attempt(); a]).unwrap();
+        }
+        serde_json::from_value(value).unwrap()
+    }
+
+    fn choose(choose: DepthFirstRetry, attempts: &[usize]) -> Option<NodeId> {
+        let mut choose = choose;
+        choose.choose(&tree(attempts), &Dataset::default())
+    }
+
+    const RETRY: DepthFirstRetry = DepthFirstRetry {
+        max_attempts: 3,
+        keep_retrying: false,
+    };
+    const KEEP: DepthFirstRetry = DepthFirstRetry {
+        max_attempts: 3,
+        keep_retrying: true,
+    };
+
+    #[test]
+    fn an_unexplored_node_comes_before_any_retry() {
+        assert_eq!(choose(RETRY, &[1, 0]), Some(NodeId(2)));
+        assert_eq!(choose(KEEP, &[1, 0]), Some(NodeId(2)));
+    }
+
+    #[test]
+    fn failed_nodes_are_retried_in_depth_first_order_up_to_the_cap() {
+        assert_eq!(choose(RETRY, &[2, 1]), Some(NodeId(1)));
+        assert_eq!(choose(RETRY, &[3, 1]), Some(NodeId(2)));
+        assert_eq!(choose(RETRY, &[3, 3]), None, "the tree is exhausted");
+    }
+
+    #[test]
+    fn keep_retrying_chooses_as_before_until_the_tree_would_be_exhausted() {
+        for attempts in [[2, 1], [3, 1], [1, 3], [0, 3]] {
+            assert_eq!(choose(KEEP, &attempts), choose(RETRY, &attempts));
+        }
+    }
+
+    #[test]
+    fn keep_retrying_then_takes_the_fewest_attempts_first_in_depth_first_order() {
+        assert_eq!(choose(KEEP, &[3, 3]), Some(NodeId(1)));
+        assert_eq!(choose(KEEP, &[4, 3]), Some(NodeId(2)));
+        assert_eq!(choose(KEEP, &[4, 4, 5]), Some(NodeId(1)));
+        assert_eq!(choose(KEEP, &[5, 4, 4]), Some(NodeId(2)));
+    }
+
+    #[test]
+    fn the_default_config_hash_is_unchanged_by_the_variant_field() {
+        let value = serde_json::to_value(ChooseSettings::default()).unwrap();
+        assert_eq!(value, serde_json::json!({ "max_attempts": 3 }));
+        let keep = ChooseSettings {
+            keep_retrying: true,
+            ..ChooseSettings::default()
+        };
+        assert_eq!(
+            serde_json::to_value(keep).unwrap(),
+            serde_json::json!({ "max_attempts": 3, "keep_retrying": true })
+        );
     }
 }
