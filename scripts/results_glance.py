@@ -1,7 +1,8 @@
 """Prints the README's "Results at a glance" table from the bench result files, so that no
 count, budget or load in it is typed by hand.
 
-Usage: python3 scripts/results_glance.py   (from the repository root)
+Usage: python3 scripts/results_glance.py            (from the repository root; prints the table)
+       python3 scripts/results_glance.py --fix README.md   (replaces the table in the file)
 
 Each row is (case study, label, file, method): the rows of `file` whose `method` matches (a
 file written before the sweep harness names no method: its rows are the planner's). Solved is
@@ -52,8 +53,14 @@ def rows_of(path, method):
     return [r for r in lines if r.get("method", "pylic") == method]
 
 
-def main():
-    print("| case study | method | solved (task x seed) | seeds | budget | time to solve, median (s) | CPU per row, median (s) | sim steps per row, median | load | file |")
+HEADER = "| case study | method | solved (task x seed) | seeds | budget | time to solve, median (s) | CPU per row, median (s) | sim steps per row, median | load | file |"
+
+
+def table():
+    """The table's lines."""
+    out = []
+    print = out.append  # noqa: A001 (the lines below were written as prints)
+    print(HEADER)
     print("|---|---|---:|---|---:|---:|---:|---:|---|---|")
     for case, label, path, method in ROWS:
         rows = rows_of(path, method)
@@ -81,6 +88,31 @@ def main():
             f"| {case} | {label} | **{len(solved)}** of {len(rows)}<!-- solved {cite} | {','.join(map(str, seeds))} "
             f"| {'/'.join(budgets)} | {median} | {cpu} | {steps} | {loads} | `{path}` |"
         )
+    return out
+
+
+def fix(path):
+    """Replaces the table in `path` (from its header line to the first line not in a table)."""
+    lines = open(path).read().split("\n")
+    start = next((k for k, l in enumerate(lines) if l.startswith(HEADER)), None)
+    if start is None:
+        raise SystemExit(f"{path}: no line starts with the table's header")
+    end = start
+    while end < len(lines) and lines[end].startswith("|"):
+        end += 1
+    lines[start:end] = table()
+    open(path, "w").write("\n".join(lines))
+
+
+def main():
+    import sys
+
+    if sys.argv[1:2] == ["--fix"] and len(sys.argv) == 3:
+        fix(sys.argv[2])
+    elif len(sys.argv) == 1:
+        print("\n".join(table()))
+    else:
+        raise SystemExit("usage: results_glance.py [--fix FILE]")
 
 
 main()

@@ -112,6 +112,88 @@ fn solve_frees_the_segments_of_the_window_only() {
     );
 }
 
+/// The named variant retry-with-parent: a retry of a node below a press asks for the parent's
+/// event and the node's at once, with the parent's segments free too; a first attempt, a child
+/// of the root and the default are as before.
+#[test]
+fn retry_with_parent_frees_the_parents_segments_and_keeps_its_press() {
+    let with = PasswordDomain::new(13).with_options(GrowOptions {
+        retry_with_parent: true,
+        ..GrowOptions::default()
+    }); // password [1, 2, 0]
+    let without = PasswordDomain::new(13);
+    let theta = probe(with.task()); // presses 1, 2, 0 at steps 151, 283, 415
+    let first = PasswordEvent::Press {
+        button: 1,
+        presses: 0,
+        after: None,
+        by: 499,
+    };
+    let second = PasswordEvent::Press {
+        button: 2,
+        presses: 1,
+        after: Some(151),
+        by: 650,
+    };
+    let mut tree = Tree::new(with.start());
+    let a = tree
+        .add_child(NodeId::ROOT, first.clone(), with.start())
+        .unwrap();
+    let b = tree.add_child(a, second.clone(), theta.clone()).unwrap();
+    // Both nodes tried once (failed), through the tree's JSON form.
+    let mut value = serde_json::to_value(&tree).unwrap();
+    let attempt = pylic::plan::Attempt {
+        seed: 0,
+        report: pylic::solve::SolveReport {
+            stop: pylic::solve::StopReason::IterationLimit,
+            best_rho: Some(-1.0),
+            best_theta: theta.clone(),
+            calls: 1,
+            evaluations: 1,
+            iterations: 1,
+            runs: 1,
+            failures: Default::default(),
+            elapsed_s: 0.0,
+        },
+        goal_rho: None,
+        progress: None,
+        children: Vec::new(),
+    };
+    let untried = tree.clone();
+    for id in [a, b] {
+        value["nodes"][id.0]["attempts"] = serde_json::to_value([&attempt]).unwrap();
+    }
+    let tried: Tree<PasswordEvent> = serde_json::from_value(value).unwrap();
+    let both = PasswordEvent::All(vec![first.clone(), second.clone()]);
+    assert_eq!(with.solve_event(&tried, b), Some(both.clone()));
+    // from segment 0 (the parent is the root's child) to the one holding step 650 (13)
+    assert_eq!(with.free(&tried, b), Free::Range(0..28));
+    assert_eq!(without.free(&tried, b), Free::Range(8..28));
+    for (domain, tree, node) in [
+        (&with, &untried, b),
+        (&with, &tried, a),
+        (&without, &tried, b),
+    ] {
+        assert_eq!(domain.solve_event(tree, node), None);
+        let own = tree.get(node).unwrap().event.clone().unwrap();
+        assert_eq!(domain.free(tree, node), domain.free_of(&own));
+    }
+    // The conjunction's robustness is the least of the two, from a run of its window alone.
+    let (r1, r2) = (
+        with.robustness(&first, &theta),
+        with.robustness(&second, &theta),
+    );
+    assert!(r1 > 0.0 && r2 > 0.0, "{r1} {r2}");
+    let r = with.robustness(&both, &theta);
+    assert_eq!(r.to_bits(), r1.min(r2).to_bits());
+    assert_eq!(r.to_bits(), with.robustness_full(&both, &theta).to_bits());
+    // Walking the probe's second leg from the start instead breaks the parent's press (of
+    // button 1 first), and so the conjunction.
+    let mut swapped = theta.clone();
+    swapped[..6].copy_from_slice(&[-1.0, -0.05, -1.0, -0.05, -1.0, -0.05]);
+    assert!(with.robustness(&both, &swapped) <= 0.0);
+}
+
 #[test]
 fn scripted_presses_appear_on_the_trace_with_their_button() {
     let task = traced::task(12); // password [1, 0, 2]
@@ -295,7 +377,7 @@ fn the_planner_solves_a_one_button_password_on_a_call_budget() {
     // A window of 4 s for the press leaves the goal 4 s.
     let domain = PasswordDomain::for_task(small_task(&[0])).with_options(GrowOptions {
         window: 200,
-        goal_when_closed: true,
+        ..GrowOptions::default()
     });
     domain.validate().unwrap();
     let settings = PlanSettings {

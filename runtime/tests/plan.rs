@@ -662,3 +662,90 @@ fn a_success_is_what_the_domain_evaluates_not_what_the_solver_claims() {
     assert!(checked <= 0.0);
     assert_eq!(result.dataset.successes().count(), 0);
 }
+
+/// The ball task whose SOLVE is asked, for the switch, to touch it by step `by` instead of
+/// [`SWITCH_BY`] ([`Domain::solve_event`]).
+struct Asking {
+    by: i64,
+}
+
+impl Domain for Asking {
+    type Event = BallEvent;
+    fn robustness(&self, event: &BallEvent, theta: &[f64]) -> f64 {
+        BallTask.robustness(event, theta)
+    }
+    fn goal(&self) -> BallEvent {
+        BallEvent::Goal
+    }
+    fn grow(&self, tree: &Tree<BallEvent>, node: NodeId, theta: &[f64]) -> Vec<BallEvent> {
+        BallTask.grow(tree, node, theta)
+    }
+    fn progress(&self, tree: &Tree<BallEvent>, node: NodeId, theta: &[f64]) -> f64 {
+        BallTask.progress(tree, node, theta)
+    }
+    fn free(&self, tree: &Tree<BallEvent>, node: NodeId) -> Free {
+        BallTask.free(tree, node)
+    }
+    fn solve_event(&self, tree: &Tree<BallEvent>, node: NodeId) -> Option<BallEvent> {
+        match tree.get(node)?.event {
+            Some(BallEvent::Switch { .. }) => Some(BallEvent::Switch { by: self.by }),
+            _ => None,
+        }
+    }
+}
+
+/// CMA-ES that writes down every event it is asked to solve.
+struct Recording {
+    solver: Cmaes,
+    asked: std::sync::Mutex<Vec<BallEvent>>,
+}
+
+impl pylic::plan::NodeSolver<Asking> for Recording {
+    fn solve_node(
+        &self,
+        domain: &Asking,
+        event: &BallEvent,
+        start: &[f64],
+        free: &Free,
+        limit: &Budget,
+        seed: u64,
+    ) -> Result<pylic::solve::SolveReport, pylic::solve::SolveError> {
+        self.asked.lock().unwrap().push(event.clone());
+        self.solver
+            .solve_node(domain, event, start, free, limit, seed)
+    }
+}
+
+#[test]
+fn solve_is_asked_for_the_domains_solve_event_and_the_node_is_judged_by_its_own() {
+    let run = |by| {
+        let solver = Recording {
+            solver: cmaes(),
+            asked: Default::default(),
+        };
+        let result = Planner::new(&Asking { by }, &solver)
+            .choose(DepthFirst)
+            .budget(Budget::calls(BUDGET))
+            .seed(1)
+            .run(&START)
+            .unwrap();
+        (result, solver.asked.into_inner().unwrap())
+    };
+    // By step 5 the ball (0.5 a step) cannot pass x = -4: SOLVE of the stronger event fails,
+    // and so does the node, although its own event (by step 20) could be solved.
+    let (result, asked) = run(5);
+    let switch = result.tree.get(NodeId(1)).unwrap();
+    assert_eq!(switch.event, Some(BallEvent::Switch { by: SWITCH_BY }));
+    assert_eq!(switch.status(), Status::Failed);
+    assert!(asked.contains(&BallEvent::Switch { by: 5 }), "{asked:?}");
+    assert!(!asked.contains(&BallEvent::Switch { by: SWITCH_BY }));
+    // By step 12 it can: the node is solved on its own event's evaluation, and the run goes on
+    // to the goal.
+    let (result, asked) = run(12);
+    let switch = result.tree.get(NodeId(1)).unwrap();
+    assert_eq!(switch.status(), Status::Solved);
+    assert!(asked.contains(&BallEvent::Switch { by: 12 }));
+    let theta = switch.solution().unwrap();
+    assert!(switch_step(theta).is_some_and(|t| t as i64 <= 12));
+    assert_eq!(result.stop, PlanStop::Solved);
+}

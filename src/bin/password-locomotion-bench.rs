@@ -98,6 +98,10 @@ struct Cli {
     /// stopping with the tree exhausted.
     #[arg(long)]
     keep_retrying: bool,
+    /// The named SOLVE variant retry-with-parent: a retry of a node below a press frees the
+    /// parent's segments too and asks for the parent's event and the node's at once.
+    #[arg(long)]
+    retry_with_parent: bool,
     /// Override the CEM-MPC's settings with a JSON object merged into its defaults, e.g.
     /// '{"horizon": 8, "population": 96}'.
     #[arg(long)]
@@ -320,6 +324,9 @@ fn planner_settings_key(cli: &Cli, plan: &PlanSettings) -> serde_json::Value {
     if let Some(w) = cli.window {
         key["window"] = json!(w);
     }
+    if cli.retry_with_parent {
+        key["retry_with_parent"] = json!(true);
+    }
     key
 }
 
@@ -331,6 +338,7 @@ fn grow_options(cli: &Cli) -> Result<GrowOptions, String> {
     Ok(GrowOptions {
         goal_when_closed: !cli.goal_only_when_open,
         window: cli.window.unwrap_or(GrowOptions::default().window),
+        retry_with_parent: cli.retry_with_parent,
     })
 }
 

@@ -76,6 +76,10 @@ struct Cli {
     /// stopping with the tree exhausted.
     #[arg(long)]
     keep_retrying: bool,
+    /// The named SOLVE variant retry-with-parent: a retry of a node below a press frees the
+    /// parent's segments too and asks for the parent's event and the node's at once.
+    #[arg(long)]
+    retry_with_parent: bool,
     /// Override SOLVE's settings with a JSON object over its defaults, e.g.
     /// '{"stages": [], "patience": null}' (the SOLVE before stages and stagnation stops).
     #[arg(long)]
@@ -166,6 +170,7 @@ fn run(cli: &Cli) -> Result<ExitCode, String> {
     let domain = PasswordDomain::for_task(task).with_options(GrowOptions {
         window: cli.window,
         goal_when_closed: !cli.goal_only_when_open,
+        retry_with_parent: cli.retry_with_parent,
     });
     domain.validate().map_err(|e| e.to_string())?;
     let title = match number {

@@ -35,7 +35,8 @@ pub fn probe_theta(task: &Task) -> Vec<f64> {
     theta
 }
 
-/// The tunable domain knowledge of GROW (read from JSON, an unknown key is an error).
+/// The tunable domain knowledge of GROW, and how a retry poses SOLVE (read from JSON, an
+/// unknown key is an error).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct GrowOptions {
@@ -56,6 +57,16 @@ pub struct GrowOptions {
     /// **goal-only-when-open**: the goal is offered only once the trace shows the walls open,
     /// because a SOLVE of the goal against closed walls can only fail.
     pub goal_when_closed: bool,
+    /// The named variant **retry-with-parent**: when a node below a press is tried again
+    /// (CHOOSE's retries), SOLVE frees the parent's segments too, from the grandparent's press
+    /// on, and is asked for the parent's event and the node's at once
+    /// ([`PasswordEvent::All`]), from the same start theta. The first attempt of every node is
+    /// the default's. The paper's SOLVE searches all of theta from the parent's; by default ours
+    /// frees only the segments after the parent's press, so a parent whose press leaves the
+    /// robot where the next press cannot be made dooms every retry of its children. Off by
+    /// default, and left out of the JSON when off (absent: off).
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub retry_with_parent: bool,
 }
 
 impl Default for GrowOptions {
@@ -63,6 +74,7 @@ impl Default for GrowOptions {
         GrowOptions {
             window: 500,
             goal_when_closed: true,
+            retry_with_parent: false,
         }
     }
 }
@@ -239,6 +251,11 @@ impl PasswordDomain {
         match event {
             PasswordEvent::Press { by, .. } => (*by).min(last),
             PasswordEvent::Goal { .. } => last,
+            PasswordEvent::All(events) => events
+                .iter()
+                .map(|e| self.window_end(e))
+                .max()
+                .unwrap_or(last),
         }
     }
 
@@ -416,7 +433,7 @@ impl PasswordDomain {
                 after,
                 by,
             } => o.press_step(*button, *presses, *after, *by),
-            PasswordEvent::Goal { .. } => None,
+            PasswordEvent::Goal { .. } | PasswordEvent::All(_) => None,
         }
     }
 
@@ -530,11 +547,36 @@ impl Domain for PasswordDomain {
     /// The action segments that start after the parent's press and act before the end of the
     /// event's window (all of them for the root): a segment that starts after the window
     /// cannot change the event's robustness, so SOLVE leaves it at the parent's theta.
+    /// With [`GrowOptions::retry_with_parent`], a retry's: from the first segment after the
+    /// grandparent's press (see [`Domain::solve_event`] below).
     fn free(&self, tree: &Tree<PasswordEvent>, node: NodeId) -> Free {
+        if let Some(both) = self.solve_event(tree, node) {
+            return self.free_of(&both);
+        }
         let Some(event) = tree.get(node).and_then(|n| n.event.as_ref()) else {
             return Free::All;
         };
         self.free_of(event)
+    }
+
+    /// [`GrowOptions::retry_with_parent`]: a retry (the node has been tried before) of a node
+    /// whose parent is a press is asked for the parent's event and its own at once; `None`
+    /// (the node's own event) otherwise. The node's start theta is the parent's solution, so
+    /// the parent's event holds where SOLVE starts; and since its window still ends where it
+    /// did and its press number is the same, the presses before it are untouched and the
+    /// node's own event (a later press, or the goal, after the parent's old press step)
+    /// still reads the same records.
+    fn solve_event(&self, tree: &Tree<PasswordEvent>, node: NodeId) -> Option<PasswordEvent> {
+        if !self.options.retry_with_parent {
+            return None;
+        }
+        let n = tree.get(node)?;
+        if n.attempts.is_empty() {
+            return None;
+        }
+        let own = n.event.clone()?;
+        let parent = tree.get(n.parent?)?.event.clone()?;
+        matches!(parent, PasswordEvent::Press { .. }).then(|| PasswordEvent::All(vec![parent, own]))
     }
 }
 

@@ -61,6 +61,13 @@ pub enum PasswordEvent {
         #[serde(default)]
         open: bool,
     },
+    /// Every one of these events at once, the conjunction of their predicates (robustness:
+    /// the least of theirs). Never a node's own event: it is what SOLVE is asked for when a
+    /// retry frees the parent's segments too (the named variant retry-with-parent,
+    /// [`PasswordDomain::solve_event`](pylic::plan::Domain::solve_event)): the parent's event and
+    /// the node's, so that the parent's press still happens, in its window, as the same press
+    /// number.
+    All(Vec<PasswordEvent>),
 }
 
 impl PasswordEvent {
@@ -71,17 +78,21 @@ impl PasswordEvent {
     };
 
     /// The step of the parent's press that this event comes after (`None`: the start).
+    /// For [`PasswordEvent::All`], the earliest of its events' (`None` when any is from the
+    /// start).
     pub fn after(&self) -> Option<usize> {
         match self {
             PasswordEvent::Press { after, .. } | PasswordEvent::Goal { after, .. } => *after,
+            PasswordEvent::All(events) => events.iter().map(PasswordEvent::after).min().flatten(),
         }
     }
 
-    /// The button to press, for a press event.
+    /// The button to press, for a press event (for [`PasswordEvent::All`], its last event's).
     pub fn button(&self) -> Option<usize> {
         match self {
             PasswordEvent::Press { button, .. } => Some(*button),
             PasswordEvent::Goal { .. } => None,
+            PasswordEvent::All(events) => events.last().and_then(PasswordEvent::button),
         }
     }
 
@@ -95,8 +106,22 @@ impl PasswordEvent {
                 by,
             } => press_predicate(*button, *presses, *after, *by),
             PasswordEvent::Goal { after, .. } => goal_predicate(*after),
+            PasswordEvent::All(events) => all_predicate(events),
         }
     }
+}
+
+/// The conjunction of the events' predicates, in their order (`p1 && p2 && ...`).
+///
+/// # Panics
+///
+/// If `events` is empty (there is no predicate that is always true in Table 1).
+pub fn all_predicate(events: &[PasswordEvent]) -> Predicate<f64> {
+    events
+        .iter()
+        .map(PasswordEvent::predicate)
+        .reduce(|p, q| p & q)
+        .expect("PasswordEvent::All holds at least one event")
 }
 
 /// `if_or(filter(input, id == "button_press" && i == j && t > s && t <= by && n == m))`:
@@ -158,6 +183,15 @@ impl fmt::Display for PasswordEvent {
                 Ok(())
             }
             PasswordEvent::Goal { after: None, .. } => f.write_str("reach the target"),
+            PasswordEvent::All(events) => {
+                for (k, e) in events.iter().enumerate() {
+                    if k > 0 {
+                        f.write_str(", then ")?;
+                    }
+                    write!(f, "{e}")?;
+                }
+                Ok(())
+            }
         }
     }
 }
@@ -175,6 +209,28 @@ mod tests {
         assert_eq!(
             goal_predicate(None).to_string(),
             r#"if_or(filter(input, id == "goal_reached"))"#
+        );
+        let both = PasswordEvent::All(vec![
+            PasswordEvent::Press {
+                button: 1,
+                presses: 0,
+                after: None,
+                by: 499,
+            },
+            PasswordEvent::Press {
+                button: 2,
+                presses: 1,
+                after: Some(40),
+                by: 540,
+            },
+        ]);
+        let text = r#"if_or(filter(input, id == "button_press" && i == 1 && t <= 499 && n == 0)) && if_or(filter(input, id == "button_press" && i == 2 && t > 40 && t <= 540 && n == 1))"#;
+        assert_eq!(both.predicate().to_string(), text);
+        assert_eq!(text.parse::<Predicate<f64>>().unwrap(), both.predicate());
+        assert_eq!((both.after(), both.button()), (None, Some(2)));
+        assert_eq!(
+            both.to_string(),
+            "press button 1 next (press 1) by step 499, then press button 2 next (press 2) in steps 41..=540"
         );
     }
 }

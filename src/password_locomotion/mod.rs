@@ -31,7 +31,9 @@
 //!   ([`PasswordSolver`]); a press's robustness is read off a run that stops at the window's
 //!   end (exactly the whole episode's value); a press is solved in stages of growing windows
 //!   (the first that succeeds gives the node an early press), and a CMA-ES run that stops
-//!   improving ends early ([`SolveSettings`]).
+//!   improving ends early ([`SolveSettings`]). The named variant `retry_with_parent`
+//!   ([`GrowOptions::retry_with_parent`]) frees the parent's segments too on a retry and asks
+//!   for the parent's event and the node's at once ([`PasswordEvent::All`]).
 //! - **Progress** is the correct password prefix entered over `len + 1`, and 1 at the goal.
 //!
 //! [`plan`] puts them together; [`svg`] draws a run. [`mpc`] is the paper's CEM-MPC baseline

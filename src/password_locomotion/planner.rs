@@ -63,10 +63,7 @@ pub fn plan<O: Observer<PasswordEvent>>(
 ) -> Result<PlanResult<PasswordEvent>, PlanError> {
     let solver = solver(domain, &settings.solve);
     Planner::new(domain, &solver)
-        .choose(DepthFirstRetry {
-            max_attempts: settings.choose.max_attempts.max(1),
-            keep_retrying: settings.choose.keep_retrying,
-        })
+        .choose(DepthFirstRetry::from(&settings.choose))
         .observe(observer)
         .budget(settings.budget)
         .seed(settings.seed)
@@ -94,6 +91,16 @@ impl Default for DepthFirstRetry {
         DepthFirstRetry {
             max_attempts: 3,
             keep_retrying: false,
+        }
+    }
+}
+
+impl From<&ChooseSettings> for DepthFirstRetry {
+    /// CHOOSE with `settings` (a `max_attempts` of 0 is read as 1).
+    fn from(settings: &ChooseSettings) -> Self {
+        DepthFirstRetry {
+            max_attempts: settings.max_attempts.max(1),
+            keep_retrying: settings.keep_retrying,
         }
     }
 }

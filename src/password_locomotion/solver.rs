@@ -164,6 +164,21 @@ impl PasswordSolver {
         &self.settings
     }
 
+    /// The most simulator calls one SOLVE call of `event` may spend (`None`: no cap of its
+    /// own): a press's [`SolveSettings::calls`]; a goal's [`SolveSettings::goal_calls`], or
+    /// [`SolveSettings::open_goal_calls`] when GROW offered it with the walls open; for
+    /// [`PasswordEvent::All`] (solved in one go, without stages), its last event's.
+    pub fn cap(&self, event: &PasswordEvent) -> Option<u64> {
+        match event {
+            PasswordEvent::Press { .. } => Some(self.settings.calls),
+            PasswordEvent::Goal { open: true, .. } => {
+                self.settings.open_goal_calls.or(self.settings.goal_calls)
+            }
+            PasswordEvent::Goal { open: false, .. } => self.settings.goal_calls,
+            PasswordEvent::All(events) => events.last().and_then(|e| self.cap(e)),
+        }
+    }
+
     /// The window ends of a press's stages: `from + w - 1` for every stage length `w` that
     /// ends before `by`, then `by` itself.
     pub fn stage_ends(&self, from: usize, by: usize) -> Vec<usize> {
@@ -316,13 +331,8 @@ impl NodeSolver<PasswordDomain> for PasswordSolver {
     ) -> Result<SolveReport, SolveError> {
         match event {
             PasswordEvent::Press { .. } => self.solve_press(domain, event, start, limit, seed),
-            PasswordEvent::Goal { open, .. } => {
-                let cap = if *open {
-                    self.settings.open_goal_calls.or(self.settings.goal_calls)
-                } else {
-                    self.settings.goal_calls
-                };
-                let limit = match cap {
+            PasswordEvent::Goal { .. } | PasswordEvent::All(_) => {
+                let limit = match self.cap(event) {
                     Some(cap) => limit.min(&Budget::calls(cap)),
                     None => *limit,
                 };

@@ -42,6 +42,17 @@ pub trait Domain: Sync {
         let _ = (tree, node);
         Free::All
     }
+
+    /// The event SOLVE is asked to satisfy for `node` this time (`None`, the default: the
+    /// node's own event). A domain whose [`Domain::free`] frees coordinates that earlier
+    /// events on the path depend on can ask for a stronger event that implies the node's own,
+    /// for example its conjunction with the parent's event, so that what the path achieved
+    /// stays achieved. Either way the planner records the node as solved only when the node's
+    /// own event holds on the theta SOLVE returns (one evaluation).
+    fn solve_event(&self, tree: &Tree<Self::Event>, node: NodeId) -> Option<Self::Event> {
+        let _ = (tree, node);
+        None
+    }
 }
 
 /// A domain whose robustness can be evaluated on any scalar, for gradient-based SOLVE.

@@ -204,20 +204,24 @@ impl<'a, D: Domain, S: NodeSolver<D>, C: Choose<D::Event>, O: Observer<D::Event>
             attempts += 1;
             let seed = derive_seed(self.options.seed, &[id.0 as u64, index as u64]);
             let free = self.domain.free(&run.tree, id);
+            let asked = self.domain.solve_event(&run.tree, id);
             let remaining = run.meter.remaining();
-            let mut report =
-                match self
-                    .solver
-                    .solve_node(self.domain, &event, &start, &free, &remaining, seed)
-                {
-                    Ok(r) => r,
-                    Err(e) => {
-                        return PlanStop::SolverError {
-                            node: id,
-                            message: e.to_string(),
-                        };
-                    }
-                };
+            let mut report = match self.solver.solve_node(
+                self.domain,
+                asked.as_ref().unwrap_or(&event),
+                &start,
+                &free,
+                &remaining,
+                seed,
+            ) {
+                Ok(r) => r,
+                Err(e) => {
+                    return PlanStop::SolverError {
+                        node: id,
+                        message: e.to_string(),
+                    };
+                }
+            };
             run.meter.spend(report.calls);
             run.failures.merge(&report.failures);
             // Algorithm 1's test, ρ(φ, tr(S, θ)) > 0, on the domain's own evaluation (one call): a
