@@ -187,6 +187,46 @@ fn retry_with_parent_frees_the_parents_segments_and_keeps_its_press() {
     let r = with.robustness(&both, &theta);
     assert_eq!(r.to_bits(), r1.min(r2).to_bits());
     assert_eq!(r.to_bits(), with.robustness_full(&both, &theta).to_bits());
+    // free-press-segment: every attempt (the first too) frees the segment of the parent's press
+    // (step 151: segment 3) and asks for that press from the segment's start on.
+    let segment = PasswordDomain::new(13).with_options(GrowOptions {
+        free_press_segment: true,
+        ..GrowOptions::default()
+    });
+    let again = PasswordEvent::Press {
+        button: 1,
+        presses: 0,
+        after: Some(149),
+        by: 499,
+    };
+    let from_segment = PasswordEvent::All(vec![again.clone(), second.clone()]);
+    for tree in [&untried, &tried] {
+        assert_eq!(segment.solve_event(tree, b), Some(from_segment.clone()));
+        assert_eq!(segment.free(tree, b), Free::Range(6..28));
+        assert_eq!(segment.solve_event(tree, a), None);
+    }
+    let r = segment.robustness(&from_segment, &theta);
+    assert_eq!(r.to_bits(), r1.min(r2).to_bits());
+    assert_eq!(
+        r.to_bits(),
+        segment.robustness_full(&from_segment, &theta).to_bits()
+    );
+    // Not when the grandparent's press is in the same segment: freeing it could undo that press.
+    // (presses at steps 151 and 170, both in segment 3)
+    let third = PasswordEvent::Press {
+        button: 0,
+        presses: 2,
+        after: Some(170),
+        by: 670,
+    };
+    let mut close = Tree::new(with.start());
+    let a = close
+        .add_child(NodeId::ROOT, first.clone(), with.start())
+        .unwrap();
+    let b = close.add_child(a, second.clone(), theta.clone()).unwrap();
+    let c = close.add_child(b, third, theta.clone()).unwrap();
+    assert_eq!(segment.solve_event(&close, c), None);
+    assert!(segment.solve_event(&close, b).is_some());
     // Walking the probe's second leg from the start instead breaks the parent's press (of
     // button 1 first), and so the conjunction.
     let mut swapped = theta.clone();

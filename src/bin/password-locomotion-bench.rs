@@ -102,6 +102,11 @@ struct Cli {
     /// parent's segments too and asks for the parent's event and the node's at once.
     #[arg(long)]
     retry_with_parent: bool,
+    /// The named SOLVE variant free-press-segment: every SOLVE below a press also frees the
+    /// segment of the parent's press and asks for that press (from the segment's start) and the
+    /// node's event at once.
+    #[arg(long)]
+    free_press_segment: bool,
     /// Override the CEM-MPC's settings with a JSON object merged into its defaults, e.g.
     /// '{"horizon": 8, "population": 96}'.
     #[arg(long)]
@@ -327,6 +332,9 @@ fn planner_settings_key(cli: &Cli, plan: &PlanSettings) -> serde_json::Value {
     if cli.retry_with_parent {
         key["retry_with_parent"] = json!(true);
     }
+    if cli.free_press_segment {
+        key["free_press_segment"] = json!(true);
+    }
     key
 }
 
@@ -339,6 +347,7 @@ fn grow_options(cli: &Cli) -> Result<GrowOptions, String> {
         goal_when_closed: !cli.goal_only_when_open,
         window: cli.window.unwrap_or(GrowOptions::default().window),
         retry_with_parent: cli.retry_with_parent,
+        free_press_segment: cli.free_press_segment,
     })
 }
 

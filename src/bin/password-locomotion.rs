@@ -80,6 +80,11 @@ struct Cli {
     /// parent's segments too and asks for the parent's event and the node's at once.
     #[arg(long)]
     retry_with_parent: bool,
+    /// The named SOLVE variant free-press-segment: every SOLVE below a press also frees the
+    /// segment of the parent's press and asks for that press (from the segment's start) and the
+    /// node's event at once.
+    #[arg(long)]
+    free_press_segment: bool,
     /// Override SOLVE's settings with a JSON object over its defaults, e.g.
     /// '{"stages": [], "patience": null}' (the SOLVE before stages and stagnation stops).
     #[arg(long)]
@@ -171,6 +176,7 @@ fn run(cli: &Cli) -> Result<ExitCode, String> {
         window: cli.window,
         goal_when_closed: !cli.goal_only_when_open,
         retry_with_parent: cli.retry_with_parent,
+        free_press_segment: cli.free_press_segment,
     });
     domain.validate().map_err(|e| e.to_string())?;
     let title = match number {

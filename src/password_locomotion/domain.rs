@@ -67,6 +67,16 @@ pub struct GrowOptions {
     /// default, and left out of the JSON when off (absent: off).
     #[serde(default, skip_serializing_if = "std::ops::Not::not")]
     pub retry_with_parent: bool,
+    /// The named variant **free-press-segment**: every SOLVE of a node below a press (first
+    /// attempt and retries) also frees the action segment that holds the parent's press, and is
+    /// asked for the parent's press within that segment or later (as the same press number, by
+    /// the end of its window) and the node's event at once ([`PasswordEvent::All`]). By
+    /// default the rest of the press's segment is fixed for every child, so a press made barely
+    /// (the torso leaving the disc and entering it again a few steps later, a second press)
+    /// dooms them all. Not used when the grandparent's press is in the same segment (freeing
+    /// it could undo that press). Off by default, and left out of the JSON when off.
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub free_press_segment: bool,
 }
 
 impl Default for GrowOptions {
@@ -75,6 +85,7 @@ impl Default for GrowOptions {
             window: 500,
             goal_when_closed: true,
             retry_with_parent: false,
+            free_press_segment: false,
         }
     }
 }
@@ -566,17 +577,39 @@ impl Domain for PasswordDomain {
     /// did and its press number is the same, the presses before it are untouched and the
     /// node's own event (a later press, or the goal, after the parent's old press step)
     /// still reads the same records.
+    ///
+    /// [`GrowOptions::free_press_segment`] (which comes first when both are on): every attempt
+    /// of such a node is asked for the parent's press from the start of its segment on, and
+    /// its own event.
     fn solve_event(&self, tree: &Tree<PasswordEvent>, node: NodeId) -> Option<PasswordEvent> {
-        if !self.options.retry_with_parent {
-            return None;
-        }
         let n = tree.get(node)?;
-        if n.attempts.is_empty() {
-            return None;
-        }
         let own = n.event.clone()?;
         let parent = tree.get(n.parent?)?.event.clone()?;
-        matches!(parent, PasswordEvent::Press { .. }).then(|| PasswordEvent::All(vec![parent, own]))
+        let PasswordEvent::Press {
+            button,
+            presses,
+            after: grandparent,
+            by,
+        } = parent
+        else {
+            return None;
+        };
+        if self.options.free_press_segment
+            && let Some(s) = own.after()
+        {
+            let k = self.task.segment_of(s);
+            if grandparent.is_none_or(|g| self.task.segment_of(g) < k) {
+                let again = PasswordEvent::Press {
+                    button,
+                    presses,
+                    after: (k * self.task.segment_steps).checked_sub(1),
+                    by,
+                };
+                return Some(PasswordEvent::All(vec![again, own]));
+            }
+        }
+        (self.options.retry_with_parent && !n.attempts.is_empty())
+            .then(|| PasswordEvent::All(vec![parent, own]))
     }
 }
 

@@ -167,7 +167,8 @@ impl PasswordSolver {
     /// The most simulator calls one SOLVE call of `event` may spend (`None`: no cap of its
     /// own): a press's [`SolveSettings::calls`]; a goal's [`SolveSettings::goal_calls`], or
     /// [`SolveSettings::open_goal_calls`] when GROW offered it with the walls open; for
-    /// [`PasswordEvent::All`] (solved in one go, without stages), its last event's.
+    /// [`PasswordEvent::All`], its last event's (solved in stages when its last event is a
+    /// press and the domain's variant free-press-segment is on, else in one go).
     pub fn cap(&self, event: &PasswordEvent) -> Option<u64> {
         match event {
             PasswordEvent::Press { .. } => Some(self.settings.calls),
@@ -196,7 +197,8 @@ impl PasswordSolver {
     }
 
     /// SOLVE of a press in stages (see [`SolveSettings::stages`]); the stages share the call
-    /// cap.
+    /// cap. For [`PasswordEvent::All`] whose last event is a press, the stages cut that press's
+    /// window and keep the events before it.
     fn solve_press(
         &self,
         domain: &PasswordDomain,
@@ -205,14 +207,22 @@ impl PasswordSolver {
         limit: &Budget,
         seed: u64,
     ) -> Result<SolveReport, SolveError> {
-        let PasswordEvent::Press {
+        let (kept, press) = match event {
+            PasswordEvent::All(events) => events.split_at(events.len().saturating_sub(1)),
+            _ => (&[][..], std::slice::from_ref(event)),
+        };
+        let Some(&PasswordEvent::Press {
             button,
             presses,
             after,
             by,
-        } = *event
+        }) = press.first()
         else {
             unreachable!("solve_press is called for presses");
+        };
+        let with_kept = |e: PasswordEvent| match kept {
+            [] => e,
+            _ => PasswordEvent::All(kept.iter().cloned().chain([e]).collect()),
         };
         let started = Instant::now();
         let limit = limit.min(&Budget::calls(self.settings.calls));
@@ -221,12 +231,12 @@ impl PasswordSolver {
         let mut total: Option<SolveReport> = None;
         for (k, &end) in ends.iter().enumerate() {
             let last = k + 1 == ends.len();
-            let stage = PasswordEvent::Press {
+            let stage = with_kept(PasswordEvent::Press {
                 button,
                 presses,
                 after,
                 by: end,
-            };
+            });
             let free = domain.free_of(&stage);
             let spent = total.as_ref().map_or(0, |t| t.calls);
             let left = limit.remaining(spent, started.elapsed());
@@ -331,6 +341,14 @@ impl NodeSolver<PasswordDomain> for PasswordSolver {
     ) -> Result<SolveReport, SolveError> {
         match event {
             PasswordEvent::Press { .. } => self.solve_press(domain, event, start, limit, seed),
+            // free-press-segment asks for `All` on every attempt, so its presses keep their
+            // stages; retry-with-parent's retries are solved in one go (as they were measured)
+            PasswordEvent::All(events)
+                if domain.options().free_press_segment
+                    && matches!(events.last(), Some(PasswordEvent::Press { .. })) =>
+            {
+                self.solve_press(domain, event, start, limit, seed)
+            }
             PasswordEvent::Goal { .. } | PasswordEvent::All(_) => {
                 let limit = match self.cap(event) {
                     Some(cap) => limit.min(&Budget::calls(cap)),
