@@ -543,6 +543,21 @@ fn invalid_choices_and_inputs_do_not_panic() {
     assert_eq!(r.tree.len(), 3);
 }
 
+/// The ball task's goal, GROW and progress, for the domains below that change the rest.
+macro_rules! ball_task_goal_grow_progress {
+    () => {
+        fn goal(&self) -> BallEvent {
+            BallEvent::Goal
+        }
+        fn grow(&self, tree: &Tree<BallEvent>, node: NodeId, theta: &[f64]) -> Vec<BallEvent> {
+            BallTask.grow(tree, node, theta)
+        }
+        fn progress(&self, tree: &Tree<BallEvent>, node: NodeId, theta: &[f64]) -> f64 {
+            BallTask.progress(tree, node, theta)
+        }
+    };
+}
+
 /// The ball task with a goal that never holds, so the planner keeps searching.
 struct Unreachable;
 
@@ -554,15 +569,7 @@ impl Domain for Unreachable {
             _ => BallTask.robustness(event, theta),
         }
     }
-    fn goal(&self) -> BallEvent {
-        BallEvent::Goal
-    }
-    fn grow(&self, tree: &Tree<BallEvent>, node: NodeId, theta: &[f64]) -> Vec<BallEvent> {
-        BallTask.grow(tree, node, theta)
-    }
-    fn progress(&self, tree: &Tree<BallEvent>, node: NodeId, theta: &[f64]) -> f64 {
-        BallTask.progress(tree, node, theta)
-    }
+    ball_task_goal_grow_progress!();
 }
 
 #[test]
@@ -674,15 +681,7 @@ impl Domain for Asking {
     fn robustness(&self, event: &BallEvent, theta: &[f64]) -> f64 {
         BallTask.robustness(event, theta)
     }
-    fn goal(&self) -> BallEvent {
-        BallEvent::Goal
-    }
-    fn grow(&self, tree: &Tree<BallEvent>, node: NodeId, theta: &[f64]) -> Vec<BallEvent> {
-        BallTask.grow(tree, node, theta)
-    }
-    fn progress(&self, tree: &Tree<BallEvent>, node: NodeId, theta: &[f64]) -> f64 {
-        BallTask.progress(tree, node, theta)
-    }
+    ball_task_goal_grow_progress!();
     fn free(&self, tree: &Tree<BallEvent>, node: NodeId) -> Free {
         BallTask.free(tree, node)
     }
