@@ -35,8 +35,8 @@ pub fn probe_theta(task: &Task) -> Vec<f64> {
     theta
 }
 
-/// The tunable domain knowledge of GROW, and how a retry poses SOLVE (read from JSON, an
-/// unknown key is an error).
+/// The tunable domain knowledge of GROW, and the named variants of what SOLVE is asked for
+/// below a press (read from JSON, an unknown key is an error).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct GrowOptions {
@@ -558,8 +558,10 @@ impl Domain for PasswordDomain {
     /// The action segments that start after the parent's press and act before the end of the
     /// event's window (all of them for the root): a segment that starts after the window
     /// cannot change the event's robustness, so SOLVE leaves it at the parent's theta.
-    /// With [`GrowOptions::retry_with_parent`], a retry's: from the first segment after the
-    /// grandparent's press (see [`Domain::solve_event`] below).
+    /// When [`Domain::solve_event`] (below) asks for [`PasswordEvent::All`], that event's:
+    /// from the first segment after the grandparent's press (a retry under
+    /// [`GrowOptions::retry_with_parent`]) or from the segment of the parent's press
+    /// ([`GrowOptions::free_press_segment`]).
     fn free(&self, tree: &Tree<PasswordEvent>, node: NodeId) -> Free {
         if let Some(both) = self.solve_event(tree, node) {
             return self.free_of(&both);
