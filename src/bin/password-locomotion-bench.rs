@@ -50,8 +50,8 @@ use clap::Parser;
 use pylic::plan::{Observer, Update};
 use pylic_cases::cem_mpc::CemSettings;
 use pylic_cases::password_locomotion::{
-    ChooseSettings, GrowOptions, PasswordDomain, PasswordEvent, PlanSettings, SolveSettings, mpc,
-    plan, sac,
+    ChooseSettings, GrowOptions, PasswordDomain, PasswordEvent, PlanSettings, SolveSettings,
+    VariantArgs, mpc, plan, sac,
 };
 use pylic_cases::progress::PlanProgress;
 use pylic_cases::sac::SacSettings;
@@ -81,10 +81,6 @@ struct Cli {
     /// '{"stages": [], "patience": null}' (the SOLVE before stages and stagnation stops).
     #[arg(long)]
     solve_config: Option<String>,
-    /// The named GROW variant goal-only-when-open: offer the goal only once the trace shows the
-    /// walls open (the paper's GROW, the default, offers it after every press).
-    #[arg(long)]
-    goal_only_when_open: bool,
     /// GROW's window: steps after the parent's press in which the next press must happen
     /// (default: GROW's own, as `password-locomotion --help` shows it; part of the config
     /// hash only when given).
@@ -93,20 +89,8 @@ struct Cli {
     /// Most SOLVE calls per node (1: the paper's depth-first CHOOSE, which never retries).
     #[arg(long, default_value_t = ChooseSettings::default().max_attempts)]
     max_attempts: usize,
-    /// The named CHOOSE variant keep-retrying: once every failed node has had --max-attempts
-    /// attempts, go on retrying them (fewest attempts first) while the budget lasts, instead of
-    /// stopping with the tree exhausted.
-    #[arg(long)]
-    keep_retrying: bool,
-    /// The named SOLVE variant retry-with-parent: a retry of a node below a press frees the
-    /// parent's segments too and asks for the parent's event and the node's at once.
-    #[arg(long)]
-    retry_with_parent: bool,
-    /// The named SOLVE variant free-press-segment: every SOLVE below a press also frees the
-    /// segment of the parent's press and asks for that press (from the segment's start) and the
-    /// node's event at once.
-    #[arg(long)]
-    free_press_segment: bool,
+    #[command(flatten)]
+    variants: VariantArgs,
     /// Override the CEM-MPC's settings with a JSON object merged into its defaults, e.g.
     /// '{"horizon": 8, "population": 96}'.
     #[arg(long)]
@@ -325,14 +309,14 @@ fn run(cli: &Cli) -> Result<(), String> {
 /// The planner's part of a row's config hash: its settings and GROW's options (the window
 /// only when `--window` is given, so that rows written before it existed keep their keys).
 fn planner_settings_key(cli: &Cli, plan: &PlanSettings) -> serde_json::Value {
-    let mut key = json!({"plan": plan, "goal_when_closed": !cli.goal_only_when_open});
+    let mut key = json!({"plan": plan, "goal_when_closed": !cli.variants.goal_only_when_open});
     if let Some(w) = cli.window {
         key["window"] = json!(w);
     }
-    if cli.retry_with_parent {
+    if cli.variants.retry_with_parent {
         key["retry_with_parent"] = json!(true);
     }
-    if cli.free_press_segment {
+    if cli.variants.free_press_segment {
         key["free_press_segment"] = json!(true);
     }
     key
@@ -343,12 +327,9 @@ fn grow_options(cli: &Cli) -> Result<GrowOptions, String> {
     if cli.window == Some(0) {
         return Err("--window must be at least 1 step".into());
     }
-    Ok(GrowOptions {
-        goal_when_closed: !cli.goal_only_when_open,
-        window: cli.window.unwrap_or(GrowOptions::default().window),
-        retry_with_parent: cli.retry_with_parent,
-        free_press_segment: cli.free_press_segment,
-    })
+    Ok(cli
+        .variants
+        .grow_options(cli.window.unwrap_or(GrowOptions::default().window)))
 }
 
 /// The CEM-MPC settings: the password-locomotion defaults with `seed` and `--cem-config`
@@ -543,10 +524,7 @@ fn plan_settings(
         seed,
         budget,
         solve,
-        choose: ChooseSettings {
-            max_attempts: cli.max_attempts,
-            keep_retrying: cli.keep_retrying,
-        },
+        choose: cli.variants.choose(cli.max_attempts),
     })
 }
 
@@ -575,7 +553,7 @@ fn planner_line(cli: &Cli, row: &Row, quiet: bool) -> Result<Outcome<Line>, Stri
             cem_reward: None,
             nodes: result.tree.len(),
             failed,
-            goal_when_closed: !cli.goal_only_when_open,
+            goal_when_closed: !cli.variants.goal_only_when_open,
             replay: Replay::of(row, &outcome),
             sac: None,
         },

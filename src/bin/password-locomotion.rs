@@ -21,8 +21,8 @@ use pylic::solve::Budget;
 use pylic_cases::cli::{plan_summary, thread_pool};
 use pylic_cases::output::{write_atomic, write_json};
 use pylic_cases::password_locomotion::{
-    ChooseSettings, GrowOptions, PasswordDomain, PasswordEvent, PlanSettings, SolveSettings, plan,
-    svg,
+    ChooseSettings, GrowOptions, PasswordDomain, PasswordEvent, PlanSettings, SolveSettings,
+    VariantArgs, plan, svg,
 };
 use pylic_cases::progress::PlanProgress;
 use serde::Serialize;
@@ -63,28 +63,12 @@ struct Cli {
     /// GROW's window: steps after the parent's press in which the next press must happen.
     #[arg(long, default_value_t = GrowOptions::default().window)]
     window: usize,
-    /// The named GROW variant goal-only-when-open: offer the goal only once the trace shows the
-    /// walls open (the paper's GROW, the default, offers it after every press).
-    #[arg(long)]
-    goal_only_when_open: bool,
     /// Most SOLVE calls per node: once no node is unexplored, failed ones are tried again up to
     /// this many times in all (1: the paper's depth-first CHOOSE, which never retries).
     #[arg(long, default_value_t = ChooseSettings::default().max_attempts)]
     max_attempts: usize,
-    /// The named CHOOSE variant keep-retrying: once every failed node has had --max-attempts
-    /// attempts, go on retrying them (fewest attempts first) while the budget lasts, instead of
-    /// stopping with the tree exhausted.
-    #[arg(long)]
-    keep_retrying: bool,
-    /// The named SOLVE variant retry-with-parent: a retry of a node below a press frees the
-    /// parent's segments too and asks for the parent's event and the node's at once.
-    #[arg(long)]
-    retry_with_parent: bool,
-    /// The named SOLVE variant free-press-segment: every SOLVE below a press also frees the
-    /// segment of the parent's press and asks for that press (from the segment's start) and the
-    /// node's event at once.
-    #[arg(long)]
-    free_press_segment: bool,
+    #[command(flatten)]
+    variants: VariantArgs,
     /// Override SOLVE's settings with a JSON object over its defaults, e.g.
     /// '{"stages": [], "patience": null}' (the SOLVE before stages and stagnation stops).
     #[arg(long)]
@@ -172,12 +156,7 @@ fn run(cli: &Cli) -> Result<ExitCode, String> {
     if cli.window == 0 {
         return Err("--window must be at least 1 step".into());
     }
-    let domain = PasswordDomain::for_task(task).with_options(GrowOptions {
-        window: cli.window,
-        goal_when_closed: !cli.goal_only_when_open,
-        retry_with_parent: cli.retry_with_parent,
-        free_press_segment: cli.free_press_segment,
-    });
+    let domain = PasswordDomain::for_task(task).with_options(cli.variants.grow_options(cli.window));
     domain.validate().map_err(|e| e.to_string())?;
     let title = match number {
         Some(n) => format!("task {n} ({})", domain.task().name),
@@ -199,10 +178,7 @@ fn run(cli: &Cli) -> Result<ExitCode, String> {
             }
             None => SolveSettings::default(),
         },
-        choose: ChooseSettings {
-            max_attempts: cli.max_attempts,
-            keep_retrying: cli.keep_retrying,
-        },
+        choose: cli.variants.choose(cli.max_attempts),
     };
     let pool = thread_pool(cli.threads)?;
 

@@ -47,6 +47,7 @@ mod planner;
 pub mod sac;
 mod solver;
 pub mod svg;
+mod variants;
 
 pub use domain::{GrowOptions, Observation, PROBE_WALK, PasswordDomain, probe_theta};
 pub use event::{
@@ -55,3 +56,4 @@ pub use event::{
 };
 pub use planner::{ChooseSettings, DepthFirstRetry, PlanSettings, plan, solver};
 pub use solver::{PasswordSolver, SolveSettings};
+pub use variants::VariantArgs;
