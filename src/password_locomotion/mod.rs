@@ -25,7 +25,9 @@
 //!   unexplored, failed nodes (still unsolved) are tried again with new seeds, up to three
 //!   attempts each ([`DepthFirstRetry`]), instead of stopping; `max_attempts: 1` is plain
 //!   [`pylic::plan::DepthFirst`]; the named variant `keep_retrying` goes on retrying them,
-//!   fewest attempts first, while the budget lasts instead of stopping with the tree exhausted.
+//!   fewest attempts first, while the budget lasts instead of stopping with the tree exhausted;
+//!   the named variant `retry_open_goals` never retries a goal offered behind closed walls and
+//!   retries the goals offered with the walls open first, and on while the budget lasts.
 //! - **SOLVE** is CMA-ES ([`pylic::solve::Cmaes`]) on the translations of the action segments
 //!   after the parent's press that act within the event's window, from the parent's theta
 //!   ([`PasswordSolver`]); a press's robustness is read off a run that stops at the window's

@@ -34,6 +34,10 @@ pub struct ChooseSettings {
     /// settings' serialisation when off, so the default's config hash is the one of before.
     #[serde(skip_serializing_if = "std::ops::Not::not")]
     pub keep_retrying: bool,
+    /// The named variant `retry-open-goals` ([`DepthFirstRetry::retry_open_goals`]). Off by
+    /// default, and left out of the settings' serialisation when off.
+    #[serde(skip_serializing_if = "std::ops::Not::not")]
+    pub retry_open_goals: bool,
 }
 
 impl Default for ChooseSettings {
@@ -42,6 +46,7 @@ impl Default for ChooseSettings {
         ChooseSettings {
             max_attempts: choose.max_attempts,
             keep_retrying: choose.keep_retrying,
+            retry_open_goals: choose.retry_open_goals,
         }
     }
 }
@@ -84,6 +89,18 @@ pub struct DepthFirstRetry {
     /// Until then every choice is the one without it, so a run that never exhausts its tree
     /// is the same run either way.
     pub keep_retrying: bool,
+    /// The named variant **retry-open-goals**: which failed nodes are tried again. A goal GROW
+    /// offered behind closed walls (`PasswordEvent::Goal { open: false, .. }`: the parent's
+    /// trace shows the `password_entered` branch not taken by its press) keeps its one attempt,
+    /// the paper's, and is never retried: its SOLVE has to enter the rest of the password on
+    /// the way as well, which no such retry has done (every one of the 45 closed-wall goal
+    /// attempts of task 15's exhausted tree on seed 1 failed, 70% of that run's time). The
+    /// retries go to the nodes that can end the run or open a new path: first the goals
+    /// offered with the walls open, then the failed presses, each up to `max_attempts`; when
+    /// none is left below the cap, the open-wall goals go on being retried (fewest attempts
+    /// first, depth-first among equals) while the budget lasts. The first pass over the tree
+    /// (every node's first attempt, [`DepthFirst`]) is the default's.
+    pub retry_open_goals: bool,
 }
 
 impl Default for DepthFirstRetry {
@@ -91,6 +108,7 @@ impl Default for DepthFirstRetry {
         DepthFirstRetry {
             max_attempts: 3,
             keep_retrying: false,
+            retry_open_goals: false,
         }
     }
 }
@@ -101,31 +119,77 @@ impl From<&ChooseSettings> for DepthFirstRetry {
         DepthFirstRetry {
             max_attempts: settings.max_attempts.max(1),
             keep_retrying: settings.keep_retrying,
+            retry_open_goals: settings.retry_open_goals,
         }
     }
 }
 
-impl<E> Choose<E> for DepthFirstRetry {
-    fn choose(&mut self, tree: &Tree<E>, dataset: &Dataset) -> Option<NodeId> {
+/// What [`DepthFirstRetry::retry_open_goals`] makes of a failed node: the order of its retries.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]
+enum RetryClass {
+    /// A goal GROW offered with the walls open: retried first, and on past the cap.
+    OpenGoal,
+    /// Any other event that is not a closed-wall goal (a press): retried up to the cap.
+    Other,
+    /// A goal behind closed walls: never retried.
+    ClosedGoal,
+}
+
+impl RetryClass {
+    fn of(event: Option<&PasswordEvent>) -> RetryClass {
+        match event {
+            Some(PasswordEvent::Goal { open: true, .. }) => RetryClass::OpenGoal,
+            Some(PasswordEvent::Goal { open: false, .. }) => RetryClass::ClosedGoal,
+            _ => RetryClass::Other,
+        }
+    }
+}
+
+impl Choose<PasswordEvent> for DepthFirstRetry {
+    fn choose(&mut self, tree: &Tree<PasswordEvent>, dataset: &Dataset) -> Option<NodeId> {
         if let Some(id) = DepthFirst.choose(tree, dataset) {
             return Some(id);
         }
-        let failed: Vec<(NodeId, usize)> = tree
+        // Failed nodes in depth-first order: (id, attempts, class).
+        let mut failed: Vec<(NodeId, usize, RetryClass)> = tree
             .depth_first()
             .into_iter()
             .filter_map(|id| {
                 let n = tree.get(id)?;
-                (!n.is_root() && n.status() == Status::Failed).then_some((id, n.attempts.len()))
+                (!n.is_root() && n.status() == Status::Failed).then(|| {
+                    let class = RetryClass::of(n.event.as_ref());
+                    (id, n.attempts.len(), class)
+                })
             })
             .collect();
-        if let Some(&(id, _)) = failed.iter().find(|&&(_, a)| a < self.max_attempts) {
+        if self.retry_open_goals {
+            failed.retain(|&(_, _, c)| c != RetryClass::ClosedGoal);
+            // `min_by_key` keeps the first of equal keys: depth-first order within a class.
+            let below_cap = failed
+                .iter()
+                .filter(|&&(_, a, _)| a < self.max_attempts)
+                .min_by_key(|&&(_, _, c)| c);
+            if let Some(&(id, _, _)) = below_cap {
+                return Some(id);
+            }
+            let open = failed
+                .iter()
+                .filter(|&&(_, _, c)| c == RetryClass::OpenGoal)
+                .min_by_key(|&&(_, a, _)| a);
+            if let Some(&(id, _, _)) = open {
+                return Some(id);
+            }
+        } else if let Some(&(id, _, _)) = failed.iter().find(|&&(_, a, _)| a < self.max_attempts) {
             return Some(id);
         }
         if !self.keep_retrying {
             return None;
         }
         // `min_by_key` keeps the first of equal keys: depth-first order among the fewest.
-        failed.iter().min_by_key(|&&(_, a)| a).map(|&(id, _)| id)
+        failed
+            .iter()
+            .min_by_key(|&&(_, a, _)| a)
+            .map(|&(id, _, _)| id)
     }
 }
 
@@ -155,18 +219,47 @@ mod tests {
         }
     }
 
-    /// The root with one child per entry, child `i` failed `attempts[i]` times (0: unexplored).
-    fn tree(attempts: &[usize]) -> Tree<u8> {
+    /// A press of button `i` as the root's child (the window does not matter to CHOOSE).
+    fn press(i: usize) -> PasswordEvent {
+        PasswordEvent::Press {
+            button: i,
+            presses: 0,
+            after: None,
+            by: 499,
+        }
+    }
+
+    /// A goal, offered with the walls `open` or not.
+    fn goal(open: bool) -> PasswordEvent {
+        PasswordEvent::Goal {
+            after: Some(100),
+            open,
+        }
+    }
+
+    /// The root with one child per entry, child `i` failed `attempts` times (0: unexplored).
+    fn tree_of(children: &[(PasswordEvent, usize)]) -> Tree<PasswordEvent> {
         let mut tree = Tree::new(vec![0.0]);
-        for i in 0..attempts.len() {
-            tree.add_child(NodeId::ROOT, i as u8, vec![0.0]).unwrap();
+        for (event, _) in children {
+            tree.add_child(NodeId::ROOT, event.clone(), vec![0.0])
+                .unwrap();
         }
         let mut value = serde_json::to_value(&tree).unwrap();
-        for (i, &a) in attempts.iter().enumerate() {
+        for (i, &(_, a)) in children.iter().enumerate() {
             value["nodes"][i + 1]["attempts"] =
                 serde_json::to_value(vec![failed_attempt(); a]).unwrap();
         }
         serde_json::from_value(value).unwrap()
+    }
+
+    /// The root with one press child per entry, child `i` failed `attempts[i]` times.
+    fn tree(attempts: &[usize]) -> Tree<PasswordEvent> {
+        let children: Vec<_> = attempts
+            .iter()
+            .enumerate()
+            .map(|(i, &a)| (press(i), a))
+            .collect();
+        tree_of(&children)
     }
 
     fn choose(choose: DepthFirstRetry, attempts: &[usize]) -> Option<NodeId> {
@@ -174,13 +267,25 @@ mod tests {
         choose.choose(&tree(attempts), &Dataset::default())
     }
 
+    fn choose_of(choose: DepthFirstRetry, children: &[(PasswordEvent, usize)]) -> Option<NodeId> {
+        let mut choose = choose;
+        choose.choose(&tree_of(children), &Dataset::default())
+    }
+
     const RETRY: DepthFirstRetry = DepthFirstRetry {
         max_attempts: 3,
         keep_retrying: false,
+        retry_open_goals: false,
     };
     const KEEP: DepthFirstRetry = DepthFirstRetry {
         max_attempts: 3,
         keep_retrying: true,
+        retry_open_goals: false,
+    };
+    const OPEN: DepthFirstRetry = DepthFirstRetry {
+        max_attempts: 3,
+        keep_retrying: false,
+        retry_open_goals: true,
     };
 
     #[test]
@@ -212,6 +317,42 @@ mod tests {
     }
 
     #[test]
+    fn retry_open_goals_never_retries_a_closed_goal_and_takes_open_goals_first() {
+        let (closed, open) = (goal(false), goal(true));
+        // An unexplored node first, as ever.
+        assert_eq!(
+            choose_of(OPEN, &[(closed.clone(), 1), (press(0), 0)]),
+            Some(NodeId(2))
+        );
+        // The default retries the closed goal first (depth-first); the variant never does.
+        let children = [(closed.clone(), 1), (press(0), 1), (open.clone(), 1)];
+        assert_eq!(choose_of(RETRY, &children), Some(NodeId(1)));
+        assert_eq!(choose_of(OPEN, &children), Some(NodeId(3)));
+        // Below the cap: open goals, then presses.
+        let children = [(closed.clone(), 1), (press(0), 1), (open.clone(), 3)];
+        assert_eq!(choose_of(OPEN, &children), Some(NodeId(2)));
+        // Past the cap: the open goals go on, fewest attempts first, depth-first among equals.
+        let children = [
+            (open.clone(), 5),
+            (closed.clone(), 1),
+            (press(0), 3),
+            (open.clone(), 4),
+            (open.clone(), 4),
+        ];
+        assert_eq!(choose_of(OPEN, &children), Some(NodeId(4)));
+        // With no open goal, the tree is exhausted once the presses reach the cap, closed goals
+        // or not (and keep-retrying goes on with the presses, never a closed goal).
+        let children = [(closed.clone(), 1), (press(0), 3), (press(1), 4)];
+        assert_eq!(choose_of(OPEN, &children), None);
+        let both = DepthFirstRetry {
+            keep_retrying: true,
+            ..OPEN
+        };
+        assert_eq!(choose_of(both, &children), Some(NodeId(2)));
+        assert_eq!(choose_of(RETRY, &children), Some(NodeId(1)));
+    }
+
+    #[test]
     fn the_default_config_hash_is_unchanged_by_the_variant_field() {
         let value = serde_json::to_value(ChooseSettings::default()).unwrap();
         assert_eq!(value, serde_json::json!({ "max_attempts": 3 }));
@@ -222,6 +363,14 @@ mod tests {
         assert_eq!(
             serde_json::to_value(keep).unwrap(),
             serde_json::json!({ "max_attempts": 3, "keep_retrying": true })
+        );
+        let open = ChooseSettings {
+            retry_open_goals: true,
+            ..ChooseSettings::default()
+        };
+        assert_eq!(
+            serde_json::to_value(open).unwrap(),
+            serde_json::json!({ "max_attempts": 3, "retry_open_goals": true })
         );
     }
 }

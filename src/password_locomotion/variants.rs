@@ -17,6 +17,12 @@ pub struct VariantArgs {
     /// stopping with the tree exhausted.
     #[arg(long)]
     pub keep_retrying: bool,
+    /// The named CHOOSE variant retry-open-goals: a goal offered behind closed walls is tried
+    /// once, never again; the retries go first to the goals offered with the walls open, then
+    /// to failed presses (up to --max-attempts), and then the open-wall goals go on being
+    /// retried while the budget lasts.
+    #[arg(long)]
+    pub retry_open_goals: bool,
     /// The named SOLVE variant retry-with-parent: a retry of a node below a press frees the
     /// parent's segments too and asks for the parent's event and the node's at once.
     #[arg(long)]
@@ -44,6 +50,7 @@ impl VariantArgs {
         ChooseSettings {
             max_attempts,
             keep_retrying: self.keep_retrying,
+            retry_open_goals: self.retry_open_goals,
         }
     }
 }
@@ -66,12 +73,14 @@ mod tests {
         let all = VariantArgs {
             goal_only_when_open: true,
             keep_retrying: true,
+            retry_open_goals: true,
             retry_with_parent: true,
             free_press_segment: true,
         };
         let g = all.grow_options(120);
         assert!(!g.goal_when_closed && g.retry_with_parent && g.free_press_segment);
         assert_eq!(g.window, 120);
-        assert!(all.choose(2).keep_retrying);
+        let c = all.choose(2);
+        assert!(c.keep_retrying && c.retry_open_goals && c.max_attempts == 2);
     }
 }
