@@ -35,6 +35,7 @@ ROWS = [
     ("password locomotion, legged robot", "Pylic (the paper's), 2 m walls", "results/password_locomotion_legged_pylic_300s_sparse_mass.jsonl", "pylic"),
     ("password locomotion, legged robot", "CEM-MPC, the paper's shaped reward, 2 m walls", "results/password_locomotion_legged_cem_300s_sparse_mass.jsonl", "cem"),
     ("password locomotion, legged robot", "Pylic, the named variant free-press-segment (the parent's press segment freed, its press kept), 2 m walls", "results/password_locomotion_legged_pylic_300s_free_press_segment.jsonl", "pylic"),
+    ("password locomotion, legged robot", "Pylic, the named variants free-press-segment and retry-open-goals (goals behind closed walls never retried), 2 m walls", "results/password_locomotion_legged_pylic_300s_free_press_segment_retry_open_goals.jsonl", "pylic"),
     ("password locomotion, legged robot", "Pylic (the paper's), 2 m walls, before the rapier3d patch (2026-12-17; the same physics, bit for bit, slower)", "results/password_locomotion_legged_pylic_300s_opengoal300.jsonl", "pylic"),
     ("password locomotion, legged robot", "Pylic (the paper's), 2 m walls, every goal capped at 100 calls (the default until 2026-12-17)", "results/password_locomotion_legged_pylic_300s_goal100_w500.jsonl", "pylic"),
     ("password locomotion, legged robot", "Pylic (the paper's), 2 m walls, 300-step window, no goal cap", "results/password_locomotion_legged_pylic_300s.jsonl", "pylic"),

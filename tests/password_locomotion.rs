@@ -205,6 +205,19 @@ fn retry_with_parent_frees_the_parents_segments_and_keeps_its_press() {
         assert_eq!(segment.free(tree, b), Free::Range(6..28));
         assert_eq!(segment.solve_event(tree, a), None);
     }
+    // Both variants: the first attempt is free-press-segment's, the retries retry-with-parent's.
+    let combined = PasswordDomain::new(13).with_options(GrowOptions {
+        free_press_segment: true,
+        retry_with_parent: true,
+        ..GrowOptions::default()
+    });
+    assert_eq!(
+        combined.solve_event(&untried, b),
+        Some(from_segment.clone())
+    );
+    assert_eq!(combined.solve_event(&tried, b), Some(both.clone()));
+    assert_eq!(combined.free(&tried, b), Free::Range(0..28));
+    assert_eq!(combined.solve_event(&tried, a), None);
     let r = segment.robustness(&from_segment, &theta);
     assert_eq!(r.to_bits(), r1.min(r2).to_bits());
     assert_eq!(

@@ -63,8 +63,10 @@ pub struct GrowOptions {
     /// ([`PasswordEvent::All`]), from the same start theta. The first attempt of every node is
     /// the default's. The paper's SOLVE searches all of theta from the parent's; by default ours
     /// frees only the segments after the parent's press, so a parent whose press leaves the
-    /// robot where the next press cannot be made dooms every retry of its children. Off by
-    /// default, and left out of the JSON when off (absent: off).
+    /// robot where the next press cannot be made dooms every retry of its children. With
+    /// [`GrowOptions::free_press_segment`] on too, a node's first attempt is that variant's and
+    /// its retries are this one's. Off by default, and left out of the JSON when off (absent:
+    /// off).
     #[serde(default, skip_serializing_if = "std::ops::Not::not")]
     pub retry_with_parent: bool,
     /// The named variant **free-press-segment**: every SOLVE of a node below a press (first
@@ -580,9 +582,10 @@ impl Domain for PasswordDomain {
     /// node's own event (a later press, or the goal, after the parent's old press step)
     /// still reads the same records.
     ///
-    /// [`GrowOptions::free_press_segment`] (which comes first when both are on): every attempt
-    /// of such a node is asked for the parent's press from the start of its segment on, and
-    /// its own event.
+    /// [`GrowOptions::free_press_segment`]: every attempt of such a node is asked for the
+    /// parent's press from the start of its segment on, and its own event; when both variants
+    /// are on, the first attempt is free-press-segment's and the retries retry-with-parent's
+    /// (whose window holds the press's segment and more).
     fn solve_event(&self, tree: &Tree<PasswordEvent>, node: NodeId) -> Option<PasswordEvent> {
         let n = tree.get(node)?;
         let own = n.event.clone()?;
@@ -596,6 +599,11 @@ impl Domain for PasswordDomain {
         else {
             return None;
         };
+        // A retry under retry-with-parent frees the parent's whole window (which holds the
+        // segment of its press), so it comes first when both variants are on.
+        if self.options.retry_with_parent && !n.attempts.is_empty() {
+            return Some(PasswordEvent::All(vec![parent, own]));
+        }
         if self.options.free_press_segment
             && let Some(s) = own.after()
         {
@@ -610,8 +618,7 @@ impl Domain for PasswordDomain {
                 return Some(PasswordEvent::All(vec![again, own]));
             }
         }
-        (self.options.retry_with_parent && !n.attempts.is_empty())
-            .then(|| PasswordEvent::All(vec![parent, own]))
+        None
     }
 }
 

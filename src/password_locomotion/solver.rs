@@ -342,7 +342,8 @@ impl NodeSolver<PasswordDomain> for PasswordSolver {
         match event {
             PasswordEvent::Press { .. } => self.solve_press(domain, event, start, limit, seed),
             // free-press-segment asks for `All` on every attempt, so its presses keep their
-            // stages; retry-with-parent's retries are solved in one go (as they were measured)
+            // stages (retries too, when retry-with-parent asks for them); retry-with-parent's
+            // retries alone are solved in one go (as they were measured)
             PasswordEvent::All(events)
                 if domain.options().free_press_segment
                     && matches!(events.last(), Some(PasswordEvent::Press { .. })) =>

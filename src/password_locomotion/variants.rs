@@ -24,7 +24,8 @@ pub struct VariantArgs {
     #[arg(long)]
     pub retry_open_goals: bool,
     /// The named SOLVE variant retry-with-parent: a retry of a node below a press frees the
-    /// parent's segments too and asks for the parent's event and the node's at once.
+    /// parent's segments too and asks for the parent's event and the node's at once (with
+    /// --free-press-segment: that variant's first attempts, this one's retries).
     #[arg(long)]
     pub retry_with_parent: bool,
     /// The named SOLVE variant free-press-segment: every SOLVE below a press also frees the
