@@ -207,23 +207,17 @@ impl PasswordSolver {
         limit: &Budget,
         seed: u64,
     ) -> Result<SolveReport, SolveError> {
-        let (kept, press) = match event {
-            PasswordEvent::All(events) => events.split_at(events.len().saturating_sub(1)),
-            _ => (&[][..], std::slice::from_ref(event)),
-        };
+        let (kept, press) = split_press(event);
         let Some(&PasswordEvent::Press {
             button,
             presses,
             after,
             by,
-        }) = press.first()
+        }) = press
         else {
             unreachable!("solve_press is called for presses");
         };
-        let with_kept = |e: PasswordEvent| match kept {
-            [] => e,
-            _ => PasswordEvent::All(kept.iter().cloned().chain([e]).collect()),
-        };
+        let with_kept = |e: PasswordEvent| with_kept(kept, e);
         let started = Instant::now();
         let limit = limit.min(&Budget::calls(self.settings.calls));
         let ends = self.stage_ends(after.map_or(0, |s| s + 1), by);
@@ -264,7 +258,8 @@ impl PasswordSolver {
 
     /// [`SolveSettings::earlier`]: from `solved`, a solution of the press `event`, the same
     /// press in windows that end `earlier.by` steps before the solution's press, while a
-    /// round succeeds. Finding the press step is one traced run of the window (counted).
+    /// round succeeds (for [`PasswordEvent::All`], its last press so, the events before it
+    /// kept). Finding the press step is one traced run of the window (counted).
     #[allow(clippy::too_many_arguments)]
     fn press_earlier(
         &self,
@@ -276,12 +271,15 @@ impl PasswordSolver {
         started: Instant,
         seed: u64,
     ) -> Result<SolveReport, SolveError> {
-        let PasswordEvent::Press {
-            button,
-            presses,
-            after,
-            ..
-        } = *event
+        let (kept, press) = split_press(event);
+        let Some(
+            press @ &PasswordEvent::Press {
+                button,
+                presses,
+                after,
+                ..
+            },
+        ) = press
         else {
             return Ok(solved);
         };
@@ -293,18 +291,21 @@ impl PasswordSolver {
             }
             solved.calls += 1;
             solved.evaluations += 1;
-            let Some(t) = domain.press_step_at(event, &solved.best_theta) else {
+            let Some(t) = domain.press_step_at(press, &solved.best_theta) else {
                 break;
             };
             let Some(end) = t.checked_sub(earlier.by.max(1)).filter(|&e| e >= from) else {
                 break;
             };
-            let stage = PasswordEvent::Press {
-                button,
-                presses,
-                after,
-                by: end,
-            };
+            let stage = with_kept(
+                kept,
+                PasswordEvent::Press {
+                    button,
+                    presses,
+                    after,
+                    by: end,
+                },
+            );
             let left = limit
                 .remaining(solved.calls, started.elapsed())
                 .min(&Budget::calls(earlier.calls));
@@ -326,6 +327,27 @@ impl PasswordSolver {
             solved.best_theta = report.best_theta;
         }
         Ok(solved)
+    }
+}
+
+/// A press event as `(kept, press)`: for [`PasswordEvent::All`], the events before its last
+/// and the last (the press SOLVE works on, in stages and earlier rounds); for any other event,
+/// nothing kept and the event itself.
+fn split_press(event: &PasswordEvent) -> (&[PasswordEvent], Option<&PasswordEvent>) {
+    match event {
+        PasswordEvent::All(events) => {
+            let (kept, last) = events.split_at(events.len().saturating_sub(1));
+            (kept, last.first())
+        }
+        _ => (&[], Some(event)),
+    }
+}
+
+/// `e` asked for together with the `kept` events (`e` alone when none is kept).
+fn with_kept(kept: &[PasswordEvent], e: PasswordEvent) -> PasswordEvent {
+    match kept {
+        [] => e,
+        _ => PasswordEvent::All(kept.iter().cloned().chain([e]).collect()),
     }
 }
 
@@ -369,6 +391,29 @@ impl NodeSolver<PasswordDomain> for PasswordSolver {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_conjunction_splits_into_its_kept_events_and_its_last_press() {
+        let press = |button, after, by| PasswordEvent::Press {
+            button,
+            presses: 0,
+            after,
+            by,
+        };
+        let (first, last) = (press(1, Some(149), 499), press(2, Some(151), 650));
+        let all = PasswordEvent::All(vec![first.clone(), last.clone()]);
+        let (kept, p) = split_press(&all);
+        assert_eq!((kept, p), (std::slice::from_ref(&first), Some(&last)));
+        assert_eq!(with_kept(kept, last.clone()), all);
+        let (kept, p) = split_press(&last);
+        assert!(kept.is_empty());
+        assert_eq!(p, Some(&last));
+        assert_eq!(with_kept(kept, last.clone()), last);
+        assert_eq!(
+            split_press(&PasswordEvent::All(Vec::new())),
+            (&[][..], None)
+        );
+    }
 
     #[test]
     fn stages_grow_to_the_whole_window() {
