@@ -94,8 +94,8 @@ pub struct DepthFirstRetry {
     /// trace shows the `password_entered` branch not taken by its press) keeps its one attempt,
     /// the paper's, and is never retried: its SOLVE has to enter the rest of the password on
     /// the way as well, which no such retry has done (every one of the 45 closed-wall goal
-    /// attempts of task 15's exhausted tree on seed 1 failed, 70% of that run's time). The
-    /// retries go to the nodes that can end the run or open a new path: first the goals
+    /// attempts of task 15's exhausted tree on seed 1 failed: 173 s, 66% of that run's time).
+    /// The retries go to the nodes that can end the run or open a new path: first the goals
     /// offered with the walls open, then the failed presses, each up to `max_attempts`; when
     /// none is left below the cap, the open-wall goals go on being retried (fewest attempts
     /// first, depth-first among equals) while the budget lasts. The first pass over the tree
