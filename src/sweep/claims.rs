@@ -29,7 +29,8 @@
 //! A number is compared as written: a median, a maximum, a CPU time, millions of steps or a
 //! load to as many decimals as the doc gives it.
 //! Filters `method=`, `seed=`, `task=` (a maze row's `maze`) and `budget=` (as the row's key
-//! writes it, `60s` or `15000calls`) select rows; a row without `method` is the planner's
+//! writes it, `60s` or `15000calls`) select rows; `seed=` and `task=` also take a list of
+//! numbers and inclusive ranges (`task=1-5`, `task=14,15`, `seed=0,2`); a row without `method` is the planner's
 //! (`pylic`), a row without `seed` is seed 0. `sweep claims DOC...` checks every claim of the
 //! docs and with `--fix` rewrites the figures from the files; a test checks the README and
 //! BENCHMARKS.md, so a count typed by hand that its file does not hold fails the suite.
@@ -167,6 +168,11 @@ pub fn parse(doc: &str) -> Result<Vec<Claim>, String> {
                     .ok_or_else(|| {
                         format!("{here}: `{w}` is not a filter ({}=)", FILTERS.join("=, "))
                     })?;
+                if matches!(k, "seed" | "task") && number_set(v).is_none() {
+                    return Err(format!(
+                        "{here}: `{w}` is not a list of numbers and ranges (`{k}=1-5,7`)"
+                    ));
+                }
                 filters.push((k.to_string(), v.to_string()));
             }
             let numbers = figure_before(&line[..at], kind).ok_or_else(|| {
@@ -341,8 +347,27 @@ fn selected(row: &Value, filters: &[(String, String)]) -> bool {
                 _ => String::new(),
             },
         };
-        &field == v
+        match k.as_str() {
+            "seed" | "task" => field
+                .parse::<u64>()
+                .is_ok_and(|n| number_set(v).is_some_and(|set| set.iter().any(|r| r.contains(&n)))),
+            _ => &field == v,
+        }
     })
+}
+
+/// The numbers a `seed=` or `task=` filter names: comma-separated numbers and inclusive
+/// ranges `a-b` (`a <= b`); `None` when it is neither.
+fn number_set(v: &str) -> Option<Vec<std::ops::RangeInclusive<u64>>> {
+    v.split(',')
+        .map(|part| match part.split_once('-') {
+            Some((a, b)) => {
+                let (a, b) = (a.parse::<u64>().ok()?, b.parse::<u64>().ok()?);
+                (a <= b).then_some(a..=b)
+            }
+            None => part.parse::<u64>().ok().map(|n| n..=n),
+        })
+        .collect()
 }
 
 fn decimals_of(written: &str) -> usize {
@@ -644,6 +669,35 @@ mod tests {
         assert!(e.contains("records no `cpu_s`"), "{e}");
         // A number grouped wrongly is not a step count.
         assert!(parse("12,34<!-- steps results/r.jsonl -->").is_err());
+        std::fs::remove_dir_all(root).unwrap();
+    }
+
+    #[test]
+    fn seed_and_task_filters_take_lists_and_ranges() {
+        let root = scratch("sets", &rows());
+        // pylic on tasks 1-2: four rows, two solved (the closed-walls row of seed 2 is not)
+        let doc = "2 of 4<!-- solved results/r.jsonl method=pylic task=1-2 -->, \
+                   1 of 2<!-- solved results/r.jsonl seed=0,2 task=1 -->, \
+                   2 of 3<!-- solved results/r.jsonl method=pylic seed=0-1 -->, \
+                   1 of 1<!-- solved results/r.jsonl task=2,7 -->\n";
+        let r = check(doc, &root).unwrap();
+        assert_eq!(r.claims, 4);
+        let wrong: Vec<_> = r.wrong.iter().map(|m| m.actual.clone()).collect();
+        // seed 0 or 2 of task 1: pylic seed 0 (solved), cem seed 0 (not), pylic seed 2 (walls)
+        assert_eq!(
+            wrong,
+            [
+                vec!["1".to_string(), "3".to_string()],
+                vec!["0".to_string(), "1".to_string()]
+            ]
+        );
+        for bad in ["task=5-1", "seed=a", "task=1,,2", "seed=1-"] {
+            let e = parse(&format!("1 of 2<!-- solved results/r.jsonl {bad} -->")).unwrap_err();
+            assert!(
+                e.starts_with("1:7:") && e.contains("not a list of numbers"),
+                "{e}"
+            );
+        }
         std::fs::remove_dir_all(root).unwrap();
     }
 
