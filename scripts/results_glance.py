@@ -11,7 +11,8 @@ simulator bug fixed on 2026-12-17, is not counted); time is the median time to s
 range of the 1-minute load average at the start and end of the rows (older files record one
 `load` per row), as `sweep load` prints it. Compute is the median over all rows (solved or
 not) of each row's process CPU time and simulated physics steps, so methods compare on work
-done as well as on wall time ("not recorded" where a file predates the field).
+done as well as on wall time (a password SAC row's are an equal share of its seed's one
+multitask run) ("not recorded" where a file predates the field).
 
 Every count, median and load range is followed by its claim marker (an HTML comment naming the
 file and method), so `cargo test` (tests/doc_claims.rs) fails when the README's table is not
@@ -34,6 +35,7 @@ ROWS = [
     ("marble maze, held-out 101-125", "SAC, the paper's sparse reward", "results/marble_maze_sac_heldout_60s.jsonl", "sac"),
     ("password locomotion, legged robot", "Pylic (the paper's), 2 m walls", "results/password_locomotion_legged_pylic_300s_sparse_mass.jsonl", "pylic"),
     ("password locomotion, legged robot", "CEM-MPC, the paper's shaped reward, 2 m walls", "results/password_locomotion_legged_cem_300s_sparse_mass.jsonl", "cem"),
+    ("password locomotion, legged robot", "SAC, the paper's shaped reward, one policy trained across the 15 passwords per seed (time: of that shared run), 2 m walls", "results/password_locomotion_sac_300s.jsonl", "sac"),
     ("password locomotion, legged robot", "Pylic, the named variant free-press-segment (the parent's press segment freed, its press kept), 2 m walls", "results/password_locomotion_legged_pylic_300s_free_press_segment.jsonl", "pylic"),
     ("password locomotion, legged robot", "Pylic, the named variants free-press-segment and retry-open-goals (goals behind closed walls never retried), 2 m walls", "results/password_locomotion_legged_pylic_300s_free_press_segment_retry_open_goals.jsonl", "pylic"),
     ("password locomotion, legged robot", "Pylic, the named variants free-press-segment and retry-open-goals with SOLVE's earlier rounds (each solved press asked 50 steps earlier, 4 rounds of 60 calls), 2 m walls", "results/password_locomotion_legged_pylic_300s_fps_rog_earlier50x4.jsonl", "pylic"),
@@ -54,6 +56,24 @@ def rows_of(path, method):
     except FileNotFoundError:
         return None
     return [r for r in lines if r.get("method", "pylic") == method]
+
+
+def cpu_per_row(rows):
+    """Each row's CPU seconds. A password SAC row (`sac_run_tasks`) shares one multitask run
+    with the other rows of its seed and budget, and the row that started the run carries its
+    CPU: each such row gets an equal share of its run's rows' CPU (as its `sim_steps` is an
+    equal share of the run's steps)."""
+    runs = {}
+    for r in rows:
+        if r.get("sac_run_tasks"):
+            runs.setdefault((r.get("seed"), r.get("budget")), []).append(r["cpu_s"])
+    return [
+        sum(runs[(r.get("seed"), r.get("budget"))]) / len(runs[(r.get("seed"), r.get("budget"))])
+        if r.get("sac_run_tasks")
+        else r["cpu_s"]
+        for r in rows
+        if isinstance(r.get("cpu_s"), (int, float))
+    ]
 
 
 HEADER = "| case study | method | solved (task x seed) | seeds | budget | time to solve, median (s) | CPU per row, median (s) | sim steps per row, median | load | file |"
@@ -79,7 +99,7 @@ def table():
             if isinstance(x, (int, float))
         ]
         median = statistics.median(r["elapsed_s"] for r in solved) if solved else None
-        cpu = [r["cpu_s"] for r in rows if isinstance(r.get("cpu_s"), (int, float))]
+        cpu = cpu_per_row(rows)
         steps = [r["sim_steps"] for r in rows if isinstance(r.get("sim_steps"), int)]
         cpu = f"{statistics.median(cpu):.1f}" if len(cpu) == len(rows) else "not recorded"
         steps = f"{statistics.median(steps):,.0f}" if len(steps) == len(rows) else "not recorded"

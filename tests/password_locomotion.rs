@@ -142,23 +142,15 @@ fn retry_with_parent_frees_the_parents_segments_and_keeps_its_press() {
     let b = tree.add_child(a, second.clone(), theta.clone()).unwrap();
     // Both nodes tried once (failed), through the tree's JSON form.
     let mut value = serde_json::to_value(&tree).unwrap();
-    let attempt = pylic::plan::Attempt {
-        seed: 0,
-        report: pylic::solve::SolveReport {
-            stop: pylic::solve::StopReason::IterationLimit,
-            best_rho: Some(-1.0),
-            best_theta: theta.clone(),
-            calls: 1,
-            evaluations: 1,
-            iterations: 1,
-            runs: 1,
-            failures: Default::default(),
-            elapsed_s: 0.0,
-        },
-        goal_rho: None,
-        progress: None,
-        children: Vec::new(),
-    };
+    let attempt = pylic::plan::Attempt::new(
+        0,
+        pylic::solve::SolveReport::one_call(
+            pylic::solve::StopReason::IterationLimit,
+            Some(-1.0),
+            theta.clone(),
+        ),
+    );
+
     let untried = tree.clone();
     for id in [a, b] {
         value["nodes"][id.0]["attempts"] = serde_json::to_value([&attempt]).unwrap();

@@ -637,17 +637,11 @@ impl pylic::plan::NodeSolver<BallTask> for Overclaiming {
         _: &Budget,
         _: u64,
     ) -> Result<pylic::solve::SolveReport, pylic::solve::SolveError> {
-        Ok(pylic::solve::SolveReport {
-            stop: pylic::solve::StopReason::Success,
-            best_rho: Some(1e-16),
-            best_theta: start.to_vec(),
-            calls: 1,
-            evaluations: 1,
-            iterations: 0,
-            runs: 1,
-            failures: Default::default(),
-            elapsed_s: 0.0,
-        })
+        Ok(pylic::solve::SolveReport::one_call(
+            pylic::solve::StopReason::Success,
+            Some(1e-16),
+            start.to_vec(),
+        ))
     }
 }
 

@@ -197,26 +197,11 @@ impl Choose<PasswordEvent> for DepthFirstRetry {
 mod tests {
     use super::*;
     use pylic::plan::Attempt;
-    use pylic::solve::{FailureCounts, SolveReport, StopReason};
+    use pylic::solve::{SolveReport, StopReason};
 
     fn failed_attempt() -> Attempt {
-        Attempt {
-            seed: 0,
-            report: SolveReport {
-                stop: StopReason::IterationLimit,
-                best_rho: Some(-1.0),
-                best_theta: vec![0.0],
-                calls: 1,
-                evaluations: 1,
-                iterations: 1,
-                runs: 1,
-                failures: FailureCounts::default(),
-                elapsed_s: 0.0,
-            },
-            goal_rho: None,
-            progress: None,
-            children: Vec::new(),
-        }
+        let report = SolveReport::one_call(StopReason::IterationLimit, Some(-1.0), vec![0.0]);
+        Attempt::new(0, report)
     }
 
     /// A press of button `i` as the root's child (the window does not matter to CHOOSE).

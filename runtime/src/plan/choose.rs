@@ -115,23 +115,11 @@ mod tests {
     use crate::solve::{SolveReport, StopReason};
 
     fn attempt(solved: bool) -> Attempt {
-        Attempt {
-            seed: 0,
-            report: SolveReport {
-                stop: StopReason::Success,
-                best_rho: Some(if solved { 1.0 } else { -1.0 }),
-                best_theta: vec![0.0],
-                calls: 1,
-                evaluations: 1,
-                iterations: 0,
-                runs: 1,
-                failures: Default::default(),
-                elapsed_s: 0.0,
-            },
-            goal_rho: None,
-            progress: None,
-            children: Vec::new(),
-        }
+        let rho = if solved { 1.0 } else { -1.0 };
+        Attempt::new(
+            0,
+            SolveReport::one_call(StopReason::Success, Some(rho), vec![0.0]),
+        )
     }
 
     /// root -> a -> (a1, a2), root -> b

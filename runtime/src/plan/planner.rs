@@ -240,13 +240,7 @@ impl<'a, D: Domain, S: NodeSolver<D>, C: Choose<D::Event>, O: Observer<D::Event>
             };
             let solved = report.solved();
             let theta = report.best_theta.clone();
-            let mut attempt = Attempt {
-                seed,
-                report,
-                goal_rho: None,
-                progress: None,
-                children: Vec::new(),
-            };
+            let mut attempt = Attempt::new(seed, report);
             let mut kind = UpdateKind::Failed;
             if solved {
                 kind = UpdateKind::Solved;

@@ -42,6 +42,18 @@ pub struct Attempt {
 }
 
 impl Attempt {
+    /// The attempt of `report`, made with `seed`, before ISSOLUTION, progress and GROW have
+    /// filled in the rest (no goal robustness, no progress, no children yet).
+    pub fn new(seed: u64, report: SolveReport) -> Attempt {
+        Attempt {
+            seed,
+            report,
+            goal_rho: None,
+            progress: None,
+            children: Vec::new(),
+        }
+    }
+
     /// True when the event happens at the attempt's theta.
     pub fn solved(&self) -> bool {
         self.report.solved()

@@ -102,6 +102,23 @@ pub struct SolveReport {
 }
 
 impl SolveReport {
+    /// The report of a SOLVE that made one simulator call at one point, `best_theta`, and stopped
+    /// for `stop` with `best_rho` (no CMA-ES generation or gradient step, one run, no failure,
+    /// no time): what a solver that checks a single candidate returns, and a test's fixture.
+    pub fn one_call(stop: StopReason, best_rho: Option<f64>, best_theta: Vec<f64>) -> SolveReport {
+        SolveReport {
+            stop,
+            best_rho,
+            best_theta,
+            calls: 1,
+            evaluations: 1,
+            iterations: 0,
+            runs: 1,
+            failures: FailureCounts::default(),
+            elapsed_s: 0.0,
+        }
+    }
+
     /// True when the best robustness is positive: the event happens at `best_theta` (the paper's
     /// test `ρ(φ, tr(S, θ)) > 0`, whatever the solver's margin).
     pub fn solved(&self) -> bool {
