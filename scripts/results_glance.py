@@ -64,17 +64,15 @@ def cpu_per_row(rows):
     with the other rows of its seed and budget, and the row that started the run carries its
     CPU: each such row gets an equal share of its run's rows' CPU (as its `sim_steps` is an
     equal share of the run's steps)."""
+    def run(r):
+        return (r.get("seed"), r.get("budget")) if r.get("sac_run_tasks") else None
+
     runs = {}
     for r in rows:
-        if r.get("sac_run_tasks"):
-            runs.setdefault((r.get("seed"), r.get("budget")), []).append(r["cpu_s"])
-    return [
-        sum(runs[(r.get("seed"), r.get("budget"))]) / len(runs[(r.get("seed"), r.get("budget"))])
-        if r.get("sac_run_tasks")
-        else r["cpu_s"]
-        for r in rows
-        if isinstance(r.get("cpu_s"), (int, float))
-    ]
+        if run(r) is not None:
+            runs.setdefault(run(r), []).append(r["cpu_s"])
+    timed = [r for r in rows if isinstance(r.get("cpu_s"), (int, float))]
+    return [r["cpu_s"] if run(r) is None else sum(runs[run(r)]) / len(runs[run(r)]) for r in timed]
 
 
 HEADER = "| case study | method | solved (task x seed) | seeds | budget | time to solve, median (s) | CPU per row, median (s) | sim steps per row, median | load | file |"
