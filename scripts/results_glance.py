@@ -29,7 +29,7 @@ ROWS = [
     ("marble maze, benchmark 1-25", "Pylic-guided (route)", "results/marble_maze_guided_dense_benchmark.jsonl", "pylic-guided"),
     ("marble maze, held-out 101-125", "Pylic-guided (route)", "results/marble_maze_guided_dense_heldout.jsonl", "pylic-guided"),
     ("marble maze, benchmark 1-25", "CEM-MPC, the paper's sparse reward", "results/marble_maze_cem_sparse_60s.jsonl", "cem"),
-    ("marble maze, held-out 101-125", "CEM-MPC, the paper's sparse reward (seeds 0 and 1 so far)", "results/marble_maze_cem_sparse_heldout_60s.jsonl", "cem"),
+    ("marble maze, held-out 101-125", "CEM-MPC, the paper's sparse reward", "results/marble_maze_cem_sparse_heldout_60s.jsonl", "cem"),
     ("marble maze, benchmark 1-25", "CEM-MPC, dense route reward", "results/marble_maze_guided_dense_benchmark.jsonl", "cem-dense"),
     ("marble maze, held-out 101-125", "CEM-MPC, dense route reward", "results/marble_maze_guided_dense_heldout.jsonl", "cem-dense"),
     ("marble maze, benchmark 1-25", "SAC, the paper's sparse reward", "results/marble_maze_sac_60s_quiet.jsonl", "sac"),
