@@ -68,9 +68,23 @@ macro_rules! record_if {
 ///
 /// `iteration!(on; "id"; i; skip ids ["a", ..] names ["v", ..])` begins it with the summary of
 /// what the loop's body may record ([`Body`](crate::instrument::Body)), so that the guard's
-/// `skips()` tells whether the record filter keeps nothing made inside this iteration.
+/// `skips()` tells whether the record filter keeps nothing made inside this iteration; the tape
+/// judges every iteration. `iteration!(on; "id"; i; loop __pylic_loop)` begins it from the
+/// [`Loop`](crate::instrument::Loop) that [`for_loop!`](crate::for_loop) made before the loop
+/// (what the transpiler emits): the same verdicts, most of them reached without the tape.
 #[macro_export]
 macro_rules! iteration {
+    // Not marked cold: the body of an iteration skipped here runs the source's code, which
+    // the compiler must optimise (inline) as it does the source's; a skip that can only come
+    // from a cold branch would make that body cold too.
+    ($on:expr; $id:literal; $($e:expr),*; loop $loop:ident) => {
+        if $on {
+            $crate::__use_capture!();
+            $loop.begin(&$crate::__vars![$($e),*])
+        } else {
+            $crate::instrument::Iteration::inactive($id)
+        }
+    };
     ($on:expr; $id:literal; $($e:expr),*; skip ids [$($ids:literal),* $(,)?] names [$($names:literal),* $(,)?]) => {
         if $on {
             $crate::instrument::cold_path();
@@ -91,6 +105,26 @@ macro_rules! iteration {
             $crate::instrument::Iteration::begin_with($id, &$crate::__vars![$($e),*])
         } else {
             $crate::instrument::Iteration::inactive($id)
+        }
+    };
+}
+
+/// FORLOOP, once per run of a loop whose body the transpiler summarised: the
+/// [`Loop`](crate::instrument::Loop) that begins its iterations (`iteration!(..; loop ..)`),
+/// from the loop's ID, the variables its iterations capture (only their names are used) and the
+/// summary of its body: `let l = for_loop!(on; "id"; i; skip ids ["a", ..] names ["v", ..]);`.
+/// The transpiler puts the loop and this statement in a block of their own.
+#[macro_export]
+macro_rules! for_loop {
+    ($on:expr; $id:literal; $($e:expr),*; skip ids [$($ids:literal),* $(,)?] names [$($names:literal),* $(,)?]) => {
+        if $on {
+            $crate::instrument::Loop::plan(
+                $id,
+                &[$(stringify!($e)),*],
+                &$crate::instrument::Body { ids: &[$($ids),*], names: &[$($names),*] },
+            )
+        } else {
+            $crate::instrument::Loop::inactive($id)
         }
     };
 }

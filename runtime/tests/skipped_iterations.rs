@@ -135,6 +135,61 @@ fn sim(xs: &[f64]) -> f64 {
     sim_with(xs, &OUTER)
 }
 
+/// `sim` as the transpiler emits it: each summarised loop runs from a `Loop` made before it
+/// (`for_loop!`), which judges most iterations without the tape.
+#[allow(clippy::needless_range_loop)]
+fn sim_loops(xs: &[f64]) -> f64 {
+    let tracing = ::pylic::tracing();
+    let mut x = 0.0;
+    {
+        let outer = ::pylic::for_loop!(
+            tracing; "sim::for_t"; t;
+            skip ids ["sim::for_i", "hit", "far", "inner", "bump::return", "bump::tail"]
+            names ["i", "v", "x"]
+        );
+        for t in 0..xs.len() {
+            let step = ::pylic::iteration!(tracing; "sim::for_t"; t; loop outer);
+            if step.skips() {
+                let _untraced = pylic::instrument::untraced();
+                assert!(!pylic::tracing(), "a skipped body runs untraced");
+                x += xs[t];
+                for i in 0..3usize {
+                    step_i(&mut x, i, false);
+                }
+                if plain_bump(x) > 2.0 {
+                    x = 2.0;
+                }
+            } else {
+                x += xs[t];
+                {
+                    let inner =
+                        ::pylic::for_loop!(tracing; "sim::for_i"; i; skip ids ["hit"] names ["v"]);
+                    for i in 0..3usize {
+                        let it = ::pylic::iteration!(tracing; "sim::for_i"; i; loop inner);
+                        if it.skips() {
+                            let _untraced = pylic::instrument::untraced();
+                            step_i(&mut x, i, pylic::tracing());
+                        } else {
+                            step_i(&mut x, i, tracing);
+                        }
+                    }
+                }
+                let c = if !tracing {
+                    bump(x) > 2.0
+                } else {
+                    ::pylic::instrument::traced(|| {
+                        ::pylic::record_if!("far", [x], bump(x) > 2.0, ::pylic::gt!(bump(x), 2.0))
+                    })
+                };
+                if c {
+                    x = 2.0;
+                }
+            }
+        }
+    }
+    ::pylic::ret!("sim::tail", x)
+}
+
 fn describe(t: &Trace<f64>) -> Vec<(String, String)> {
     (0..t.len())
         .map(|k| {
@@ -291,4 +346,82 @@ fn loops_sharing_a_summary_judge_their_own_variables() {
         p.robustness(reference.trace()).to_bits()
     );
     assert!(skipping.records() < reference.records());
+}
+
+#[test]
+fn loops_judge_iterations_as_the_tape_does() {
+    let mut whole = Tracer::<f64>::new();
+    whole.run(|| sim_loops(&XS));
+    let whole = whole.trace().clone();
+    let mut reference_whole = Tracer::<f64>::new();
+    reference_whole.run(|| sim(&XS));
+    assert_eq!(describe(&whole), describe(reference_whole.trace()));
+    for text in PREDICATES {
+        let p: Predicate<f64> = text.parse().expect(text);
+        let filter = RecordFilter::of([&p]).expect("no user functions");
+        let mut looped = Tracer::new().with_filter(filter.clone());
+        let x = looped.run(|| sim_loops(&XS));
+        assert_eq!(x.to_bits(), sim(&XS).to_bits(), "{text}: the run changed");
+        // The tape judging every iteration: the same records kept, the same records counted.
+        let mut taped = Tracer::new().with_filter(filter);
+        taped.run(|| sim(&XS));
+        assert_eq!(describe(looped.trace()), describe(taped.trace()), "{text}");
+        assert_eq!(looped.records(), taped.records(), "{text}");
+        assert_eq!(
+            p.robustness(looped.trace()).to_bits(),
+            p.robustness(&whole).to_bits(),
+            "{text}"
+        );
+    }
+}
+
+#[test]
+fn loops_stop_at_the_step_limit_where_the_tape_does() {
+    // Every limit up to the whole run's count: the run stops at the same record, with the
+    // same records kept, whether the tape or the `Loop` counted the skipped iterations.
+    for text in [PREDICATES[0], PREDICATES[1], PREDICATES[3]] {
+        let p: Predicate<f64> = text.parse().expect(text);
+        let filter = RecordFilter::of([&p]).expect("no user functions");
+        let mut unlimited = Tracer::new().with_filter(filter.clone());
+        unlimited.run(|| sim(&XS));
+        let total = unlimited.records();
+        let mut stopped = 0;
+        for limit in 0..=total + 1 {
+            let mut looped = Tracer::new().with_filter(filter.clone()).with_limit(limit);
+            let a = looped.run_limited(|| sim_loops(&XS));
+            let mut taped = Tracer::new().with_filter(filter.clone()).with_limit(limit);
+            let b = taped.run_limited(|| sim(&XS));
+            assert_eq!(a.is_ok(), b.is_ok(), "{text}, limit {limit}");
+            assert_eq!(a.is_ok(), limit >= total, "{text}, limit {limit}");
+            assert_eq!(looped.records(), taped.records(), "{text}, limit {limit}");
+            assert_eq!(
+                describe(looped.trace()),
+                describe(taped.trace()),
+                "{text}, limit {limit}"
+            );
+            stopped += usize::from(a.is_err());
+        }
+        assert_eq!(stopped, total, "{text}");
+    }
+}
+
+#[test]
+fn loops_with_more_guards_than_fit_inline_ask_the_tape() {
+    // Four tests, each guarded on `i`: more than a `Loop` holds inline (three tests).
+    let text = r#"if_or(filter(input, id == "hit" && i == 0 && t == 1)) && if_or(filter(input, id == "hit" && i == 1 && t == 2)) && if_or(filter(input, id == "hit" && i == 2 && t == 3)) && if_or(filter(input, id == "hit" && i == 2 && t == 4))"#;
+    let p: Predicate<f64> = text.parse().unwrap();
+    let filter = RecordFilter::of([&p]).unwrap();
+    let mut looped = Tracer::new().with_filter(filter.clone());
+    looped.run(|| sim_loops(&XS));
+    let mut taped = Tracer::new().with_filter(filter);
+    taped.run(|| sim(&XS));
+    assert_eq!(describe(looped.trace()), describe(taped.trace()));
+    assert_eq!(looped.records(), taped.records());
+    let mut whole = Tracer::<f64>::new();
+    whole.run(|| sim(&XS));
+    assert_eq!(
+        p.robustness(looped.trace()).to_bits(),
+        p.robustness(whole.trace()).to_bits()
+    );
+    assert!(looped.records() < whole.records());
 }

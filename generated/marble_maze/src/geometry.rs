@@ -98,8 +98,8 @@ impl Obstacle {
                 }
             }
         } else {
-            for k in 0..2 {
-                let __pylic_iter = ::pylic::iteration!(
+            {
+                let __pylic_loop = ::pylic::for_loop!(
                     __pylic_tracing; "geometry::Obstacle::intersects_segment::for@62:9";
                     k; skip ids["geometry::Obstacle::intersects_segment::if@64:13",
                     "geometry::Obstacle::intersects_segment::if@65:17",
@@ -116,83 +116,90 @@ impl Obstacle {
                     "maze::MazeConfig::default::tail@42:9"] names["a", "b", "d", "hi",
                     "k", "lo", "self.cols", "self.rows", "t0", "t1"]
                 );
-                if __pylic_iter.skips() {
-                    let __pylic_untraced = ::pylic::instrument::untraced();
-                    let d = b[k] - a[k];
-                    if d == 0.0 {
-                        if a[k] < lo[k] || a[k] > hi[k] {
-                            return false;
+                for k in 0..2 {
+                    let __pylic_iter = ::pylic::iteration!(
+                        __pylic_tracing;
+                        "geometry::Obstacle::intersects_segment::for@62:9"; k; loop
+                        __pylic_loop
+                    );
+                    if __pylic_iter.skips() {
+                        let __pylic_untraced = ::pylic::instrument::untraced();
+                        let d = b[k] - a[k];
+                        if d == 0.0 {
+                            if a[k] < lo[k] || a[k] > hi[k] {
+                                return false;
+                            }
+                        } else {
+                            let ta = (lo[k] - a[k]) / d;
+                            let tb = (hi[k] - a[k]) / d;
+                            t0 = t0.max(ta.min(tb));
+                            t1 = t1.min(ta.max(tb));
+                            if t0 > t1 {
+                                return false;
+                            }
                         }
                     } else {
-                        let ta = (lo[k] - a[k]) / d;
-                        let tb = (hi[k] - a[k]) / d;
-                        t0 = t0.max(ta.min(tb));
-                        t1 = t1.min(ta.max(tb));
-                        if t0 > t1 {
-                            return false;
-                        }
-                    }
-                } else {
-                    let d = b[k] - a[k];
-                    let __pylic_c = if !__pylic_tracing {
-                        d == 0.0
-                    } else {
-                        ::pylic::instrument::traced(|| {
-                            ::pylic::record_if!(
-                                "geometry::Obstacle::intersects_segment::if@64:13", [d], d
-                                == 0.0, ::pylic::eq!(d, 0.0)
-                            )
-                        })
-                    };
-                    if __pylic_c {
+                        let d = b[k] - a[k];
                         let __pylic_c = if !__pylic_tracing {
-                            a[k] < lo[k] || a[k] > hi[k]
+                            d == 0.0
                         } else {
                             ::pylic::instrument::traced(|| {
                                 ::pylic::record_if!(
-                                    "geometry::Obstacle::intersects_segment::if@65:17", [a, k,
-                                    lo, hi], a[k] < lo[k] || a[k] > hi[k], { let __pylic_a =
-                                    ::pylic::lt!(a[k], lo[k]); if __pylic_a.taken() { __pylic_a
-                                    } else { __pylic_a.or(::pylic::gt!(a[k], hi[k])) } }
+                                    "geometry::Obstacle::intersects_segment::if@64:13", [d], d
+                                    == 0.0, ::pylic::eq!(d, 0.0)
                                 )
                             })
                         };
                         if __pylic_c {
-                            return {
-                                let __pylic_v: bool = false;
-                                ::pylic::returned!(
-                                    __pylic_tracing,
-                                    "geometry::Obstacle::intersects_segment::return@66:21",
-                                    __pylic_v
-                                );
-                                __pylic_v
+                            let __pylic_c = if !__pylic_tracing {
+                                a[k] < lo[k] || a[k] > hi[k]
+                            } else {
+                                ::pylic::instrument::traced(|| {
+                                    ::pylic::record_if!(
+                                        "geometry::Obstacle::intersects_segment::if@65:17", [a, k,
+                                        lo, hi], a[k] < lo[k] || a[k] > hi[k], { let __pylic_a =
+                                        ::pylic::lt!(a[k], lo[k]); if __pylic_a.taken() { __pylic_a
+                                        } else { __pylic_a.or(::pylic::gt!(a[k], hi[k])) } }
+                                    )
+                                })
                             };
-                        }
-                    } else {
-                        let ta = (lo[k] - a[k]) / d;
-                        let tb = (hi[k] - a[k]) / d;
-                        t0 = t0.max(ta.min(tb));
-                        t1 = t1.min(ta.max(tb));
-                        let __pylic_c = if !__pylic_tracing {
-                            t0 > t1
+                            if __pylic_c {
+                                return {
+                                    let __pylic_v: bool = false;
+                                    ::pylic::returned!(
+                                        __pylic_tracing,
+                                        "geometry::Obstacle::intersects_segment::return@66:21",
+                                        __pylic_v
+                                    );
+                                    __pylic_v
+                                };
+                            }
                         } else {
-                            ::pylic::instrument::traced(|| {
-                                ::pylic::record_if!(
-                                    "geometry::Obstacle::intersects_segment::if@73:17", [t0,
-                                    t1], t0 > t1, ::pylic::gt!(t0, t1)
-                                )
-                            })
-                        };
-                        if __pylic_c {
-                            return {
-                                let __pylic_v: bool = false;
-                                ::pylic::returned!(
-                                    __pylic_tracing,
-                                    "geometry::Obstacle::intersects_segment::return@74:21",
-                                    __pylic_v
-                                );
-                                __pylic_v
+                            let ta = (lo[k] - a[k]) / d;
+                            let tb = (hi[k] - a[k]) / d;
+                            t0 = t0.max(ta.min(tb));
+                            t1 = t1.min(ta.max(tb));
+                            let __pylic_c = if !__pylic_tracing {
+                                t0 > t1
+                            } else {
+                                ::pylic::instrument::traced(|| {
+                                    ::pylic::record_if!(
+                                        "geometry::Obstacle::intersects_segment::if@73:17", [t0,
+                                        t1], t0 > t1, ::pylic::gt!(t0, t1)
+                                    )
+                                })
                             };
+                            if __pylic_c {
+                                return {
+                                    let __pylic_v: bool = false;
+                                    ::pylic::returned!(
+                                        __pylic_tracing,
+                                        "geometry::Obstacle::intersects_segment::return@74:21",
+                                        __pylic_v
+                                    );
+                                    __pylic_v
+                                };
+                            }
                         }
                     }
                 }
@@ -360,8 +367,8 @@ mod tests {
                 }
             }
         } else {
-            for i in -30..30 {
-                let __pylic_iter = ::pylic::iteration!(
+            {
+                let __pylic_loop = ::pylic::for_loop!(
                     __pylic_tracing;
                     "geometry::tests::distance_only_agrees_with_contact::for@147:9"; i;
                     skip ids["geometry::Obstacle::max::tail@38:9",
@@ -381,48 +388,71 @@ mod tests {
                     "maze::MazeConfig::default::tail@42:9"] names["a", "b", "dx", "dy",
                     "hi", "j", "lo", "qx", "qy", "self.cols", "self.rows"]
                 );
-                if __pylic_iter.skips() {
-                    let __pylic_untraced = ::pylic::instrument::untraced();
-                    for j in -30..30 {
-                        let p = Vector2::new(0.1 * f64::from(i), 0.1 * f64::from(j));
-                        let d = disc_box_distance(&b, &p, 0.2);
-                        assert!((d - disc_box_contact(& b, & p, 0.2).0).abs() < 1e-12);
-                    }
-                } else {
-                    for j in -30..30 {
-                        let __pylic_iter = ::pylic::iteration!(
-                            __pylic_tracing;
-                            "geometry::tests::distance_only_agrees_with_contact::for@148:13";
-                            j; skip ids["geometry::Obstacle::max::tail@38:9",
-                            "geometry::disc_box_contact::if@108:14",
-                            "geometry::disc_box_contact::if@109:14",
-                            "geometry::disc_box_contact::if@113:5",
-                            "geometry::disc_box_contact::if@116:12",
-                            "geometry::disc_box_contact::tail@113:5",
-                            "geometry::disc_box_distance::if@92:5",
-                            "geometry::disc_box_distance::tail@92:5",
-                            "grid::Grid::cell::tail@174:9",
-                            "grid::Grid::is_open::tail@98:9",
-                            "grid::Grid::passage_slot::if@206:24",
-                            "grid::Grid::passage_slot::if@211:9",
-                            "grid::Grid::passage_slot::if@213:16",
-                            "grid::Grid::passage_slot::tail@211:9",
-                            "maze::MazeConfig::default::tail@42:9"] names["a", "b", "dx",
-                            "dy", "hi", "lo", "qx", "qy", "self.cols", "self.rows"]
-                        );
-                        if __pylic_iter.skips() {
-                            let __pylic_untraced = ::pylic::instrument::untraced();
+                for i in -30..30 {
+                    let __pylic_iter = ::pylic::iteration!(
+                        __pylic_tracing;
+                        "geometry::tests::distance_only_agrees_with_contact::for@147:9";
+                        i; loop __pylic_loop
+                    );
+                    if __pylic_iter.skips() {
+                        let __pylic_untraced = ::pylic::instrument::untraced();
+                        for j in -30..30 {
                             let p = Vector2::new(0.1 * f64::from(i), 0.1 * f64::from(j));
                             let d = disc_box_distance(&b, &p, 0.2);
                             assert!(
                                 (d - disc_box_contact(& b, & p, 0.2).0).abs() < 1e-12
                             );
-                        } else {
-                            let p = Vector2::new(0.1 * f64::from(i), 0.1 * f64::from(j));
-                            let d = disc_box_distance(&b, &p, 0.2);
-                            assert!(
-                                (d - disc_box_contact(& b, & p, 0.2).0).abs() < 1e-12
+                        }
+                    } else {
+                        {
+                            let __pylic_loop = ::pylic::for_loop!(
+                                __pylic_tracing;
+                                "geometry::tests::distance_only_agrees_with_contact::for@148:13";
+                                j; skip ids["geometry::Obstacle::max::tail@38:9",
+                                "geometry::disc_box_contact::if@108:14",
+                                "geometry::disc_box_contact::if@109:14",
+                                "geometry::disc_box_contact::if@113:5",
+                                "geometry::disc_box_contact::if@116:12",
+                                "geometry::disc_box_contact::tail@113:5",
+                                "geometry::disc_box_distance::if@92:5",
+                                "geometry::disc_box_distance::tail@92:5",
+                                "grid::Grid::cell::tail@174:9",
+                                "grid::Grid::is_open::tail@98:9",
+                                "grid::Grid::passage_slot::if@206:24",
+                                "grid::Grid::passage_slot::if@211:9",
+                                "grid::Grid::passage_slot::if@213:16",
+                                "grid::Grid::passage_slot::tail@211:9",
+                                "maze::MazeConfig::default::tail@42:9"] names["a", "b",
+                                "dx", "dy", "hi", "lo", "qx", "qy", "self.cols",
+                                "self.rows"]
                             );
+                            for j in -30..30 {
+                                let __pylic_iter = ::pylic::iteration!(
+                                    __pylic_tracing;
+                                    "geometry::tests::distance_only_agrees_with_contact::for@148:13";
+                                    j; loop __pylic_loop
+                                );
+                                if __pylic_iter.skips() {
+                                    let __pylic_untraced = ::pylic::instrument::untraced();
+                                    let p = Vector2::new(
+                                        0.1 * f64::from(i),
+                                        0.1 * f64::from(j),
+                                    );
+                                    let d = disc_box_distance(&b, &p, 0.2);
+                                    assert!(
+                                        (d - disc_box_contact(& b, & p, 0.2).0).abs() < 1e-12
+                                    );
+                                } else {
+                                    let p = Vector2::new(
+                                        0.1 * f64::from(i),
+                                        0.1 * f64::from(j),
+                                    );
+                                    let d = disc_box_distance(&b, &p, 0.2);
+                                    assert!(
+                                        (d - disc_box_contact(& b, & p, 0.2).0).abs() < 1e-12
+                                    );
+                                }
+                            }
                         }
                     }
                 }

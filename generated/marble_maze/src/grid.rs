@@ -233,8 +233,8 @@ impl Grid {
                     }
                 }
             } else {
-                for n in self.open_neighbours(cell) {
-                    let __pylic_iter = ::pylic::iteration!(
+                {
+                    let __pylic_loop = ::pylic::for_loop!(
                         __pylic_tracing; "grid::Grid::path::for@143:13"; n; skip
                         ids["grid::Grid::cell::tail@174:9",
                         "grid::Grid::index::tail@74:9", "grid::Grid::is_open::tail@98:9",
@@ -246,29 +246,35 @@ impl Grid {
                         "maze::MazeConfig::default::tail@42:9"] names["a", "b", "hi",
                         "lo", "n", "seen", "self", "self.cols", "self.rows"]
                     );
-                    if __pylic_iter.skips() {
-                        let __pylic_untraced = ::pylic::instrument::untraced();
-                        if !seen[self.index(n)] {
-                            seen[self.index(n)] = true;
-                            parent[self.index(n)] = Some(cell);
-                            queue.push_back(n);
-                        }
-                    } else {
-                        let __pylic_c = if !__pylic_tracing {
-                            !seen[self.index(n)]
+                    for n in self.open_neighbours(cell) {
+                        let __pylic_iter = ::pylic::iteration!(
+                            __pylic_tracing; "grid::Grid::path::for@143:13"; n; loop
+                            __pylic_loop
+                        );
+                        if __pylic_iter.skips() {
+                            let __pylic_untraced = ::pylic::instrument::untraced();
+                            if !seen[self.index(n)] {
+                                seen[self.index(n)] = true;
+                                parent[self.index(n)] = Some(cell);
+                                queue.push_back(n);
+                            }
                         } else {
-                            ::pylic::instrument::traced(|| {
-                                ::pylic::record_if!(
-                                    "grid::Grid::path::if@144:17", [seen, self, n], ! seen[self
-                                    .index(n)], (::pylic::Cond::from_bool(seen[self.index(n)]))
-                                    .not()
-                                )
-                            })
-                        };
-                        if __pylic_c {
-                            seen[self.index(n)] = true;
-                            parent[self.index(n)] = Some(cell);
-                            queue.push_back(n);
+                            let __pylic_c = if !__pylic_tracing {
+                                !seen[self.index(n)]
+                            } else {
+                                ::pylic::instrument::traced(|| {
+                                    ::pylic::record_if!(
+                                        "grid::Grid::path::if@144:17", [seen, self, n], ! seen[self
+                                        .index(n)], (::pylic::Cond::from_bool(seen[self.index(n)]))
+                                        .not()
+                                    )
+                                })
+                            };
+                            if __pylic_c {
+                                seen[self.index(n)] = true;
+                                parent[self.index(n)] = Some(cell);
+                                queue.push_back(n);
+                            }
                         }
                     }
                 }
@@ -297,8 +303,8 @@ impl Grid {
                     }
                 }
             } else {
-                for n in self.open_neighbours(cell) {
-                    let __pylic_iter = ::pylic::iteration!(
+                {
+                    let __pylic_loop = ::pylic::for_loop!(
                         __pylic_tracing; "grid::Grid::distances::for@162:13"; n; skip
                         ids["grid::Grid::cell::tail@174:9",
                         "grid::Grid::distances::if@163:17",
@@ -310,27 +316,33 @@ impl Grid {
                         "maze::MazeConfig::default::tail@42:9"] names["a", "b", "dist",
                         "hi", "lo", "n", "self", "self.cols", "self.rows"]
                     );
-                    if __pylic_iter.skips() {
-                        let __pylic_untraced = ::pylic::instrument::untraced();
-                        if dist[self.index(n)].is_none() {
-                            dist[self.index(n)] = Some(d + 1);
-                            queue.push_back(n);
-                        }
-                    } else {
-                        let __pylic_c = if !__pylic_tracing {
-                            dist[self.index(n)].is_none()
+                    for n in self.open_neighbours(cell) {
+                        let __pylic_iter = ::pylic::iteration!(
+                            __pylic_tracing; "grid::Grid::distances::for@162:13"; n; loop
+                            __pylic_loop
+                        );
+                        if __pylic_iter.skips() {
+                            let __pylic_untraced = ::pylic::instrument::untraced();
+                            if dist[self.index(n)].is_none() {
+                                dist[self.index(n)] = Some(d + 1);
+                                queue.push_back(n);
+                            }
                         } else {
-                            ::pylic::instrument::traced(|| {
-                                ::pylic::record_if!(
-                                    "grid::Grid::distances::if@163:17", [dist, self, n],
-                                    dist[self.index(n)].is_none(),
-                                    ::pylic::Cond::from_bool(dist[self.index(n)].is_none())
-                                )
-                            })
-                        };
-                        if __pylic_c {
-                            dist[self.index(n)] = Some(d + 1);
-                            queue.push_back(n);
+                            let __pylic_c = if !__pylic_tracing {
+                                dist[self.index(n)].is_none()
+                            } else {
+                                ::pylic::instrument::traced(|| {
+                                    ::pylic::record_if!(
+                                        "grid::Grid::distances::if@163:17", [dist, self, n],
+                                        dist[self.index(n)].is_none(),
+                                        ::pylic::Cond::from_bool(dist[self.index(n)].is_none())
+                                    )
+                                })
+                            };
+                            if __pylic_c {
+                                dist[self.index(n)] = Some(d + 1);
+                                queue.push_back(n);
+                            }
                         }
                     }
                 }
@@ -368,8 +380,8 @@ impl Grid {
                     }
                 }
             } else {
-                for n in self.open_neighbours(cell) {
-                    let __pylic_iter = ::pylic::iteration!(
+                {
+                    let __pylic_loop = ::pylic::for_loop!(
                         __pylic_tracing; "grid::Grid::reachable_count::for@185:13"; n;
                         skip ids["grid::Grid::cell::tail@174:9",
                         "grid::Grid::index::tail@74:9", "grid::Grid::is_open::tail@98:9",
@@ -381,27 +393,33 @@ impl Grid {
                         "maze::MazeConfig::default::tail@42:9"] names["a", "b", "hi",
                         "lo", "n", "seen", "self", "self.cols", "self.rows"]
                     );
-                    if __pylic_iter.skips() {
-                        let __pylic_untraced = ::pylic::instrument::untraced();
-                        if !seen[self.index(n)] {
-                            seen[self.index(n)] = true;
-                            stack.push(n);
-                        }
-                    } else {
-                        let __pylic_c = if !__pylic_tracing {
-                            !seen[self.index(n)]
+                    for n in self.open_neighbours(cell) {
+                        let __pylic_iter = ::pylic::iteration!(
+                            __pylic_tracing; "grid::Grid::reachable_count::for@185:13";
+                            n; loop __pylic_loop
+                        );
+                        if __pylic_iter.skips() {
+                            let __pylic_untraced = ::pylic::instrument::untraced();
+                            if !seen[self.index(n)] {
+                                seen[self.index(n)] = true;
+                                stack.push(n);
+                            }
                         } else {
-                            ::pylic::instrument::traced(|| {
-                                ::pylic::record_if!(
-                                    "grid::Grid::reachable_count::if@186:17", [seen, self, n], !
-                                    seen[self.index(n)], (::pylic::Cond::from_bool(seen[self
-                                    .index(n)])).not()
-                                )
-                            })
-                        };
-                        if __pylic_c {
-                            seen[self.index(n)] = true;
-                            stack.push(n);
+                            let __pylic_c = if !__pylic_tracing {
+                                !seen[self.index(n)]
+                            } else {
+                                ::pylic::instrument::traced(|| {
+                                    ::pylic::record_if!(
+                                        "grid::Grid::reachable_count::if@186:17", [seen, self, n], !
+                                        seen[self.index(n)], (::pylic::Cond::from_bool(seen[self
+                                        .index(n)])).not()
+                                    )
+                                })
+                            };
+                            if __pylic_c {
+                                seen[self.index(n)] = true;
+                                stack.push(n);
+                            }
                         }
                     }
                 }
@@ -527,8 +545,8 @@ mod tests {
                 assert!(grid.is_open(w[0], w[1]));
             }
         } else {
-            for w in path.windows(2) {
-                let __pylic_iter = ::pylic::iteration!(
+            {
+                let __pylic_loop = ::pylic::for_loop!(
                     __pylic_tracing;
                     "grid::tests::path_follows_open_passages::for@244:9"; w; skip
                     ids["grid::Grid::cell::tail@174:9", "grid::Grid::is_open::tail@98:9",
@@ -539,11 +557,18 @@ mod tests {
                     "maze::MazeConfig::default::tail@42:9"] names["a", "b", "hi", "lo",
                     "self.cols", "self.rows"]
                 );
-                if __pylic_iter.skips() {
-                    let __pylic_untraced = ::pylic::instrument::untraced();
-                    assert!(grid.is_open(w[0], w[1]));
-                } else {
-                    assert!(grid.is_open(w[0], w[1]));
+                for w in path.windows(2) {
+                    let __pylic_iter = ::pylic::iteration!(
+                        __pylic_tracing;
+                        "grid::tests::path_follows_open_passages::for@244:9"; w; loop
+                        __pylic_loop
+                    );
+                    if __pylic_iter.skips() {
+                        let __pylic_untraced = ::pylic::instrument::untraced();
+                        assert!(grid.is_open(w[0], w[1]));
+                    } else {
+                        assert!(grid.is_open(w[0], w[1]));
+                    }
                 }
             }
         }

@@ -168,8 +168,8 @@ impl Maze {
                 );
             }
         } else {
-            for cell in [start_cell, goal_cell] {
-                let __pylic_iter = ::pylic::iteration!(
+            {
+                let __pylic_loop = ::pylic::for_loop!(
                     __pylic_tracing; "maze::Maze::from_grid::for@154:9"; cell; skip
                     ids["grid::Grid::cell::tail@174:9", "grid::Grid::is_open::tail@98:9",
                     "grid::Grid::passage_slot::if@206:24",
@@ -179,17 +179,25 @@ impl Maze {
                     "maze::MazeConfig::default::tail@42:9"] names["a", "b", "hi", "lo",
                     "self.cols", "self.rows"]
                 );
-                if __pylic_iter.skips() {
-                    let __pylic_untraced = ::pylic::instrument::untraced();
-                    assert!(
-                        cell[0] < grid.cols && cell[1] < grid.rows,
-                        "cell {cell:?} is outside the {}x{} grid", grid.cols, grid.rows
+                for cell in [start_cell, goal_cell] {
+                    let __pylic_iter = ::pylic::iteration!(
+                        __pylic_tracing; "maze::Maze::from_grid::for@154:9"; cell; loop
+                        __pylic_loop
                     );
-                } else {
-                    assert!(
-                        cell[0] < grid.cols && cell[1] < grid.rows,
-                        "cell {cell:?} is outside the {}x{} grid", grid.cols, grid.rows
-                    );
+                    if __pylic_iter.skips() {
+                        let __pylic_untraced = ::pylic::instrument::untraced();
+                        assert!(
+                            cell[0] < grid.cols && cell[1] < grid.rows,
+                            "cell {cell:?} is outside the {}x{} grid", grid.cols, grid
+                            .rows
+                        );
+                    } else {
+                        assert!(
+                            cell[0] < grid.cols && cell[1] < grid.rows,
+                            "cell {cell:?} is outside the {}x{} grid", grid.cols, grid
+                            .rows
+                        );
+                    }
                 }
             }
         }

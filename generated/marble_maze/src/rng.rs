@@ -85,8 +85,8 @@ mod tests {
                 }
             }
         } else {
-            for n in 1..20 {
-                let __pylic_iter = ::pylic::iteration!(
+            {
+                let __pylic_loop = ::pylic::for_loop!(
                     __pylic_tracing; "rng::tests::below_stays_in_range::for@61:9"; n;
                     skip ids["grid::Grid::cell::tail@174:9",
                     "grid::Grid::is_open::tail@98:9",
@@ -100,32 +100,45 @@ mod tests {
                     "rng::tests::below_stays_in_range::for@62:13"] names["a", "b", "hi",
                     "lo", "self.cols", "self.rows"]
                 );
-                if __pylic_iter.skips() {
-                    let __pylic_untraced = ::pylic::instrument::untraced();
-                    for _ in 0..100 {
-                        assert!(rng.below(n) < n);
-                    }
-                } else {
-                    for _ in 0..100 {
-                        let __pylic_iter = ::pylic::iteration!(
-                            __pylic_tracing;
-                            "rng::tests::below_stays_in_range::for@62:13";; skip
-                            ids["grid::Grid::cell::tail@174:9",
-                            "grid::Grid::is_open::tail@98:9",
-                            "grid::Grid::passage_slot::if@206:24",
-                            "grid::Grid::passage_slot::if@211:9",
-                            "grid::Grid::passage_slot::if@213:16",
-                            "grid::Grid::passage_slot::tail@211:9",
-                            "maze::MazeConfig::default::tail@42:9",
-                            "rng::SplitMix64::below::tail@32:9",
-                            "rng::SplitMix64::next_u64::tail@26:9"] names["a", "b", "hi",
-                            "lo", "self.cols", "self.rows"]
-                        );
-                        if __pylic_iter.skips() {
-                            let __pylic_untraced = ::pylic::instrument::untraced();
+                for n in 1..20 {
+                    let __pylic_iter = ::pylic::iteration!(
+                        __pylic_tracing; "rng::tests::below_stays_in_range::for@61:9"; n;
+                        loop __pylic_loop
+                    );
+                    if __pylic_iter.skips() {
+                        let __pylic_untraced = ::pylic::instrument::untraced();
+                        for _ in 0..100 {
                             assert!(rng.below(n) < n);
-                        } else {
-                            assert!(rng.below(n) < n);
+                        }
+                    } else {
+                        {
+                            let __pylic_loop = ::pylic::for_loop!(
+                                __pylic_tracing;
+                                "rng::tests::below_stays_in_range::for@62:13";; skip
+                                ids["grid::Grid::cell::tail@174:9",
+                                "grid::Grid::is_open::tail@98:9",
+                                "grid::Grid::passage_slot::if@206:24",
+                                "grid::Grid::passage_slot::if@211:9",
+                                "grid::Grid::passage_slot::if@213:16",
+                                "grid::Grid::passage_slot::tail@211:9",
+                                "maze::MazeConfig::default::tail@42:9",
+                                "rng::SplitMix64::below::tail@32:9",
+                                "rng::SplitMix64::next_u64::tail@26:9"] names["a", "b",
+                                "hi", "lo", "self.cols", "self.rows"]
+                            );
+                            for _ in 0..100 {
+                                let __pylic_iter = ::pylic::iteration!(
+                                    __pylic_tracing;
+                                    "rng::tests::below_stays_in_range::for@62:13";; loop
+                                    __pylic_loop
+                                );
+                                if __pylic_iter.skips() {
+                                    let __pylic_untraced = ::pylic::instrument::untraced();
+                                    assert!(rng.below(n) < n);
+                                } else {
+                                    assert!(rng.below(n) < n);
+                                }
+                            }
                         }
                     }
                 }

@@ -37,8 +37,8 @@ pub fn simulate<S: RealField + Copy>(maze: &Maze, theta: &[S]) -> State<S> {
             state = new_state;
         }
     } else {
-        for t in 0..maze.horizon {
-            let __pylic_iter = ::pylic::iteration!(
+        {
+            let __pylic_loop = ::pylic::for_loop!(
                 __pylic_tracing; "sim::simulate::for@23:5"; t; skip
                 ids["collision_check", "geometry::Obstacle::max::tail@38:9",
                 "geometry::disc_box_contact::if@108:14",
@@ -61,84 +61,96 @@ pub fn simulate<S: RealField + Copy>(maze: &Maze, theta: &[S]) -> State<S> {
                 "b", "d2", "dist", "dx", "dy", "g", "hi", "i", "lo", "maze.goal_radius",
                 "qx", "qy", "self.cols", "self.rows", "v", "vn"]
             );
-            if __pylic_iter.skips() {
-                let __pylic_untraced = ::pylic::instrument::untraced();
-                let action = clip(theta[2 * t], theta[2 * t + 1]);
-                let mut new_state = step_nocoll(maze, &state, action);
-                for i in 0..maze.obstacles.len() {
-                    let v = get_distance(&new_state, &maze.obstacles[i]);
-                    if v < S::zero() {
-                        new_state = step_coll(maze, &new_state, i);
-                    }
-                }
-                let g = goal_distance(maze, &new_state);
-                if g < S::from_subset(&maze.goal_radius) {
-                    new_state.reached = true;
-                }
-                state = new_state;
-            } else {
-                let action = clip(theta[2 * t], theta[2 * t + 1]);
-                let mut new_state = step_nocoll(maze, &state, action);
-                for i in 0..maze.obstacles.len() {
-                    let __pylic_iter = ::pylic::iteration!(
-                        __pylic_tracing; "sim::simulate::for@26:9"; i; skip
-                        ids["collision_check", "geometry::Obstacle::max::tail@38:9",
-                        "geometry::disc_box_contact::if@108:14",
-                        "geometry::disc_box_contact::if@109:14",
-                        "geometry::disc_box_contact::if@113:5",
-                        "geometry::disc_box_contact::if@116:12",
-                        "geometry::disc_box_contact::tail@113:5",
-                        "geometry::disc_box_distance::if@92:5",
-                        "geometry::disc_box_distance::tail@92:5",
-                        "grid::Grid::cell::tail@174:9", "grid::Grid::is_open::tail@98:9",
-                        "grid::Grid::passage_slot::if@206:24",
-                        "grid::Grid::passage_slot::if@211:9",
-                        "grid::Grid::passage_slot::if@213:16",
-                        "grid::Grid::passage_slot::tail@211:9",
-                        "maze::MazeConfig::default::tail@42:9",
-                        "physics::get_distance::tail@76:5",
-                        "physics::step_coll::if@85:5", "physics::step_coll::if@89:5",
-                        "physics::step_coll::tail@93:5"] names["a", "b", "dist", "dx",
-                        "dy", "hi", "lo", "qx", "qy", "self.cols", "self.rows", "v",
-                        "vn"]
-                    );
-                    if __pylic_iter.skips() {
-                        let __pylic_untraced = ::pylic::instrument::untraced();
+            for t in 0..maze.horizon {
+                let __pylic_iter = ::pylic::iteration!(
+                    __pylic_tracing; "sim::simulate::for@23:5"; t; loop __pylic_loop
+                );
+                if __pylic_iter.skips() {
+                    let __pylic_untraced = ::pylic::instrument::untraced();
+                    let action = clip(theta[2 * t], theta[2 * t + 1]);
+                    let mut new_state = step_nocoll(maze, &state, action);
+                    for i in 0..maze.obstacles.len() {
                         let v = get_distance(&new_state, &maze.obstacles[i]);
                         if v < S::zero() {
                             new_state = step_coll(maze, &new_state, i);
                         }
-                    } else {
-                        let v = get_distance(&new_state, &maze.obstacles[i]);
-                        let __pylic_c = if !__pylic_tracing {
-                            v < S::zero()
-                        } else {
-                            ::pylic::instrument::traced(|| {
-                                ::pylic::record_if!(
-                                    "collision_check", [v], v < S::zero(), ::pylic::lt!(v,
-                                    S::zero())
-                                )
-                            })
-                        };
-                        if __pylic_c {
-                            new_state = step_coll(maze, &new_state, i);
+                    }
+                    let g = goal_distance(maze, &new_state);
+                    if g < S::from_subset(&maze.goal_radius) {
+                        new_state.reached = true;
+                    }
+                    state = new_state;
+                } else {
+                    let action = clip(theta[2 * t], theta[2 * t + 1]);
+                    let mut new_state = step_nocoll(maze, &state, action);
+                    {
+                        let __pylic_loop = ::pylic::for_loop!(
+                            __pylic_tracing; "sim::simulate::for@26:9"; i; skip
+                            ids["collision_check", "geometry::Obstacle::max::tail@38:9",
+                            "geometry::disc_box_contact::if@108:14",
+                            "geometry::disc_box_contact::if@109:14",
+                            "geometry::disc_box_contact::if@113:5",
+                            "geometry::disc_box_contact::if@116:12",
+                            "geometry::disc_box_contact::tail@113:5",
+                            "geometry::disc_box_distance::if@92:5",
+                            "geometry::disc_box_distance::tail@92:5",
+                            "grid::Grid::cell::tail@174:9",
+                            "grid::Grid::is_open::tail@98:9",
+                            "grid::Grid::passage_slot::if@206:24",
+                            "grid::Grid::passage_slot::if@211:9",
+                            "grid::Grid::passage_slot::if@213:16",
+                            "grid::Grid::passage_slot::tail@211:9",
+                            "maze::MazeConfig::default::tail@42:9",
+                            "physics::get_distance::tail@76:5",
+                            "physics::step_coll::if@85:5", "physics::step_coll::if@89:5",
+                            "physics::step_coll::tail@93:5"] names["a", "b", "dist",
+                            "dx", "dy", "hi", "lo", "qx", "qy", "self.cols", "self.rows",
+                            "v", "vn"]
+                        );
+                        for i in 0..maze.obstacles.len() {
+                            let __pylic_iter = ::pylic::iteration!(
+                                __pylic_tracing; "sim::simulate::for@26:9"; i; loop
+                                __pylic_loop
+                            );
+                            if __pylic_iter.skips() {
+                                let __pylic_untraced = ::pylic::instrument::untraced();
+                                let v = get_distance(&new_state, &maze.obstacles[i]);
+                                if v < S::zero() {
+                                    new_state = step_coll(maze, &new_state, i);
+                                }
+                            } else {
+                                let v = get_distance(&new_state, &maze.obstacles[i]);
+                                let __pylic_c = if !__pylic_tracing {
+                                    v < S::zero()
+                                } else {
+                                    ::pylic::instrument::traced(|| {
+                                        ::pylic::record_if!(
+                                            "collision_check", [v], v < S::zero(), ::pylic::lt!(v,
+                                            S::zero())
+                                        )
+                                    })
+                                };
+                                if __pylic_c {
+                                    new_state = step_coll(maze, &new_state, i);
+                                }
+                            }
                         }
                     }
+                    let g = goal_distance(maze, &new_state);
+                    let __pylic_c = if !__pylic_tracing {
+                        g < S::from_subset(&maze.goal_radius)
+                    } else {
+                        ::pylic::traced!(
+                            ::pylic::record_if!("goal_reached", [g, maze.goal_radius], g
+                            < S::from_subset(& maze.goal_radius), ::pylic::lt!(g,
+                            S::from_subset(& maze.goal_radius)))
+                        )
+                    };
+                    if __pylic_c {
+                        new_state.reached = true;
+                    }
+                    state = new_state;
                 }
-                let g = goal_distance(maze, &new_state);
-                let __pylic_c = if !__pylic_tracing {
-                    g < S::from_subset(&maze.goal_radius)
-                } else {
-                    ::pylic::traced!(
-                        ::pylic::record_if!("goal_reached", [g, maze.goal_radius], g <
-                        S::from_subset(& maze.goal_radius), ::pylic::lt!(g,
-                        S::from_subset(& maze.goal_radius)))
-                    )
-                };
-                if __pylic_c {
-                    new_state.reached = true;
-                }
-                state = new_state;
             }
         }
     }
@@ -222,8 +234,8 @@ pub fn trajectory<S: RealField + Copy>(maze: &Maze, theta: &[S]) -> Trajectory<S
             out.states.push(state);
         }
     } else {
-        for t in 0..maze.horizon {
-            let __pylic_iter = ::pylic::iteration!(
+        {
+            let __pylic_loop = ::pylic::for_loop!(
                 __pylic_tracing; "sim::trajectory::for@86:5"; t; skip
                 ids["geometry::Obstacle::max::tail@38:9",
                 "geometry::disc_box_contact::if@108:14",
@@ -248,89 +260,105 @@ pub fn trajectory<S: RealField + Copy>(maze: &Maze, theta: &[S]) -> Trajectory<S
                 "maze.obstacles", "new_state", "qx", "qy", "self.cols", "self.rows",
                 "vn"]
             );
-            if __pylic_iter.skips() {
-                let __pylic_untraced = ::pylic::instrument::untraced();
-                let action = clip(theta[2 * t], theta[2 * t + 1]);
-                let mut new_state = step_nocoll(maze, &state, action);
-                for i in 0..maze.obstacles.len() {
-                    if get_distance(&new_state, &maze.obstacles[i]) < S::zero() {
-                        new_state = step_coll(maze, &new_state, i);
-                        out.collisions.push((t, i));
-                    }
-                }
-                if goal_distance(maze, &new_state) < S::from_subset(&maze.goal_radius) {
-                    new_state.reached = true;
-                    out.goal_reached_at.get_or_insert(t);
-                }
-                state = new_state;
-                out.states.push(state);
-            } else {
-                let action = clip(theta[2 * t], theta[2 * t + 1]);
-                let mut new_state = step_nocoll(maze, &state, action);
-                for i in 0..maze.obstacles.len() {
-                    let __pylic_iter = ::pylic::iteration!(
-                        __pylic_tracing; "sim::trajectory::for@89:9"; i; skip
-                        ids["geometry::Obstacle::max::tail@38:9",
-                        "geometry::disc_box_contact::if@108:14",
-                        "geometry::disc_box_contact::if@109:14",
-                        "geometry::disc_box_contact::if@113:5",
-                        "geometry::disc_box_contact::if@116:12",
-                        "geometry::disc_box_contact::tail@113:5",
-                        "geometry::disc_box_distance::if@92:5",
-                        "geometry::disc_box_distance::tail@92:5",
-                        "grid::Grid::cell::tail@174:9", "grid::Grid::is_open::tail@98:9",
-                        "grid::Grid::passage_slot::if@206:24",
-                        "grid::Grid::passage_slot::if@211:9",
-                        "grid::Grid::passage_slot::if@213:16",
-                        "grid::Grid::passage_slot::tail@211:9",
-                        "maze::MazeConfig::default::tail@42:9",
-                        "physics::get_distance::tail@76:5",
-                        "physics::step_coll::if@85:5", "physics::step_coll::if@89:5",
-                        "physics::step_coll::tail@93:5", "sim::trajectory::if@90:13"]
-                        names["a", "b", "dist", "dx", "dy", "hi", "i", "lo",
-                        "maze.obstacles", "new_state", "qx", "qy", "self.cols",
-                        "self.rows", "vn"]
-                    );
-                    if __pylic_iter.skips() {
-                        let __pylic_untraced = ::pylic::instrument::untraced();
+            for t in 0..maze.horizon {
+                let __pylic_iter = ::pylic::iteration!(
+                    __pylic_tracing; "sim::trajectory::for@86:5"; t; loop __pylic_loop
+                );
+                if __pylic_iter.skips() {
+                    let __pylic_untraced = ::pylic::instrument::untraced();
+                    let action = clip(theta[2 * t], theta[2 * t + 1]);
+                    let mut new_state = step_nocoll(maze, &state, action);
+                    for i in 0..maze.obstacles.len() {
                         if get_distance(&new_state, &maze.obstacles[i]) < S::zero() {
                             new_state = step_coll(maze, &new_state, i);
                             out.collisions.push((t, i));
                         }
-                    } else {
-                        let __pylic_c = if !__pylic_tracing {
-                            get_distance(&new_state, &maze.obstacles[i]) < S::zero()
-                        } else {
-                            ::pylic::traced!(
-                                ::pylic::record_if!("sim::trajectory::if@90:13", [new_state,
-                                maze.obstacles, i], get_distance(& new_state, & maze
-                                .obstacles[i]) < S::zero(), ::pylic::lt!(get_distance(&
-                                new_state, & maze.obstacles[i]), S::zero()))
-                            )
-                        };
-                        if __pylic_c {
-                            new_state = step_coll(maze, &new_state, i);
-                            out.collisions.push((t, i));
+                    }
+                    if goal_distance(maze, &new_state)
+                        < S::from_subset(&maze.goal_radius)
+                    {
+                        new_state.reached = true;
+                        out.goal_reached_at.get_or_insert(t);
+                    }
+                    state = new_state;
+                    out.states.push(state);
+                } else {
+                    let action = clip(theta[2 * t], theta[2 * t + 1]);
+                    let mut new_state = step_nocoll(maze, &state, action);
+                    {
+                        let __pylic_loop = ::pylic::for_loop!(
+                            __pylic_tracing; "sim::trajectory::for@89:9"; i; skip
+                            ids["geometry::Obstacle::max::tail@38:9",
+                            "geometry::disc_box_contact::if@108:14",
+                            "geometry::disc_box_contact::if@109:14",
+                            "geometry::disc_box_contact::if@113:5",
+                            "geometry::disc_box_contact::if@116:12",
+                            "geometry::disc_box_contact::tail@113:5",
+                            "geometry::disc_box_distance::if@92:5",
+                            "geometry::disc_box_distance::tail@92:5",
+                            "grid::Grid::cell::tail@174:9",
+                            "grid::Grid::is_open::tail@98:9",
+                            "grid::Grid::passage_slot::if@206:24",
+                            "grid::Grid::passage_slot::if@211:9",
+                            "grid::Grid::passage_slot::if@213:16",
+                            "grid::Grid::passage_slot::tail@211:9",
+                            "maze::MazeConfig::default::tail@42:9",
+                            "physics::get_distance::tail@76:5",
+                            "physics::step_coll::if@85:5", "physics::step_coll::if@89:5",
+                            "physics::step_coll::tail@93:5", "sim::trajectory::if@90:13"]
+                            names["a", "b", "dist", "dx", "dy", "hi", "i", "lo",
+                            "maze.obstacles", "new_state", "qx", "qy", "self.cols",
+                            "self.rows", "vn"]
+                        );
+                        for i in 0..maze.obstacles.len() {
+                            let __pylic_iter = ::pylic::iteration!(
+                                __pylic_tracing; "sim::trajectory::for@89:9"; i; loop
+                                __pylic_loop
+                            );
+                            if __pylic_iter.skips() {
+                                let __pylic_untraced = ::pylic::instrument::untraced();
+                                if get_distance(&new_state, &maze.obstacles[i]) < S::zero()
+                                {
+                                    new_state = step_coll(maze, &new_state, i);
+                                    out.collisions.push((t, i));
+                                }
+                            } else {
+                                let __pylic_c = if !__pylic_tracing {
+                                    get_distance(&new_state, &maze.obstacles[i]) < S::zero()
+                                } else {
+                                    ::pylic::traced!(
+                                        ::pylic::record_if!("sim::trajectory::if@90:13", [new_state,
+                                        maze.obstacles, i], get_distance(& new_state, & maze
+                                        .obstacles[i]) < S::zero(), ::pylic::lt!(get_distance(&
+                                        new_state, & maze.obstacles[i]), S::zero()))
+                                    )
+                                };
+                                if __pylic_c {
+                                    new_state = step_coll(maze, &new_state, i);
+                                    out.collisions.push((t, i));
+                                }
+                            }
                         }
                     }
+                    let __pylic_c = if !__pylic_tracing {
+                        goal_distance(maze, &new_state)
+                            < S::from_subset(&maze.goal_radius)
+                    } else {
+                        ::pylic::traced!(
+                            ::pylic::record_if!("sim::trajectory::if@95:9", [maze,
+                            new_state, maze.goal_radius], goal_distance(maze, &
+                            new_state) < S::from_subset(& maze.goal_radius),
+                            ::pylic::lt!(goal_distance(maze, & new_state),
+                            S::from_subset(& maze.goal_radius)))
+                        )
+                    };
+                    if __pylic_c {
+                        new_state.reached = true;
+                        out.goal_reached_at.get_or_insert(t);
+                    }
+                    state = new_state;
+                    out.states.push(state);
                 }
-                let __pylic_c = if !__pylic_tracing {
-                    goal_distance(maze, &new_state) < S::from_subset(&maze.goal_radius)
-                } else {
-                    ::pylic::traced!(
-                        ::pylic::record_if!("sim::trajectory::if@95:9", [maze, new_state,
-                        maze.goal_radius], goal_distance(maze, & new_state) <
-                        S::from_subset(& maze.goal_radius),
-                        ::pylic::lt!(goal_distance(maze, & new_state), S::from_subset(&
-                        maze.goal_radius)))
-                    )
-                };
-                if __pylic_c {
-                    new_state.reached = true;
-                    out.goal_reached_at.get_or_insert(t);
-                }
-                state = new_state;
-                out.states.push(state);
             }
         }
     }

@@ -94,8 +94,8 @@ pub fn simulate(task: &Task, theta: &[f64]) -> Outcome {
             }
         }
     } else {
-        for step in 0..task.max_steps {
-            let __pylic_iter = ::pylic::iteration!(
+        {
+            let __pylic_loop = ::pylic::for_loop!(
                 __pylic_tracing; "sim::simulate::for@69:5"; step; skip ids["box_hit",
                 "platform::clamp_or_default::if@41:5",
                 "platform::clamp_or_default::return@42:9",
@@ -115,53 +115,15 @@ pub fn simulate(task: &Task, theta: &[f64]) -> Outcome {
                 "length", "placed", "platform_count", "row", "task.max_platform_length",
                 "value", "world"]
             );
-            if __pylic_iter.skips() {
-                let __pylic_untraced = ::pylic::instrument::untraced();
-                world.step();
-                path.push(world.marble_position());
-                for b in 0..task.boxes.len() {
-                    let d = world.marble_box_distance(b);
-                    closest[b] = closest[b].min(d);
-                    if hit[b] {
-                        continue;
-                    }
-                    if d < CONTACT_TOLERANCE {
-                        hit[b] = true;
-                        hit_order.push((step, b));
-                        if placed < platform_count {
-                            world.add_platform(&theta[4 * placed..4 * placed + 4]);
-                            placed += 1;
-                        }
-                    }
-                }
-                if world.marble_out_of_bounds() {
-                    break;
-                }
-            } else {
-                world.step();
-                path.push(world.marble_position());
-                for b in 0..task.boxes.len() {
-                    let __pylic_iter = ::pylic::iteration!(
-                        __pylic_tracing; "sim::simulate::for@72:9"; b; skip
-                        ids["box_hit", "platform::clamp_or_default::if@41:5",
-                        "platform::clamp_or_default::return@42:9",
-                        "platform::clamp_or_default::tail@44:5",
-                        "platform::platform_from_theta::if@28:5",
-                        "platform::platform_from_theta::return@34:9",
-                        "platform::platform_from_theta::tail@36:5",
-                        "sim::simulate::if@75:13", "sim::simulate::if@81:17",
-                        "task::Bounds::center::tail@31:9",
-                        "task::Task::from_rows::for@82:9",
-                        "task::Task::from_rows::for@84:13",
-                        "task::Task::from_rows::tail@93:9", "task::task::tail@123:5",
-                        "world::World::add_platform::tail@97:9",
-                        "world::World::marble_box_distance::tail@121:9",
-                        "world::World::platforms::tail@144:9"] names["b", "center", "d",
-                        "hit", "length", "placed", "platform_count", "row",
-                        "task.max_platform_length", "value"]
-                    );
-                    if __pylic_iter.skips() {
-                        let __pylic_untraced = ::pylic::instrument::untraced();
+            for step in 0..task.max_steps {
+                let __pylic_iter = ::pylic::iteration!(
+                    __pylic_tracing; "sim::simulate::for@69:5"; step; loop __pylic_loop
+                );
+                if __pylic_iter.skips() {
+                    let __pylic_untraced = ::pylic::instrument::untraced();
+                    world.step();
+                    path.push(world.marble_position());
+                    for b in 0..task.boxes.len() {
                         let d = world.marble_box_distance(b);
                         closest[b] = closest[b].min(d);
                         if hit[b] {
@@ -175,65 +137,114 @@ pub fn simulate(task: &Task, theta: &[f64]) -> Outcome {
                                 placed += 1;
                             }
                         }
-                    } else {
-                        let d = world.marble_box_distance(b);
-                        closest[b] = closest[b].min(d);
-                        let __pylic_c = if !__pylic_tracing {
-                            hit[b]
-                        } else {
-                            ::pylic::instrument::traced(|| {
-                                ::pylic::record_if!(
-                                    "sim::simulate::if@75:13", [hit, b], hit[b],
-                                    ::pylic::Cond::from_bool(hit[b])
-                                )
-                            })
-                        };
-                        if __pylic_c {
-                            continue;
-                        }
-                        let __pylic_c = if !__pylic_tracing {
-                            d < CONTACT_TOLERANCE
-                        } else {
-                            ::pylic::instrument::traced(|| {
-                                ::pylic::record_if!(
-                                    "box_hit", [d], d < CONTACT_TOLERANCE, ::pylic::lt!(d,
-                                    CONTACT_TOLERANCE)
-                                )
-                            })
-                        };
-                        if __pylic_c {
-                            hit[b] = true;
-                            hit_order.push((step, b));
-                            let __pylic_c = if !__pylic_tracing {
-                                placed < platform_count
+                    }
+                    if world.marble_out_of_bounds() {
+                        break;
+                    }
+                } else {
+                    world.step();
+                    path.push(world.marble_position());
+                    {
+                        let __pylic_loop = ::pylic::for_loop!(
+                            __pylic_tracing; "sim::simulate::for@72:9"; b; skip
+                            ids["box_hit", "platform::clamp_or_default::if@41:5",
+                            "platform::clamp_or_default::return@42:9",
+                            "platform::clamp_or_default::tail@44:5",
+                            "platform::platform_from_theta::if@28:5",
+                            "platform::platform_from_theta::return@34:9",
+                            "platform::platform_from_theta::tail@36:5",
+                            "sim::simulate::if@75:13", "sim::simulate::if@81:17",
+                            "task::Bounds::center::tail@31:9",
+                            "task::Task::from_rows::for@82:9",
+                            "task::Task::from_rows::for@84:13",
+                            "task::Task::from_rows::tail@93:9", "task::task::tail@123:5",
+                            "world::World::add_platform::tail@97:9",
+                            "world::World::marble_box_distance::tail@121:9",
+                            "world::World::platforms::tail@144:9"] names["b", "center",
+                            "d", "hit", "length", "placed", "platform_count", "row",
+                            "task.max_platform_length", "value"]
+                        );
+                        for b in 0..task.boxes.len() {
+                            let __pylic_iter = ::pylic::iteration!(
+                                __pylic_tracing; "sim::simulate::for@72:9"; b; loop
+                                __pylic_loop
+                            );
+                            if __pylic_iter.skips() {
+                                let __pylic_untraced = ::pylic::instrument::untraced();
+                                let d = world.marble_box_distance(b);
+                                closest[b] = closest[b].min(d);
+                                if hit[b] {
+                                    continue;
+                                }
+                                if d < CONTACT_TOLERANCE {
+                                    hit[b] = true;
+                                    hit_order.push((step, b));
+                                    if placed < platform_count {
+                                        world.add_platform(&theta[4 * placed..4 * placed + 4]);
+                                        placed += 1;
+                                    }
+                                }
                             } else {
-                                ::pylic::instrument::traced(|| {
-                                    ::pylic::record_if!(
-                                        "sim::simulate::if@81:17", [placed, platform_count], placed
-                                        < platform_count, ::pylic::lt!(placed, platform_count)
-                                    )
-                                })
-                            };
-                            if __pylic_c {
-                                world.add_platform(&theta[4 * placed..4 * placed + 4]);
-                                placed += 1;
+                                let d = world.marble_box_distance(b);
+                                closest[b] = closest[b].min(d);
+                                let __pylic_c = if !__pylic_tracing {
+                                    hit[b]
+                                } else {
+                                    ::pylic::instrument::traced(|| {
+                                        ::pylic::record_if!(
+                                            "sim::simulate::if@75:13", [hit, b], hit[b],
+                                            ::pylic::Cond::from_bool(hit[b])
+                                        )
+                                    })
+                                };
+                                if __pylic_c {
+                                    continue;
+                                }
+                                let __pylic_c = if !__pylic_tracing {
+                                    d < CONTACT_TOLERANCE
+                                } else {
+                                    ::pylic::instrument::traced(|| {
+                                        ::pylic::record_if!(
+                                            "box_hit", [d], d < CONTACT_TOLERANCE, ::pylic::lt!(d,
+                                            CONTACT_TOLERANCE)
+                                        )
+                                    })
+                                };
+                                if __pylic_c {
+                                    hit[b] = true;
+                                    hit_order.push((step, b));
+                                    let __pylic_c = if !__pylic_tracing {
+                                        placed < platform_count
+                                    } else {
+                                        ::pylic::instrument::traced(|| {
+                                            ::pylic::record_if!(
+                                                "sim::simulate::if@81:17", [placed, platform_count], placed
+                                                < platform_count, ::pylic::lt!(placed, platform_count)
+                                            )
+                                        })
+                                    };
+                                    if __pylic_c {
+                                        world.add_platform(&theta[4 * placed..4 * placed + 4]);
+                                        placed += 1;
+                                    }
+                                }
                             }
                         }
                     }
-                }
-                let __pylic_c = if !__pylic_tracing {
-                    world.marble_out_of_bounds()
-                } else {
-                    ::pylic::instrument::traced(|| {
-                        ::pylic::record_if!(
-                            "sim::simulate::if@87:9", [world], world
-                            .marble_out_of_bounds(), ::pylic::Cond::from_bool(world
-                            .marble_out_of_bounds())
-                        )
-                    })
-                };
-                if __pylic_c {
-                    break;
+                    let __pylic_c = if !__pylic_tracing {
+                        world.marble_out_of_bounds()
+                    } else {
+                        ::pylic::instrument::traced(|| {
+                            ::pylic::record_if!(
+                                "sim::simulate::if@87:9", [world], world
+                                .marble_out_of_bounds(), ::pylic::Cond::from_bool(world
+                                .marble_out_of_bounds())
+                            )
+                        })
+                    };
+                    if __pylic_c {
+                        break;
+                    }
                 }
             }
         }

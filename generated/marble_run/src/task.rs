@@ -94,40 +94,21 @@ impl Task {
                 row_indices.push(indices);
             }
         } else {
-            for row in rows {
-                let __pylic_iter = ::pylic::iteration!(
+            {
+                let __pylic_loop = ::pylic::for_loop!(
                     __pylic_tracing; "task::Task::from_rows::for@82:9"; row; skip
                     ids["task::Bounds::center::tail@31:9",
                     "task::Task::from_rows::for@84:13"] names["center"]
                 );
-                if __pylic_iter.skips() {
-                    let __pylic_untraced = ::pylic::instrument::untraced();
-                    let mut indices = Vec::new();
-                    for center in row.iter() {
-                        indices.push(boxes.len());
-                        boxes
-                            .push(BoxSpec {
-                                center: *center,
-                                half_extents: BOX_HALF_EXTENTS,
-                            });
-                    }
-                    row_indices.push(indices);
-                } else {
-                    let mut indices = Vec::new();
-                    for center in row.iter() {
-                        let __pylic_iter = ::pylic::iteration!(
-                            __pylic_tracing; "task::Task::from_rows::for@84:13"; center;
-                            skip ids["task::Bounds::center::tail@31:9"] names[]
-                        );
-                        if __pylic_iter.skips() {
-                            let __pylic_untraced = ::pylic::instrument::untraced();
-                            indices.push(boxes.len());
-                            boxes
-                                .push(BoxSpec {
-                                    center: *center,
-                                    half_extents: BOX_HALF_EXTENTS,
-                                });
-                        } else {
+                for row in rows {
+                    let __pylic_iter = ::pylic::iteration!(
+                        __pylic_tracing; "task::Task::from_rows::for@82:9"; row; loop
+                        __pylic_loop
+                    );
+                    if __pylic_iter.skips() {
+                        let __pylic_untraced = ::pylic::instrument::untraced();
+                        let mut indices = Vec::new();
+                        for center in row.iter() {
                             indices.push(boxes.len());
                             boxes
                                 .push(BoxSpec {
@@ -135,8 +116,39 @@ impl Task {
                                     half_extents: BOX_HALF_EXTENTS,
                                 });
                         }
+                        row_indices.push(indices);
+                    } else {
+                        let mut indices = Vec::new();
+                        {
+                            let __pylic_loop = ::pylic::for_loop!(
+                                __pylic_tracing; "task::Task::from_rows::for@84:13"; center;
+                                skip ids["task::Bounds::center::tail@31:9"] names[]
+                            );
+                            for center in row.iter() {
+                                let __pylic_iter = ::pylic::iteration!(
+                                    __pylic_tracing; "task::Task::from_rows::for@84:13"; center;
+                                    loop __pylic_loop
+                                );
+                                if __pylic_iter.skips() {
+                                    let __pylic_untraced = ::pylic::instrument::untraced();
+                                    indices.push(boxes.len());
+                                    boxes
+                                        .push(BoxSpec {
+                                            center: *center,
+                                            half_extents: BOX_HALF_EXTENTS,
+                                        });
+                                } else {
+                                    indices.push(boxes.len());
+                                    boxes
+                                        .push(BoxSpec {
+                                            center: *center,
+                                            half_extents: BOX_HALF_EXTENTS,
+                                        });
+                                }
+                            }
+                        }
+                        row_indices.push(indices);
                     }
-                    row_indices.push(indices);
                 }
             }
         }

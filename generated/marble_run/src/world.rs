@@ -67,28 +67,34 @@ impl<'a> World<'a> {
                 boxes.push(physics.insert_collider(collider, None));
             }
         } else {
-            for spec in &task.boxes {
-                let __pylic_iter = ::pylic::iteration!(
+            {
+                let __pylic_loop = ::pylic::for_loop!(
                     __pylic_tracing; "world::World::new::for@63:9"; spec; skip
                     ids["task::Bounds::center::tail@31:9"] names[]
                 );
-                if __pylic_iter.skips() {
-                    let __pylic_untraced = ::pylic::instrument::untraced();
-                    let [cx, cy] = spec.center;
-                    let [hx, hy] = spec.half_extents;
-                    let collider = ColliderBuilder::cuboid(hx as f32, hy as f32)
-                        .translation(Vector::new(cx as f32, cy as f32))
-                        .friction(BOX_FRICTION)
-                        .restitution(BOX_RESTITUTION);
-                    boxes.push(physics.insert_collider(collider, None));
-                } else {
-                    let [cx, cy] = spec.center;
-                    let [hx, hy] = spec.half_extents;
-                    let collider = ColliderBuilder::cuboid(hx as f32, hy as f32)
-                        .translation(Vector::new(cx as f32, cy as f32))
-                        .friction(BOX_FRICTION)
-                        .restitution(BOX_RESTITUTION);
-                    boxes.push(physics.insert_collider(collider, None));
+                for spec in &task.boxes {
+                    let __pylic_iter = ::pylic::iteration!(
+                        __pylic_tracing; "world::World::new::for@63:9"; spec; loop
+                        __pylic_loop
+                    );
+                    if __pylic_iter.skips() {
+                        let __pylic_untraced = ::pylic::instrument::untraced();
+                        let [cx, cy] = spec.center;
+                        let [hx, hy] = spec.half_extents;
+                        let collider = ColliderBuilder::cuboid(hx as f32, hy as f32)
+                            .translation(Vector::new(cx as f32, cy as f32))
+                            .friction(BOX_FRICTION)
+                            .restitution(BOX_RESTITUTION);
+                        boxes.push(physics.insert_collider(collider, None));
+                    } else {
+                        let [cx, cy] = spec.center;
+                        let [hx, hy] = spec.half_extents;
+                        let collider = ColliderBuilder::cuboid(hx as f32, hy as f32)
+                            .translation(Vector::new(cx as f32, cy as f32))
+                            .friction(BOX_FRICTION)
+                            .restitution(BOX_RESTITUTION);
+                        boxes.push(physics.insert_collider(collider, None));
+                    }
                 }
             }
         }
@@ -235,8 +241,8 @@ mod tests {
                 }
             }
         } else {
-            for _ in 0..120 {
-                let __pylic_iter = ::pylic::iteration!(
+            {
+                let __pylic_loop = ::pylic::for_loop!(
                     __pylic_tracing;
                     "world::tests::distance_follows_the_marble_after_each_step::for@168:9";;
                     skip ids["task::Bounds::center::tail@31:9",
@@ -246,36 +252,17 @@ mod tests {
                     "world::tests::distance_follows_the_marble_after_each_step::for@171:13"]
                     names["b", "spec"]
                 );
-                if __pylic_iter.skips() {
-                    let __pylic_untraced = ::pylic::instrument::untraced();
-                    world.step();
-                    let p = world.marble_position();
-                    for (b, spec) in t.boxes.iter().enumerate() {
-                        let expected = analytic_distance(
-                            p,
-                            spec.center,
-                            spec.half_extents,
-                            t.marble_radius,
-                        );
-                        let d = world.marble_box_distance(b);
-                        assert!(
-                            (d - expected).abs() < 1e-4, "box {b}: {d} vs {expected}"
-                        );
-                        touched |= d < 0.01;
-                    }
-                } else {
-                    world.step();
-                    let p = world.marble_position();
-                    for (b, spec) in t.boxes.iter().enumerate() {
-                        let __pylic_iter = ::pylic::iteration!(
-                            __pylic_tracing;
-                            "world::tests::distance_follows_the_marble_after_each_step::for@171:13";
-                            b, spec; skip ids["task::Bounds::center::tail@31:9",
-                            "world::World::marble_box_distance::tail@121:9",
-                            "world::tests::analytic_distance::tail@159:9"] names[]
-                        );
-                        if __pylic_iter.skips() {
-                            let __pylic_untraced = ::pylic::instrument::untraced();
+                for _ in 0..120 {
+                    let __pylic_iter = ::pylic::iteration!(
+                        __pylic_tracing;
+                        "world::tests::distance_follows_the_marble_after_each_step::for@168:9";;
+                        loop __pylic_loop
+                    );
+                    if __pylic_iter.skips() {
+                        let __pylic_untraced = ::pylic::instrument::untraced();
+                        world.step();
+                        let p = world.marble_position();
+                        for (b, spec) in t.boxes.iter().enumerate() {
                             let expected = analytic_distance(
                                 p,
                                 spec.center,
@@ -287,18 +274,51 @@ mod tests {
                                 (d - expected).abs() < 1e-4, "box {b}: {d} vs {expected}"
                             );
                             touched |= d < 0.01;
-                        } else {
-                            let expected = analytic_distance(
-                                p,
-                                spec.center,
-                                spec.half_extents,
-                                t.marble_radius,
+                        }
+                    } else {
+                        world.step();
+                        let p = world.marble_position();
+                        {
+                            let __pylic_loop = ::pylic::for_loop!(
+                                __pylic_tracing;
+                                "world::tests::distance_follows_the_marble_after_each_step::for@171:13";
+                                b, spec; skip ids["task::Bounds::center::tail@31:9",
+                                "world::World::marble_box_distance::tail@121:9",
+                                "world::tests::analytic_distance::tail@159:9"] names[]
                             );
-                            let d = world.marble_box_distance(b);
-                            assert!(
-                                (d - expected).abs() < 1e-4, "box {b}: {d} vs {expected}"
-                            );
-                            touched |= d < 0.01;
+                            for (b, spec) in t.boxes.iter().enumerate() {
+                                let __pylic_iter = ::pylic::iteration!(
+                                    __pylic_tracing;
+                                    "world::tests::distance_follows_the_marble_after_each_step::for@171:13";
+                                    b, spec; loop __pylic_loop
+                                );
+                                if __pylic_iter.skips() {
+                                    let __pylic_untraced = ::pylic::instrument::untraced();
+                                    let expected = analytic_distance(
+                                        p,
+                                        spec.center,
+                                        spec.half_extents,
+                                        t.marble_radius,
+                                    );
+                                    let d = world.marble_box_distance(b);
+                                    assert!(
+                                        (d - expected).abs() < 1e-4, "box {b}: {d} vs {expected}"
+                                    );
+                                    touched |= d < 0.01;
+                                } else {
+                                    let expected = analytic_distance(
+                                        p,
+                                        spec.center,
+                                        spec.half_extents,
+                                        t.marble_radius,
+                                    );
+                                    let d = world.marble_box_distance(b);
+                                    assert!(
+                                        (d - expected).abs() < 1e-4, "box {b}: {d} vs {expected}"
+                                    );
+                                    touched |= d < 0.01;
+                                }
+                            }
                         }
                     }
                 }

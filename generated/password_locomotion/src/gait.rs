@@ -135,8 +135,8 @@ pub fn segment_actions(
                     + (1.0 - task.knee_bias) * (phi - task.knee_lag).sin());
         }
     } else {
-        for (l, &a) in strides.iter().enumerate() {
-            let __pylic_iter = ::pylic::iteration!(
+        {
+            let __pylic_loop = ::pylic::for_loop!(
                 __pylic_tracing; "gait::segment_actions::for@93:5"; l, a; skip
                 ids["task::Task::with_password::if@98:9",
                 "task::Task::with_password::if_let@101:9",
@@ -151,21 +151,27 @@ pub fn segment_actions(
                 "world::World::set_torques::{closure}::if@275:13"] names["a", "b", "c",
                 "password"]
             );
-            if __pylic_iter.skips() {
-                let __pylic_untraced = ::pylic::instrument::untraced();
-                let phi = std::f64::consts::TAU * time / task.gait_period
-                    + std::f64::consts::PI * (l % 2) as f64;
-                out[2 * l] = a * phi.sin();
-                out[2 * l + 1] = s
-                    * (task.knee_bias
-                        + (1.0 - task.knee_bias) * (phi - task.knee_lag).sin());
-            } else {
-                let phi = std::f64::consts::TAU * time / task.gait_period
-                    + std::f64::consts::PI * (l % 2) as f64;
-                out[2 * l] = a * phi.sin();
-                out[2 * l + 1] = s
-                    * (task.knee_bias
-                        + (1.0 - task.knee_bias) * (phi - task.knee_lag).sin());
+            for (l, &a) in strides.iter().enumerate() {
+                let __pylic_iter = ::pylic::iteration!(
+                    __pylic_tracing; "gait::segment_actions::for@93:5"; l, a; loop
+                    __pylic_loop
+                );
+                if __pylic_iter.skips() {
+                    let __pylic_untraced = ::pylic::instrument::untraced();
+                    let phi = std::f64::consts::TAU * time / task.gait_period
+                        + std::f64::consts::PI * (l % 2) as f64;
+                    out[2 * l] = a * phi.sin();
+                    out[2 * l + 1] = s
+                        * (task.knee_bias
+                            + (1.0 - task.knee_bias) * (phi - task.knee_lag).sin());
+                } else {
+                    let phi = std::f64::consts::TAU * time / task.gait_period
+                        + std::f64::consts::PI * (l % 2) as f64;
+                    out[2 * l] = a * phi.sin();
+                    out[2 * l + 1] = s
+                        * (task.knee_bias
+                            + (1.0 - task.knee_bias) * (phi - task.knee_lag).sin());
+                }
             }
         }
     }

@@ -245,8 +245,8 @@ pub fn advance(task: &Task, theta: &[f64], episode: Episode, end: usize) -> Epis
             }
         }
     } else {
-        for t in from..end {
-            let __pylic_iter = ::pylic::iteration!(
+        {
+            let __pylic_loop = ::pylic::for_loop!(
                 __pylic_tracing; "sim::advance::for@173:5"; t; skip ids["button_press",
                 "gait::clip::if@53:5", "gait::clip::tail@53:5",
                 "gait::joint_actions::tail@64:5", "gait::segment_actions::for@93:5",
@@ -274,88 +274,22 @@ pub fn advance(task: &Task, theta: &[f64], episode: Episode, end: usize) -> Epis
                 "h", "i", "j", "joint", "l", "n", "on", "password", "presses", "r",
                 "reached_at", "t", "target_radius", "task.password", "world", "yaw"]
             );
-            if __pylic_iter.skips() {
-                let __pylic_untraced = ::pylic::instrument::untraced();
-                world.set_torques(&joint_actions(task, theta, t, world.yaw()));
-                world.step();
-                let [x, y, z] = world.torso_position();
-                let p = [x, y];
-                path.push(p);
-                height.push(z);
-                if t % POSE_EVERY == 0 {
-                    poses.push((t, world.links()));
-                }
-                for i in 0..task.buttons.len() {
-                    let d = distance(p, task.buttons[i]);
-                    let n = presses.len();
-                    if d < r {
-                        if !on[i] {
-                            on[i] = true;
-                            presses.push((t, i));
-                            if n + 1 >= task.password.len() && world.walls_closed()
-                                && keypad_matches(&presses, &task.password)
-                            {
-                                world.open_walls();
-                                opened_at = Some(t);
-                            }
-                        }
-                    } else {
-                        on[i] = false;
+            for t in from..end {
+                let __pylic_iter = ::pylic::iteration!(
+                    __pylic_tracing; "sim::advance::for@173:5"; t; loop __pylic_loop
+                );
+                if __pylic_iter.skips() {
+                    let __pylic_untraced = ::pylic::instrument::untraced();
+                    world.set_torques(&joint_actions(task, theta, t, world.yaw()));
+                    world.step();
+                    let [x, y, z] = world.torso_position();
+                    let p = [x, y];
+                    path.push(p);
+                    height.push(z);
+                    if t % POSE_EVERY == 0 {
+                        poses.push((t, world.links()));
                     }
-                }
-                let g = distance(p, task.target);
-                closest_to_target = closest_to_target.min(g);
-                if g < target_radius {
-                    if reached_at.is_none() {
-                        reached_at = Some(t);
-                    }
-                }
-            } else {
-                world.set_torques(&joint_actions(task, theta, t, world.yaw()));
-                world.step();
-                let [x, y, z] = world.torso_position();
-                let p = [x, y];
-                path.push(p);
-                height.push(z);
-                let __pylic_c = if !__pylic_tracing {
-                    t % POSE_EVERY == 0
-                } else {
-                    ::pylic::instrument::traced(|| {
-                        ::pylic::record_if!(
-                            "sim::advance::if@180:9", [t], t % POSE_EVERY == 0,
-                            ::pylic::eq!(t % POSE_EVERY, 0)
-                        )
-                    })
-                };
-                if __pylic_c {
-                    poses.push((t, world.links()));
-                }
-                for i in 0..task.buttons.len() {
-                    let __pylic_iter = ::pylic::iteration!(
-                        __pylic_tracing; "sim::advance::for@183:9"; i; skip
-                        ids["button_press", "new_press", "password_entered",
-                        "sim::distance::tail@76:5", "sim::keypad_matches::tail@67:5",
-                        "task::Task::with_password::if@98:9",
-                        "task::Task::with_password::if_let@101:9",
-                        "task::Task::with_password::return@102:13",
-                        "task::Task::with_password::return@99:13",
-                        "task::Task::with_password::tail@105:9",
-                        "task::all_passwords::for@149:5",
-                        "task::all_passwords::for@150:9",
-                        "task::all_passwords::for@154:5",
-                        "task::all_passwords::for@155:9",
-                        "task::all_passwords::for@156:13",
-                        "task::all_passwords::tail@161:5", "task::task::tail@176:5",
-                        "world::World::clone::tail@120:9",
-                        "world::World::links::tail@365:9",
-                        "world::World::open_walls::for@302:9",
-                        "world::World::set_torques::{closure}::if@275:13",
-                        "world::World::walls_closed::tail@309:9"] names["a", "b", "c",
-                        "d", "h", "i", "n", "on", "password", "presses", "r",
-                        "task.password", "world"]
-                    );
-                    if __pylic_iter.skips() {
-                        let __pylic_untraced = ::pylic::instrument::untraced();
+                    for i in 0..task.buttons.len() {
                         let d = distance(p, task.buttons[i]);
                         let n = presses.len();
                         if d < r {
@@ -372,84 +306,161 @@ pub fn advance(task: &Task, theta: &[f64], episode: Episode, end: usize) -> Epis
                         } else {
                             on[i] = false;
                         }
-                    } else {
-                        let d = distance(p, task.buttons[i]);
-                        let n = presses.len();
-                        let __pylic_c = if !__pylic_tracing {
-                            d < r
-                        } else {
-                            ::pylic::instrument::traced(|| {
-                                ::pylic::record_if!(
-                                    "button_press", [d, r, n], d < r, ::pylic::lt!(d, r)
-                                )
-                            })
-                        };
-                        if __pylic_c {
-                            let __pylic_c = if !__pylic_tracing {
-                                !on[i]
-                            } else {
-                                ::pylic::instrument::traced(|| {
-                                    ::pylic::record_if!(
-                                        "new_press", [on, i], ! on[i],
-                                        (::pylic::Cond::from_bool(on[i])).not()
-                                    )
-                                })
-                            };
-                            if __pylic_c {
-                                on[i] = true;
-                                presses.push((t, i));
-                                let __pylic_c = if !__pylic_tracing {
-                                    n + 1 >= task.password.len() && world.walls_closed()
-                                        && keypad_matches(&presses, &task.password)
-                                } else {
-                                    ::pylic::traced!(
-                                        ::pylic::record_if!("password_entered", [n, task.password,
-                                        world, presses], n + 1 >= task.password.len() && world
-                                        .walls_closed() && keypad_matches(& presses, & task
-                                        .password), { let __pylic_a = { let __pylic_a =
-                                        ::pylic::ge!(n + 1, task.password.len()); if __pylic_a
-                                        .taken() { __pylic_a.and(::pylic::Cond::from_bool(world
-                                        .walls_closed())) } else { __pylic_a } }; if __pylic_a
-                                        .taken() { __pylic_a
-                                        .and(::pylic::Cond::from_bool(keypad_matches(& presses, &
-                                        task.password))) } else { __pylic_a } })
-                                    )
-                                };
-                                if __pylic_c {
-                                    world.open_walls();
-                                    opened_at = Some(t);
-                                }
-                            }
-                        } else {
-                            on[i] = false;
+                    }
+                    let g = distance(p, task.target);
+                    closest_to_target = closest_to_target.min(g);
+                    if g < target_radius {
+                        if reached_at.is_none() {
+                            reached_at = Some(t);
                         }
                     }
-                }
-                let g = distance(p, task.target);
-                closest_to_target = closest_to_target.min(g);
-                let __pylic_c = if !__pylic_tracing {
-                    g < target_radius
                 } else {
-                    ::pylic::instrument::traced(|| {
-                        ::pylic::record_if!(
-                            "goal_reached", [g, target_radius], g < target_radius,
-                            ::pylic::lt!(g, target_radius)
-                        )
-                    })
-                };
-                if __pylic_c {
+                    world.set_torques(&joint_actions(task, theta, t, world.yaw()));
+                    world.step();
+                    let [x, y, z] = world.torso_position();
+                    let p = [x, y];
+                    path.push(p);
+                    height.push(z);
                     let __pylic_c = if !__pylic_tracing {
-                        reached_at.is_none()
+                        t % POSE_EVERY == 0
                     } else {
                         ::pylic::instrument::traced(|| {
                             ::pylic::record_if!(
-                                "sim::advance::if@202:13", [reached_at], reached_at
-                                .is_none(), ::pylic::Cond::from_bool(reached_at.is_none())
+                                "sim::advance::if@180:9", [t], t % POSE_EVERY == 0,
+                                ::pylic::eq!(t % POSE_EVERY, 0)
                             )
                         })
                     };
                     if __pylic_c {
-                        reached_at = Some(t);
+                        poses.push((t, world.links()));
+                    }
+                    {
+                        let __pylic_loop = ::pylic::for_loop!(
+                            __pylic_tracing; "sim::advance::for@183:9"; i; skip
+                            ids["button_press", "new_press", "password_entered",
+                            "sim::distance::tail@76:5", "sim::keypad_matches::tail@67:5",
+                            "task::Task::with_password::if@98:9",
+                            "task::Task::with_password::if_let@101:9",
+                            "task::Task::with_password::return@102:13",
+                            "task::Task::with_password::return@99:13",
+                            "task::Task::with_password::tail@105:9",
+                            "task::all_passwords::for@149:5",
+                            "task::all_passwords::for@150:9",
+                            "task::all_passwords::for@154:5",
+                            "task::all_passwords::for@155:9",
+                            "task::all_passwords::for@156:13",
+                            "task::all_passwords::tail@161:5", "task::task::tail@176:5",
+                            "world::World::clone::tail@120:9",
+                            "world::World::links::tail@365:9",
+                            "world::World::open_walls::for@302:9",
+                            "world::World::set_torques::{closure}::if@275:13",
+                            "world::World::walls_closed::tail@309:9"] names["a", "b",
+                            "c", "d", "h", "i", "n", "on", "password", "presses", "r",
+                            "task.password", "world"]
+                        );
+                        for i in 0..task.buttons.len() {
+                            let __pylic_iter = ::pylic::iteration!(
+                                __pylic_tracing; "sim::advance::for@183:9"; i; loop
+                                __pylic_loop
+                            );
+                            if __pylic_iter.skips() {
+                                let __pylic_untraced = ::pylic::instrument::untraced();
+                                let d = distance(p, task.buttons[i]);
+                                let n = presses.len();
+                                if d < r {
+                                    if !on[i] {
+                                        on[i] = true;
+                                        presses.push((t, i));
+                                        if n + 1 >= task.password.len() && world.walls_closed()
+                                            && keypad_matches(&presses, &task.password)
+                                        {
+                                            world.open_walls();
+                                            opened_at = Some(t);
+                                        }
+                                    }
+                                } else {
+                                    on[i] = false;
+                                }
+                            } else {
+                                let d = distance(p, task.buttons[i]);
+                                let n = presses.len();
+                                let __pylic_c = if !__pylic_tracing {
+                                    d < r
+                                } else {
+                                    ::pylic::instrument::traced(|| {
+                                        ::pylic::record_if!(
+                                            "button_press", [d, r, n], d < r, ::pylic::lt!(d, r)
+                                        )
+                                    })
+                                };
+                                if __pylic_c {
+                                    let __pylic_c = if !__pylic_tracing {
+                                        !on[i]
+                                    } else {
+                                        ::pylic::instrument::traced(|| {
+                                            ::pylic::record_if!(
+                                                "new_press", [on, i], ! on[i],
+                                                (::pylic::Cond::from_bool(on[i])).not()
+                                            )
+                                        })
+                                    };
+                                    if __pylic_c {
+                                        on[i] = true;
+                                        presses.push((t, i));
+                                        let __pylic_c = if !__pylic_tracing {
+                                            n + 1 >= task.password.len() && world.walls_closed()
+                                                && keypad_matches(&presses, &task.password)
+                                        } else {
+                                            ::pylic::traced!(
+                                                ::pylic::record_if!("password_entered", [n, task.password,
+                                                world, presses], n + 1 >= task.password.len() && world
+                                                .walls_closed() && keypad_matches(& presses, & task
+                                                .password), { let __pylic_a = { let __pylic_a =
+                                                ::pylic::ge!(n + 1, task.password.len()); if __pylic_a
+                                                .taken() { __pylic_a.and(::pylic::Cond::from_bool(world
+                                                .walls_closed())) } else { __pylic_a } }; if __pylic_a
+                                                .taken() { __pylic_a
+                                                .and(::pylic::Cond::from_bool(keypad_matches(& presses, &
+                                                task.password))) } else { __pylic_a } })
+                                            )
+                                        };
+                                        if __pylic_c {
+                                            world.open_walls();
+                                            opened_at = Some(t);
+                                        }
+                                    }
+                                } else {
+                                    on[i] = false;
+                                }
+                            }
+                        }
+                    }
+                    let g = distance(p, task.target);
+                    closest_to_target = closest_to_target.min(g);
+                    let __pylic_c = if !__pylic_tracing {
+                        g < target_radius
+                    } else {
+                        ::pylic::instrument::traced(|| {
+                            ::pylic::record_if!(
+                                "goal_reached", [g, target_radius], g < target_radius,
+                                ::pylic::lt!(g, target_radius)
+                            )
+                        })
+                    };
+                    if __pylic_c {
+                        let __pylic_c = if !__pylic_tracing {
+                            reached_at.is_none()
+                        } else {
+                            ::pylic::instrument::traced(|| {
+                                ::pylic::record_if!(
+                                    "sim::advance::if@202:13", [reached_at], reached_at
+                                    .is_none(), ::pylic::Cond::from_bool(reached_at.is_none())
+                                )
+                            })
+                        };
+                        if __pylic_c {
+                            reached_at = Some(t);
+                        }
                     }
                 }
             }
@@ -539,8 +550,8 @@ mod tests {
                         most = most.max(w.yaw().abs());
                     }
                 } else {
-                    for step in 0..400 {
-                        let __pylic_iter = ::pylic::iteration!(
+                    {
+                        let __pylic_loop = ::pylic::for_loop!(
                             __pylic_tracing; "sim::tests::walks::{closure}::for@271:17";
                             step; skip ids["gait::clip::if@53:5",
                             "gait::clip::tail@53:5", "gait::segment_actions::for@93:5",
@@ -565,19 +576,25 @@ mod tests {
                             "world::World::yaw::tail@328:9"] names["a", "b", "body", "c",
                             "j", "joint", "l", "password", "yaw"]
                         );
-                        if __pylic_iter.skips() {
-                            let __pylic_untraced = ::pylic::instrument::untraced();
-                            w.set_torques(
-                                &crate::gait::segment_actions(t, &uv, step, w.yaw()),
+                        for step in 0..400 {
+                            let __pylic_iter = ::pylic::iteration!(
+                                __pylic_tracing; "sim::tests::walks::{closure}::for@271:17";
+                                step; loop __pylic_loop
                             );
-                            w.step();
-                            most = most.max(w.yaw().abs());
-                        } else {
-                            w.set_torques(
-                                &crate::gait::segment_actions(t, &uv, step, w.yaw()),
-                            );
-                            w.step();
-                            most = most.max(w.yaw().abs());
+                            if __pylic_iter.skips() {
+                                let __pylic_untraced = ::pylic::instrument::untraced();
+                                w.set_torques(
+                                    &crate::gait::segment_actions(t, &uv, step, w.yaw()),
+                                );
+                                w.step();
+                                most = most.max(w.yaw().abs());
+                            } else {
+                                w.set_torques(
+                                    &crate::gait::segment_actions(t, &uv, step, w.yaw()),
+                                );
+                                w.step();
+                                most = most.max(w.yaw().abs());
+                            }
                         }
                     }
                 }
@@ -601,8 +618,8 @@ mod tests {
                 assert!(off < 0.45, "direction {k}: {} degrees off", off.to_degrees());
             }
         } else {
-            for (k, (yaw, off)) in walks(&t).into_iter().enumerate() {
-                let __pylic_iter = ::pylic::iteration!(
+            {
+                let __pylic_loop = ::pylic::for_loop!(
                     __pylic_tracing;
                     "sim::tests::the_heading_hold_keeps_walks_straight::for@288:9"; k,
                     yaw, off; skip ids["world::World::clone::tail@120:9",
@@ -610,17 +627,24 @@ mod tests {
                     "world::World::set_torques::{closure}::if@275:13",
                     "world::World::yaw::tail@328:9"] names["a"]
                 );
-                if __pylic_iter.skips() {
-                    let __pylic_untraced = ::pylic::instrument::untraced();
-                    assert!(yaw < 0.35, "direction {k}: yawed {yaw} rad");
-                    assert!(
-                        off < 0.45, "direction {k}: {} degrees off", off.to_degrees()
+                for (k, (yaw, off)) in walks(&t).into_iter().enumerate() {
+                    let __pylic_iter = ::pylic::iteration!(
+                        __pylic_tracing;
+                        "sim::tests::the_heading_hold_keeps_walks_straight::for@288:9";
+                        k, yaw, off; loop __pylic_loop
                     );
-                } else {
-                    assert!(yaw < 0.35, "direction {k}: yawed {yaw} rad");
-                    assert!(
-                        off < 0.45, "direction {k}: {} degrees off", off.to_degrees()
-                    );
+                    if __pylic_iter.skips() {
+                        let __pylic_untraced = ::pylic::instrument::untraced();
+                        assert!(yaw < 0.35, "direction {k}: yawed {yaw} rad");
+                        assert!(
+                            off < 0.45, "direction {k}: {} degrees off", off.to_degrees()
+                        );
+                    } else {
+                        assert!(yaw < 0.35, "direction {k}: yawed {yaw} rad");
+                        assert!(
+                            off < 0.45, "direction {k}: {} degrees off", off.to_degrees()
+                        );
+                    }
                 }
             }
         }
@@ -671,8 +695,8 @@ mod tests {
                 );
             }
         } else {
-            for cut in [1, 49, 50, 146, 147, 333, 799, 1199] {
-                let __pylic_iter = ::pylic::iteration!(
+            {
+                let __pylic_loop = ::pylic::for_loop!(
                     __pylic_tracing;
                     "sim::tests::a_cloned_episode_goes_on_exactly_as_the_original::for@329:9";
                     cut; skip ids["button_press", "gait::clip::if@53:5",
@@ -711,27 +735,34 @@ mod tests {
                     "n", "on", "password", "presses", "r", "reached_at", "t",
                     "target_radius", "task.password", "world", "yaw"]
                 );
-                if __pylic_iter.skips() {
-                    let __pylic_untraced = ::pylic::instrument::untraced();
-                    let head = advance(&t, &theta, Episode::new(&t), cut);
-                    assert_eq!(head.steps(), cut);
-                    let copy = head.clone();
-                    let resumed = advance(&t, &theta, copy, t.horizon).outcome();
-                    assert_eq!(resumed, whole, "cut at {cut}");
-                    assert_eq!(
-                        advance(& t, & theta, head, t.horizon).outcome(), whole,
-                        "cut at {cut}"
+                for cut in [1, 49, 50, 146, 147, 333, 799, 1199] {
+                    let __pylic_iter = ::pylic::iteration!(
+                        __pylic_tracing;
+                        "sim::tests::a_cloned_episode_goes_on_exactly_as_the_original::for@329:9";
+                        cut; loop __pylic_loop
                     );
-                } else {
-                    let head = advance(&t, &theta, Episode::new(&t), cut);
-                    assert_eq!(head.steps(), cut);
-                    let copy = head.clone();
-                    let resumed = advance(&t, &theta, copy, t.horizon).outcome();
-                    assert_eq!(resumed, whole, "cut at {cut}");
-                    assert_eq!(
-                        advance(& t, & theta, head, t.horizon).outcome(), whole,
-                        "cut at {cut}"
-                    );
+                    if __pylic_iter.skips() {
+                        let __pylic_untraced = ::pylic::instrument::untraced();
+                        let head = advance(&t, &theta, Episode::new(&t), cut);
+                        assert_eq!(head.steps(), cut);
+                        let copy = head.clone();
+                        let resumed = advance(&t, &theta, copy, t.horizon).outcome();
+                        assert_eq!(resumed, whole, "cut at {cut}");
+                        assert_eq!(
+                            advance(& t, & theta, head, t.horizon).outcome(), whole,
+                            "cut at {cut}"
+                        );
+                    } else {
+                        let head = advance(&t, &theta, Episode::new(&t), cut);
+                        assert_eq!(head.steps(), cut);
+                        let copy = head.clone();
+                        let resumed = advance(&t, &theta, copy, t.horizon).outcome();
+                        assert_eq!(resumed, whole, "cut at {cut}");
+                        assert_eq!(
+                            advance(& t, & theta, head, t.horizon).outcome(), whole,
+                            "cut at {cut}"
+                        );
+                    }
                 }
             }
         }

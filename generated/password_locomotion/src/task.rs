@@ -205,17 +205,23 @@ pub fn all_passwords() -> Vec<Vec<usize>> {
         let __pylic_iter = ::pylic::iteration!(
             __pylic_tracing; "task::all_passwords::for@149:5"; a
         );
-        for b in (0..BUTTONS).filter(|&b| b != a) {
-            let __pylic_iter = ::pylic::iteration!(
+        {
+            let __pylic_loop = ::pylic::for_loop!(
                 __pylic_tracing; "task::all_passwords::for@150:9"; b; skip
                 ids["world::World::clone::tail@120:9", "world::World::links::tail@365:9",
                 "world::World::set_torques::{closure}::if@275:13"] names["a"]
             );
-            if __pylic_iter.skips() {
-                let __pylic_untraced = ::pylic::instrument::untraced();
-                out.push(vec![a, b]);
-            } else {
-                out.push(vec![a, b]);
+            for b in (0..BUTTONS).filter(|&b| b != a) {
+                let __pylic_iter = ::pylic::iteration!(
+                    __pylic_tracing; "task::all_passwords::for@150:9"; b; loop
+                    __pylic_loop
+                );
+                if __pylic_iter.skips() {
+                    let __pylic_untraced = ::pylic::instrument::untraced();
+                    out.push(vec![a, b]);
+                } else {
+                    out.push(vec![a, b]);
+                }
             }
         }
     }
@@ -227,18 +233,24 @@ pub fn all_passwords() -> Vec<Vec<usize>> {
             let __pylic_iter = ::pylic::iteration!(
                 __pylic_tracing; "task::all_passwords::for@155:9"; b
             );
-            for c in (0..BUTTONS).filter(|&c| c != a && c != b) {
-                let __pylic_iter = ::pylic::iteration!(
+            {
+                let __pylic_loop = ::pylic::for_loop!(
                     __pylic_tracing; "task::all_passwords::for@156:13"; c; skip
                     ids["world::World::clone::tail@120:9",
                     "world::World::links::tail@365:9",
                     "world::World::set_torques::{closure}::if@275:13"] names["a"]
                 );
-                if __pylic_iter.skips() {
-                    let __pylic_untraced = ::pylic::instrument::untraced();
-                    out.push(vec![a, b, c]);
-                } else {
-                    out.push(vec![a, b, c]);
+                for c in (0..BUTTONS).filter(|&c| c != a && c != b) {
+                    let __pylic_iter = ::pylic::iteration!(
+                        __pylic_tracing; "task::all_passwords::for@156:13"; c; loop
+                        __pylic_loop
+                    );
+                    if __pylic_iter.skips() {
+                        let __pylic_untraced = ::pylic::instrument::untraced();
+                        out.push(vec![a, b, c]);
+                    } else {
+                        out.push(vec![a, b, c]);
+                    }
                 }
             }
         }
@@ -283,27 +295,34 @@ mod tests {
                 assert!(all[..k].iter().all(| o | o != p));
             }
         } else {
-            for (k, p) in all.iter().enumerate() {
-                let __pylic_iter = ::pylic::iteration!(
+            {
+                let __pylic_loop = ::pylic::for_loop!(
                     __pylic_tracing;
                     "task::tests::fifteen_distinct_passwords::for@187:9"; k, p; skip
                     ids["world::World::clone::tail@120:9",
                     "world::World::links::tail@365:9",
                     "world::World::set_torques::{closure}::if@275:13"] names["a"]
                 );
-                if __pylic_iter.skips() {
-                    let __pylic_untraced = ::pylic::instrument::untraced();
-                    let mut q = p.clone();
-                    q.sort_unstable();
-                    q.dedup();
-                    assert_eq!(q.len(), p.len(), "task {}", k + 1);
-                    assert!(all[..k].iter().all(| o | o != p));
-                } else {
-                    let mut q = p.clone();
-                    q.sort_unstable();
-                    q.dedup();
-                    assert_eq!(q.len(), p.len(), "task {}", k + 1);
-                    assert!(all[..k].iter().all(| o | o != p));
+                for (k, p) in all.iter().enumerate() {
+                    let __pylic_iter = ::pylic::iteration!(
+                        __pylic_tracing;
+                        "task::tests::fifteen_distinct_passwords::for@187:9"; k, p; loop
+                        __pylic_loop
+                    );
+                    if __pylic_iter.skips() {
+                        let __pylic_untraced = ::pylic::instrument::untraced();
+                        let mut q = p.clone();
+                        q.sort_unstable();
+                        q.dedup();
+                        assert_eq!(q.len(), p.len(), "task {}", k + 1);
+                        assert!(all[..k].iter().all(| o | o != p));
+                    } else {
+                        let mut q = p.clone();
+                        q.sort_unstable();
+                        q.dedup();
+                        assert_eq!(q.len(), p.len(), "task {}", k + 1);
+                        assert!(all[..k].iter().all(| o | o != p));
+                    }
                 }
             }
         }

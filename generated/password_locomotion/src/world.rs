@@ -252,149 +252,155 @@ impl World {
                     });
             }
         } else {
-            for l in 0..LEGS {
-                let __pylic_iter = ::pylic::iteration!(
+            {
+                let __pylic_loop = ::pylic::for_loop!(
                     __pylic_tracing; "world::World::new::for@182:9"; l; skip
                     ids["world::World::clone::tail@120:9",
                     "world::World::links::tail@365:9",
                     "world::World::set_torques::{closure}::if@275:13",
                     "world::robot_groups::tail@147:5"] names["a"]
                 );
-                if __pylic_iter.skips() {
-                    let __pylic_untraced = ::pylic::instrument::untraced();
-                    let a = std::f32::consts::FRAC_PI_4
-                        + std::f32::consts::FRAC_PI_2 * l as f32;
-                    let d = Vector::new(a.cos(), a.sin(), 0.0);
-                    let hip = centre + d * TORSO_RADIUS;
-                    let knee = hip + d * THIGH_LENGTH;
-                    let thigh_end = d * THIGH_LENGTH;
-                    let (thigh, _) = physics
-                        .insert(
-                            RigidBodyBuilder::dynamic()
-                                .translation(hip)
-                                .can_sleep(false),
-                            ColliderBuilder::capsule_from_endpoints(
-                                    Vector::ZERO,
-                                    thigh_end,
-                                    LIMB_RADIUS,
-                                )
-                                .mass(THIGH_MASS)
-                                .friction(FRICTION)
-                                .collision_groups(robot_groups()),
-                        );
-                    let foot = d * SHIN_OUT - Vector::Z * SHIN_DOWN;
-                    let (shin, _) = physics
-                        .insert(
-                            RigidBodyBuilder::dynamic()
-                                .translation(knee)
-                                .can_sleep(false),
-                            ColliderBuilder::capsule_from_endpoints(
-                                    Vector::ZERO,
-                                    foot,
-                                    LIMB_RADIUS,
-                                )
-                                .mass(SHIN_MASS)
-                                .friction(FRICTION)
-                                .collision_groups(robot_groups()),
-                        );
-                    let hip_joint = RevoluteJointBuilder::new(Vector::Z)
-                        .local_anchor1(d * TORSO_RADIUS)
-                        .local_anchor2(Vector::ZERO)
-                        .limits([-HIP_RANGE, HIP_RANGE])
-                        .contacts_enabled(false);
-                    physics
-                        .insert_multibody_joint(torso, thigh, hip_joint)
-                        .expect("a leg is a chain");
-                    let knee_axis = Vector::Z.cross(d);
-                    let knee_joint = RevoluteJointBuilder::new(knee_axis)
-                        .local_anchor1(thigh_end)
-                        .local_anchor2(Vector::ZERO)
-                        .limits(KNEE_RANGE)
-                        .contacts_enabled(false);
-                    physics
-                        .insert_multibody_joint(thigh, shin, knee_joint)
-                        .expect("a leg is a chain");
-                    links.push((thigh, Vector::ZERO, thigh_end));
-                    links.push((shin, Vector::ZERO, foot));
-                    joints
-                        .push(Joint {
-                            parent: torso,
-                            child: thigh,
-                            axis: Vector::Z,
-                        });
-                    joints
-                        .push(Joint {
-                            parent: thigh,
-                            child: shin,
-                            axis: knee_axis,
-                        });
-                } else {
-                    let a = std::f32::consts::FRAC_PI_4
-                        + std::f32::consts::FRAC_PI_2 * l as f32;
-                    let d = Vector::new(a.cos(), a.sin(), 0.0);
-                    let hip = centre + d * TORSO_RADIUS;
-                    let knee = hip + d * THIGH_LENGTH;
-                    let thigh_end = d * THIGH_LENGTH;
-                    let (thigh, _) = physics
-                        .insert(
-                            RigidBodyBuilder::dynamic()
-                                .translation(hip)
-                                .can_sleep(false),
-                            ColliderBuilder::capsule_from_endpoints(
-                                    Vector::ZERO,
-                                    thigh_end,
-                                    LIMB_RADIUS,
-                                )
-                                .mass(THIGH_MASS)
-                                .friction(FRICTION)
-                                .collision_groups(robot_groups()),
-                        );
-                    let foot = d * SHIN_OUT - Vector::Z * SHIN_DOWN;
-                    let (shin, _) = physics
-                        .insert(
-                            RigidBodyBuilder::dynamic()
-                                .translation(knee)
-                                .can_sleep(false),
-                            ColliderBuilder::capsule_from_endpoints(
-                                    Vector::ZERO,
-                                    foot,
-                                    LIMB_RADIUS,
-                                )
-                                .mass(SHIN_MASS)
-                                .friction(FRICTION)
-                                .collision_groups(robot_groups()),
-                        );
-                    let hip_joint = RevoluteJointBuilder::new(Vector::Z)
-                        .local_anchor1(d * TORSO_RADIUS)
-                        .local_anchor2(Vector::ZERO)
-                        .limits([-HIP_RANGE, HIP_RANGE])
-                        .contacts_enabled(false);
-                    physics
-                        .insert_multibody_joint(torso, thigh, hip_joint)
-                        .expect("a leg is a chain");
-                    let knee_axis = Vector::Z.cross(d);
-                    let knee_joint = RevoluteJointBuilder::new(knee_axis)
-                        .local_anchor1(thigh_end)
-                        .local_anchor2(Vector::ZERO)
-                        .limits(KNEE_RANGE)
-                        .contacts_enabled(false);
-                    physics
-                        .insert_multibody_joint(thigh, shin, knee_joint)
-                        .expect("a leg is a chain");
-                    links.push((thigh, Vector::ZERO, thigh_end));
-                    links.push((shin, Vector::ZERO, foot));
-                    joints
-                        .push(Joint {
-                            parent: torso,
-                            child: thigh,
-                            axis: Vector::Z,
-                        });
-                    joints
-                        .push(Joint {
-                            parent: thigh,
-                            child: shin,
-                            axis: knee_axis,
-                        });
+                for l in 0..LEGS {
+                    let __pylic_iter = ::pylic::iteration!(
+                        __pylic_tracing; "world::World::new::for@182:9"; l; loop
+                        __pylic_loop
+                    );
+                    if __pylic_iter.skips() {
+                        let __pylic_untraced = ::pylic::instrument::untraced();
+                        let a = std::f32::consts::FRAC_PI_4
+                            + std::f32::consts::FRAC_PI_2 * l as f32;
+                        let d = Vector::new(a.cos(), a.sin(), 0.0);
+                        let hip = centre + d * TORSO_RADIUS;
+                        let knee = hip + d * THIGH_LENGTH;
+                        let thigh_end = d * THIGH_LENGTH;
+                        let (thigh, _) = physics
+                            .insert(
+                                RigidBodyBuilder::dynamic()
+                                    .translation(hip)
+                                    .can_sleep(false),
+                                ColliderBuilder::capsule_from_endpoints(
+                                        Vector::ZERO,
+                                        thigh_end,
+                                        LIMB_RADIUS,
+                                    )
+                                    .mass(THIGH_MASS)
+                                    .friction(FRICTION)
+                                    .collision_groups(robot_groups()),
+                            );
+                        let foot = d * SHIN_OUT - Vector::Z * SHIN_DOWN;
+                        let (shin, _) = physics
+                            .insert(
+                                RigidBodyBuilder::dynamic()
+                                    .translation(knee)
+                                    .can_sleep(false),
+                                ColliderBuilder::capsule_from_endpoints(
+                                        Vector::ZERO,
+                                        foot,
+                                        LIMB_RADIUS,
+                                    )
+                                    .mass(SHIN_MASS)
+                                    .friction(FRICTION)
+                                    .collision_groups(robot_groups()),
+                            );
+                        let hip_joint = RevoluteJointBuilder::new(Vector::Z)
+                            .local_anchor1(d * TORSO_RADIUS)
+                            .local_anchor2(Vector::ZERO)
+                            .limits([-HIP_RANGE, HIP_RANGE])
+                            .contacts_enabled(false);
+                        physics
+                            .insert_multibody_joint(torso, thigh, hip_joint)
+                            .expect("a leg is a chain");
+                        let knee_axis = Vector::Z.cross(d);
+                        let knee_joint = RevoluteJointBuilder::new(knee_axis)
+                            .local_anchor1(thigh_end)
+                            .local_anchor2(Vector::ZERO)
+                            .limits(KNEE_RANGE)
+                            .contacts_enabled(false);
+                        physics
+                            .insert_multibody_joint(thigh, shin, knee_joint)
+                            .expect("a leg is a chain");
+                        links.push((thigh, Vector::ZERO, thigh_end));
+                        links.push((shin, Vector::ZERO, foot));
+                        joints
+                            .push(Joint {
+                                parent: torso,
+                                child: thigh,
+                                axis: Vector::Z,
+                            });
+                        joints
+                            .push(Joint {
+                                parent: thigh,
+                                child: shin,
+                                axis: knee_axis,
+                            });
+                    } else {
+                        let a = std::f32::consts::FRAC_PI_4
+                            + std::f32::consts::FRAC_PI_2 * l as f32;
+                        let d = Vector::new(a.cos(), a.sin(), 0.0);
+                        let hip = centre + d * TORSO_RADIUS;
+                        let knee = hip + d * THIGH_LENGTH;
+                        let thigh_end = d * THIGH_LENGTH;
+                        let (thigh, _) = physics
+                            .insert(
+                                RigidBodyBuilder::dynamic()
+                                    .translation(hip)
+                                    .can_sleep(false),
+                                ColliderBuilder::capsule_from_endpoints(
+                                        Vector::ZERO,
+                                        thigh_end,
+                                        LIMB_RADIUS,
+                                    )
+                                    .mass(THIGH_MASS)
+                                    .friction(FRICTION)
+                                    .collision_groups(robot_groups()),
+                            );
+                        let foot = d * SHIN_OUT - Vector::Z * SHIN_DOWN;
+                        let (shin, _) = physics
+                            .insert(
+                                RigidBodyBuilder::dynamic()
+                                    .translation(knee)
+                                    .can_sleep(false),
+                                ColliderBuilder::capsule_from_endpoints(
+                                        Vector::ZERO,
+                                        foot,
+                                        LIMB_RADIUS,
+                                    )
+                                    .mass(SHIN_MASS)
+                                    .friction(FRICTION)
+                                    .collision_groups(robot_groups()),
+                            );
+                        let hip_joint = RevoluteJointBuilder::new(Vector::Z)
+                            .local_anchor1(d * TORSO_RADIUS)
+                            .local_anchor2(Vector::ZERO)
+                            .limits([-HIP_RANGE, HIP_RANGE])
+                            .contacts_enabled(false);
+                        physics
+                            .insert_multibody_joint(torso, thigh, hip_joint)
+                            .expect("a leg is a chain");
+                        let knee_axis = Vector::Z.cross(d);
+                        let knee_joint = RevoluteJointBuilder::new(knee_axis)
+                            .local_anchor1(thigh_end)
+                            .local_anchor2(Vector::ZERO)
+                            .limits(KNEE_RANGE)
+                            .contacts_enabled(false);
+                        physics
+                            .insert_multibody_joint(thigh, shin, knee_joint)
+                            .expect("a leg is a chain");
+                        links.push((thigh, Vector::ZERO, thigh_end));
+                        links.push((shin, Vector::ZERO, foot));
+                        joints
+                            .push(Joint {
+                                parent: torso,
+                                child: thigh,
+                                axis: Vector::Z,
+                            });
+                        joints
+                            .push(Joint {
+                                parent: thigh,
+                                child: shin,
+                                axis: knee_axis,
+                            });
+                    }
                 }
             }
         }
@@ -457,18 +463,24 @@ impl World {
                 body.reset_torques(true);
             }
         } else {
-            for (_, body) in self.physics.bodies.iter_mut() {
-                let __pylic_iter = ::pylic::iteration!(
+            {
+                let __pylic_loop = ::pylic::for_loop!(
                     __pylic_tracing; "world::World::set_torques::for@281:9"; body; skip
                     ids["world::World::clone::tail@120:9",
                     "world::World::links::tail@365:9",
                     "world::World::set_torques::{closure}::if@275:13"] names["a"]
                 );
-                if __pylic_iter.skips() {
-                    let __pylic_untraced = ::pylic::instrument::untraced();
-                    body.reset_torques(true);
-                } else {
-                    body.reset_torques(true);
+                for (_, body) in self.physics.bodies.iter_mut() {
+                    let __pylic_iter = ::pylic::iteration!(
+                        __pylic_tracing; "world::World::set_torques::for@281:9"; body;
+                        loop __pylic_loop
+                    );
+                    if __pylic_iter.skips() {
+                        let __pylic_untraced = ::pylic::instrument::untraced();
+                        body.reset_torques(true);
+                    } else {
+                        body.reset_torques(true);
+                    }
                 }
             }
         }
@@ -484,32 +496,44 @@ impl World {
                 self.physics.bodies[joint.parent].add_torque(-axis * tau, true);
             }
         } else {
-            for (j, joint) in self.joints.iter().enumerate() {
-                let __pylic_iter = ::pylic::iteration!(
+            {
+                let __pylic_loop = ::pylic::for_loop!(
                     __pylic_tracing; "world::World::set_torques::for@284:9"; j, joint;
                     skip ids["gait::clip::if@53:5", "gait::clip::tail@53:5",
                     "world::World::clone::tail@120:9", "world::World::links::tail@365:9",
                     "world::World::set_torques::{closure}::if@275:13"] names["a"]
                 );
-                if __pylic_iter.skips() {
-                    let __pylic_untraced = ::pylic::instrument::untraced();
-                    let bodies = &self.physics.bodies;
-                    let (parent, child) = (&bodies[joint.parent], &bodies[joint.child]);
-                    let axis = *parent.rotation() * joint.axis;
-                    let relative = (child.angvel() - parent.angvel()).dot(axis);
-                    let tau = clip(actions[j]) * self.max_torque[j % 2]
-                        - JOINT_DAMPING * relative;
-                    self.physics.bodies[joint.child].add_torque(axis * tau, true);
-                    self.physics.bodies[joint.parent].add_torque(-axis * tau, true);
-                } else {
-                    let bodies = &self.physics.bodies;
-                    let (parent, child) = (&bodies[joint.parent], &bodies[joint.child]);
-                    let axis = *parent.rotation() * joint.axis;
-                    let relative = (child.angvel() - parent.angvel()).dot(axis);
-                    let tau = clip(actions[j]) * self.max_torque[j % 2]
-                        - JOINT_DAMPING * relative;
-                    self.physics.bodies[joint.child].add_torque(axis * tau, true);
-                    self.physics.bodies[joint.parent].add_torque(-axis * tau, true);
+                for (j, joint) in self.joints.iter().enumerate() {
+                    let __pylic_iter = ::pylic::iteration!(
+                        __pylic_tracing; "world::World::set_torques::for@284:9"; j,
+                        joint; loop __pylic_loop
+                    );
+                    if __pylic_iter.skips() {
+                        let __pylic_untraced = ::pylic::instrument::untraced();
+                        let bodies = &self.physics.bodies;
+                        let (parent, child) = (
+                            &bodies[joint.parent],
+                            &bodies[joint.child],
+                        );
+                        let axis = *parent.rotation() * joint.axis;
+                        let relative = (child.angvel() - parent.angvel()).dot(axis);
+                        let tau = clip(actions[j]) * self.max_torque[j % 2]
+                            - JOINT_DAMPING * relative;
+                        self.physics.bodies[joint.child].add_torque(axis * tau, true);
+                        self.physics.bodies[joint.parent].add_torque(-axis * tau, true);
+                    } else {
+                        let bodies = &self.physics.bodies;
+                        let (parent, child) = (
+                            &bodies[joint.parent],
+                            &bodies[joint.child],
+                        );
+                        let axis = *parent.rotation() * joint.axis;
+                        let relative = (child.angvel() - parent.angvel()).dot(axis);
+                        let tau = clip(actions[j]) * self.max_torque[j % 2]
+                            - JOINT_DAMPING * relative;
+                        self.physics.bodies[joint.child].add_torque(axis * tau, true);
+                        self.physics.bodies[joint.parent].add_torque(-axis * tau, true);
+                    }
                 }
             }
         }
@@ -527,18 +551,24 @@ impl World {
                 self.physics.remove_collider(h);
             }
         } else {
-            for h in std::mem::take(&mut self.enclosure) {
-                let __pylic_iter = ::pylic::iteration!(
+            {
+                let __pylic_loop = ::pylic::for_loop!(
                     __pylic_tracing; "world::World::open_walls::for@302:9"; h; skip
                     ids["world::World::clone::tail@120:9",
                     "world::World::links::tail@365:9",
                     "world::World::set_torques::{closure}::if@275:13"] names["a"]
                 );
-                if __pylic_iter.skips() {
-                    let __pylic_untraced = ::pylic::instrument::untraced();
-                    self.physics.remove_collider(h);
-                } else {
-                    self.physics.remove_collider(h);
+                for h in std::mem::take(&mut self.enclosure) {
+                    let __pylic_iter = ::pylic::iteration!(
+                        __pylic_tracing; "world::World::open_walls::for@302:9"; h; loop
+                        __pylic_loop
+                    );
+                    if __pylic_iter.skips() {
+                        let __pylic_untraced = ::pylic::instrument::untraced();
+                        self.physics.remove_collider(h);
+                    } else {
+                        self.physics.remove_collider(h);
+                    }
                 }
             }
         }
@@ -602,47 +632,59 @@ impl World {
                 );
             }
         } else {
-            for (j, joint) in self.joints.iter().enumerate() {
-                let __pylic_iter = ::pylic::iteration!(
+            {
+                let __pylic_loop = ::pylic::for_loop!(
                     __pylic_tracing; "world::World::proprioception::for@337:9"; j, joint;
                     skip ids["world::World::clone::tail@120:9",
                     "world::World::links::tail@365:9",
                     "world::World::proprioception::if@342:13",
                     "world::World::set_torques::{closure}::if@275:13"] names["a", "q.w"]
                 );
-                if __pylic_iter.skips() {
-                    let __pylic_untraced = ::pylic::instrument::untraced();
-                    let (parent, child) = (&bodies[joint.parent], &bodies[joint.child]);
-                    let mut q = parent.rotation().inverse() * *child.rotation();
-                    if q.w < 0.0 {
-                        q = -q;
-                    }
-                    let along = Vector::new(q.x, q.y, q.z).dot(joint.axis);
-                    joint_angles[j] = f64::from(2.0 * along.atan2(q.w));
-                    let axis = *parent.rotation() * joint.axis;
-                    joint_velocities[j] = f64::from(
-                        (child.angvel() - parent.angvel()).dot(axis),
+                for (j, joint) in self.joints.iter().enumerate() {
+                    let __pylic_iter = ::pylic::iteration!(
+                        __pylic_tracing; "world::World::proprioception::for@337:9"; j,
+                        joint; loop __pylic_loop
                     );
-                } else {
-                    let (parent, child) = (&bodies[joint.parent], &bodies[joint.child]);
-                    let mut q = parent.rotation().inverse() * *child.rotation();
-                    let __pylic_c = if !__pylic_tracing {
-                        q.w < 0.0
+                    if __pylic_iter.skips() {
+                        let __pylic_untraced = ::pylic::instrument::untraced();
+                        let (parent, child) = (
+                            &bodies[joint.parent],
+                            &bodies[joint.child],
+                        );
+                        let mut q = parent.rotation().inverse() * *child.rotation();
+                        if q.w < 0.0 {
+                            q = -q;
+                        }
+                        let along = Vector::new(q.x, q.y, q.z).dot(joint.axis);
+                        joint_angles[j] = f64::from(2.0 * along.atan2(q.w));
+                        let axis = *parent.rotation() * joint.axis;
+                        joint_velocities[j] = f64::from(
+                            (child.angvel() - parent.angvel()).dot(axis),
+                        );
                     } else {
-                        ::pylic::traced!(
-                            ::pylic::record_if!("world::World::proprioception::if@342:13",
-                            [q.w], q.w < 0.0, ::pylic::lt!(q.w, 0.0))
-                        )
-                    };
-                    if __pylic_c {
-                        q = -q;
+                        let (parent, child) = (
+                            &bodies[joint.parent],
+                            &bodies[joint.child],
+                        );
+                        let mut q = parent.rotation().inverse() * *child.rotation();
+                        let __pylic_c = if !__pylic_tracing {
+                            q.w < 0.0
+                        } else {
+                            ::pylic::traced!(
+                                ::pylic::record_if!("world::World::proprioception::if@342:13",
+                                [q.w], q.w < 0.0, ::pylic::lt!(q.w, 0.0))
+                            )
+                        };
+                        if __pylic_c {
+                            q = -q;
+                        }
+                        let along = Vector::new(q.x, q.y, q.z).dot(joint.axis);
+                        joint_angles[j] = f64::from(2.0 * along.atan2(q.w));
+                        let axis = *parent.rotation() * joint.axis;
+                        joint_velocities[j] = f64::from(
+                            (child.angvel() - parent.angvel()).dot(axis),
+                        );
                     }
-                    let along = Vector::new(q.x, q.y, q.z).dot(joint.axis);
-                    joint_angles[j] = f64::from(2.0 * along.atan2(q.w));
-                    let axis = *parent.rotation() * joint.axis;
-                    joint_velocities[j] = f64::from(
-                        (child.angvel() - parent.angvel()).dot(axis),
-                    );
                 }
             }
         }

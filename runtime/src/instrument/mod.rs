@@ -18,9 +18,11 @@
 //! no-op when no tape is active.
 
 pub mod capture;
+pub mod for_loop;
 pub mod robustness;
 
 pub use capture::{Capture, Probe};
+pub use for_loop::Loop;
 pub use robustness::{BOOL_MAGNITUDE, Cmp, Cond, TIE_MARGIN};
 
 pub use crate::trace::filter::Body;
@@ -185,12 +187,7 @@ impl Iteration {
         body: &'static Body,
     ) -> Iteration {
         match with_tape(|t| t.begin_iteration_skipping(id, vars, body)) {
-            Some((SKIPPED_WHOLE, _)) => Iteration {
-                id,
-                start: 0,
-                active: false,
-                skip: true,
-            },
+            Some((SKIPPED_WHOLE, _)) => Iteration::skipped(id),
             Some((start, skip)) => Iteration {
                 id,
                 start,
@@ -201,8 +198,20 @@ impl Iteration {
         }
     }
 
+    /// An iteration of loop `id` skipped whole, judged by a [`Loop`]: nothing of it is
+    /// recorded.
+    #[inline(always)]
+    pub(crate) fn skipped(id: &'static str) -> Iteration {
+        Iteration {
+            id,
+            start: 0,
+            active: false,
+            skip: true,
+        }
+    }
+
     /// True when the record filter keeps nothing made inside this iteration (only an
-    /// iteration begun by [`Iteration::begin_skipping`] can say so).
+    /// iteration begun by [`Iteration::begin_skipping`] or a [`Loop`] can say so).
     #[inline(always)]
     pub fn skips(&self) -> bool {
         self.skip

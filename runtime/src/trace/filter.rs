@@ -16,6 +16,7 @@
 //! predicate that uses one needs every record: [`RecordFilter::of`] then gives `None`.
 
 use super::{NodeRef, Trace};
+use crate::instrument::Capture;
 use crate::predicate::node_test::{Conjuncts, lookup, mirror, same_name};
 use crate::predicate::{
     Filter, Name, NodeComparison, NodeValue, Predicate, Real, TraceExpr, TraceView,
@@ -370,6 +371,163 @@ impl BodyPlan {
                 .iter()
                 .all(|guards| guards.iter().any(|g| !g.holds(own, value, &lookup))),
         }
+    }
+}
+
+/// Most tests a [`LoopGuards`] holds inline (a maze event and the hit it keeps: two).
+const LOOP_TESTS: usize = 3;
+/// Most guards, over all its tests, a [`LoopGuards`] holds inline.
+const LOOP_GUARDS: usize = 4;
+
+/// A [`BodyPlan`] made for one run of one loop, judged by instrumented code itself at each
+/// iteration (see [`Loop`](crate::instrument::Loop)): the guards on the variables of the
+/// enclosing iterations have been judged once, since those hold one value while the loop runs
+/// (the tests they fail are no longer `alive`), and only the guards on the loop's own
+/// variables are left, each with the index of its variable among the variables this loop's
+/// site captures.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct LoopGuards {
+    /// Each guard's variable, as an index among the loop's own variables, test after test.
+    vars: [u8; LOOP_GUARDS],
+    /// Each guard's operator.
+    ops: [NodeComparison; LOOP_GUARDS],
+    /// Each guard's constant.
+    consts: [f64; LOOP_GUARDS],
+    /// Where the guards of each test end in `vars` (test `k`'s start where `k - 1`'s ends).
+    ends: [u8; LOOP_TESTS],
+    /// How many tests there are.
+    tests: u8,
+    /// The tests that may still keep a record inside, as a bit set (bit `k`: test `k`).
+    alive: u8,
+}
+
+impl LoopGuards {
+    /// True when no test can keep a record made inside an iteration whose own variables are
+    /// `own` (as [`BodyPlan::rejects`] says for them): every live test has a guard that fails.
+    #[inline(always)]
+    pub(crate) fn rejects(&self, own: &[(&'static str, Capture<'_>)]) -> bool {
+        let mut start = 0;
+        for k in 0..self.tests as usize {
+            let end = self.ends[k] as usize;
+            let alive = self.alive & (1 << k) != 0
+                && (start..end).all(|g| {
+                    own.get(self.vars[g] as usize)
+                        .and_then(|(_, v)| v.0.as_f64())
+                        .is_some_and(|v| self.ops[g].holds(v, self.consts[g]))
+                });
+            if alive {
+                return false;
+            }
+            start = end;
+        }
+        true
+    }
+}
+
+/// A [`BodyPlan`] laid out for one loop site ([`BodyPlan::for_site`]), once per site and
+/// filter; [`LoopTemplate::for_run`] judges it for each run of the loop.
+#[derive(Clone, Debug)]
+pub(crate) enum LoopTemplate {
+    /// Some test may keep a record inside whatever the variables' values are.
+    Keep,
+    /// More guards than [`LoopGuards`] holds: the tape judges each iteration.
+    Tape,
+    /// The guards on the loop's own variables, and those on other variables.
+    Guards {
+        /// Every test's guards on the loop's own variables (every test alive).
+        own: LoopGuards,
+        /// `(test, variable, operator, constant)` for every other guard.
+        enclosing: Vec<(u8, Name, NodeComparison, f64)>,
+        /// The tests with no guard on the loop's own variables.
+        unguarded: u8,
+    },
+}
+
+/// What [`LoopTemplate::for_run`] makes of a plan for one run of a loop.
+#[derive(Clone, Copy, Debug)]
+pub(crate) enum RunPlan {
+    /// Some test may keep a record inside every iteration of this run.
+    Keep,
+    /// The iterations whose own variables these guards reject keep nothing inside.
+    Guards(LoopGuards),
+    /// The tape judges each iteration.
+    Tape,
+}
+
+impl BodyPlan {
+    /// This plan laid out for a loop site that captures variables named `own`.
+    pub(crate) fn for_site(&self, own: &[&str]) -> LoopTemplate {
+        let BodyPlan::Guards(tests) = self else {
+            return LoopTemplate::Keep;
+        };
+        if tests.len() > LOOP_TESTS {
+            return LoopTemplate::Tape;
+        }
+        let mut out = LoopGuards {
+            vars: [0; LOOP_GUARDS],
+            ops: [NodeComparison::Eq; LOOP_GUARDS],
+            consts: [0.0; LOOP_GUARDS],
+            ends: [0; LOOP_TESTS],
+            tests: tests.len() as u8,
+            alive: ((1u16 << tests.len()) - 1) as u8,
+        };
+        let (mut enclosing, mut unguarded, mut len) = (Vec::new(), 0u8, 0);
+        for (k, guards) in tests.iter().enumerate() {
+            let start = len;
+            for g in guards {
+                match own.iter().position(|n| same_name(n, &g.name)) {
+                    Some(var) => {
+                        let (Ok(var), true) = (u8::try_from(var), len < LOOP_GUARDS) else {
+                            return LoopTemplate::Tape;
+                        };
+                        out.vars[len] = var;
+                        out.ops[len] = g.op;
+                        out.consts[len] = g.c;
+                        len += 1;
+                    }
+                    None => enclosing.push((k as u8, g.name.clone(), g.op, g.c)),
+                }
+            }
+            if len == start {
+                unguarded |= 1 << k;
+            }
+            out.ends[k] = len as u8;
+        }
+        LoopTemplate::Guards {
+            own: out,
+            enclosing,
+            unguarded,
+        }
+    }
+}
+
+impl LoopTemplate {
+    /// The plan of one run of the loop, inside enclosing iterations whose variables `lookup`
+    /// reads (as a record's lookup finds them past its own variables; they keep their values
+    /// while the loop runs).
+    #[inline]
+    pub(crate) fn for_run(&self, lookup: impl Fn(&str) -> Option<f64>) -> RunPlan {
+        let (own, enclosing, unguarded) = match self {
+            LoopTemplate::Keep => return RunPlan::Keep,
+            LoopTemplate::Tape => return RunPlan::Tape,
+            LoopTemplate::Guards {
+                own,
+                enclosing,
+                unguarded,
+            } => (own, enclosing, *unguarded),
+        };
+        let mut alive = own.alive;
+        for (k, name, op, c) in enclosing {
+            let bit = 1 << k;
+            if alive & bit != 0 && !lookup(name).is_some_and(|v| op.holds(v, *c)) {
+                alive &= !bit;
+            }
+        }
+        if alive & unguarded != 0 {
+            // A live test with nothing left to fail may keep a record inside every iteration.
+            return RunPlan::Keep;
+        }
+        RunPlan::Guards(LoopGuards { alive, ..*own })
     }
 }
 

@@ -33,9 +33,13 @@
 //! [`Body`]) asks at the start of each iteration whether the filter keeps anything made inside
 //! it ([`BodyPlan`], computed once per loop and filter); when it keeps nothing, the generated
 //! code runs the source's body with tracing paused ([`Pause`]): its records are not made, nor
-//! counted against the step limit.
+//! counted against the step limit. Generated code asks once per run of such a loop
+//! ([`ErasedTape::loop_plan`]); the guards that read enclosing iterations are judged then, and
+//! the [`Loop`](crate::instrument::Loop) judges each iteration on its own variables without
+//! calling the tape, counting the start and end records of the iterations it skips itself
+//! (never past the step limit: the iteration that would exceed it goes to the tape).
 
-use super::filter::{Body, BodyPlan, RecordFilter, Verdict};
+use super::filter::{Body, BodyPlan, LoopTemplate, RecordFilter, RunPlan, Verdict};
 use super::node::{NO_SCOPE, Node, Stored};
 use super::{Slot, Trace};
 use crate::instrument::Capture;
@@ -58,7 +62,9 @@ pub(crate) struct Tape<S> {
     scope: u32,
     /// Most records one run may make (see [`Tracer::with_limit`]).
     limit: Option<usize>,
-    /// Records made in this run, kept or not (what the step limit counts).
+    /// Records the last run made, kept or not (what the step limit counts): while the tape is
+    /// active, the count lives in the thread's [`Count`], and it is written back here when the
+    /// run ends.
     records: usize,
     /// What to keep (see [`Tracer::with_filter`]); `None` keeps every record.
     filter: Option<RecordFilter<S>>,
@@ -72,6 +78,9 @@ pub(crate) struct Tape<S> {
     /// The filter's [`RecordFilter::body_plan`] of the loop bodies seen, by the address of
     /// their [`Body`] (a handful of loops: searched in order).
     body_plans: Vec<(usize, BodyPlan)>,
+    /// The filter's [`BodyPlan::for_site`] of the loop sites seen, by the addresses of their
+    /// [`Body`] and of their list of own variables' names (a handful: searched in order).
+    loop_templates: Vec<(usize, usize, LoopTemplate)>,
     /// Whether iterations the filter keeps nothing of may run untraced (see
     /// [`Tracer::with_skipping`]).
     skipping: bool,
@@ -81,13 +90,15 @@ pub(crate) struct Tape<S> {
 /// guard then records nothing when dropped).
 pub(crate) const SKIPPED_WHOLE: u32 = u32::MAX;
 
-/// Slots of [`IdMasks`].
-const ID_MASK_SLOTS: usize = 64;
+/// Slots of [`IdMasks`] (a power of two).
+const ID_MASK_SLOTS: usize = 128;
 
-/// A direct-mapped cache of a record filter's [`RecordFilter::id_mask`] by the address and
-/// length of the ID: a site's ID is a `&'static str` literal, so one comparison of its address
-/// replaces comparing its text with every test's (two `memcmp` calls per record before).
-/// Cleared whenever the filter changes.
+/// A two-way cache of a record filter's [`RecordFilter::id_mask`] by the address and length of
+/// the ID: a site's ID is a `&'static str` literal, so one comparison of its address replaces
+/// comparing its text with every test's (two `memcmp` calls per record before). An ID may sit
+/// in the two slots of its pair (a direct-mapped cache of 64 slots kept missing on two IDs of
+/// the maze that shared a slot, each evicting the other on every step). Cleared whenever the
+/// filter changes.
 #[derive(Clone, Copy)]
 struct IdMasks {
     /// `(address, length, mask)`; address 0 marks an empty slot.
@@ -99,9 +110,11 @@ impl IdMasks {
         slots: [(0, 0, 0); ID_MASK_SLOTS],
     };
 
+    /// The first slot of `id`'s pair (its address hashed: literals lie side by side).
     #[inline]
-    fn slot(id: &'static str) -> usize {
-        (id.as_ptr() as usize >> 3) % ID_MASK_SLOTS
+    fn pair(id: &'static str) -> usize {
+        let h = (id.as_ptr() as usize as u64).wrapping_mul(0x9E37_79B9_7F4A_7C15);
+        (h >> (64 - ID_MASK_SLOTS.trailing_zeros())) as usize & !1
     }
 }
 
@@ -291,6 +304,32 @@ pub(crate) trait ErasedTape {
         body: &'static Body,
     ) -> (u32, bool);
     fn end_iteration(&mut self, id: &'static str, start: u32);
+    /// How one run of loop `id`, summarised in `body`, whose site captures variables named
+    /// `own`, judges its iterations (see [`LoopPlan`]); asked before the run's first iteration.
+    fn loop_plan(
+        &mut self,
+        id: &'static str,
+        own: &[&'static str],
+        body: &'static Body,
+    ) -> LoopPlan;
+    /// Keeps the count of records of the run that ends (see [`Count`]).
+    fn set_records(&mut self, n: usize);
+}
+
+/// How instrumented code judges the iterations of one run of a summarised loop
+/// ([`ErasedTape::loop_plan`]).
+#[derive(Clone, Copy, Debug)]
+pub(crate) enum LoopPlan {
+    /// No tape is active: nothing is recorded.
+    Inactive,
+    /// No iteration is skipped: each begins as an unsummarised loop's does.
+    Keep,
+    /// The tape judges each iteration ([`ErasedTape::begin_iteration_skipping`]): the filter
+    /// may keep an iteration's own records, or its guards do not fit inline.
+    Tape,
+    /// An iteration whose own variables these guards reject keeps nothing and is skipped
+    /// whole, by the caller (the tape's filter keeps no record of this loop's own nodes).
+    Guards(super::filter::LoopGuards),
 }
 
 impl<S: Scalar> Tape<S> {
@@ -305,6 +344,7 @@ impl<S: Scalar> Tape<S> {
             materialized: 0,
             id_masks: IdMasks::EMPTY,
             body_plans: Vec::new(),
+            loop_templates: Vec::new(),
             skipping: true,
         }
     }
@@ -314,15 +354,16 @@ impl<S: Scalar> Tape<S> {
         self.filter = filter;
         self.id_masks = IdMasks::EMPTY;
         self.body_plans.clear();
+        self.loop_templates.clear();
     }
 
     /// The index in `body_plans` of the record filter's plan for a loop whose body is `body`
     /// (computed on first use); `None` without a filter or with skipping off.
     #[inline]
-    fn body_plan_at(
+    fn body_plan_at<'n>(
         &mut self,
         body: &'static Body,
-        vars: &[(&'static str, Capture<'_>)],
+        own: impl IntoIterator<Item = &'n str>,
     ) -> Option<usize> {
         if self.filter.is_none() || !self.skipping {
             return None;
@@ -331,7 +372,7 @@ impl<S: Scalar> Tape<S> {
         Some(
             match self.body_plans.iter().position(|(a, _)| *a == address) {
                 Some(at) => at,
-                None => self.add_body_plan(body, vars),
+                None => self.add_body_plan(body, own.into_iter().collect()),
             },
         )
     }
@@ -340,18 +381,33 @@ impl<S: Scalar> Tape<S> {
     /// loop and filter, kept out of line); its index in `body_plans`.
     #[cold]
     #[inline(never)]
-    fn add_body_plan(
-        &mut self,
-        body: &'static Body,
-        vars: &[(&'static str, Capture<'_>)],
-    ) -> usize {
-        let own: Vec<&str> = vars.iter().map(|(name, _)| *name).collect();
+    fn add_body_plan(&mut self, body: &'static Body, own: Vec<&str>) -> usize {
         let plan = match &self.filter {
             Some(filter) => filter.body_plan(body, &own),
             None => BodyPlan::Never,
         };
         self.body_plans.push((body as *const Body as usize, plan));
         self.body_plans.len() - 1
+    }
+
+    /// Lays out and keeps the record filter's plan for a loop site (once per site and filter,
+    /// kept out of line); its index in `loop_templates`.
+    #[cold]
+    #[inline(never)]
+    fn add_loop_template(
+        &mut self,
+        id: &'static str,
+        own: &[&'static str],
+        body: &'static Body,
+    ) -> usize {
+        let template = match self.body_plan_at(body, own.iter().copied()) {
+            None => LoopTemplate::Keep,
+            Some(_) if !self.never_keeps_iteration_nodes(id) => LoopTemplate::Tape,
+            Some(at) => self.body_plans[at].1.for_site(own),
+        };
+        let key = (body as *const Body as usize, own.as_ptr() as usize);
+        self.loop_templates.push((key.0, key.1, template));
+        self.loop_templates.len() - 1
     }
 
     /// `begin_iteration_with` out of line, for `begin_iteration_skipping`: the judging of an
@@ -397,17 +453,34 @@ impl<S: Scalar> Tape<S> {
         })
     }
 
+    /// True when the record filter keeps no start or end node of an iteration of loop `id`,
+    /// whatever its variables (so that an iteration it keeps nothing inside of is skipped
+    /// whole).
+    fn never_keeps_iteration_nodes(&mut self, id: &'static str) -> bool {
+        let Some(filter) = &self.filter else {
+            return false;
+        };
+        let kinds = [NodeKind::ForIterStart, NodeKind::ForIterEnd];
+        kinds.iter().all(|&kind| !filter.may_keep_kind(kind)) || self.id_mask(id) == Some(0)
+    }
+
     /// The filter's [`RecordFilter::id_mask`] of `id`, cached by the ID's address; `None`
     /// without a filter or when the filter has too many tests for a mask.
     #[inline]
     fn id_mask(&mut self, id: &'static str) -> Option<u64> {
         let (address, len) = (id.as_ptr() as usize, id.len());
-        let slot = &mut self.id_masks.slots[IdMasks::slot(id)];
-        if slot.0 == address && slot.1 == len {
-            return Some(slot.2);
+        let at = IdMasks::pair(id);
+        let pair = &mut self.id_masks.slots[at..at + 2];
+        for slot in pair.iter() {
+            if slot.0 == address && slot.1 == len {
+                return Some(slot.2);
+            }
         }
         let mask = self.filter.as_ref()?.id_mask(id)?;
-        *slot = (address, len, mask);
+        // The newest in the first slot, the one it displaces in the second.
+        let pair = &mut self.id_masks.slots[at..at + 2];
+        pair[1] = pair[0];
+        pair[0] = (address, len, mask);
         Some(mask)
     }
 
@@ -575,14 +648,7 @@ impl<S: Scalar> Tape<S> {
     /// Counts a record against the step limit, unwinding when it is exceeded.
     #[inline]
     fn count_record(&mut self) {
-        self.records += 1;
-        if let Some(limit) = self.limit
-            && self.records > limit
-            && !std::thread::panicking()
-        {
-            // Unwinds out of the run; `Activation` restores the previous tape on the way.
-            std::panic::resume_unwind(Box::new(LimitExceeded { limit }));
-        }
+        count_record();
     }
 
     /// With a record filter, true when a record `id` made from `site` cannot be kept: the
@@ -777,7 +843,7 @@ impl<S: Scalar> ErasedTape for Tape<S> {
         vars: &[(&'static str, Capture<'_>)],
         body: &'static Body,
     ) -> (u32, bool) {
-        let Some(at) = self.body_plan_at(body, vars) else {
+        let Some(at) = self.body_plan_at(body, vars.iter().map(|(name, _)| *name)) else {
             return (self.begin_kept_iteration(id, vars), false);
         };
         // Judged before anything of the iteration is captured: its variables are read from
@@ -862,10 +928,95 @@ impl<S: Scalar> ErasedTape for Tape<S> {
             self.trace.nodes.pop();
         }
     }
+
+    fn loop_plan(
+        &mut self,
+        id: &'static str,
+        own: &[&'static str],
+        body: &'static Body,
+    ) -> LoopPlan {
+        if self.filter.is_none() || !self.skipping {
+            return LoopPlan::Keep;
+        }
+        let key = (body as *const Body as usize, own.as_ptr() as usize);
+        let at = match self
+            .loop_templates
+            .iter()
+            .position(|(b, o, _)| (*b, *o) == key)
+        {
+            Some(at) => at,
+            None => self.add_loop_template(id, own, body),
+        };
+        let depth = self.open.len();
+        match self.loop_templates[at]
+            .2
+            .for_run(|x| self.scope_value(depth, x))
+        {
+            RunPlan::Keep => LoopPlan::Keep,
+            RunPlan::Guards(guards) => LoopPlan::Guards(guards),
+            RunPlan::Tape => LoopPlan::Tape,
+        }
+    }
+
+    fn set_records(&mut self, n: usize) {
+        self.records = n;
+    }
 }
 
 thread_local! {
     static ACTIVE: Cell<Option<NonNull<dyn ErasedTape>>> = const { Cell::new(None) };
+    static COUNT: Cell<Count> = const { Cell::new(Count::NONE) };
+}
+
+/// The active tape's count of records and its step limit, kept beside the pointer to it, so
+/// that instrumented code can count the records of an iteration it skips whole without calling
+/// the tape ([`try_count`]). [`Activation`] sets it when a tape becomes active and gives the
+/// count back to the tape when the run ends.
+#[derive(Clone, Copy, Debug)]
+struct Count {
+    /// Records the run has made, kept or not.
+    made: usize,
+    /// The step limit (`usize::MAX` for none).
+    limit: usize,
+}
+
+impl Count {
+    const NONE: Count = Count {
+        made: 0,
+        limit: usize::MAX,
+    };
+}
+
+/// Counts a record of the active run against its step limit, unwinding when it is exceeded.
+#[inline]
+fn count_record() {
+    let limit = COUNT.with(|c| {
+        let mut count = c.get();
+        count.made += 1;
+        c.set(count);
+        (count.made > count.limit).then_some(count.limit)
+    });
+    if let Some(limit) = limit
+        && !std::thread::panicking()
+    {
+        // Unwinds out of the run; `Activation` restores the previous tape on the way.
+        std::panic::resume_unwind(Box::new(LimitExceeded { limit }));
+    }
+}
+
+/// Counts `n` records of the active run when they fit within its step limit, and says whether
+/// they did (when not, nothing is counted: the caller lets the tape count them one by one).
+#[inline(always)]
+pub(crate) fn try_count(n: usize) -> bool {
+    COUNT.with(|c| {
+        let mut count = c.get();
+        let fits = count.made + n <= count.limit;
+        if fits {
+            count.made += n;
+            c.set(count);
+        }
+        fits
+    })
 }
 
 /// True when a tape is recording on this thread (inside [`trace`]).
@@ -931,19 +1082,36 @@ pub(crate) fn with_tape<R>(f: impl FnOnce(&mut dyn ErasedTape) -> R) -> Option<R
 /// Makes a tape active for its lifetime, restoring the previous one (nested traces) on drop,
 /// also when unwinding.
 struct Activation {
+    tape: NonNull<dyn ErasedTape>,
     previous: Option<NonNull<dyn ErasedTape>>,
+    /// The previous tape's count (a nested run counts apart).
+    count: Count,
 }
 
 impl Activation {
+    /// Makes `tape`, reset for a new run, active.
     fn new<S: Scalar>(tape: &mut Tape<S>) -> Self {
+        let fresh = Count {
+            made: 0,
+            limit: tape.limit.unwrap_or(usize::MAX),
+        };
         let ptr: NonNull<dyn ErasedTape> = NonNull::from(tape as &mut dyn ErasedTape);
         let previous = ACTIVE.with(|a| a.replace(Some(ptr)));
-        Activation { previous }
+        let count = COUNT.with(|c| c.replace(fresh));
+        Activation {
+            tape: ptr,
+            previous,
+            count,
+        }
     }
 }
 
 impl Drop for Activation {
     fn drop(&mut self) {
+        let made = COUNT.with(|c| c.replace(self.count)).made;
+        // SAFETY: the tape outlives its activation (`Tracer::run` borrows it for the run), and
+        // nothing else dereferences the pointer now: the run is over.
+        unsafe { self.tape.as_mut() }.set_records(made);
         ACTIVE.with(|a| a.set(self.previous));
     }
 }

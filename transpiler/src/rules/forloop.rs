@@ -48,20 +48,28 @@
 //! body as the source has it, inside the instrumented loop:
 //!
 //! ```text
-//! for i in 0..n {
-//!     let __pylic_iter = ::pylic::iteration!(__pylic_tracing; "id"; i; skip ids [..] names [..]);
-//!     if __pylic_iter.skips() {
-//!         let __pylic_untraced = ::pylic::instrument::untraced();
-//!         body                                   // as in the source
-//!     } else {
-//!         body'                                  // instrumented
+//! {
+//!     let __pylic_loop = ::pylic::for_loop!(__pylic_tracing; "id"; i; skip ids [..] names [..]);
+//!     for i in 0..n {
+//!         let __pylic_iter = ::pylic::iteration!(__pylic_tracing; "id"; i; loop __pylic_loop);
+//!         if __pylic_iter.skips() {
+//!             let __pylic_untraced = ::pylic::instrument::untraced();
+//!             body                               // as in the source
+//!         } else {
+//!             body'                              // instrumented
+//!         }
 //!     }
 //! }
 //! ```
 //!
 //! The runtime says `skips()` when the tape's record filter would keep nothing made inside
 //! this iteration (no test can match an ID inside, or a test's `variable <op> constant`
-//! conjunct on a variable nothing inside binds fails for this iteration's value). The body
+//! conjunct on a variable nothing inside binds fails for this iteration's value). The
+//! `__pylic_loop` made before the loop asks the tape once per run of the loop, judges the
+//! guards on enclosing iterations' variables then, and judges each iteration's own variables
+//! inline, counting the records of the iterations it skips on the run's count itself; the
+//! block keeps it to the loop, also where the loop is an expression (the loop's attributes go
+//! on the block). The body
 //! then runs untraced, so functions it calls take their untraced paths too: the records it
 //! would have made and dropped are not made at all, and do not count against the step limit.
 //! Without a filter, or when the filter may keep something inside, the instrumented body runs.
@@ -236,7 +244,13 @@ impl Rewriter<'_> {
         Some((s.body, summary))
     }
 
-    pub(super) fn rule_for(&mut self, f: &mut ExprForLoop, skip: Option<(Block, BodySummary)>) {
+    /// Instruments loop `f`; for a loop that may skip iterations, returns the statement that
+    /// makes its `::pylic::instrument::Loop` before it ([`wrap_in_loop`] puts both in a block).
+    pub(super) fn rule_for(
+        &mut self,
+        f: &mut ExprForLoop,
+        skip: Option<(Block, BodySummary)>,
+    ) -> Option<Stmt> {
         let pos = Position::of(f.for_token.span);
         let vars = self.typed_only(prog_state::bindings(&f.pat));
         let (id, vars) = self.id_for(pos, Kind::For, &vars);
@@ -249,11 +263,16 @@ impl Rewriter<'_> {
                     let __pylic_iter = ::pylic::iteration!(#flag; #id; #(#vars),*);
                 ),
             );
-            return;
+            return None;
         };
         let lit = |s: &String| LitStr::new(s, proc_macro2::Span::call_site());
         let ids = summary.ids.iter().map(lit);
         let names = summary.names.iter().map(lit);
+        let plan: Stmt = syn::parse_quote!(
+            let __pylic_loop = ::pylic::for_loop!(
+                #flag; #id; #(#vars),*; skip ids [#(#ids),*] names [#(#names),*]
+            );
+        );
         let mut untraced: Vec<Stmt> = vec![syn::parse_quote!(
             let __pylic_untraced = ::pylic::instrument::untraced();
         )];
@@ -261,9 +280,7 @@ impl Rewriter<'_> {
         let instrumented = std::mem::take(&mut f.body.stmts);
         f.body.stmts = vec![
             syn::parse_quote!(
-                let __pylic_iter = ::pylic::iteration!(
-                    #flag; #id; #(#vars),*; skip ids [#(#ids),*] names [#(#names),*]
-                );
+                let __pylic_iter = ::pylic::iteration!(#flag; #id; #(#vars),*; loop __pylic_loop);
             ),
             Stmt::Expr(
                 Expr::If(syn::ExprIf {
@@ -282,7 +299,24 @@ impl Rewriter<'_> {
                 None,
             ),
         ];
+        Some(plan)
     }
+}
+
+/// `{ plan; e }`: the loop `e` after the statement that makes its `Loop`, in a block of their
+/// own (a loop may stand where an expression must, as a match arm or a `let`'s value). The
+/// loop's attributes go on the block, so a `#[cfg]` removes both.
+pub(super) fn wrap_in_loop(e: &mut Expr, plan: Stmt) {
+    let attrs = super::attrs::take(e);
+    let inner = std::mem::replace(e, Expr::PLACEHOLDER);
+    *e = Expr::Block(syn::ExprBlock {
+        attrs,
+        label: None,
+        block: Block {
+            brace_token: Default::default(),
+            stmts: vec![plan, Stmt::Expr(inner, None)],
+        },
+    });
 }
 
 /// A loop body kept as the source has it, for the iterations a record filter skips, and what

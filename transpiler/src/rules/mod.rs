@@ -421,7 +421,9 @@ impl VisitMut for Rewriter<'_> {
                 let first_site = self.sites.len();
                 visit_mut::visit_expr_for_loop_mut(self, f);
                 let skip = skippable.and_then(|s| self.end_skippable(s, first_site));
-                self.rule_for(f, skip);
+                if let Some(plan) = self.rule_for(f, skip) {
+                    forloop::wrap_in_loop(e, plan);
+                }
                 self.untyped.truncate(scope.0);
                 self.inferred.truncate(scope.1);
                 if let Some(original) = original {
