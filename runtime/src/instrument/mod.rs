@@ -26,7 +26,9 @@ pub use for_loop::Loop;
 pub use robustness::{BOOL_MAGNITUDE, Cmp, Cond, TIE_MARGIN};
 
 pub use crate::trace::filter::Body;
-use crate::trace::tape::{Captured, Mark, Pause, Plain, SKIPPED_WHOLE, with_tape, with_tape_or};
+use crate::trace::tape::{
+    Captured, Mark, Pause, Plain, SKIPPED_WHOLE, count_rejected, rejected, with_tape, with_tape_or,
+};
 use std::cell::Cell;
 
 /// Marks the path it is called on as rarely taken: the recording branches of instrumented
@@ -74,9 +76,16 @@ impl Site {
     /// variables' values that the record would be dropped captures nothing and gives an
     /// inactive site (the record still counts against the step limit). Instrumented code then
     /// evaluates the condition as the original code does.
+    ///
+    /// Out of line, so that instrumented functions keep their size; an `if` whose ID the
+    /// filter rejects outright is judged here without calling the tape.
     #[doc(hidden)]
     #[inline(never)]
     pub fn capture_if(id: &'static str, vars: &[(&'static str, Capture<'_>)]) -> Site {
+        if rejected(id) {
+            count_rejected();
+            return Site::INACTIVE;
+        }
         Site {
             mark: with_tape_or(Mark::EMPTY, |t| t.open_if_site(id, vars)),
         }
@@ -107,10 +116,16 @@ impl Site {
         }
     }
 
-    /// RETURN without captured variables (the common case: one tape access).
+    /// RETURN without captured variables (the common case: one tape access, none when the
+    /// record filter rejects the ID outright). Out of line, so that instrumented functions keep
+    /// their size.
     #[doc(hidden)]
     #[inline(never)]
     pub fn record_return_now(id: &'static str, value: Capture<'_>) {
+        if rejected(id) {
+            count_rejected();
+            return;
+        }
         with_tape(|t| t.record_return(id, None, &value.0));
     }
 }

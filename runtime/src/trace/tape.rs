@@ -659,7 +659,11 @@ impl<S: Scalar> Tape<S> {
             return false;
         }
         let may_keep = match self.id_mask(id) {
-            Some(mask) => mask != 0,
+            Some(0) => {
+                note_rejected(id);
+                false
+            }
+            Some(_) => true,
             None => self.filter.as_ref().is_some_and(|f| f.may_keep_id(id)),
         };
         if may_keep {
@@ -740,7 +744,10 @@ impl<S: Scalar> ErasedTape for Tape<S> {
         };
         let lookup = |x: &str| self.site_value(depth, vars, x);
         let verdict = match mask {
-            Some(0) => Verdict::Reject,
+            Some(0) => {
+                note_rejected(id);
+                Verdict::Reject
+            }
             Some(mask) => filter.verdict_masked(mask, NodeKind::If, lookup),
             None => filter.verdict(id, NodeKind::If, lookup),
         };
@@ -966,6 +973,49 @@ impl<S: Scalar> ErasedTape for Tape<S> {
 thread_local! {
     static ACTIVE: Cell<Option<NonNull<dyn ErasedTape>>> = const { Cell::new(None) };
     static COUNT: Cell<Count> = const { Cell::new(Count::NONE) };
+    /// IDs the active tape's record filter rejects whatever their record holds: `(address,
+    /// length, run)` by the ID's address (see [`rejected`]).
+    static REJECTED: [Cell<(usize, usize, u64)>; REJECTED_SLOTS] =
+        const { [const { Cell::new((0, 0, 0)) }; REJECTED_SLOTS] };
+    /// Runs begun on this thread, the tag of the next one's entries in `REJECTED`.
+    static RUNS: Cell<u64> = const { Cell::new(0) };
+}
+
+/// Slots of the thread's cache of rejected IDs (a power of two).
+const REJECTED_SLOTS: usize = 64;
+
+/// The slot of `id` in `REJECTED`.
+#[inline(always)]
+fn rejected_slot(id: &'static str) -> usize {
+    let h = (id.as_ptr() as usize as u64).wrapping_mul(0x9E37_79B9_7F4A_7C15);
+    (h >> (64 - REJECTED_SLOTS.trailing_zeros())) as usize
+}
+
+/// True when the active run's record filter rejects every record with ID `id`, whatever it
+/// holds, as its tape found (its ID mask is empty; the tape notes the ID the first time it
+/// finds so in this run, [`note_rejected`]). Instrumented code asks before it calls the tape:
+/// such a record then costs two thread-local reads and the count ([`count_rejected`]), not a
+/// dynamic call. Entries are tagged with the run that noted them, so a new run, or a nested
+/// one, never reads another filter's.
+#[inline(always)]
+pub(crate) fn rejected(id: &'static str) -> bool {
+    let run = COUNT.with(|c| c.get().run);
+    let entry = REJECTED.with(|r| r[rejected_slot(id)].get());
+    entry == (id.as_ptr() as usize, id.len(), run) && run != 0
+}
+
+/// Counts a record that [`rejected`] said the active run's filter rejects (as the tape counts
+/// a rejected record: against the step limit, unwinding when it is exceeded).
+#[inline(always)]
+pub(crate) fn count_rejected() {
+    count_record();
+}
+
+/// Notes that the active run's record filter rejects every record with ID `id`.
+#[inline]
+fn note_rejected(id: &'static str) {
+    let run = COUNT.with(|c| c.get().run);
+    REJECTED.with(|r| r[rejected_slot(id)].set((id.as_ptr() as usize, id.len(), run)));
 }
 
 /// The active tape's count of records and its step limit, kept beside the pointer to it, so
@@ -978,12 +1028,15 @@ struct Count {
     made: usize,
     /// The step limit (`usize::MAX` for none).
     limit: usize,
+    /// The run's tag in the cache of rejected IDs (0: no run).
+    run: u64,
 }
 
 impl Count {
     const NONE: Count = Count {
         made: 0,
         limit: usize::MAX,
+        run: 0,
     };
 }
 
@@ -1091,9 +1144,14 @@ struct Activation {
 impl Activation {
     /// Makes `tape`, reset for a new run, active.
     fn new<S: Scalar>(tape: &mut Tape<S>) -> Self {
+        let run = RUNS.with(|r| {
+            r.set(r.get() + 1);
+            r.get()
+        });
         let fresh = Count {
             made: 0,
             limit: tape.limit.unwrap_or(usize::MAX),
+            run,
         };
         let ptr: NonNull<dyn ErasedTape> = NonNull::from(tape as &mut dyn ErasedTape);
         let previous = ACTIVE.with(|a| a.replace(Some(ptr)));
