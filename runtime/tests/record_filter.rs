@@ -34,7 +34,7 @@
 
 mod common;
 
-use common::{PREDICATES, XS, bump};
+use common::{PREDICATES, XS, far};
 use pylic::instrument::Iteration;
 use pylic::predicate::{Predicate, TraceExpr};
 use pylic::{NodeKind, RecordFilter, Trace, Tracer};
@@ -64,16 +64,7 @@ fn sim(xs: &[f64]) -> f64 {
         }
         // The condition calls an instrumented function: its records are made while the `if`'s
         // site is open.
-        let c = if !tracing {
-            bump(x) > 2.0
-        } else {
-            ::pylic::instrument::traced(|| {
-                ::pylic::record_if!("far", [x], bump(x) > 2.0, ::pylic::gt!(bump(x), 2.0))
-            })
-        };
-        if c {
-            x = 2.0;
-        }
+        x = far(x, tracing);
     }
     ::pylic::ret!("sim::tail", x)
 }

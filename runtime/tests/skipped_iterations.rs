@@ -33,7 +33,7 @@
 
 mod common;
 
-use common::{PREDICATES, XS, bump};
+use common::{PREDICATES, XS, far};
 use pylic::predicate::Predicate;
 use pylic::{RecordFilter, Trace, Tracer};
 
@@ -82,6 +82,26 @@ static OUTER_BINDING_T: pylic::instrument::Body = pylic::instrument::Body {
     names: &["i", "v", "x", "t"],
 };
 
+/// An iteration of the inner loop: the source's body, untraced, when the iteration `skips`.
+fn inner_step(x: &mut f64, i: usize, skips: bool, tracing: bool) {
+    if skips {
+        let _untraced = pylic::instrument::untraced();
+        step_i(x, i, pylic::tracing());
+    } else {
+        step_i(x, i, tracing);
+    }
+}
+
+/// The outer loop's body as the source has it, run untraced for a skipped iteration.
+fn skipped_step(mut x: f64, input: f64) -> f64 {
+    assert!(!pylic::tracing(), "a skipped body runs untraced");
+    x += input;
+    for i in 0..3usize {
+        step_i(&mut x, i, false);
+    }
+    if plain_bump(x) > 2.0 { 2.0 } else { x }
+}
+
 /// `sim` with skipping; `outer` is the outer loop's body summary.
 #[allow(clippy::needless_range_loop)]
 fn sim_with(xs: &[f64], outer: &'static pylic::instrument::Body) -> f64 {
@@ -96,36 +116,15 @@ fn sim_with(xs: &[f64], outer: &'static pylic::instrument::Body) -> f64 {
         };
         if step.skips() {
             let _untraced = pylic::instrument::untraced();
-            assert!(!pylic::tracing(), "a skipped body runs untraced");
-            x += xs[t];
-            for i in 0..3usize {
-                step_i(&mut x, i, false);
-            }
-            if plain_bump(x) > 2.0 {
-                x = 2.0;
-            }
+            x = skipped_step(x, xs[t]);
         } else {
             x += xs[t];
             for i in 0..3usize {
                 let it =
                     ::pylic::iteration!(tracing; "sim::for_i"; i; skip ids ["hit"] names ["v"]);
-                if it.skips() {
-                    let _untraced = pylic::instrument::untraced();
-                    step_i(&mut x, i, pylic::tracing());
-                } else {
-                    step_i(&mut x, i, tracing);
-                }
+                inner_step(&mut x, i, it.skips(), tracing);
             }
-            let c = if !tracing {
-                bump(x) > 2.0
-            } else {
-                ::pylic::instrument::traced(|| {
-                    ::pylic::record_if!("far", [x], bump(x) > 2.0, ::pylic::gt!(bump(x), 2.0))
-                })
-            };
-            if c {
-                x = 2.0;
-            }
+            x = far(x, tracing);
         }
     }
     ::pylic::ret!("sim::tail", x)
@@ -151,14 +150,7 @@ fn sim_loops(xs: &[f64]) -> f64 {
             let step = ::pylic::iteration!(tracing; "sim::for_t"; t; loop outer);
             if step.skips() {
                 let _untraced = pylic::instrument::untraced();
-                assert!(!pylic::tracing(), "a skipped body runs untraced");
-                x += xs[t];
-                for i in 0..3usize {
-                    step_i(&mut x, i, false);
-                }
-                if plain_bump(x) > 2.0 {
-                    x = 2.0;
-                }
+                x = skipped_step(x, xs[t]);
             } else {
                 x += xs[t];
                 {
@@ -166,24 +158,10 @@ fn sim_loops(xs: &[f64]) -> f64 {
                         ::pylic::for_loop!(tracing; "sim::for_i"; i; skip ids ["hit"] names ["v"]);
                     for i in 0..3usize {
                         let it = ::pylic::iteration!(tracing; "sim::for_i"; i; loop inner);
-                        if it.skips() {
-                            let _untraced = pylic::instrument::untraced();
-                            step_i(&mut x, i, pylic::tracing());
-                        } else {
-                            step_i(&mut x, i, tracing);
-                        }
+                        inner_step(&mut x, i, it.skips(), tracing);
                     }
                 }
-                let c = if !tracing {
-                    bump(x) > 2.0
-                } else {
-                    ::pylic::instrument::traced(|| {
-                        ::pylic::record_if!("far", [x], bump(x) > 2.0, ::pylic::gt!(bump(x), 2.0))
-                    })
-                };
-                if c {
-                    x = 2.0;
-                }
+                x = far(x, tracing);
             }
         }
     }

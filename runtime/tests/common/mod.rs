@@ -2,6 +2,9 @@
 //! shape), the input of their simulators and the predicates of every shape the filter treats
 //! differently.
 
+// Each test crate that includes this module uses only some of it.
+#![allow(dead_code)]
+
 /// The transpiler's output for
 ///
 /// ```ignore
@@ -25,6 +28,20 @@ pub fn bump(x: f64) -> f64 {
         return ::pylic::ret!("bump::return", x + 0.25);
     }
     ::pylic::ret!("bump::tail", x)
+}
+
+/// The transpiler's output for the simulators' last check of a step, `if bump(x) > 2.0 { x =
+/// 2.0 }` (`// ID: far`): its condition calls an instrumented function, whose records are made
+/// while the `if`'s site is open. Gives the new `x`.
+pub fn far(x: f64, tracing: bool) -> f64 {
+    let c = if !tracing {
+        bump(x) > 2.0
+    } else {
+        ::pylic::instrument::traced(|| {
+            ::pylic::record_if!("far", [x], bump(x) > 2.0, ::pylic::gt!(bump(x), 2.0))
+        })
+    };
+    if c { 2.0 } else { x }
 }
 
 /// The simulators' input.
