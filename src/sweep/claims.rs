@@ -25,6 +25,14 @@
 //!   rows, summed, written whole (`697800` or `697,800`) or in millions with a ` M` after it
 //!   (`120.5 M`).
 //! - `load` states "A to B": the smallest and largest load average the selected rows record.
+//! - `field` states one number: the value of field `key=` (required), which every selected row
+//!   that records it must hold alike (a run's figure that each of its rows repeats:
+//!   `20,500<!-- field results/x.jsonl key=sac_run_env_steps seed=0 -->`; at least one row must
+//!   record it). Written whole (with `,` between groups of three allowed), in millions with
+//!   ` M`, or with decimals (an optional ` s` after it).
+//!
+//! `within=S` counts as solved only the rows solved within `S` seconds (`elapsed_s <= S`), for
+//! `solved`, `median` and `max`: "39 of 45 within 300 s" of a run whose rows may solve later.
 //!
 //! A number is compared as written: a median, a maximum, a CPU time, millions of steps or a
 //! load to as many decimals as the doc gives it.
@@ -59,6 +67,8 @@ pub enum Kind {
     Cpu,
     /// The simulated physics steps of all selected rows, summed.
     Steps,
+    /// The one value a field (`key=`) takes on the selected rows that record it.
+    Field,
 }
 
 impl Kind {
@@ -70,6 +80,7 @@ impl Kind {
             "max" => Some(Kind::Max),
             "cpu" => Some(Kind::Cpu),
             "steps" => Some(Kind::Steps),
+            "field" => Some(Kind::Field),
             _ => None,
         }
     }
@@ -131,8 +142,9 @@ pub struct Report {
 }
 
 const OPEN: &str = "<!--";
-/// The row filters a claim may name (see [`selected`]).
-const FILTERS: [&str; 4] = ["method", "seed", "task", "budget"];
+/// The row filters a claim may name (see [`selected`]), and its options: `within` (seconds)
+/// and `key` (the field a `sum` adds up).
+const FILTERS: [&str; 6] = ["method", "seed", "task", "budget", "within", "key"];
 const CLOSE: &str = "-->";
 
 /// Finds the claims of `doc`. An HTML comment whose first word is not a claim kind is not a
@@ -173,7 +185,16 @@ pub fn parse(doc: &str) -> Result<Vec<Claim>, String> {
                         "{here}: `{w}` is not a list of numbers and ranges (`{k}=1-5,7`)"
                     ));
                 }
+                if k == "within" && v.parse::<f64>().is_err() {
+                    return Err(format!("{here}: `{w}` is not a number of seconds"));
+                }
                 filters.push((k.to_string(), v.to_string()));
+            }
+            let has_key = filters.iter().any(|(k, _)| k == "key");
+            if has_key != (kind == Kind::Field) {
+                return Err(format!(
+                    "{here}: `key=` names the field of a `field` claim, and only of one"
+                ));
             }
             let numbers = figure_before(&line[..at], kind).ok_or_else(|| {
                 format!(
@@ -182,6 +203,7 @@ pub fn parse(doc: &str) -> Result<Vec<Claim>, String> {
                         Kind::Solved => "`N of M`",
                         Kind::Median | Kind::Max | Kind::Cpu => "a number",
                         Kind::Steps => "a whole number, or millions with ` M`",
+                        Kind::Field => "a number",
                         Kind::Load => "`A to B`",
                     }
                 )
@@ -218,6 +240,23 @@ fn figure_before(text: &str, kind: Kind) -> Option<Vec<Range<usize>>> {
     }
     if kind == Kind::Steps {
         return Some(vec![steps_ending_at(text, end)?]);
+    }
+    if kind == Kind::Field {
+        if text[..end].ends_with(" M") {
+            return Some(vec![steps_ending_at(text, end)?]);
+        }
+        if let Some(s) = text[..end].strip_suffix(" s") {
+            end = s.trim_end_matches(decoration).len();
+        }
+        // The longer reading: `20,500` whole, `427.0` with its decimals.
+        let figure = match (
+            number_ending_at(text, end, true),
+            steps_ending_at(text, end),
+        ) {
+            (Some(d), Some(w)) => Some(if w.start <= d.start { w } else { d }),
+            (d, w) => d.or(w),
+        };
+        return Some(vec![figure?]);
     }
     let second = number_ending_at(text, end, decimals)?;
     let word = if kind == Kind::Solved { "of" } else { "to" };
@@ -324,7 +363,10 @@ pub fn walls_closed_at_goal(row: &Value) -> bool {
 /// written before the sweep harness, whose lines lack its fields (no `method`: the planner's;
 /// no `seed`: 0; a maze's `maze` for `task`; `budget_s` for `budget`).
 fn selected(row: &Value, filters: &[(String, String)]) -> bool {
-    filters.iter().all(|(k, v)| {
+    let filters = filters
+        .iter()
+        .filter(|(k, _)| !matches!(k.as_str(), "within" | "key"));
+    filters.into_iter().all(|(k, v)| {
         let field = match k.as_str() {
             "method" => row
                 .get("method")
@@ -419,13 +461,26 @@ impl Files {
                 claim.source, claim.filters
             ));
         }
+        let option = |name: &str| {
+            claim
+                .filters
+                .iter()
+                .find(|(k, _)| k == name)
+                .map(|(_, v)| v.as_str())
+        };
+        let within: Option<f64> = option("within").and_then(|w| w.parse().ok());
         let mut solved = Vec::new();
         for (n, r) in &rows {
             let s = r
                 .get("solved")
                 .and_then(Value::as_bool)
                 .ok_or_else(|| format!("{}:{n}: the row records no `solved`", claim.source))?;
-            if s && !walls_closed_at_goal(r) {
+            let in_time = within.is_none_or(|w| {
+                r.get("elapsed_s")
+                    .and_then(Value::as_f64)
+                    .is_some_and(|t| t <= w)
+            });
+            if s && !walls_closed_at_goal(r) && in_time {
                 solved.push(r);
             }
         }
@@ -465,6 +520,26 @@ impl Files {
             Kind::Steps => {
                 let steps: u64 = field_sum(&rows, &claim.source, "sim_steps", Value::as_u64)?;
                 vec![format_steps(steps, &written[0])]
+            }
+            Kind::Field => {
+                let key = option("key").unwrap_or_default();
+                let mut values = rows
+                    .iter()
+                    .filter_map(|(n, r)| Some((n, r.get(key).and_then(Value::as_f64)?)));
+                let Some((_, value)) = values.next() else {
+                    return Err(format!("{where_}: no selected row records `{key}`"));
+                };
+                if let Some((n, other)) = values.find(|(_, v)| *v != value) {
+                    return Err(format!(
+                        "{where_}: the selected rows disagree on `{key}` ({value}, and {other} on line {n})"
+                    ));
+                }
+                let like = &written[0];
+                if like.contains('.') && !like.ends_with(" M") {
+                    vec![format!("{:.*}", decimals_of(like), value)]
+                } else {
+                    vec![format_steps(value.round() as u64, like)]
+                }
             }
             Kind::Load => {
                 let (a, b) = load_range(rows.iter().flat_map(|(_, r)| loads_of_line(r)))
@@ -552,6 +627,53 @@ mod tests {
             json!({"method": "pylic", "seed": 2, "task": 1, "solved": true, "elapsed_s": 1.0,
                    "password": [1, 0], "presses": [0, 1], "opened_at": null}),
         ]
+    }
+
+    #[test]
+    fn sums_and_counts_within_a_time_are_checked() {
+        let mut lines = rows();
+        for k in [0, 3] {
+            lines[k]["sac_run_env_steps"] = json!(20500);
+            lines[k]["sac_run_wall_s"] = json!(427.0011);
+        }
+        lines[1]["sac_run_env_steps"] = json!(13000);
+        let root = scratch("field", &lines);
+        let doc = "2 of 3<!-- solved results/r.jsonl method=pylic seed=0,1 within=4 --> \
+                   1 of 3<!-- solved results/r.jsonl method=pylic seed=0,1 within=3 --> \
+                   max 2.0 s<!-- max results/r.jsonl method=pylic seed=0,1 within=3 --> \
+                   20,500<!-- field results/r.jsonl key=sac_run_env_steps seed=0 --> segments, \
+                   13000<!-- field results/r.jsonl key=sac_run_env_steps seed=1 --> on seed 1, \
+                   427 s<!-- field results/r.jsonl key=sac_run_wall_s --> and 427.00 s<!-- field results/r.jsonl key=sac_run_wall_s -->\n";
+        let report = check(doc, &root).unwrap();
+        assert_eq!(report.claims, 7);
+        assert!(report.wrong.is_empty(), "{:?}", report.wrong);
+        let wrong = doc
+            .replace("20,500<", "20,400<")
+            .replace("2 of 3<", "3 of 3<");
+        let report = check(&wrong, &root).unwrap();
+        assert_eq!(report.wrong.len(), 2, "{:?}", report.wrong);
+        assert_eq!(report.fixed, doc);
+        // A field without its key, a key elsewhere, a field no row records or rows disagreeing
+        // on it: errors, not zeros.
+        for (bad, says) in [
+            ("1<!-- field results/r.jsonl -->", "`key=`"),
+            ("1 of 3<!-- solved results/r.jsonl key=x -->", "`key=`"),
+            (
+                "1 of 3<!-- solved results/r.jsonl within=soon -->",
+                "seconds",
+            ),
+        ] {
+            let err = parse(bad).unwrap_err();
+            assert!(err.starts_with("1:") && err.contains(says), "{bad}: {err}");
+        }
+        let err = check("1<!-- field results/r.jsonl key=nothing -->", &root).unwrap_err();
+        assert!(err.contains("records `nothing`"), "{err}");
+        let err = check(
+            "1<!-- field results/r.jsonl key=sac_run_env_steps -->",
+            &root,
+        )
+        .unwrap_err();
+        assert!(err.contains("disagree"), "{err}");
     }
 
     fn numbers<'a>(doc: &'a str, c: &Claim) -> Vec<&'a str> {
