@@ -27,7 +27,7 @@ pub use robustness::{BOOL_MAGNITUDE, Cmp, Cond, TIE_MARGIN};
 
 pub use crate::trace::filter::Body;
 use crate::trace::tape::{
-    Captured, Mark, Pause, Plain, SKIPPED_WHOLE, count_rejected, rejected, with_tape, with_tape_or,
+    Captured, Mark, Pause, Plain, SKIPPED_WHOLE, count_record, rejected, with_tape, with_tape_or,
 };
 use std::cell::Cell;
 
@@ -83,7 +83,7 @@ impl Site {
     #[inline(never)]
     pub fn capture_if(id: &'static str, vars: &[(&'static str, Capture<'_>)]) -> Site {
         if rejected(id) {
-            count_rejected();
+            count_record();
             return Site::INACTIVE;
         }
         Site {
@@ -123,7 +123,7 @@ impl Site {
     #[inline(never)]
     pub fn record_return_now(id: &'static str, value: Capture<'_>) {
         if rejected(id) {
-            count_rejected();
+            count_record();
             return;
         }
         with_tape(|t| t.record_return(id, None, &value.0));

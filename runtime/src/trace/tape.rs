@@ -645,12 +645,6 @@ impl<S: Scalar> Tape<S> {
         (self.trace.reals.len() - 1) as u32
     }
 
-    /// Counts a record against the step limit, unwinding when it is exceeded.
-    #[inline]
-    fn count_record(&mut self) {
-        count_record();
-    }
-
     /// With a record filter, true when a record `id` made from `site` cannot be kept: the
     /// record is counted and what its site added is removed, so the caller records nothing.
     #[inline]
@@ -669,7 +663,7 @@ impl<S: Scalar> Tape<S> {
         if may_keep {
             return false;
         }
-        self.count_record();
+        count_record();
         if let Some(site) = site
             && self.trace.nodes.len() == site.nodes as usize
         {
@@ -680,7 +674,7 @@ impl<S: Scalar> Tape<S> {
 
     fn push_node(&mut self, id: &'static str, record: Stored, vars: (u32, u32)) -> u32 {
         let index = self.trace.nodes.len() as u32;
-        self.count_record();
+        count_record();
         self.trace.nodes.push(Node {
             id,
             record,
@@ -753,7 +747,7 @@ impl<S: Scalar> ErasedTape for Tape<S> {
         };
         match verdict {
             Verdict::Reject => {
-                self.count_record();
+                count_record();
                 Mark::EMPTY
             }
             Verdict::Keep | Verdict::Unknown => {
@@ -812,7 +806,7 @@ impl<S: Scalar> ErasedTape for Tape<S> {
         let vars = self.checked(site.vars);
         if self.filter.is_some() {
             // Lazily: the start node is pushed when something inside is kept (`materialize`).
-            self.count_record();
+            count_record();
             let single = (vars.1 == vars.0 + 1).then(|| {
                 let (name, slot) = self.trace.vars[vars.0 as usize];
                 (name, slot.get(&self.trace.reals).as_f64())
@@ -866,8 +860,8 @@ impl<S: Scalar> ErasedTape for Tape<S> {
         if self.rejects_iteration_nodes(id, depth, vars) {
             // Nothing of the iteration is kept, not even its own nodes: it is not opened. Its
             // start and end still count, as they do when an iteration is opened and dropped.
-            self.count_record();
-            self.count_record();
+            count_record();
+            count_record();
             return (SKIPPED_WHOLE, true);
         }
         (self.begin_kept_iteration(id, vars), true)
@@ -887,7 +881,7 @@ impl<S: Scalar> ErasedTape for Tape<S> {
                     // Nothing inside was kept (it would have materialized this iteration), and
                     // every record rejected after the iteration began left nothing behind.
                     let e = self.open.pop().expect("checked above");
-                    self.count_record();
+                    count_record();
                     self.trace.vars.truncate(e.vars.0 as usize);
                     self.trace.reals.truncate(e.reals as usize);
                     return;
@@ -994,7 +988,7 @@ fn rejected_slot(id: &'static str) -> usize {
 /// True when the active run's record filter rejects every record with ID `id`, whatever it
 /// holds, as its tape found (its ID mask is empty; the tape notes the ID the first time it
 /// finds so in this run, [`note_rejected`]). Instrumented code asks before it calls the tape:
-/// such a record then costs two thread-local reads and the count ([`count_rejected`]), not a
+/// such a record then costs two thread-local reads and the count ([`count_record`]), not a
 /// dynamic call. Entries are tagged with the run that noted them, so a new run, or a nested
 /// one, never reads another filter's.
 #[inline(always)]
@@ -1002,13 +996,6 @@ pub(crate) fn rejected(id: &'static str) -> bool {
     let run = COUNT.with(|c| c.get().run);
     let entry = REJECTED.with(|r| r[rejected_slot(id)].get());
     entry == (id.as_ptr() as usize, id.len(), run) && run != 0
-}
-
-/// Counts a record that [`rejected`] said the active run's filter rejects (as the tape counts
-/// a rejected record: against the step limit, unwinding when it is exceeded).
-#[inline(always)]
-pub(crate) fn count_rejected() {
-    count_record();
 }
 
 /// Notes that the active run's record filter rejects every record with ID `id`.
@@ -1042,7 +1029,7 @@ impl Count {
 
 /// Counts a record of the active run against its step limit, unwinding when it is exceeded.
 #[inline]
-fn count_record() {
+pub(crate) fn count_record() {
     let limit = COUNT.with(|c| {
         let mut count = c.get();
         count.made += 1;
