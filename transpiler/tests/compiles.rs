@@ -49,6 +49,10 @@ const CASES: &[(&str, &str)] = &[
         "macro_tail_block",
         include_str!("regressions/macro_tail_block.rs"),
     ),
+    (
+        "loop_positions",
+        include_str!("regressions/loop_positions.rs"),
+    ),
 ];
 
 /// Cases that depend on the edition (closure captures, paths): each is built instrumented in
@@ -223,6 +227,10 @@ fn regression_cases_build_instrumented_in_every_configuration() {
         check(&original, config);
     }
     let traced = instrument(&original);
+    // The crate was read whole, so the loops of `loop_positions` are summarised: each is in a
+    // block with its `Loop` (what that case is for).
+    let looped = std::fs::read_to_string(traced.join("src/loop_positions.rs")).unwrap();
+    assert_eq!(looped.matches("::pylic::for_loop!(").count(), 6, "{looped}");
     build(&traced, CONFIGS[0]);
     for config in &CONFIGS[1..] {
         check(&traced, config);
