@@ -15,6 +15,7 @@
 //! User functions and user filters can look at the whole trace (`TraceView::trace`), so a
 //! predicate that uses one needs every record: [`RecordFilter::of`] then gives `None`.
 
+use super::tape::LoopPlan;
 use super::{NodeRef, Trace};
 use crate::instrument::Capture;
 use crate::predicate::node_test::{Conjuncts, lookup, mirror, same_name};
@@ -443,17 +444,6 @@ pub(crate) enum LoopTemplate {
     },
 }
 
-/// What [`LoopTemplate::for_run`] makes of a plan for one run of a loop.
-#[derive(Clone, Copy, Debug)]
-pub(crate) enum RunPlan {
-    /// Some test may keep a record inside every iteration of this run.
-    Keep,
-    /// The iterations whose own variables these guards reject keep nothing inside.
-    Guards(LoopGuards),
-    /// The tape judges each iteration.
-    Tape,
-}
-
 impl BodyPlan {
     /// This plan laid out for a loop site that captures variables named `own`.
     pub(crate) fn for_site(&self, own: &[&str]) -> LoopTemplate {
@@ -506,10 +496,10 @@ impl LoopTemplate {
     /// reads (as a record's lookup finds them past its own variables; they keep their values
     /// while the loop runs).
     #[inline]
-    pub(crate) fn for_run(&self, lookup: impl Fn(&str) -> Option<f64>) -> RunPlan {
+    pub(crate) fn for_run(&self, lookup: impl Fn(&str) -> Option<f64>) -> LoopPlan {
         let (own, enclosing, unguarded) = match self {
-            LoopTemplate::Keep => return RunPlan::Keep,
-            LoopTemplate::Tape => return RunPlan::Tape,
+            LoopTemplate::Keep => return LoopPlan::Keep,
+            LoopTemplate::Tape => return LoopPlan::Tape,
             LoopTemplate::Guards {
                 own,
                 enclosing,
@@ -525,9 +515,9 @@ impl LoopTemplate {
         }
         if alive & unguarded != 0 {
             // A live test with nothing left to fail may keep a record inside every iteration.
-            return RunPlan::Keep;
+            return LoopPlan::Keep;
         }
-        RunPlan::Guards(LoopGuards { alive, ..*own })
+        LoopPlan::Guards(LoopGuards { alive, ..*own })
     }
 }
 

@@ -39,7 +39,7 @@
 //! calling the tape, counting the start and end records of the iterations it skips itself
 //! (never past the step limit: the iteration that would exceed it goes to the tape).
 
-use super::filter::{Body, BodyPlan, LoopTemplate, RecordFilter, RunPlan, Verdict};
+use super::filter::{Body, BodyPlan, LoopTemplate, RecordFilter, Verdict};
 use super::node::{NO_SCOPE, Node, Stored};
 use super::{Slot, Trace};
 use crate::instrument::Capture;
@@ -110,11 +110,10 @@ impl IdMasks {
         slots: [(0, 0, 0); ID_MASK_SLOTS],
     };
 
-    /// The first slot of `id`'s pair (its address hashed: literals lie side by side).
+    /// The first slot of `id`'s pair.
     #[inline]
     fn pair(id: &'static str) -> usize {
-        let h = (id.as_ptr() as usize as u64).wrapping_mul(0x9E37_79B9_7F4A_7C15);
-        (h >> (64 - ID_MASK_SLOTS.trailing_zeros())) as usize & !1
+        address_slot(id, ID_MASK_SLOTS) & !1
     }
 }
 
@@ -432,10 +431,10 @@ impl<S: Scalar> Tape<S> {
         vars: &[(&'static str, Capture<'_>)],
     ) -> bool {
         const KINDS: [NodeKind; 2] = [NodeKind::ForIterStart, NodeKind::ForIterEnd];
-        let Some(filter) = &self.filter else {
+        if self.filter.is_none() {
             return false;
-        };
-        if KINDS.iter().all(|&kind| !filter.may_keep_kind(kind)) {
+        }
+        if self.never_keeps_iteration_nodes(id) {
             return true;
         }
         let mask = self.id_mask(id);
@@ -949,14 +948,9 @@ impl<S: Scalar> ErasedTape for Tape<S> {
             None => self.add_loop_template(id, own, body),
         };
         let depth = self.open.len();
-        match self.loop_templates[at]
+        self.loop_templates[at]
             .2
             .for_run(|x| self.scope_value(depth, x))
-        {
-            RunPlan::Keep => LoopPlan::Keep,
-            RunPlan::Guards(guards) => LoopPlan::Guards(guards),
-            RunPlan::Tape => LoopPlan::Tape,
-        }
     }
 
     fn set_records(&mut self, n: usize) {
@@ -978,11 +972,18 @@ thread_local! {
 /// Slots of the thread's cache of rejected IDs (a power of two).
 const REJECTED_SLOTS: usize = 64;
 
+/// The slot of an ID among `slots` (a power of two) of a cache keyed by the ID's address,
+/// hashed: literals lie side by side, so their low bits alone would crowd a few slots.
+#[inline(always)]
+fn address_slot(id: &'static str, slots: usize) -> usize {
+    let h = (id.as_ptr() as usize as u64).wrapping_mul(0x9E37_79B9_7F4A_7C15);
+    (h >> (64 - slots.trailing_zeros())) as usize
+}
+
 /// The slot of `id` in `REJECTED`.
 #[inline(always)]
 fn rejected_slot(id: &'static str) -> usize {
-    let h = (id.as_ptr() as usize as u64).wrapping_mul(0x9E37_79B9_7F4A_7C15);
-    (h >> (64 - REJECTED_SLOTS.trailing_zeros())) as usize
+    address_slot(id, REJECTED_SLOTS)
 }
 
 /// True when the active run's record filter rejects every record with ID `id`, whatever it
