@@ -33,19 +33,25 @@ pub fn read_json_lines<T: DeserializeOwned>(path: &Path) -> Result<Vec<T>, Strin
 }
 
 /// The line the planner binaries print about a run: `TITLE: STATUS in T s, N simulator calls,
-/// M nodes (S solved, F failed, U unexplored), best progress P%`.
+/// M nodes (S solved, F failed, U unexplored), best progress P%`, with `, R restarts` after the
+/// nodes (counted over every round's tree) when the planner restarted.
 pub fn plan_summary<E>(title: &str, result: &PlanResult<E>) -> String {
-    let (unexplored, solved, failed) = result.tree.census();
+    let (unexplored, solved, failed) = result.census();
+    let restarts = match result.restarts.len() {
+        0 => String::new(),
+        1 => ", 1 restart".to_string(),
+        n => format!(", {n} restarts"),
+    };
     let status = match &result.stop {
         PlanStop::Solved => "solved".to_string(),
         PlanStop::Budget(e) => format!("budget ran out ({e:?})"),
         other => format!("not solved ({other:?})"),
     };
     format!(
-        "{title}: {status} in {:.2} s, {} simulator calls, {} nodes ({solved} solved, {failed} failed, {unexplored} unexplored), best progress {:.0}%",
+        "{title}: {status} in {:.2} s, {} simulator calls, {} nodes ({solved} solved, {failed} failed, {unexplored} unexplored){restarts}, best progress {:.0}%",
         result.elapsed_s,
         result.calls,
-        result.tree.len(),
+        result.nodes(),
         100.0 * result.best_progress()
     )
 }

@@ -552,3 +552,46 @@ fn the_cem_mpc_baseline_replays_on_the_traced_sim_and_stops_on_its_budget() {
         password_locomotion_traced::simulate(&traced::task(2), &theta)
     );
 }
+
+#[test]
+fn the_default_planner_starts_again_on_an_exhausted_tree_and_the_variant_stops() {
+    use pylic_cases::password_locomotion::{ChooseSettings, SolveSettings};
+    // One attempt per node and SOLVE calls too short to press a button: the tree of password
+    // 1 is exhausted within a few dozen calls.
+    let domain = PasswordDomain::for_task(small_task(&[1]));
+    let settings = |restart: bool| PlanSettings {
+        seed: 5,
+        budget: Budget::calls(160),
+        solve: SolveSettings {
+            calls: 8,
+            goal_calls: Some(8),
+            open_goal_calls: Some(8),
+            restarts: 0,
+            stages: Vec::new(),
+            ..SolveSettings::default()
+        },
+        choose: ChooseSettings {
+            max_attempts: 1,
+            restart_when_exhausted: restart,
+            ..ChooseSettings::default()
+        },
+    };
+    assert!(ChooseSettings::default().restart_when_exhausted);
+    let stops = plan(&domain, &settings(false), Silent).unwrap();
+    assert_eq!(
+        stops.stop,
+        PlanStop::TreeExhausted,
+        "{:?}",
+        stops.tree.census()
+    );
+    let goes_on = plan(&domain, &settings(true), Silent).unwrap();
+    assert!(!goes_on.restarts.is_empty());
+    assert!(
+        goes_on.solved() || matches!(goes_on.stop, PlanStop::Budget(_)),
+        "{:?}",
+        goes_on.stop
+    );
+    assert!(goes_on.calls > stops.calls && goes_on.calls <= 161);
+    assert_eq!(goes_on.restarts[0].tree.len(), stops.tree.len());
+    assert_eq!(goes_on.restarts[0].calls, stops.calls);
+}

@@ -742,3 +742,129 @@ fn solve_is_asked_for_the_domains_solve_event_and_the_node_is_judged_by_its_own(
     assert!(switch_step(theta).is_some_and(|t| t as i64 <= 12));
     assert_eq!(result.stop, PlanStop::Solved);
 }
+
+/// The unreachable ball task on depth-first CHOOSE: the switch is solved, the goal fails, and
+/// the tree is exhausted after two SOLVE calls; with restarts, rounds follow while `budget`
+/// lasts.
+fn exhausting(restart: bool, budget: Budget) -> PlanResult<BallEvent> {
+    let solver = Cmaes::new(CmaesOptions {
+        budget: Budget::calls(300),
+        ..Default::default()
+    })
+    .with_bounds(bounds());
+    Planner::new(&Unreachable, &solver)
+        .budget(budget)
+        .seed(7)
+        .restart_when_exhausted(restart)
+        .run(&START)
+        .unwrap()
+}
+
+#[test]
+fn an_exhausted_tree_starts_a_new_round_with_a_new_seed_while_the_budget_lasts() {
+    let once = exhausting(false, Budget::calls(3_000)).without_timings();
+    assert_eq!(once.stop, PlanStop::TreeExhausted);
+    assert!(once.restarts.is_empty());
+    let again = exhausting(true, Budget::calls(3_000)).without_timings();
+    assert_eq!(again.stop, PlanStop::Budget(Exhausted::Calls));
+    assert!(again.restarts.len() >= 2, "{}", again.restarts.len());
+    assert!(again.calls <= 3_001);
+    // The first round is the run without restarts, tree, record and seed alike.
+    let first = &again.restarts[0];
+    assert_eq!((&first.tree, &first.dataset), (&once.tree, &once.dataset));
+    assert_eq!(first.seed, 7);
+    assert_eq!(first.calls, once.calls);
+    // Every round has its own seed, and so its own searches.
+    let mut seeds: Vec<u64> = again.restarts.iter().map(|r| r.seed).collect();
+    seeds.sort_unstable();
+    seeds.dedup();
+    assert_eq!(seeds.len(), again.restarts.len());
+    let switch = |t: &Tree<BallEvent>| {
+        t.get(NodeId(1)).unwrap().attempts[0]
+            .report
+            .best_theta
+            .clone()
+    };
+    assert_ne!(switch(&first.tree), switch(&again.restarts[1].tree));
+    // Rounds end in order, and the rounds' nodes are all counted.
+    assert!(again.restarts.windows(2).all(|w| w[0].calls < w[1].calls));
+    assert_eq!(
+        again.nodes(),
+        again.restarts.iter().map(|r| r.tree.len()).sum::<usize>() + again.tree.len()
+    );
+    let failed = |t: &Tree<BallEvent>| t.census().2;
+    assert_eq!(
+        again.census().2,
+        again
+            .restarts
+            .iter()
+            .map(|r| failed(&r.tree))
+            .sum::<usize>()
+            + failed(&again.tree)
+    );
+    assert!(again.restarts.iter().all(|r| failed(&r.tree) > 0));
+    // The best partial result is the first round's switch; progress never goes back.
+    assert_eq!(again.best, first.best);
+    assert_eq!(again.best.progress, 0.5);
+    assert!(
+        again
+            .progress
+            .windows(2)
+            .all(|w| w[0].progress <= w[1].progress)
+    );
+    let back = PlanResult::<BallEvent>::from_json(&again.to_json().unwrap()).unwrap();
+    assert_eq!(back, again);
+}
+
+#[test]
+fn restarts_change_nothing_in_a_run_that_never_exhausts_its_tree() {
+    let solver = cmaes();
+    let run = |restart: bool| {
+        Planner::new(&BallTask, &solver)
+            .budget(Budget::calls(BUDGET))
+            .seed(1)
+            .restart_when_exhausted(restart)
+            .run(&START)
+            .unwrap()
+            .without_timings()
+    };
+    let (plain, restarting) = (run(false), run(true));
+    assert!(plain.solved());
+    assert_eq!(plain, restarting);
+    // Nor is the field written when no round was restarted (results of before still parse).
+    assert!(!restarting.to_json().unwrap().contains("restarts"));
+}
+
+#[test]
+fn a_round_that_makes_no_solve_call_is_not_restarted() {
+    let solver = cmaes();
+    let r = Planner::new(&BallTask, &solver)
+        .choose(|_: &Tree<BallEvent>, _: &Dataset| None)
+        .budget(Budget::time(std::time::Duration::from_secs(60)))
+        .restart_when_exhausted(true)
+        .run(&START)
+        .unwrap();
+    assert_eq!(r.stop, PlanStop::TreeExhausted);
+    assert!(r.restarts.is_empty());
+}
+
+#[test]
+fn the_limit_on_solve_calls_counts_every_round() {
+    let solver = Cmaes::new(CmaesOptions {
+        budget: Budget::calls(300),
+        ..Default::default()
+    })
+    .with_bounds(bounds());
+    let per_round = exhausting(false, Budget::default()).dataset.len();
+    let limit = 2 * per_round as u64 + 1;
+    let r = Planner::new(&Unreachable, &solver)
+        .seed(7)
+        .restart_when_exhausted(true)
+        .max_attempts(limit)
+        .run(&START)
+        .unwrap();
+    assert_eq!(r.stop, PlanStop::AttemptLimit);
+    let made: usize = r.restarts.iter().map(|r| r.dataset.len()).sum::<usize>() + r.dataset.len();
+    assert_eq!(made as u64, limit);
+    assert!(!r.restarts.is_empty());
+}

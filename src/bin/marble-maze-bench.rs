@@ -337,7 +337,7 @@ fn planner_line(config: &PlanConfig, row: &Row, quiet: bool) -> Result<Outcome<L
         line: Line {
             found: Found::of_plan(&result),
             set: set_of(row.task),
-            nodes: result.tree.len(),
+            nodes: result.nodes(),
             solves: result.dataset.len(),
             events,
             contacts: svg::contacts(&sim).len(),

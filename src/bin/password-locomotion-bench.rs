@@ -435,6 +435,7 @@ fn sac_line(
             .iter()
             .map(|s| (s.elapsed_s, s.progress))
             .collect(),
+        restarts: 0,
     };
     let series = r
         .eval_series
@@ -538,7 +539,6 @@ fn planner_line(cli: &Cli, row: &Row, quiet: bool) -> Result<Outcome<Line>, Stri
     })
     .map_err(|e| e.to_string())?;
     bar.finish();
-    let (_, _, failed) = result.tree.census();
     // A press's robustness runs only to the end of its window, so a call is a partial run:
     // the runs' worth is the physics steps over the horizon, as for the CEM-MPC.
     let steps = domain.physics_steps();
@@ -551,8 +551,8 @@ fn planner_line(cli: &Cli, row: &Row, quiet: bool) -> Result<Outcome<Line>, Stri
             found: Found::of_plan(&result),
             runs_worth: Some(runs_worth),
             cem_reward: None,
-            nodes: result.tree.len(),
-            failed,
+            nodes: result.nodes(),
+            failed: result.census().2,
             goal_when_closed: !cli.variants.goal_only_when_open,
             replay: Replay::of(row, &outcome),
             sac: None,

@@ -38,6 +38,17 @@ pub struct ChooseSettings {
     /// default, and left out of the settings' serialisation when off.
     #[serde(skip_serializing_if = "std::ops::Not::not")]
     pub retry_open_goals: bool,
+    /// When CHOOSE has nothing left while the budget lasts (every node solved or failed
+    /// `max_attempts` times), start Algorithm 1 again from the root with a fresh tree and a new
+    /// seed ([`PlanOptions::restart_when_exhausted`](pylic::plan::PlanOptions)). On by default:
+    /// the paper's loop runs until a solution or the timeout, never stopping with budget
+    /// left, and the paper restarts its CMA-ES baseline the same way when it converges without
+    /// solving. It acts only once the tree is exhausted, so every run that never exhausts its
+    /// tree is the run without it. Off is the named variant `stop-when-exhausted`, the planner
+    /// of the sweeps before 2026-12-21; left out of the serialisation when off, so that
+    /// variant's config hash is the one those sweeps recorded.
+    #[serde(skip_serializing_if = "std::ops::Not::not")]
+    pub restart_when_exhausted: bool,
 }
 
 impl Default for ChooseSettings {
@@ -47,6 +58,7 @@ impl Default for ChooseSettings {
             max_attempts: choose.max_attempts,
             keep_retrying: choose.keep_retrying,
             retry_open_goals: choose.retry_open_goals,
+            restart_when_exhausted: true,
         }
     }
 }
@@ -59,7 +71,8 @@ pub fn solver(domain: &PasswordDomain, settings: &SolveSettings) -> PasswordSolv
 
 /// Runs the tree planner on `domain` from its start theta (no torque), reporting to
 /// `observer`: CHOOSE is depth-first first-unsolved ([`DepthFirstRetry`]: [`DepthFirst`], then
-/// failed nodes again), SOLVE is [`solver`] ([`PasswordSolver`]).
+/// failed nodes again), SOLVE is [`solver`] ([`PasswordSolver`]); an exhausted tree starts a
+/// new round while the budget lasts ([`ChooseSettings::restart_when_exhausted`]).
 /// Runs on the current rayon pool (CMA-ES evaluates its population there).
 pub fn plan<O: Observer<PasswordEvent>>(
     domain: &PasswordDomain,
@@ -69,6 +82,7 @@ pub fn plan<O: Observer<PasswordEvent>>(
     let solver = solver(domain, &settings.solve);
     Planner::new(domain, &solver)
         .choose(DepthFirstRetry::from(&settings.choose))
+        .restart_when_exhausted(settings.choose.restart_when_exhausted)
         .observe(observer)
         .budget(settings.budget)
         .seed(settings.seed)
@@ -338,12 +352,24 @@ mod tests {
     }
 
     #[test]
-    fn the_default_config_hash_is_unchanged_by_the_variant_field() {
+    fn variant_fields_leave_the_config_hash_of_before_when_off() {
         let value = serde_json::to_value(ChooseSettings::default()).unwrap();
-        assert_eq!(value, serde_json::json!({ "max_attempts": 3 }));
+        assert_eq!(
+            value,
+            serde_json::json!({ "max_attempts": 3, "restart_when_exhausted": true })
+        );
+        // stop-when-exhausted is the settings of the sweeps made before restarts existed.
+        let before = ChooseSettings {
+            restart_when_exhausted: false,
+            ..ChooseSettings::default()
+        };
+        assert_eq!(
+            serde_json::to_value(&before).unwrap(),
+            serde_json::json!({ "max_attempts": 3 })
+        );
         let keep = ChooseSettings {
             keep_retrying: true,
-            ..ChooseSettings::default()
+            ..before.clone()
         };
         assert_eq!(
             serde_json::to_value(keep).unwrap(),
@@ -351,7 +377,7 @@ mod tests {
         );
         let open = ChooseSettings {
             retry_open_goals: true,
-            ..ChooseSettings::default()
+            ..before
         };
         assert_eq!(
             serde_json::to_value(open).unwrap(),

@@ -17,6 +17,12 @@ pub struct VariantArgs {
     /// stopping with the tree exhausted.
     #[arg(long)]
     pub keep_retrying: bool,
+    /// The named variant stop-when-exhausted: end the run when CHOOSE has nothing left (every
+    /// node solved or failed --max-attempts times), as the sweeps before 2026-12-21 did; the
+    /// default starts again from the root with a fresh tree and a new seed while the budget
+    /// lasts.
+    #[arg(long)]
+    pub stop_when_exhausted: bool,
     /// The named CHOOSE variant retry-open-goals: a goal offered behind closed walls is tried
     /// once, never again; the retries go first to the goals offered with the walls open, then
     /// to failed presses (up to --max-attempts), and then the open-wall goals go on being
@@ -52,6 +58,7 @@ impl VariantArgs {
             max_attempts,
             keep_retrying: self.keep_retrying,
             retry_open_goals: self.retry_open_goals,
+            restart_when_exhausted: !self.stop_when_exhausted,
         }
     }
 }
@@ -74,6 +81,7 @@ mod tests {
         let all = VariantArgs {
             goal_only_when_open: true,
             keep_retrying: true,
+            stop_when_exhausted: true,
             retry_open_goals: true,
             retry_with_parent: true,
             free_press_segment: true,
@@ -83,5 +91,6 @@ mod tests {
         assert_eq!(g.window, 120);
         let c = all.choose(2);
         assert!(c.keep_retrying && c.retry_open_goals && c.max_attempts == 2);
+        assert!(!c.restart_when_exhausted);
     }
 }

@@ -21,6 +21,14 @@ pub struct Found {
     /// Best progress over time, `[seconds, progress]` at the start and at every improvement.
     #[serde(default)]
     pub progress_series: Vec<(f64, f64)>,
+    /// Times the tree planner started again from the root on an exhausted tree (0 for the
+    /// other methods, and not written then).
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub restarts: usize,
+}
+
+fn is_zero(n: &usize) -> bool {
+    *n == 0
 }
 
 impl Found {
@@ -40,6 +48,7 @@ impl Found {
                 .iter()
                 .map(|s| (s.elapsed_s, s.progress))
                 .collect(),
+            restarts: r.restarts.len(),
         }
     }
 
@@ -56,6 +65,7 @@ impl Found {
                 .iter()
                 .map(|s| (s.elapsed_s, s.progress))
                 .collect(),
+            restarts: 0,
         }
     }
 
@@ -72,6 +82,7 @@ impl Found {
                 .iter()
                 .map(|s| (s.elapsed_s, s.progress))
                 .collect(),
+            restarts: 0,
         }
     }
 

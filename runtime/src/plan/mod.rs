@@ -58,7 +58,7 @@ pub use dataset::{Dataset, Entry};
 pub use domain::{DifferentiableDomain, Domain, EventObjective};
 pub use observer::{Observer, Silent, Update, UpdateKind};
 pub use planner::{PlanError, PlanOptions, Planner};
-pub use result::{Best, PlanResult, PlanStop, ProgressSample, Solution};
+pub use result::{Best, PlanResult, PlanStop, ProgressSample, Round, Solution};
 pub use solver::NodeSolver;
 pub use text_domain::{GOAL, Grow, TextDomain, TextError, TextEvent};
 pub use tree::{Attempt, Node, NodeId, Status, Tree};

@@ -5,7 +5,7 @@ use super::choose::{Choose, DepthFirst};
 use super::dataset::{Dataset, Entry};
 use super::domain::Domain;
 use super::observer::{Observer, Silent, Update, UpdateKind};
-use super::result::{Best, PlanResult, PlanStop, ProgressSample, Solution};
+use super::result::{Best, PlanResult, PlanStop, ProgressSample, Round, Solution};
 use super::solver::NodeSolver;
 use super::tree::{Attempt, NodeId, Tree};
 use crate::solve::{Budget, Exhausted, FailureCounts, Meter, StopReason, derive_seed, evaluate};
@@ -22,6 +22,24 @@ pub struct PlanOptions {
     pub seed: u64,
     /// Most SOLVE calls; default unlimited.
     pub max_attempts: Option<u64>,
+    /// When CHOOSE has nothing left to choose while the budget lasts, start Algorithm 1 again
+    /// from `(⊤, θ0)` with a fresh tree and a new seed ([`Planner::restart_when_exhausted`]).
+    /// Off by default, and left out of the serialisation when off.
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub restart_when_exhausted: bool,
+}
+
+/// The stream [`derive_seed`] takes the seed of a restarted round from (no node id is this
+/// large, so a round's seed is never a SOLVE call's of the same run).
+const RESTART_STREAM: u64 = u64::MAX;
+
+/// The seed of round `round` (0: the run's own) of a run with `seed`.
+fn round_seed(seed: u64, round: usize) -> u64 {
+    if round == 0 {
+        seed
+    } else {
+        derive_seed(seed, &[RESTART_STREAM, round as u64])
+    }
 }
 
 /// Input the planner cannot start from.
@@ -58,6 +76,12 @@ impl std::error::Error for PlanError {}
 /// (rather than by the solver's own), its node is recorded as failed with that stop reason and the
 /// planner stops with [`PlanStop::Budget`]; nothing the domain or the simulator does makes it panic (panics in
 /// simulator evaluations, GROW and progress are caught and counted).
+///
+/// With [`Planner::restart_when_exhausted`], a tree CHOOSE has exhausted is not the end while the
+/// budget lasts: the run starts again from `(⊤, θ0)` with a fresh tree, an empty `D` and a seed
+/// derived from the run's and the round's number, on what is left of the same budget. The
+/// earlier rounds are kept in [`PlanResult::restarts`]; the best partial result is the best of
+/// all rounds. Until a tree is exhausted the run is the one without it.
 ///
 /// Calls are counted for SOLVE and for the goal checks (one per success); simulator runs that
 /// the domain makes inside GROW or progress are not counted. The goal check of a node whose
@@ -134,6 +158,12 @@ impl<'a, D: Domain, S: NodeSolver<D>, C: Choose<D::Event>, O: Observer<D::Event>
         self
     }
 
+    /// Whether an exhausted tree starts a new round (see [`PlanOptions::restart_when_exhausted`]).
+    pub fn restart_when_exhausted(mut self, on: bool) -> Self {
+        self.options.restart_when_exhausted = on;
+        self
+    }
+
     /// The observer (for example to read what it collected after the run).
     pub fn observer(&self) -> &O {
         &self.observer
@@ -157,6 +187,9 @@ impl<'a, D: Domain, S: NodeSolver<D>, C: Choose<D::Event>, O: Observer<D::Event>
             failures: FailureCounts::default(),
             domain_panics: 0,
             solution: None,
+            seed: self.options.seed,
+            attempts: 0,
+            earlier: Vec::new(),
         };
         let goal = self.domain.goal();
 
@@ -173,19 +206,33 @@ impl<'a, D: Domain, S: NodeSolver<D>, C: Choose<D::Event>, O: Observer<D::Event>
             PlanStop::Solved
         } else {
             run.grow(NodeId::ROOT, theta0);
-            self.search(&mut run, &goal)
+            loop {
+                let before = run.attempts;
+                let stop = self.search(&mut run, &goal);
+                // A round that made no SOLVE call would be made again unchanged: no restart.
+                let restart = stop == PlanStop::TreeExhausted
+                    && self.options.restart_when_exhausted
+                    && run.attempts > before
+                    && run.meter.allows(1).is_ok();
+                if !restart {
+                    break stop;
+                }
+                // θ0 is no solution (checked above) and its progress is p0: only GROW again.
+                let round = run.earlier.len() + 1;
+                run.restart(theta0, round_seed(self.options.seed, round), p0);
+                run.grow(NodeId::ROOT, theta0);
+            }
         };
         run.sample();
         Ok(run.finish(stop, self.options.seed))
     }
 
     fn search(&mut self, run: &mut Run<'_, D>, goal: &D::Event) -> PlanStop {
-        let mut attempts = 0u64;
         loop {
             if let Err(e) = run.meter.allows(1) {
                 return PlanStop::Budget(e);
             }
-            if self.options.max_attempts.is_some_and(|m| attempts >= m) {
+            if self.options.max_attempts.is_some_and(|m| run.attempts >= m) {
                 return PlanStop::AttemptLimit;
             }
             let Some(id) = self.choose.choose(&run.tree, &run.dataset) else {
@@ -201,8 +248,8 @@ impl<'a, D: Domain, S: NodeSolver<D>, C: Choose<D::Event>, O: Observer<D::Event>
                 }
                 _ => return PlanStop::InvalidChoice(id),
             };
-            attempts += 1;
-            let seed = derive_seed(self.options.seed, &[id.0 as u64, index as u64]);
+            run.attempts += 1;
+            let seed = derive_seed(run.seed, &[id.0 as u64, index as u64]);
             let free = self.domain.free(&run.tree, id);
             let asked = self.domain.solve_event(&run.tree, id);
             let remaining = run.meter.remaining();
@@ -260,8 +307,11 @@ impl<'a, D: Domain, S: NodeSolver<D>, C: Choose<D::Event>, O: Observer<D::Event>
                     run.solution = Some((id, theta.clone(), attempt.goal_rho.unwrap_or_default()));
                 }
                 if progress > run.best.1 {
+                    let overall = run.best_progress();
                     run.best = (id, progress);
-                    run.sample();
+                    if progress > overall {
+                        run.sample();
+                    }
                 }
             }
             if let Some(n) = run.tree.get_mut(id) {
@@ -285,7 +335,7 @@ impl<'a, D: Domain, S: NodeSolver<D>, C: Choose<D::Event>, O: Observer<D::Event>
                     tree: &run.tree,
                     calls: run.meter.calls(),
                     elapsed: run.meter.elapsed(),
-                    best_progress: run.best.1,
+                    best_progress: run.best_progress(),
                     budget: &self.options.budget,
                 });
             }
@@ -323,6 +373,12 @@ struct Run<'a, D: Domain> {
     failures: FailureCounts,
     domain_panics: u64,
     solution: Option<(NodeId, Vec<f64>, f64)>,
+    /// The seed of this round's SOLVE calls.
+    seed: u64,
+    /// SOLVE calls so far, in all rounds.
+    attempts: u64,
+    /// The rounds before this one (restarts).
+    earlier: Vec<Round<D::Event>>,
 }
 
 impl<D: Domain> Run<'_, D> {
@@ -392,6 +448,31 @@ impl<D: Domain> Run<'_, D> {
         });
     }
 
+    /// The best progress of the run so far, over every round.
+    fn best_progress(&self) -> f64 {
+        self.earlier
+            .iter()
+            .map(|r| r.best.progress)
+            .fold(self.best.1, f64::max)
+    }
+
+    /// Ends this round (its tree exhausted) and starts the next from `(⊤, θ0)` with `seed`; the
+    /// root's progress is `p0`.
+    fn restart(&mut self, theta0: &[f64], seed: u64, p0: f64) {
+        let tree = std::mem::replace(&mut self.tree, Tree::new(theta0.to_vec()));
+        let best = best_of(&tree, None, self.best);
+        self.earlier.push(Round {
+            seed: self.seed,
+            best,
+            dataset: std::mem::take(&mut self.dataset),
+            calls: self.meter.calls(),
+            elapsed_s: self.meter.elapsed().as_secs_f64(),
+            tree,
+        });
+        self.best = (NodeId::ROOT, p0);
+        self.seed = seed;
+    }
+
     fn finish(self, stop: PlanStop, seed: u64) -> PlanResult<D::Event> {
         let tree = self.tree;
         let solution = self.solution.map(|(node, theta, goal_rho)| Solution {
@@ -400,29 +481,19 @@ impl<D: Domain> Run<'_, D> {
             goal_rho,
             events: tree.events(node),
         });
-        let (best_node, best_progress) = self.best;
-        let best_theta = match &solution {
-            Some(s) if s.node == best_node => s.theta.clone(),
-            _ => tree
-                .get(best_node)
-                .and_then(|n| {
-                    n.attempts
-                        .iter()
-                        .filter(|a| a.progress == Some(best_progress))
-                        .map(|a| a.report.best_theta.clone())
-                        .next()
-                        .or_else(|| n.solution().map(<[f64]>::to_vec))
-                })
-                .unwrap_or_else(|| tree.root().start.clone()),
-        };
+        let mut best = best_of(&tree, solution.as_ref(), self.best);
+        // Unsolved, the first round to reach the best progress gives the best partial result.
+        if solution.is_none()
+            && let Some(r) = self
+                .earlier
+                .iter()
+                .find(|r| r.best.progress >= best.progress)
+        {
+            best = r.best.clone();
+        }
         PlanResult {
             stop,
-            best: Best {
-                node: best_node,
-                theta: best_theta,
-                progress: best_progress,
-                events: tree.events(best_node),
-            },
+            best,
             solution,
             dataset: self.dataset,
             progress: self.progress,
@@ -433,6 +504,35 @@ impl<D: Domain> Run<'_, D> {
             seed,
             threads: rayon::current_num_threads(),
             tree,
+            restarts: self.earlier,
         }
+    }
+}
+
+/// The best partial result of `tree` whose best solved node is `best` (node, progress).
+fn best_of<E: Clone>(
+    tree: &Tree<E>,
+    solution: Option<&Solution<E>>,
+    (node, progress): (NodeId, f64),
+) -> Best<E> {
+    let theta = match solution {
+        Some(s) if s.node == node => s.theta.clone(),
+        _ => tree
+            .get(node)
+            .and_then(|n| {
+                n.attempts
+                    .iter()
+                    .filter(|a| a.progress == Some(progress))
+                    .map(|a| a.report.best_theta.clone())
+                    .next()
+                    .or_else(|| n.solution().map(<[f64]>::to_vec))
+            })
+            .unwrap_or_else(|| tree.root().start.clone()),
+    };
+    Best {
+        node,
+        theta,
+        progress,
+        events: tree.events(node),
     }
 }

@@ -96,6 +96,28 @@ pub struct PlanResult<E> {
     pub seed: u64,
     /// Threads of the rayon pool the planner ran on.
     pub threads: usize,
+    /// The rounds before the last, oldest first, when the planner restarted on an exhausted
+    /// tree ([`PlanOptions::restart_when_exhausted`](super::PlanOptions)); `tree` and `dataset`
+    /// are the last round's.
+    #[serde(default = "Vec::new", skip_serializing_if = "Vec::is_empty")]
+    pub restarts: Vec<Round<E>>,
+}
+
+/// A round of a planner run that ended with its tree exhausted and was followed by a restart.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Round<E> {
+    /// The seed its SOLVE calls were derived from.
+    pub seed: u64,
+    /// Its search tree.
+    pub tree: Tree<E>,
+    /// Its record `D`.
+    pub dataset: Dataset,
+    /// Its best partial result (node ids are of its tree).
+    pub best: Best<E>,
+    /// Simulator calls of the whole run when it ended.
+    pub calls: u64,
+    /// Seconds into the run when it ended.
+    pub elapsed_s: f64,
 }
 
 impl<E> PlanResult<E> {
@@ -117,6 +139,26 @@ impl<E> PlanResult<E> {
         self.best.progress
     }
 
+    /// The trees of every round, oldest first (one unless the planner restarted).
+    pub fn trees(&self) -> impl Iterator<Item = &Tree<E>> + '_ {
+        self.restarts
+            .iter()
+            .map(|r| &r.tree)
+            .chain(std::iter::once(&self.tree))
+    }
+
+    /// Nodes in every round's tree.
+    pub fn nodes(&self) -> usize {
+        self.trees().map(Tree::len).sum()
+    }
+
+    /// (unexplored, solved, failed) nodes over every round's tree ([`Tree::census`]).
+    pub fn census(&self) -> (usize, usize, usize) {
+        self.trees()
+            .map(Tree::census)
+            .fold((0, 0, 0), |a, c| (a.0 + c.0, a.1 + c.1, a.2 + c.2))
+    }
+
     /// The result with every wall-clock field set to zero, for comparing runs (the rest is
     /// deterministic for a seed and a thread count).
     pub fn without_timings(mut self) -> Self {
@@ -124,15 +166,24 @@ impl<E> PlanResult<E> {
         for s in &mut self.progress {
             s.elapsed_s = 0.0;
         }
-        let ids: Vec<NodeId> = self.tree.nodes().iter().map(|n| n.id).collect();
-        for id in ids {
-            if let Some(n) = self.tree.get_mut(id) {
-                for a in &mut n.attempts {
-                    a.report.elapsed_s = 0.0;
-                }
-            }
+        zero_attempt_times(&mut self.tree);
+        for r in &mut self.restarts {
+            r.elapsed_s = 0.0;
+            zero_attempt_times(&mut r.tree);
         }
         self
+    }
+}
+
+/// Sets every attempt's wall time in `tree` to zero.
+fn zero_attempt_times<E>(tree: &mut Tree<E>) {
+    let ids: Vec<NodeId> = tree.nodes().iter().map(|n| n.id).collect();
+    for id in ids {
+        if let Some(n) = tree.get_mut(id) {
+            for a in &mut n.attempts {
+                a.report.elapsed_s = 0.0;
+            }
+        }
     }
 }
 
