@@ -743,8 +743,8 @@ fn solve_is_asked_for_the_domains_solve_event_and_the_node_is_judged_by_its_own(
     assert_eq!(result.stop, PlanStop::Solved);
 }
 
-/// The unreachable ball task on depth-first CHOOSE: the switch is solved, the goal fails, and
-/// the tree is exhausted after two SOLVE calls; with restarts, rounds follow while `budget`
+/// The unreachable ball task on depth-first CHOOSE: the switch is solved, the goals fail, and
+/// the tree is exhausted after a few SOLVE calls; with restarts, rounds follow while `budget`
 /// lasts.
 fn exhausting(restart: bool, budget: Budget) -> PlanResult<BallEvent> {
     let solver = Cmaes::new(CmaesOptions {
@@ -812,8 +812,21 @@ fn an_exhausted_tree_starts_a_new_round_with_a_new_seed_while_the_budget_lasts()
             .windows(2)
             .all(|w| w[0].progress <= w[1].progress)
     );
+    // The last sample is the run's best too, whatever the last round reached.
+    let last = again.progress.last().unwrap();
+    assert_eq!((last.progress, last.calls), (0.5, again.calls));
     let back = PlanResult::<BallEvent>::from_json(&again.to_json().unwrap()).unwrap();
     assert_eq!(back, again);
+    // A budget that ends early in the second round: the best and the last sample are still
+    // the first round's.
+    let cut = exhausting(true, Budget::calls(once.calls + 40)).without_timings();
+    assert_eq!(cut.restarts.len(), 1);
+    assert!(
+        cut.tree.census().1 < 2,
+        "the second round solved nothing past its root"
+    );
+    assert_eq!(cut.best, once.best);
+    assert_eq!(cut.progress.last().unwrap().progress, 0.5);
 }
 
 #[test]

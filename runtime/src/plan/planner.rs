@@ -24,7 +24,9 @@ pub struct PlanOptions {
     pub max_attempts: Option<u64>,
     /// When CHOOSE has nothing left to choose while the budget lasts, start Algorithm 1 again
     /// from `(⊤, θ0)` with a fresh tree and a new seed ([`Planner::restart_when_exhausted`]).
-    /// Off by default, and left out of the serialisation when off.
+    /// A new round differs from the last only through the seeds its SOLVE calls get, so
+    /// restarts help a seeded SOLVE (CMA-ES); a SOLVE that ignores its seed (gradient ascent)
+    /// makes the same round again. Off by default, and left out of the serialisation when off.
     #[serde(default, skip_serializing_if = "std::ops::Not::not")]
     pub restart_when_exhausted: bool,
 }
@@ -440,11 +442,12 @@ impl<D: Domain> Run<'_, D> {
             .collect()
     }
 
+    /// Samples the best progress of the run (over every round) now.
     fn sample(&mut self) {
         self.progress.push(ProgressSample {
             elapsed_s: self.meter.elapsed().as_secs_f64(),
             calls: self.meter.calls(),
-            progress: self.best.1,
+            progress: self.best_progress(),
         });
     }
 
