@@ -153,6 +153,15 @@ fn bounds() -> Bounds {
     Bounds::uniform(STEPS, -1.0, 1.0).unwrap()
 }
 
+/// CMA-ES with its defaults, 300 calls a SOLVE, in the ball's bounds.
+fn short_cmaes() -> Cmaes {
+    Cmaes::new(CmaesOptions {
+        budget: Budget::calls(300),
+        ..Default::default()
+    })
+    .with_bounds(bounds())
+}
+
 fn cmaes() -> Cmaes {
     Cmaes::new(CmaesOptions {
         sigma0: 0.2,
@@ -574,11 +583,7 @@ impl Domain for Unreachable {
 
 #[test]
 fn score_choose_solves_nodes_again_and_grows_from_each_solution() {
-    let solver = Cmaes::new(CmaesOptions {
-        budget: Budget::calls(300),
-        ..Default::default()
-    })
-    .with_bounds(bounds());
+    let solver = short_cmaes();
     let result = Planner::new(&Unreachable, &solver)
         .choose(Score::by_path())
         .max_attempts(12)
@@ -747,11 +752,7 @@ fn solve_is_asked_for_the_domains_solve_event_and_the_node_is_judged_by_its_own(
 /// the tree is exhausted after a few SOLVE calls; with restarts, rounds follow while `budget`
 /// lasts.
 fn exhausting(restart: bool, budget: Budget) -> PlanResult<BallEvent> {
-    let solver = Cmaes::new(CmaesOptions {
-        budget: Budget::calls(300),
-        ..Default::default()
-    })
-    .with_bounds(bounds());
+    let solver = short_cmaes();
     Planner::new(&Unreachable, &solver)
         .budget(budget)
         .seed(7)
@@ -863,11 +864,7 @@ fn a_round_that_makes_no_solve_call_is_not_restarted() {
 
 #[test]
 fn the_limit_on_solve_calls_counts_every_round() {
-    let solver = Cmaes::new(CmaesOptions {
-        budget: Budget::calls(300),
-        ..Default::default()
-    })
-    .with_bounds(bounds());
+    let solver = short_cmaes();
     let per_round = exhausting(false, Budget::default()).dataset.len();
     let limit = 2 * per_round as u64 + 1;
     let r = Planner::new(&Unreachable, &solver)
