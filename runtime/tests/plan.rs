@@ -878,3 +878,20 @@ fn the_limit_on_solve_calls_counts_every_round() {
     assert_eq!(made as u64, limit);
     assert!(!r.restarts.is_empty());
 }
+
+#[test]
+fn restarted_runs_are_the_same_for_a_seed_on_one_and_two_threads() {
+    let on = |threads: usize| {
+        rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap()
+            .install(|| exhausting(true, Budget::calls(3_000)))
+            .without_timings()
+    };
+    let (mut one, two) = (on(1), on(2));
+    assert!(!two.restarts.is_empty());
+    assert_eq!(one, on(1));
+    one.threads = two.threads;
+    assert_eq!(one, two);
+}
