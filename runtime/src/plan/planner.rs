@@ -477,6 +477,7 @@ impl<D: Domain> Run<'_, D> {
     }
 
     fn finish(self, stop: PlanStop, seed: u64) -> PlanResult<D::Event> {
+        let overall = self.best_progress();
         let tree = self.tree;
         let solution = self.solution.map(|(node, theta, goal_rho)| Solution {
             node,
@@ -485,12 +486,10 @@ impl<D: Domain> Run<'_, D> {
             events: tree.events(node),
         });
         let mut best = best_of(&tree, solution.as_ref(), self.best);
-        // Unsolved, the first round to reach the best progress gives the best partial result.
+        // Unsolved, the first round to reach the run's best progress gives the best partial
+        // result (the last round's only when no earlier one reached it).
         if solution.is_none()
-            && let Some(r) = self
-                .earlier
-                .iter()
-                .find(|r| r.best.progress >= best.progress)
+            && let Some(r) = self.earlier.iter().find(|r| r.best.progress >= overall)
         {
             best = r.best.clone();
         }
