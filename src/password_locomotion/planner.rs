@@ -49,6 +49,19 @@ pub struct ChooseSettings {
     /// variant's config hash is the one those sweeps recorded.
     #[serde(skip_serializing_if = "std::ops::Not::not")]
     pub restart_when_exhausted: bool,
+    /// Whether a goal GROW offered behind closed walls is retried like any failed node
+    /// ([`DepthFirstRetry::retry_closed_goals`]). Off by default since 2026-12-21: such a goal
+    /// keeps its one attempt, the paper's. On is the named variant `retry-closed-goals`, the
+    /// planner of the sweeps before it; left out of the serialisation when on, so that
+    /// variant's config hash is the one those sweeps recorded, and written (`false`) for the
+    /// default.
+    #[serde(skip_serializing_if = "is_true")]
+    pub retry_closed_goals: bool,
+}
+
+/// For `skip_serializing_if`: a flag that is on.
+fn is_true(flag: &bool) -> bool {
+    *flag
 }
 
 impl Default for ChooseSettings {
@@ -59,6 +72,7 @@ impl Default for ChooseSettings {
             keep_retrying: choose.keep_retrying,
             retry_open_goals: choose.retry_open_goals,
             restart_when_exhausted: true,
+            retry_closed_goals: choose.retry_closed_goals,
         }
     }
 }
@@ -115,6 +129,20 @@ pub struct DepthFirstRetry {
     /// first, depth-first among equals) while the budget lasts. The first pass over the tree
     /// (every node's first attempt, [`DepthFirst`]) is the default's.
     pub retry_open_goals: bool,
+    /// Whether a goal GROW offered behind closed walls (`PasswordEvent::Goal { open: false,
+    /// .. }`) is tried again like any other failed node. Off, the default: such a goal keeps
+    /// its one attempt, the paper's (whose CHOOSE retries nothing), and the retries go to the
+    /// failed presses and the goals offered with the walls open, in depth-first order, each up
+    /// to `max_attempts`. A closed-wall goal can only succeed if its SOLVE enters the rest of
+    /// the password on the way; no retry of one has been seen to (task 15's exhausted tree on
+    /// seed 1: 45 closed-wall goal attempts, none within 0.85 m of the target), and their
+    /// retries were about a third of the calls of every exhausted tree, so a dead tree is
+    /// given up, and the next round started, that much sooner. On (the named variant
+    /// `retry-closed-goals`): retried as the others, the planner of before 2026-12-21's
+    /// evening. The first pass over the tree is the same either way, so a run solved before
+    /// its first retry is the same run. [`DepthFirstRetry::retry_open_goals`] never retries
+    /// them, whatever this says.
+    pub retry_closed_goals: bool,
 }
 
 impl Default for DepthFirstRetry {
@@ -123,6 +151,7 @@ impl Default for DepthFirstRetry {
             max_attempts: 3,
             keep_retrying: false,
             retry_open_goals: false,
+            retry_closed_goals: false,
         }
     }
 }
@@ -134,6 +163,7 @@ impl From<&ChooseSettings> for DepthFirstRetry {
             max_attempts: settings.max_attempts.max(1),
             keep_retrying: settings.keep_retrying,
             retry_open_goals: settings.retry_open_goals,
+            retry_closed_goals: settings.retry_closed_goals,
         }
     }
 }
@@ -176,8 +206,10 @@ impl Choose<PasswordEvent> for DepthFirstRetry {
                 })
             })
             .collect();
-        if self.retry_open_goals {
+        if self.retry_open_goals || !self.retry_closed_goals {
             failed.retain(|&(_, _, c)| c != RetryClass::ClosedGoal);
+        }
+        if self.retry_open_goals {
             // `min_by_key` keeps the first of equal keys: depth-first order within a class.
             let below_cap = failed
                 .iter()
@@ -271,20 +303,24 @@ mod tests {
         choose.choose(&tree_of(children), &Dataset::default())
     }
 
+    /// The named variant retry-closed-goals: every failed node retried alike.
     const RETRY: DepthFirstRetry = DepthFirstRetry {
         max_attempts: 3,
         keep_retrying: false,
         retry_open_goals: false,
+        retry_closed_goals: true,
     };
     const KEEP: DepthFirstRetry = DepthFirstRetry {
         max_attempts: 3,
         keep_retrying: true,
         retry_open_goals: false,
+        retry_closed_goals: true,
     };
     const OPEN: DepthFirstRetry = DepthFirstRetry {
         max_attempts: 3,
         keep_retrying: false,
         retry_open_goals: true,
+        retry_closed_goals: true,
     };
 
     #[test]
@@ -352,16 +388,73 @@ mod tests {
     }
 
     #[test]
+    fn the_default_never_retries_a_closed_goal() {
+        let default = DepthFirstRetry::default();
+        assert!(!default.retry_closed_goals);
+        let (closed, open) = (goal(false), goal(true));
+        // An unexplored node first, as ever.
+        assert_eq!(
+            choose_of(default, &[(closed.clone(), 1), (press(0), 0)]),
+            Some(NodeId(2))
+        );
+        // The variant retries the closed goal first (depth-first); the default skips it and
+        // keeps depth-first order among the rest, presses and open goals alike.
+        let children = [(closed.clone(), 1), (press(0), 1), (open.clone(), 1)];
+        assert_eq!(choose_of(RETRY, &children), Some(NodeId(1)));
+        assert_eq!(choose_of(default, &children), Some(NodeId(2)));
+        let children = [(closed.clone(), 1), (open.clone(), 2), (press(0), 1)];
+        assert_eq!(choose_of(default, &children), Some(NodeId(2)));
+        // Up to the cap only: with nothing but closed goals left below it, the tree is
+        // exhausted (and the planner starts a new round), where the variant goes on with them.
+        let children = [(closed.clone(), 1), (press(0), 3), (open.clone(), 3)];
+        assert_eq!(choose_of(default, &children), None);
+        assert_eq!(choose_of(RETRY, &children), Some(NodeId(1)));
+        // keep-retrying on the default goes on with the others, never a closed goal.
+        let keep = DepthFirstRetry {
+            keep_retrying: true,
+            ..default
+        };
+        assert_eq!(choose_of(keep, &children), Some(NodeId(2)));
+        // retry-open-goals never retries a closed goal, whatever retry_closed_goals says.
+        let children = [(closed.clone(), 1), (press(0), 3), (press(1), 4)];
+        assert_eq!(choose_of(OPEN, &children), None);
+        assert_eq!(
+            choose_of(
+                DepthFirstRetry {
+                    retry_closed_goals: false,
+                    ..OPEN
+                },
+                &children
+            ),
+            None
+        );
+    }
+
+    #[test]
     fn variant_fields_leave_the_config_hash_of_before_when_off() {
         let value = serde_json::to_value(ChooseSettings::default()).unwrap();
         assert_eq!(
             value,
+            serde_json::json!({
+                "max_attempts": 3,
+                "restart_when_exhausted": true,
+                "retry_closed_goals": false
+            })
+        );
+        // retry-closed-goals is the settings of the sweeps made before closed goals kept one
+        // attempt, restarts and all.
+        let restarts = ChooseSettings {
+            retry_closed_goals: true,
+            ..ChooseSettings::default()
+        };
+        assert_eq!(
+            serde_json::to_value(&restarts).unwrap(),
             serde_json::json!({ "max_attempts": 3, "restart_when_exhausted": true })
         );
-        // stop-when-exhausted is the settings of the sweeps made before restarts existed.
+        // With stop-when-exhausted too: the settings of the sweeps made before restarts existed.
         let before = ChooseSettings {
             restart_when_exhausted: false,
-            ..ChooseSettings::default()
+            ..restarts
         };
         assert_eq!(
             serde_json::to_value(&before).unwrap(),

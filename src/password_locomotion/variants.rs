@@ -29,6 +29,11 @@ pub struct VariantArgs {
     /// retried while the budget lasts.
     #[arg(long)]
     pub retry_open_goals: bool,
+    /// The named CHOOSE variant retry-closed-goals: a goal offered behind closed walls is
+    /// retried like any failed node (up to --max-attempts), as the sweeps before 2026-12-21's
+    /// evening did; the default gives such a goal one attempt, the paper's.
+    #[arg(long)]
+    pub retry_closed_goals: bool,
     /// The named SOLVE variant retry-with-parent: a retry of a node below a press frees the
     /// parent's segments too and asks for the parent's event and the node's at once (with
     /// --free-press-segment: that variant's first attempts, this one's retries).
@@ -59,6 +64,7 @@ impl VariantArgs {
             keep_retrying: self.keep_retrying,
             retry_open_goals: self.retry_open_goals,
             restart_when_exhausted: !self.stop_when_exhausted,
+            retry_closed_goals: self.retry_closed_goals,
         }
     }
 }
@@ -83,6 +89,7 @@ mod tests {
             keep_retrying: true,
             stop_when_exhausted: true,
             retry_open_goals: true,
+            retry_closed_goals: true,
             retry_with_parent: true,
             free_press_segment: true,
         };
@@ -91,6 +98,6 @@ mod tests {
         assert_eq!(g.window, 120);
         let c = all.choose(2);
         assert!(c.keep_retrying && c.retry_open_goals && c.max_attempts == 2);
-        assert!(!c.restart_when_exhausted);
+        assert!(!c.restart_when_exhausted && c.retry_closed_goals);
     }
 }
