@@ -23,7 +23,9 @@
 //!   once the walls are open, last before) ([`PasswordDomain`]).
 //! - **CHOOSE** is depth-first first-unsolved ([`pylic::plan::DepthFirst`]); once no node is
 //!   unexplored, failed nodes (still unsolved) are tried again with new seeds, up to three
-//!   attempts each ([`DepthFirstRetry`]), instead of stopping; `max_attempts: 1` is plain
+//!   attempts each ([`DepthFirstRetry`]), instead of stopping, except a goal offered behind
+//!   closed walls, which keeps its one attempt (the named variant `retry_closed_goals` retries
+//!   it too); an exhausted tree starts a new round ([`ChooseSettings`]); `max_attempts: 1` is plain
 //!   [`pylic::plan::DepthFirst`]; the named variant `keep_retrying` goes on retrying them,
 //!   fewest attempts first, while the budget lasts instead of stopping with the tree exhausted;
 //!   the named variant `retry_open_goals` never retries a goal offered behind closed walls and

@@ -136,8 +136,9 @@ pub struct DepthFirstRetry {
     /// to `max_attempts`. A closed-wall goal can only succeed if its SOLVE enters the rest of
     /// the password on the way; no retry of one has been seen to (task 15's exhausted tree on
     /// seed 1: 45 closed-wall goal attempts, none within 0.85 m of the target), and their
-    /// retries were about a third of the calls of every exhausted tree, so a dead tree is
-    /// given up, and the next round started, that much sooner. On (the named variant
+    /// retries were up to a third of the calls of an exhausted tree (up to 15 such goals, two
+    /// retries of up to 100 calls each), so a dead tree is given up, and the next round
+    /// started, that much sooner. On (the named variant
     /// `retry-closed-goals`): retried as the others, the planner of before 2026-12-21's
     /// evening. The first pass over the tree is the same either way, so a run solved before
     /// its first retry is the same run. [`DepthFirstRetry::retry_open_goals`] never retries
