@@ -895,3 +895,79 @@ fn restarted_runs_are_the_same_for_a_seed_on_one_and_two_threads() {
     one.threads = two.threads;
     assert_eq!(one, two);
 }
+
+/// [`Unreachable`] with a progress that depends on where the switch was touched: a solved
+/// switch is worth between 0.25 and 0.5, read off its theta's bits, so rounds that solve it
+/// from different seeds reach different progress.
+struct Graded;
+
+fn graded_progress(theta: &[f64]) -> f64 {
+    if switch_step(theta).is_none() {
+        return 0.0;
+    }
+    let h = theta
+        .iter()
+        .fold(0u64, |h, x| h.rotate_left(7) ^ x.to_bits());
+    0.25 + 0.25 * ((h % 997) as f64 / 997.0)
+}
+
+impl Domain for Graded {
+    type Event = BallEvent;
+    fn robustness(&self, event: &BallEvent, theta: &[f64]) -> f64 {
+        Unreachable.robustness(event, theta)
+    }
+    fn goal(&self) -> BallEvent {
+        BallEvent::Goal
+    }
+    fn grow(&self, tree: &Tree<BallEvent>, node: NodeId, theta: &[f64]) -> Vec<BallEvent> {
+        BallTask.grow(tree, node, theta)
+    }
+    fn progress(&self, _: &Tree<BallEvent>, _: NodeId, theta: &[f64]) -> f64 {
+        graded_progress(theta)
+    }
+}
+
+#[test]
+fn the_best_partial_result_is_the_first_round_to_reach_the_best_of_every_round() {
+    let solver = short_cmaes();
+    let result = Planner::new(&Graded, &solver)
+        .budget(Budget::calls(6_000))
+        .seed(3)
+        .restart_when_exhausted(true)
+        .run(&START)
+        .unwrap()
+        .without_timings();
+    assert!(!result.solved());
+    assert!(result.restarts.len() >= 3, "{}", result.restarts.len());
+    // Every round's best, the last round's read off its tree.
+    let last = result
+        .tree
+        .depth_first()
+        .into_iter()
+        .filter_map(|id| result.tree.get(id))
+        .flat_map(|n| n.attempts.iter().filter_map(|a| a.progress))
+        .fold(0.0, f64::max);
+    let mut rounds: Vec<f64> = result.restarts.iter().map(|r| r.best.progress).collect();
+    rounds.push(last);
+    let overall = rounds.iter().copied().fold(0.0, f64::max);
+    // The case this pins: the best is reached by a round that is neither the first nor the last
+    // (here the fourth of ten; before 1554dfa the rounds were compared with the last round's
+    // best, and the second round, the first to reach that, was taken).
+    let first_best = rounds.iter().position(|&p| p == overall).unwrap();
+    assert!(
+        first_best > 0 && first_best < rounds.len() - 1,
+        "rounds' progress {rounds:?}"
+    );
+    assert!(rounds[rounds.len() - 1] < overall && rounds[0] < overall);
+    assert_eq!(result.best, result.restarts[first_best].best);
+    assert_eq!(result.best.progress, overall);
+    assert_eq!(graded_progress(&result.best.theta), overall);
+    // The progress series never goes back and ends at the run's best.
+    assert!(
+        result
+            .progress
+            .windows(2)
+            .all(|w| w[0].progress <= w[1].progress)
+    );
+    assert_eq!(result.progress.last().unwrap().progress, overall);
+}
