@@ -106,7 +106,8 @@ pub fn plan<O: Observer<PasswordEvent>>(
 /// CHOOSE: depth-first first-unsolved. The first unexplored node in depth-first order
 /// ([`DepthFirst`], the paper's CHOOSE); when none is left, instead of stopping, the first
 /// failed node in depth-first order that has been tried fewer than `max_attempts` times is
-/// tried again (SOLVE gets a new seed for every attempt).
+/// tried again (SOLVE gets a new seed for every attempt), a goal offered behind closed walls
+/// excepted unless [`DepthFirstRetry::retry_closed_goals`].
 #[derive(Clone, Copy, Debug)]
 pub struct DepthFirstRetry {
     /// Most SOLVE calls per node (1: never retry, exactly [`DepthFirst`]).
@@ -138,11 +139,10 @@ pub struct DepthFirstRetry {
     /// seed 1: 45 closed-wall goal attempts, none within 0.85 m of the target), and their
     /// retries were up to a third of the calls of an exhausted tree (up to 15 such goals, two
     /// retries of up to 100 calls each), so a dead tree is given up, and the next round
-    /// started, that much sooner. On (the named variant
-    /// `retry-closed-goals`): retried as the others, the planner of before 2026-12-21's
-    /// evening. The first pass over the tree is the same either way, so a run solved before
-    /// its first retry is the same run. [`DepthFirstRetry::retry_open_goals`] never retries
-    /// them, whatever this says.
+    /// started, that much sooner. On (the named variant `retry-closed-goals`): retried as the
+    /// others, the planner of before 2026-12-21's evening. The first pass over the tree is the
+    /// same either way, so a run solved before its first retry is the same run.
+    /// [`DepthFirstRetry::retry_open_goals`] never retries them, whatever this says.
     pub retry_closed_goals: bool,
 }
 
@@ -169,14 +169,16 @@ impl From<&ChooseSettings> for DepthFirstRetry {
     }
 }
 
-/// What [`DepthFirstRetry::retry_open_goals`] makes of a failed node: the order of its retries.
+/// What [`DepthFirstRetry`] makes of a failed node: whether it is retried at all (a closed-wall
+/// goal is not, by default) and, under [`DepthFirstRetry::retry_open_goals`], in which order.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]
 enum RetryClass {
     /// A goal GROW offered with the walls open: retried first, and on past the cap.
     OpenGoal,
     /// Any other event that is not a closed-wall goal (a press): retried up to the cap.
     Other,
-    /// A goal behind closed walls: never retried.
+    /// A goal behind closed walls: never retried (unless `retry_closed_goals`, outside
+    /// `retry_open_goals`).
     ClosedGoal,
 }
 
