@@ -1,7 +1,7 @@
 //! The sweep harness the bench binaries share: a sweep is a fixed list of rows (task, method,
 //! planner seed, budget, config hash; see [`row`]); a process runs one shard of them
 //! ([`shard`]: `--shard K/N` or a scheduler's array index), writes one JSON line per row to its
-//! own file as soon as the row is done ([`file`]), skips the rows already in that file when it
+//! own file as soon as the row is done ([`file`](mod@file)), skips the rows already in that file when it
 //! runs again (a killed or pre-empted job loses at most the row it was running; a half-written
 //! last line is cut off and its row redone), and records with every row where and under what
 //! load it ran and what it cost ([`record`], [`usage`]). `sweep merge` ([`merge`]) combines
